@@ -1,0 +1,111 @@
+# zalpha - build, test, render, measure.
+#   make            core library, host program, tests
+#   make host-run   render every scenes/*.scn into out/NAME.exr (and out/NAME.png)
+#   make test       unit tests, end-to-end EXR checks, no-FPU check, ASan+UBSan run
+#   make bench      timing and instruction figures (see README)
+#   make size       static footprint of the core's buffers
+
+CC      ?= gcc
+ifeq ($(origin CC),default)
+CC      := gcc
+endif
+OPT     ?= -O2
+WARN    := -Wall -Wextra -Werror -pedantic
+CORE_CFLAGS := -std=c99 $(OPT) $(WARN) -Iinclude $(EXTRA_CFLAGS)
+HOST_CFLAGS := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
+# OpenEXRCore's headers use an anonymous union: its users are built as C11.
+C11_CFLAGS  := -std=c11 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
+LDLIBS_EXR  := -lOpenEXRCore-3_1
+LDLIBS_PNG  := -lpng
+LDLIBS_TEST := -lcmocka
+
+B ?= build
+
+CORE_SRC  := $(wildcard src/*.c)
+CORE_OBJ  := $(CORE_SRC:src/%.c=$(B)/core/%.o)
+CORE_LIB  := $(B)/libzalpha.a
+
+HOST_SRC  := $(wildcard targets/host/*.c)
+HOST_OBJ  := $(HOST_SRC:targets/host/%.c=$(B)/host/%.o)
+# Files built as C11 because they include <openexr.h>.
+C11_HOST  := $(B)/host/exr_writer.o $(B)/host/exr_reader.o
+# Host objects without main(), shared with the tests.
+HOST_LIBOBJ := $(filter-out $(B)/host/main.o,$(HOST_OBJ))
+
+TEST_SRC  := $(wildcard tests/test_*.c)
+TEST_BIN  := $(TEST_SRC:tests/%.c=$(B)/tests/%)
+TEST_SUPPORT := $(filter-out tests/test_%,$(wildcard tests/*.c))
+TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/%.c=$(B)/tests/%.o)
+
+ZALPHA    := $(B)/zalpha
+SCENES    := $(wildcard scenes/*.scn)
+OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
+
+.PHONY: all setup host-run test unit e2e nofpu san bench size clean
+.DELETE_ON_ERROR:
+
+all: $(CORE_LIB) $(ZALPHA) $(TEST_BIN)
+
+setup:
+	@tools/setup.sh
+
+$(B)/core/%.o: src/%.c $(wildcard include/*.h src/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CORE_CFLAGS) -c $< -o $@
+
+$(CORE_LIB): $(CORE_OBJ)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+$(C11_HOST): $(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(C11_CFLAGS) -c $< -o $@
+
+$(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) -c $< -o $@
+
+$(ZALPHA): $(HOST_OBJ) $(CORE_LIB)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
+
+$(B)/tests/%.o: tests/%.c $(wildcard include/*.h src/*.h tests/*.h targets/host/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(C11_CFLAGS) -Isrc -Itargets/host -c $< -o $@
+
+$(B)/tests/test_%: $(B)/tests/test_%.o $(TEST_SUPPORT_OBJ) $(HOST_LIBOBJ) $(CORE_LIB)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
+
+host-run: setup $(ZALPHA)
+	@mkdir -p out
+	@for s in $(SCENES); do n=$$(basename $$s .scn); \
+	  echo "render $$s -> out/$$n.exr"; \
+	  $(ZALPHA) render $$s -o out/$$n.exr --preview out/$$n.png || exit 1; done
+
+# The tests find the binary and the scenes through these variables.
+unit: $(TEST_BIN) $(ZALPHA)
+	@for t in $(TEST_BIN); do echo "== $$t"; ZALPHA_BIN=$(ZALPHA) $$t || exit 1; done
+
+# The core must compile without the FPU (no float, no double) and without
+# libc's heap or stdio.
+nofpu:
+	@tools/check_core.sh
+
+san:
+	$(MAKE) --no-print-directory B=build/san OPT="-O1 -g" \
+	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" unit
+
+test: setup
+	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory nofpu
+	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory san
+	@echo "make test: all passed"
+
+bench: setup $(ZALPHA)
+	@tools/bench.sh $(ZALPHA)
+
+size: $(CORE_LIB)
+	@tools/size.sh $(CORE_LIB)
+
+clean:
+	rm -rf build out

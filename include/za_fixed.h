@@ -1,0 +1,106 @@
+/* za_fixed.h - zalpha's fixed-point formats and their arithmetic.
+ *
+ * Every quantity with a unit has one of these typedefs; the name says the
+ * format.  Qm.n means a two's-complement integer read as value / 2^n.
+ *
+ *   za_q16   Q16.16  world coordinates, colours, angles in degrees (scene units)
+ *   za_q2_30 Q2.30   unit vectors and cosines (|v| <= 1, 1.0 = 2^30)
+ *   za_q1_15 Q1.15   coverage and visibility (unsigned, 1.0 = 32768)
+ *   za_q3_13 Q3.13   resolved linear colour (unsigned, 1.0 = 8192, saturates at 8)
+ *
+ * Rounding, stated once: za_mul_* and za_div_* round to nearest, ties away
+ * from zero; za_asr is a floor shift (toward minus infinity) on every
+ * compiler, unlike ">>" on a negative int, whose result C99 leaves to the
+ * implementation.  Products go through 64-bit intermediates; callers keep
+ * operands in range (UBSan checks that in `make test`).
+ */
+#ifndef ZA_FIXED_H
+#define ZA_FIXED_H
+
+#include <stdint.h>
+
+typedef int32_t za_q16;    /* Q16.16 */
+typedef int32_t za_q2_30;  /* Q2.30  */
+typedef uint16_t za_q1_15; /* Q1.15, unsigned */
+typedef uint16_t za_q3_13; /* Q3.13, unsigned */
+
+#define ZA_Q16_ONE ((za_q16)65536)
+#define ZA_Q2_30_ONE ((za_q2_30)1 << 30)
+#define ZA_Q1_15_ONE ((za_q1_15)32768)
+#define ZA_Q3_13_ONE ((za_q3_13)8192)
+
+/* Floor shift: x / 2^n rounded toward minus infinity. */
+static inline int32_t za_asr32(int32_t x, unsigned n)
+{
+    return x >= 0 ? (int32_t)((uint32_t)x >> n) : (int32_t)~(~(uint32_t)x >> n);
+}
+static inline int64_t za_asr64(int64_t x, unsigned n)
+{
+    return x >= 0 ? (int64_t)((uint64_t)x >> n) : (int64_t)~(~(uint64_t)x >> n);
+}
+
+/* x / 2^n rounded to nearest, ties away from zero. */
+static inline int64_t za_round_shift64(int64_t x, unsigned n)
+{
+    if (n == 0)
+        return x;
+    if (x >= 0)
+        return (int64_t)(((uint64_t)x + ((uint64_t)1 << (n - 1))) >> n);
+    return -(int64_t)(((uint64_t)(-x) + ((uint64_t)1 << (n - 1))) >> n);
+}
+
+/* a / b rounded to nearest, ties away from zero; b != 0. */
+static inline int64_t za_div_round64(int64_t a, int64_t b)
+{
+    int neg = (a < 0) != (b < 0);
+    uint64_t ua = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
+    uint64_t ub = b < 0 ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
+    uint64_t q = (ua + ub / 2) / ub;
+    return neg ? -(int64_t)q : (int64_t)q;
+}
+
+/* a / b rounded toward minus infinity; b != 0. */
+static inline int64_t za_div_floor64(int64_t a, int64_t b)
+{
+    int64_t q = a / b;
+    if ((a % b != 0) && ((a < 0) != (b < 0)))
+        q -= 1;
+    return q;
+}
+
+/* Q16.16 * Q16.16 -> Q16.16. */
+static inline za_q16 za_mul_q16(za_q16 a, za_q16 b)
+{
+    return (za_q16)za_round_shift64((int64_t)a * b, 16);
+}
+/* Q16.16 / Q16.16 -> Q16.16; b != 0. */
+static inline za_q16 za_div_q16(za_q16 a, za_q16 b)
+{
+    return (za_q16)za_div_round64((int64_t)a * 65536, b);
+}
+/* Q16.16 * Q2.30 -> Q16.16. */
+static inline za_q16 za_mul_q16_q2_30(za_q16 a, za_q2_30 b)
+{
+    return (za_q16)za_round_shift64((int64_t)a * b, 30);
+}
+
+static inline int32_t za_min32(int32_t a, int32_t b) { return a < b ? a : b; }
+static inline int32_t za_max32(int32_t a, int32_t b) { return a > b ? a : b; }
+static inline int64_t za_min64(int64_t a, int64_t b) { return a < b ? a : b; }
+static inline int32_t za_clamp32(int32_t x, int32_t lo, int32_t hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* floor(sqrt(x)), exact for every uint64_t. */
+uint64_t za_isqrt64(uint64_t x);
+
+/* Sine and cosine of an angle in degrees (Q16.16), as Q2.30, by CORDIC.
+ * Error at most 4 LSB of Q2.30 for |deg| <= 360. */
+void za_sincos_deg(za_q16 deg, za_q2_30 *s, za_q2_30 *c);
+
+/* Normalise a 3-vector of any scale to Q2.30; returns 0 for the zero vector
+ * (and leaves out at zero), 1 otherwise. */
+int za_normalize3(const int64_t v[3], za_q2_30 out[3]);
+
+#endif

@@ -1,0 +1,163 @@
+/* zalpha.h - the portable core's public interface.
+ *
+ * Conventions, stated once:
+ *  - World: right-handed, y up, Q16.16 scene units (za_q16).
+ *  - Image: x grows to the right, y downwards, pixel (0,0) top-left, pixel
+ *    centres at +0.5.  At most ZA_MAX_W x ZA_MAX_H pixels.
+ *  - Patches: 16 control points in row-major order, rows r = 0..3 along v,
+ *    columns c = 0..3 along u.
+ *  - The core never allocates, never does I/O and never uses floating point:
+ *    results come back as za_status codes with a scene line number; images
+ *    leave through a scanline sink.
+ *
+ * Configuration (define before including, or on the command line):
+ *   ZA_MAX_PATCHES  static patch limit            (default 512)
+ *   ZA_MAX_LIGHTS   static light limit, 1..8      (default 4)
+ */
+#ifndef ZALPHA_H
+#define ZALPHA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "za_fixed.h"
+
+#define ZA_MAX_W 512
+#define ZA_MAX_H 512
+#ifndef ZA_MAX_PATCHES
+#define ZA_MAX_PATCHES 512
+#endif
+#ifndef ZA_MAX_LIGHTS
+#define ZA_MAX_LIGHTS 4
+#endif
+#if ZA_MAX_LIGHTS < 1 || ZA_MAX_LIGHTS > 8
+#error "ZA_MAX_LIGHTS must be 1..8"
+#endif
+#define ZA_NAME_MAX 32 /* light name, including the terminating NUL */
+
+/* ------------------------------------------------------------------ scene */
+
+typedef struct {
+    za_q16 x, y, z;
+} za_vec3; /* Q16.16 each */
+
+typedef enum {
+    ZA_LIGHT_POINT,
+    ZA_LIGHT_SPHERE,
+    ZA_LIGHT_RECT,
+    ZA_LIGHT_SEGMENT
+} za_light_kind;
+
+typedef struct {
+    char name[ZA_NAME_MAX]; /* [A-Za-z0-9_]+ */
+    za_light_kind kind;
+    za_vec3 pos;            /* point: position; sphere, rect: centre; segment: first end */
+    za_vec3 end;            /* segment: second end */
+    za_vec3 edge_u, edge_v; /* rect: the two full edge vectors */
+    za_q16 radius;          /* sphere */
+    za_vec3 color;          /* linear RGB, default 1 1 1 */
+    za_q16 intensity;       /* default 1 */
+    int line;               /* scene line that declared it */
+} za_light;
+
+typedef enum { ZA_BASIS_BSPLINE, ZA_BASIS_BEZIER } za_basis;
+
+typedef struct {
+    za_basis basis;
+    za_vec3 kd;     /* diffuse reflectance, default 0.8 0.8 0.8 */
+    za_vec3 cp[16]; /* control points, row-major (r along v, c along u) */
+    int line;
+} za_patch;
+
+typedef struct {
+    int width, height;         /* 1..512, default 512 512 */
+    int has_camera;
+    za_vec3 eye, look, up;     /* camera: position, point looked at, up hint */
+    za_q16 fov_deg;            /* vertical field of view, degrees, (0, 180) */
+    za_vec3 ambient;           /* ambient light, default 0 0 0 */
+    int n_lights;
+    za_light lights[ZA_MAX_LIGHTS];
+    int n_patches;
+    za_patch patches[ZA_MAX_PATCHES];
+} za_scene;
+
+/* --------------------------------------------------------------- results */
+
+typedef enum {
+    ZA_OK = 0,
+    ZA_ERR_UNKNOWN_KEYWORD,  /* a line starts with a word the grammar lacks */
+    ZA_ERR_COUNT,            /* too few or too many tokens for the keyword */
+    ZA_ERR_NUMBER,           /* a token that should be a number is not one */
+    ZA_ERR_RANGE,            /* a number outside Q16.16 or outside its allowed range */
+    ZA_ERR_TOO_MANY_PATCHES, /* more than ZA_MAX_PATCHES */
+    ZA_ERR_TOO_MANY_LIGHTS,  /* more than ZA_MAX_LIGHTS */
+    ZA_ERR_DUP_LIGHT,        /* a light name used twice */
+    ZA_ERR_BAD_NAME,         /* light name not [A-Za-z0-9_]+ or too long */
+    ZA_ERR_NO_CAMERA,        /* the scene never says `camera` */
+    ZA_ERR_DUP_KEYWORD,      /* `camera`, `size` or `ambient` given twice */
+    ZA_ERR_BAD_CAMERA,       /* eye == look, or up parallel to the view */
+    ZA_ERR_NO_PATCHES,       /* nothing to render */
+    ZA_ERR_SCENE_RANGE,      /* the scene's extent overflows the renderer's formats */
+    ZA_ERR_SINK              /* the scanline sink reported a failure */
+} za_status;
+
+/* A short English message for a status (static storage). */
+const char *za_status_message(za_status s);
+
+/* Parse scene text (not NUL-terminated; len bytes).  On failure returns the
+ * code and stores the 1-based line in *err_line (0 when not tied to a line).
+ * *out is fully initialised with the defaults first. */
+za_status za_scene_parse(const char *text, size_t len, za_scene *out, int *err_line);
+
+/* -------------------------------------------------------------- rendering */
+
+typedef enum { ZA_BIAS_TAN, ZA_BIAS_CONST } za_bias_mode;
+
+typedef struct {
+    za_bias_mode bias; /* default ZA_BIAS_TAN */
+} za_options;
+
+void za_options_default(za_options *o);
+
+typedef enum { ZA_PHASE_LIGHTS, ZA_PHASE_PAINT } za_phase;
+
+/* Called at a steady pace while rendering; done <= total. */
+typedef void (*za_progress_fn)(void *ctx, za_phase phase, int done, int total);
+
+typedef struct {
+    uint32_t leaves_light; /* leaf pieces written into light buffers */
+    uint32_t leaves_eye;   /* leaf pieces painted (per eye pass) */
+    uint32_t dropped;      /* pieces dropped at the depth limit or the near plane */
+    int max_depth;         /* deepest subdivision level used */
+} za_stats;
+
+/* Build every light's depth buffer and paint the scene into the eye buffers.
+ * The scene must stay alive until the last za_resolve call. */
+za_status za_render(const za_scene *scene, const za_options *opt,
+                    za_progress_fn progress, void *progress_ctx, za_stats *stats);
+
+/* One resolved scanline.  Arrays hold `width` entries and are only valid
+ * during the sink call. */
+typedef struct {
+    int y, width;
+    const za_q3_13 *r, *g, *b; /* linear, premultiplied by coverage */
+    const za_q1_15 *a;         /* coverage, 0..1 */
+    const za_q16 *z;           /* eye-space depth along the view axis; 0 where empty */
+    int n_vis;
+    const za_q1_15 *vis[ZA_MAX_LIGHTS]; /* per light, visibility in [0,1] */
+} za_scanline;
+
+/* Return 0 to continue, non-zero to stop (za_resolve then returns ZA_ERR_SINK). */
+typedef int (*za_scanline_sink)(void *ctx, const za_scanline *line);
+
+/* Stream the last render's image, top row first. */
+za_status za_resolve(za_scanline_sink sink, void *ctx);
+
+/* A light's depth buffer row (after za_render), for --light-maps: depth along
+ * the light's axis in Q16.16 scene units, 0 where nothing was seen. */
+typedef struct {
+    int width, height;
+} za_light_map_info;
+za_status za_light_map_row(int light, int y, za_q16 *out, za_light_map_info *info);
+
+#endif

@@ -1,0 +1,31 @@
+/* shade.h - a piece's position, normal and diffuse colour.
+ *
+ *   colour = ambient*kd + sum over lights of kd*colour*intensity*max(0, N.L)*vis
+ *
+ * with no distance falloff.  The piece's point is the mean of its four
+ * corners; its normal the cross product of its two mid-edge tangents
+ * ((P03 + P33) - (P00 + P30) and (P30 + P33) - (P00 + P03)), which stays
+ * defined at a corner where a patch edge collapses to a point.  Patches are
+ * two-sided: the normal is turned towards the eye.
+ */
+#ifndef ZA_SHADE_H
+#define ZA_SHADE_H
+
+#include "view.h"
+
+typedef struct {
+    const za_scene *scene;
+    const za_view *eye;
+    za_bias_mode bias;
+    za_vec3 light_pos[ZA_MAX_LIGHTS];   /* where each light shades from, Q16.16 world */
+    za_q16 light_rgb[ZA_MAX_LIGHTS][3]; /* colour * intensity, Q16.16 */
+} za_shade_ctx;
+
+void za_shade_setup(za_shade_ctx *c, const za_scene *s, const za_view *eye, za_bias_mode bias,
+                    const za_vec3 *light_pos);
+
+/* Colour (Q16.16 linear, >= 0) and per-light visibility of a leaf. */
+void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 *kd,
+                    za_q16 rgb[3], za_q1_15 vis[ZA_MAX_LIGHTS]);
+
+#endif

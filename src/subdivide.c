@@ -1,0 +1,159 @@
+/* subdivide.c - the Catmull split and the walk down to pixel-sized pieces. */
+#include "subdivide.h"
+
+/* floor((a + b) / 2); |a|, |b| <= 2^29 so the sum cannot overflow. */
+static inline int32_t mid(int32_t a, int32_t b) { return za_asr32(a + b, 1); }
+
+/* de Casteljau at t = 1/2 on four points p[0], p[s], p[2s], p[3s]. */
+static inline void split_curve(const int32_t *p, int s, int32_t *lo, int32_t *hi)
+{
+    int32_t ab = mid(p[0], p[s]), bc = mid(p[s], p[2 * s]), cd = mid(p[2 * s], p[3 * s]);
+    int32_t abc = mid(ab, bc), bcd = mid(bc, cd), m = mid(abc, bcd);
+    lo[0] = p[0];
+    lo[s] = ab;
+    lo[2 * s] = abc;
+    lo[3 * s] = m;
+    hi[0] = m;
+    hi[s] = bcd;
+    hi[2 * s] = cd;
+    hi[3 * s] = p[3 * s];
+}
+
+void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+{
+    for (int r = 0; r < 4; r++)
+        split_curve(in + 4 * r, 1, lo + 4 * r, hi + 4 * r);
+}
+
+void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+{
+    for (int c = 0; c < 4; c++)
+        split_curve(in + c, 4, lo + c, hi + c);
+}
+
+void za_split4(const za_hpatch *p, za_hpatch q[4])
+{
+    for (int k = 0; k < 3; k++) {
+        int32_t ul[16], uh[16];
+        za_split_u(p->c[k], ul, uh);
+        za_split_v(ul, q[0].c[k], q[2].c[k]);
+        za_split_v(uh, q[1].c[k], q[3].c[k]);
+    }
+}
+
+enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
+
+/* Classify by the convex hull of the control points (any piece lies inside
+ * the hull of its control points, in homogeneous space as in the image). */
+static int classify(const za_view *v, const za_hpatch *p)
+{
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    int behind = 0;
+    for (int i = 0; i < 16; i++)
+        behind += p->c[2][i] <= v->w_near;
+    if (behind == 16)
+        return NODE_CULL;
+    if (behind)
+        return NODE_STRADDLE;
+    for (int i = 0; i < 16; i++) {
+        int64_t px, py;
+        za_view_project(v, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
+        if (px < x0)
+            x0 = px;
+        if (px > x1)
+            x1 = px;
+        if (py < y0)
+            y0 = py;
+        if (py > y1)
+            y1 = py;
+    }
+    if (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16))
+        return NODE_CULL;
+    if (x1 - x0 <= ((int64_t)ZA_LEAF_PX << 16) && y1 - y0 <= ((int64_t)ZA_LEAF_PX << 16))
+        return NODE_FITS;
+    return NODE_BIG;
+}
+
+static int depth_rec(const za_view *v, const za_hpatch *p, int d)
+{
+    za_hpatch q[4];
+    int best = -1, k = classify(v, p);
+    if (k == NODE_CULL)
+        return -1;
+    if (k == NODE_FITS || (k == NODE_BIG && d == ZA_SUBDIV_MAX_DEPTH))
+        return d;
+    if (d == ZA_SUBDIV_MAX_DEPTH) /* straddling the near plane: clipped */
+        return -1;
+    za_split4(p, q);
+    for (int i = 0; i < 4; i++) {
+        int c = depth_rec(v, &q[i], d + 1);
+        if (c > best)
+            best = c;
+    }
+    return best;
+}
+
+int za_subdiv_depth(const za_view *v, const za_hpatch *p) { return depth_rec(v, p, 0); }
+
+/* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
+#define CORNER_MAX ((int64_t)1 << 36)
+
+static const int corner_index[4] = {0, 3, 15, 12}; /* P00, P03, P33, P30 */
+
+static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
+                 uint32_t *dropped)
+{
+    za_leaf l;
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    for (int i = 0; i < 4; i++) {
+        int j = corner_index[i];
+        int64_t px, py;
+        if (p->c[2][j] <= v->w_near) {
+            ++*dropped;
+            return;
+        }
+        za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
+        if (px < x0)
+            x0 = px;
+        if (px > x1)
+            x1 = px;
+        if (py < y0)
+            y0 = py;
+        if (py > y1)
+            y1 = py;
+        if (px < -CORNER_MAX || px > CORNER_MAX || py < -CORNER_MAX || py > CORNER_MAX) {
+            ++*dropped;
+            return;
+        }
+        /* Q16.16 -> Q24.7, rounded to nearest */
+        l.sx[i] = (int32_t)za_round_shift64(px, 16 - ZA_SUBPX_BITS);
+        l.sy[i] = (int32_t)za_round_shift64(py, 16 - ZA_SUBPX_BITS);
+    }
+    if (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16))
+        return;
+    l.hp = p;
+    l.depth = d;
+    fn(ctx, &l);
+}
+
+static void walk_rec(const za_view *v, const za_hpatch *p, int d, int depth, za_leaf_fn fn,
+                     void *ctx, uint32_t *dropped)
+{
+    za_hpatch q[4];
+    if (d == depth) {
+        leaf(v, p, d, fn, ctx, dropped);
+        return;
+    }
+    if (classify(v, p) == NODE_CULL)
+        return;
+    za_split4(p, q);
+    for (int i = 0; i < 4; i++)
+        walk_rec(v, &q[i], d + 1, depth, fn, ctx, dropped);
+}
+
+void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn fn, void *ctx,
+                    uint32_t *dropped)
+{
+    if (depth >= 0)
+        walk_rec(v, p, 0, depth, fn, ctx, dropped);
+}

@@ -1,0 +1,54 @@
+/* subdivide.h - Catmull's subdivision of bicubic Bezier patches in
+ * homogeneous integer coordinates, with adds and shifts only.
+ *
+ * One split halves a patch in u (each row, de Casteljau at t = 1/2) and then
+ * each half in v (each column), giving four quadrants.  Each midpoint is
+ * (a + b) >> 1, a floor: with control points that are multiples of 2^(6d)
+ * the first d levels are exact; otherwise every coordinate after d levels
+ * lies within [exact - 3d, exact] LSB (each of the 3 nested midpoints of a
+ * curve split adds at most 1/2 LSB of floor error, once for u and once for
+ * v).  The split is a function of the control points only and symmetric in
+ * the curve's direction, so children and neighbouring patches share their
+ * common boundary control points bit for bit.
+ *
+ * Pieces: a patch is split to one depth everywhere (the deepest level any
+ * visible part needs to fall within a 2x2-pixel square), so all leaves of a
+ * patch meet corner to corner with no T-junctions: coverage sums to exactly
+ * 1 inside a surface.  The depth is capped at ZA_SUBDIV_MAX_DEPTH.
+ */
+#ifndef ZA_SUBDIVIDE_H
+#define ZA_SUBDIVIDE_H
+
+#include "view.h"
+
+#define ZA_SUBDIV_MAX_DEPTH 12
+#define ZA_SUBPX_BITS 7                 /* piece corners: Q24.7 pixels */
+#define ZA_SUBPX_ONE (1 << ZA_SUBPX_BITS)
+#define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */
+
+/* Split each row of a 4x4 array (index r*4 + c) at u = 1/2. */
+void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
+/* Split each column at v = 1/2. */
+void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
+/* Quadrants: q[0] = (u low, v low), q[1] = (u high, v low),
+ *            q[2] = (u low, v high), q[3] = (u high, v high). */
+void za_split4(const za_hpatch *p, za_hpatch q[4]);
+
+typedef struct {
+    const za_hpatch *hp; /* the leaf's control points */
+    int32_t sx[4], sy[4]; /* corners P00, P03, P33, P30 (a closed quad), Q24.7 pixels */
+    int depth;
+} za_leaf;
+
+typedef void (*za_leaf_fn)(void *ctx, const za_leaf *leaf);
+
+/* The depth at which every visible piece of the patch falls within
+ * ZA_LEAF_PX pixels in view v (capped), or -1 when nothing is visible. */
+int za_subdiv_depth(const za_view *v, const za_hpatch *p);
+
+/* Split to `depth` everywhere and call fn for each leaf in front of the near
+ * plane that touches the view; *dropped counts leaves crossing the near plane. */
+void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn fn, void *ctx,
+                    uint32_t *dropped);
+
+#endif
