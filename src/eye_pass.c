@@ -7,6 +7,7 @@
 #define PIX (ZA_MAX_W * ZA_MAX_H)
 #define ONE15 32768
 #define SAME_SURFACE_EPS ((uint32_t)1 << 20) /* 1/4096 of the depth range, Q0.32 */
+#define SAME_SURFACE_PX 4                    /* pixels of depth slope one surface may span */
 
 static uint32_t eye_zf[PIX];
 static uint16_t eye_zb[PIX];
@@ -54,7 +55,19 @@ static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint
         hi = c > hi ? c : hi;
     }
     *code = depth_code(v, sum / 4);
-    t = 2 * (uint64_t)(hi - lo) + SAME_SURFACE_EPS;
+    /* The surface's depth change over SAME_SURFACE_PX pixels: the piece's
+     * depth extent scaled by its size (pieces far away are sub-pixel). */
+    {
+        int32_t x0 = l->sx[0], x1 = l->sx[0], y0 = l->sy[0], y1 = l->sy[0], size;
+        for (int i = 1; i < 4; i++) {
+            x0 = za_min32(x0, l->sx[i]);
+            x1 = za_max32(x1, l->sx[i]);
+            y0 = za_min32(y0, l->sy[i]);
+            y1 = za_max32(y1, l->sy[i]);
+        }
+        size = za_max32(za_max32(x1 - x0, y1 - y0), ZA_SUBPX_ONE / 16);
+        t = (uint64_t)(hi - lo) * (SAME_SURFACE_PX * ZA_SUBPX_ONE) / (uint64_t)size + SAME_SURFACE_EPS;
+    }
     *tol = t > UINT32_MAX ? UINT32_MAX : (uint32_t)t;
 }
 

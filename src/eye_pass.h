@@ -10,8 +10,8 @@
  *
  * Two passes over the same pieces (the same subdivision, bit for bit):
  *  1. visibility: each piece adds its exact area coverage to the layer of
- *     the pixel whose depth it matches (|depth - layer| <= 2 * the piece's
- *     depth extent + 1/4096 of the range: the same surface); a nearer
+ *     the pixel whose depth it matches (|depth - layer| <= the piece's depth
+ *     slope over 4 pixels + 1/4096 of the range: the same surface); a nearer
  *     surface pushes the front layer to the back, a farther one lands in the
  *     back layer or is hidden.
  *  2. paint: each piece matching a final layer is shaded once and adds

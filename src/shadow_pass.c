@@ -121,20 +121,23 @@ static int64_t tan_q16(za_q2_30 c)
     return t < ZA_BIAS_TAN_MAX_Q16 ? t : ZA_BIAS_TAN_MAX_Q16;
 }
 
+/* Lit (1) or shadowed (0) against texel (tx, ty); outside the buffer is lit. */
+static int texel_lit(const za_q16 *buf, int64_t tx, int64_t ty, int64_t w_biased)
+{
+    if (tx < 0 || ty < 0 || tx >= ZA_LIGHT_SIZE || ty >= ZA_LIGHT_SIZE)
+        return 1;
+    return w_biased <= buf[ty * ZA_LIGHT_SIZE + tx];
+}
+
 za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode)
 {
     const za_view *v = &light_view[li];
-    za_q16 e[3], d;
-    int64_t px, py, texel_q16, bias;
+    const za_q16 *buf = light_depth[li];
+    za_q16 e[3];
+    int64_t px, py, tx, ty, fx, fy, texel_q16, bias, wb;
+    int l00, l10, l01, l11;
     za_view_eye_q16(v, p, e);
     if (e[2] <= 0)
-        return ZA_Q1_15_ONE;
-    px = v->cx_q16 + v->focal_q16 * e[0] / e[2];
-    py = v->cy_q16 - v->focal_q16 * e[1] / e[2];
-    if (px < 0 || py < 0 || px >= ((int64_t)v->width << 16) || py >= ((int64_t)v->height << 16))
-        return ZA_Q1_15_ONE; /* outside the fitted frustum: nothing there to block */
-    d = light_depth[li][(py >> 16) * ZA_LIGHT_SIZE + (px >> 16)];
-    if (d == ZA_DEPTH_EMPTY)
         return ZA_Q1_15_ONE;
     if (mode == ZA_BIAS_TAN) {
         /* texel footprint at this depth, Q16.16 scene units */
@@ -145,5 +148,22 @@ za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode 
         texel_q16 = (mid << 16) / v->focal_q16;
         bias = texel_q16 * ZA_BIAS_CONST_TEXELS_Q16 >> 16;
     }
-    return (int64_t)e[2] - bias <= d ? ZA_Q1_15_ONE : 0;
+    wb = (int64_t)e[2] - bias;
+    /* bilinear filtering of the four nearest tests (percentage-closer), so a
+     * hard shadow's edge is smooth at the texel scale, not a staircase;
+     * offsets from texel centres (at +0.5) */
+    px = v->cx_q16 + v->focal_q16 * e[0] / e[2] - ZA_Q16_ONE / 2;
+    py = v->cy_q16 - v->focal_q16 * e[1] / e[2] - ZA_Q16_ONE / 2;
+    tx = za_asr64(px, 16);
+    ty = za_asr64(py, 16);
+    fx = (px - tx * ZA_Q16_ONE) >> 1; /* Q0.15 */
+    fy = (py - ty * ZA_Q16_ONE) >> 1;
+    l00 = texel_lit(buf, tx, ty, wb);
+    l10 = texel_lit(buf, tx + 1, ty, wb);
+    l01 = texel_lit(buf, tx, ty + 1, wb);
+    l11 = texel_lit(buf, tx + 1, ty + 1, wb);
+    {
+        int64_t top = l00 * (32768 - fx) + l10 * fx, bot = l01 * (32768 - fx) + l11 * fx;
+        return (za_q1_15)((top * (32768 - fy) + bot * fy + 16384) >> 15);
+    }
 }

@@ -9,7 +9,9 @@
  * texel centre.
  *
  * The test: a point at light depth w, looked up in texel t, is lit when
- * w - bias <= depth[t].  The bias is measured in texels of the light's
+ * w - bias <= depth[t]; the four texels around the point are tested and
+ * their results interpolated bilinearly (percentage-closer filtering), so a
+ * hard shadow's edge is one texel wide instead of a staircase.  The bias is measured in texels of the light's
  * buffer at the point's depth (s = w / focal):
  *   tan:   bias = s * (ZA_BIAS_K0 + min(tan(theta), ZA_BIAS_TAN_MAX))
  *          theta = angle between the normal and the direction to the light;
@@ -34,7 +36,7 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, za_stat
 
 const za_view *za_shadow_view(int li);
 
-/* Visibility (0 or 1 in Q1.15) of world point p whose unit normal gives
+/* Visibility (0..1 in Q1.15) of world point p whose unit normal gives
  * cos_nl = N.L (Q2.30, > 0) towards light li. */
 za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode);
 
