@@ -96,7 +96,7 @@ static inline int32_t za_clamp32(int32_t x, int32_t lo, int32_t hi)
 uint64_t za_isqrt64(uint64_t x);
 
 /* Sine and cosine of an angle in degrees (Q16.16), as Q2.30, by CORDIC.
- * Error at most 4 LSB of Q2.30 for |deg| <= 360. */
+ * Within 0.503 LSB of Q2.30 of the exact value, for every Q16.16 angle. */
 void za_sincos_deg(za_q16 deg, za_q2_30 *s, za_q2_30 *c);
 
 /* Normalise a 3-vector of any scale to Q2.30; returns 0 for the zero vector
