@@ -21,11 +21,11 @@ if [ -n "$bad" ]; then
     echo "$bad" >&2
     exit 1
 fi
-und=$(nm -u "$tmp"/*.o | awk '{print $2}' | sort -u | grep -v -E '^(memset|memcpy|memmove|memcmp)$' || true)
+und=$(nm -u "$tmp"/*.o | awk '{print $2}' | sort -u | grep -v -E '^(memset|memcpy|memmove|memcmp|_GLOBAL_OFFSET_TABLE_|__(u?(div|mod)di3|aeabi_[a-z0-9]+|ashldi3|ashrdi3|lshrdi3|muldi3|stack_chk_fail))$' || true)
 ext=$(echo "$und" | while read -r s; do [ -z "$s" ] && continue; nm "$tmp"/*.o | grep -q " [TDBRC] $s\$" || echo "$s"; done)
 if [ -n "$ext" ]; then
     echo "check_core: the core needs symbols from outside itself:" >&2
     echo "$ext" >&2
     exit 1
 fi
-echo "check_core: core builds with -mgeneral-regs-only and needs only mem* from libc"
+echo "check_core: core builds with -mgeneral-regs-only and needs only mem* from libc (and compiler helpers)"
