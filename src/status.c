@@ -26,13 +26,13 @@ const char *za_status_message(za_status s)
     case ZA_ERR_BAD_NAME:
         return "bad light name";
     case ZA_ERR_NO_CAMERA:
-        return "no camera";
+        return "no camera in the scene";
     case ZA_ERR_DUP_KEYWORD:
-        return "given twice";
+        return "keyword or option given twice";
     case ZA_ERR_BAD_CAMERA:
         return "bad camera (eye at look, or up along the view)";
     case ZA_ERR_NO_PATCHES:
-        return "no patches";
+        return "no patches in the scene";
     case ZA_ERR_SCENE_RANGE:
         return "scene too large for the renderer's formats";
     case ZA_ERR_SINK:
