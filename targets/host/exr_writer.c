@@ -1,0 +1,518 @@
+/* exr_writer.c - scanline OpenEXR output through OpenEXRCore (see the header).
+ *
+ * The write sequence (OpenEXRCore 3.1): start_write -> add_part ->
+ * initialize_required_attr_simple -> add_channel ... -> write_header; then per
+ * chunk write_scanline_chunk_info, encoding_initialize (first) or
+ * encoding_update, point every channel at its buffer, choose_default_routines
+ * (first), encoding_run; at the end encoding_destroy and finish.  The library
+ * lists the channels sorted by name, so they are matched by name.
+ *
+ * Built as C11: OpenEXRCore's headers use an anonymous union.
+ */
+#include "exr_writer.h"
+
+#include <errno.h>
+#include <OpenEXR/openexr.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define EXRW_MAX_CH (5 + ZA_MAX_LIGHTS)
+#define EXRW_NAME_MAX (4 + ZA_NAME_MAX) /* "vis." + light name + NUL */
+#define EXRW_COMPRESSION EXR_COMPRESSION_ZIP
+/* Light maps: row buffer.  zalpha.h states no bound for a light map's size,
+ * so the row buffer is generous and the reported width is checked. */
+#define EXRW_LIGHT_ROW_MAX 8192
+
+/* Channel order of an image file as the sink fills it. */
+enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_VIS0 };
+
+typedef struct {
+    char name[EXRW_NAME_MAX];
+    exr_pixel_type_t type;
+    int bytes;    /* per sample: 2 (HALF) or 4 (FLOAT) */
+    uint8_t *buf; /* one chunk: lines * width * bytes */
+} exrw_chan;
+
+struct exrw {
+    char *path, *tmp;
+    exr_context_t ctx; /* NULL once finished */
+    int width, height, n_vis;
+    int lines;   /* scanlines per chunk */
+    int next_y;  /* next line expected */
+    int chunk_y; /* first line of the buffered chunk */
+    int nch;
+    exrw_chan ch[EXRW_MAX_CH];
+    exr_encode_pipeline_t pipe;
+    int pipe_live;
+    exr_result_t (*compress_fn)(exr_encode_pipeline_t *);
+    int failed; /* something went wrong: the file will not be committed */
+    int closed; /* the temporary file is complete */
+};
+
+/* ------------------------------------------------------------ messages */
+
+/* OpenEXRCore reports through a callback; keep its last message so it can
+ * be printed once, with the file name (the host is single-threaded). */
+static char exrw_msg[256];
+
+static void exrw_on_error(exr_const_context_t ctxt, exr_result_t code, const char *msg)
+{
+    (void)ctxt;
+    snprintf(exrw_msg, sizeof exrw_msg, "%s", msg ? msg : exr_get_default_error_message(code));
+}
+
+static void exrw_fail(exrw *w, const char *what, exr_result_t rv)
+{
+    if (!w->failed)
+        fprintf(stderr, "zalpha: %s: %s: %s\n", w->path, what,
+                exrw_msg[0] ? exrw_msg : exr_get_default_error_message(rv));
+    exrw_msg[0] = '\0';
+    w->failed = 1;
+}
+
+/* --------------------------------------------------------- conversions */
+
+uint16_t exrw_float_to_half(float f)
+{
+    uint32_t x, ax, sign, e, mant, h, rem, shift, halfway;
+    memcpy(&x, &f, sizeof x);
+    sign = (x >> 16) & 0x8000u;
+    ax = x & 0x7fffffffu;
+    if (ax >= 0x7f800000u) /* infinity, NaN (keep it a quiet NaN) */
+        return (uint16_t)(sign | 0x7c00u | (ax > 0x7f800000u ? 0x200u | ((ax >> 13) & 0x3ffu) : 0));
+    if (ax >= 0x47800000u) /* >= 65536: beyond the largest half */
+        return (uint16_t)(sign | 0x7c00u);
+    e = ax >> 23;
+    mant = ax & 0x7fffffu;
+    if (e >= 113) { /* normal half: exponent e - 127 >= -14 */
+        h = ((e - 112) << 10) | (mant >> 13);
+        rem = mant & 0x1fffu;
+        if (rem > 0x1000u || (rem == 0x1000u && (h & 1u)))
+            h++; /* a carry rolls into the exponent, up to infinity */
+        return (uint16_t)(sign | h);
+    }
+    /* subnormal half: units of 2^-24 */
+    shift = 126 - e; /* value = (mant | 2^23) * 2^(e - 150) */
+    if (shift > 24)
+        return (uint16_t)sign; /* below 2^-25: rounds to zero */
+    mant |= 0x800000u;
+    h = mant >> shift;
+    rem = mant & ((1u << shift) - 1u);
+    halfway = 1u << (shift - 1);
+    if (rem > halfway || (rem == halfway && (h & 1u)))
+        h++;
+    return (uint16_t)(sign | h);
+}
+
+float exrw_half_to_float(uint16_t hv)
+{
+    uint32_t sign = (uint32_t)(hv & 0x8000u) << 16;
+    uint32_t e = (hv >> 10) & 0x1fu, mant = hv & 0x3ffu, x;
+    float f;
+    if (e == 0x1f) {
+        x = sign | 0x7f800000u | (mant << 13);
+    } else if (e != 0) {
+        x = sign | ((e + 112) << 23) | (mant << 13);
+    } else if (mant == 0) {
+        x = sign;
+    } else { /* subnormal: normalise */
+        e = 113;
+        while (!(mant & 0x400u)) {
+            mant <<= 1;
+            e--;
+        }
+        x = sign | (e << 23) | ((mant & 0x3ffu) << 13);
+    }
+    memcpy(&f, &x, sizeof f);
+    return f;
+}
+
+static uint16_t q3_13_to_half(za_q3_13 v) { return exrw_float_to_half((float)v / 8192.0f); }
+static uint16_t q1_15_to_half(za_q1_15 v) { return exrw_float_to_half((float)v / 32768.0f); }
+static float q16_to_float(za_q16 v) { return (float)((double)v / 65536.0); }
+
+/* ---------------------------------------------------------- the writer */
+
+static char *exrw_strdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+static void exrw_free(exrw *w)
+{
+    int c;
+    for (c = 0; c < w->nch; c++)
+        free(w->ch[c].buf);
+    free(w->path);
+    free(w->tmp);
+    free(w);
+}
+
+/* Finish the OpenEXR context, whatever state it is in. */
+static void exrw_end_ctx(exrw *w)
+{
+    exr_result_t rv;
+    if (w->pipe_live) {
+        exr_encoding_destroy(w->ctx, &w->pipe);
+        w->pipe_live = 0;
+    }
+    if (w->ctx) {
+        rv = exr_finish(&w->ctx);
+        w->ctx = NULL;
+        if (rv != EXR_ERR_SUCCESS)
+            exrw_fail(w, "cannot finish the file", rv);
+    }
+}
+
+/* Create PATH.tmp.PID with these channels and write its header. */
+static exrw *exrw_create(const char *path, int width, int height, int nch,
+                         const char *const names[], const exr_pixel_type_t types[])
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    exr_result_t rv = EXR_ERR_SUCCESS;
+    int32_t lines = 0;
+    int part = 0, c, longnames = 0;
+    size_t tmplen;
+    exrw *w;
+
+    if (width < 1 || height < 1 || nch < 1 || nch > EXRW_MAX_CH) {
+        fprintf(stderr, "zalpha: %s: bad image layout (%d x %d, %d channels)\n", path,
+                width, height, nch);
+        return NULL;
+    }
+    w = calloc(1, sizeof *w);
+    if (!w || !(w->path = exrw_strdup(path))) {
+        fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
+        free(w);
+        return NULL;
+    }
+    tmplen = strlen(path) + 32;
+    w->tmp = malloc(tmplen);
+    if (!w->tmp) {
+        fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
+        exrw_free(w);
+        return NULL;
+    }
+    snprintf(w->tmp, tmplen, "%s.tmp.%ld", path, (long)getpid());
+    w->width = width;
+    w->height = height;
+    w->nch = nch;
+    for (c = 0; c < nch; c++) {
+        if (strlen(names[c]) >= sizeof w->ch[c].name) {
+            fprintf(stderr, "zalpha: %s: channel name too long: %s\n", path, names[c]);
+            exrw_free(w);
+            return NULL;
+        }
+        strcpy(w->ch[c].name, names[c]);
+        if (strlen(names[c]) > 31)
+            longnames = 1; /* EXR names beyond 31 bytes need the long-name flag */
+        w->ch[c].type = types[c];
+        w->ch[c].bytes = types[c] == EXR_PIXEL_HALF ? 2 : 4;
+    }
+
+    exrw_msg[0] = '\0';
+    init.error_handler_fn = exrw_on_error;
+    rv = exr_start_write(&w->ctx, w->tmp, EXR_WRITE_FILE_DIRECTLY, &init);
+    if (rv != EXR_ERR_SUCCESS) {
+        w->ctx = NULL;
+        exrw_fail(w, "cannot create the file", rv);
+        unlink(w->tmp);
+        exrw_free(w);
+        return NULL;
+    }
+    rv = exr_add_part(w->ctx, NULL, EXR_STORAGE_SCANLINE, &part);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_initialize_required_attr_simple(w->ctx, part, width, height, EXRW_COMPRESSION);
+    if (rv == EXR_ERR_SUCCESS && longnames)
+        rv = exr_set_longname_support(w->ctx, 1);
+    /* pLinear only steers lossy codecs; 0 is what OpenEXR's C++ API writes. */
+    for (c = 0; c < nch && rv == EXR_ERR_SUCCESS; c++)
+        rv = exr_add_channel(w->ctx, part, names[c], types[c], EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_write_header(w->ctx);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_get_scanlines_per_chunk(w->ctx, part, &lines);
+    if (rv == EXR_ERR_SUCCESS && (lines < 1 || lines > 256))
+        rv = EXR_ERR_INVALID_ATTR;
+    if (rv != EXR_ERR_SUCCESS) {
+        exrw_fail(w, "cannot write the header", rv);
+        exrw_discard(w);
+        return NULL;
+    }
+    w->lines = lines;
+    for (c = 0; c < nch; c++) {
+        w->ch[c].buf = calloc((size_t)lines * (size_t)width, (size_t)w->ch[c].bytes);
+        if (!w->ch[c].buf) {
+            fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
+            w->failed = 1;
+            exrw_discard(w);
+            return NULL;
+        }
+    }
+    return w;
+}
+
+/* OpenEXRCore 3.1's ZIP encoder keeps the deflated bytes when they are
+ * exactly as long as the raw ones, and its decoder then takes them for raw
+ * data (OpenEXR issue #2306, fixed upstream after 3.4).  Store such chunks
+ * raw: sizes equal means "not compressed" to every reader. */
+static exr_result_t exrw_compress_guard(exr_encode_pipeline_t *p)
+{
+    exrw *w = p->encoding_user_data;
+    exr_result_t rv = w->compress_fn(p);
+    if (rv == EXR_ERR_SUCCESS && p->compressed_buffer != p->packed_buffer &&
+        p->compressed_bytes >= p->packed_bytes) {
+        if (p->compressed_alloc_size < p->packed_bytes)
+            return EXR_ERR_OUT_OF_MEMORY;
+        memcpy(p->compressed_buffer, p->packed_buffer, p->packed_bytes);
+        p->compressed_bytes = p->packed_bytes;
+    }
+    return rv;
+}
+
+static void exrw_hook_compress(exrw *w)
+{
+    w->pipe.encoding_user_data = w;
+    if (w->pipe.compress_fn && w->pipe.compress_fn != exrw_compress_guard) {
+        w->compress_fn = w->pipe.compress_fn;
+        w->pipe.compress_fn = exrw_compress_guard;
+    }
+}
+
+/* Encode and write the buffered lines chunk_y .. next_y-1. */
+static int exrw_flush(exrw *w)
+{
+    exr_chunk_info_t cinfo;
+    exr_result_t rv;
+    int c, k, first = !w->pipe_live;
+
+    rv = exr_write_scanline_chunk_info(w->ctx, 0, w->chunk_y, &cinfo);
+    if (rv == EXR_ERR_SUCCESS && cinfo.height != w->next_y - w->chunk_y)
+        rv = EXR_ERR_INCORRECT_CHUNK;
+    if (rv == EXR_ERR_SUCCESS) {
+        rv = first ? exr_encoding_initialize(w->ctx, 0, &cinfo, &w->pipe)
+                   : exr_encoding_update(w->ctx, 0, &cinfo, &w->pipe);
+        if (first && rv == EXR_ERR_SUCCESS)
+            w->pipe_live = 1;
+    }
+    for (k = 0; rv == EXR_ERR_SUCCESS && k < w->pipe.channel_count; k++) {
+        exr_coding_channel_info_t *ci = &w->pipe.channels[k];
+        for (c = 0; c < w->nch; c++)
+            if (strcmp(ci->channel_name, w->ch[c].name) == 0)
+                break;
+        if (c == w->nch || ci->data_type != (uint16_t)w->ch[c].type) {
+            rv = EXR_ERR_INVALID_ARGUMENT;
+            break;
+        }
+        ci->user_bytes_per_element = (int16_t)w->ch[c].bytes;
+        ci->user_data_type = (uint16_t)w->ch[c].type;
+        ci->user_pixel_stride = w->ch[c].bytes;
+        ci->user_line_stride = w->ch[c].bytes * w->width;
+        ci->encode_from_ptr = w->ch[c].buf;
+    }
+    if (rv == EXR_ERR_SUCCESS && w->pipe.channel_count != w->nch)
+        rv = EXR_ERR_INVALID_ARGUMENT;
+    if (rv == EXR_ERR_SUCCESS && first)
+        rv = exr_encoding_choose_default_routines(w->ctx, 0, &w->pipe);
+    if (rv == EXR_ERR_SUCCESS) {
+        exrw_hook_compress(w);
+        rv = exr_encoding_run(w->ctx, 0, &w->pipe);
+    }
+    if (rv != EXR_ERR_SUCCESS) {
+        exrw_fail(w, "cannot write scanlines", rv);
+        return -1;
+    }
+    w->chunk_y = w->next_y;
+    return 0;
+}
+
+/* Where line y of channel c goes in the chunk buffer. */
+static void *exrw_row(exrw *w, int c, int y)
+{
+    return w->ch[c].buf + (size_t)(y - w->chunk_y) * (size_t)w->width * (size_t)w->ch[c].bytes;
+}
+
+/* After a line was stored: flush when the chunk or the image is complete. */
+static int exrw_line_done(exrw *w)
+{
+    w->next_y++;
+    if (w->next_y - w->chunk_y == w->lines || w->next_y == w->height)
+        return exrw_flush(w);
+    return 0;
+}
+
+int exrw_sink(void *ctx, const za_scanline *line)
+{
+    exrw *w = ctx;
+    uint16_t *r, *g, *b, *a;
+    float *z;
+    int x, v;
+
+    if (w->failed || w->closed)
+        return 1;
+    if (line->y != w->next_y || line->width != w->width || line->n_vis != w->n_vis ||
+        w->nch != CH_VIS0 + w->n_vis) {
+        fprintf(stderr, "zalpha: %s: unexpected scanline %d (width %d, %d lights)\n", w->path,
+                line->y, line->width, line->n_vis);
+        w->failed = 1;
+        return 1;
+    }
+    r = exrw_row(w, CH_R, line->y);
+    g = exrw_row(w, CH_G, line->y);
+    b = exrw_row(w, CH_B, line->y);
+    a = exrw_row(w, CH_A, line->y);
+    z = exrw_row(w, CH_Z, line->y);
+    for (x = 0; x < w->width; x++) {
+        r[x] = q3_13_to_half(line->r[x]);
+        g[x] = q3_13_to_half(line->g[x]);
+        b[x] = q3_13_to_half(line->b[x]);
+        a[x] = q1_15_to_half(line->a[x]);
+        z[x] = q16_to_float(line->z[x]);
+    }
+    for (v = 0; v < w->n_vis; v++) {
+        uint16_t *out = exrw_row(w, CH_VIS0 + v, line->y);
+        for (x = 0; x < w->width; x++)
+            out[x] = q1_15_to_half(line->vis[v][x]);
+    }
+    return exrw_line_done(w) != 0;
+}
+
+exrw *exrw_open(const char *path, int width, int height, int n_lights,
+                const char *const light_names[])
+{
+    static const char *const base[] = {"R", "G", "B", "A", "Z"};
+    char vis[ZA_MAX_LIGHTS][EXRW_NAME_MAX];
+    const char *names[EXRW_MAX_CH];
+    exr_pixel_type_t types[EXRW_MAX_CH];
+    exrw *w;
+    int c, i;
+
+    if (n_lights < 0 || n_lights > ZA_MAX_LIGHTS) {
+        fprintf(stderr, "zalpha: %s: %d lights (at most %d)\n", path, n_lights, ZA_MAX_LIGHTS);
+        return NULL;
+    }
+    for (c = 0; c < CH_VIS0; c++) {
+        names[c] = base[c];
+        types[c] = c == CH_Z ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+    }
+    for (i = 0; i < n_lights; i++) {
+        for (c = 0; c < i; c++)
+            if (strcmp(light_names[c], light_names[i]) == 0) {
+                fprintf(stderr, "zalpha: %s: two lights named %s\n", path, light_names[i]);
+                return NULL;
+            }
+        if (strlen(light_names[i]) + 5 > sizeof vis[i] || light_names[i][0] == '\0') {
+            fprintf(stderr, "zalpha: %s: bad light name \"%s\"\n", path, light_names[i]);
+            return NULL;
+        }
+        snprintf(vis[i], sizeof vis[i], "vis.%s", light_names[i]);
+        names[CH_VIS0 + i] = vis[i];
+        types[CH_VIS0 + i] = EXR_PIXEL_HALF;
+    }
+    w = exrw_create(path, width, height, CH_VIS0 + n_lights, names, types);
+    if (w)
+        w->n_vis = n_lights;
+    return w;
+}
+
+int exrw_close(exrw *w)
+{
+    if (w->closed)
+        return 0;
+    if (!w->failed && w->next_y != w->height) {
+        fprintf(stderr, "zalpha: %s: only %d of %d scanlines arrived\n", w->path, w->next_y,
+                w->height);
+        w->failed = 1;
+    }
+    exrw_end_ctx(w);
+    if (w->failed) {
+        unlink(w->tmp);
+        return -1;
+    }
+    w->closed = 1;
+    return 0;
+}
+
+int exrw_commit(exrw *w)
+{
+    if (!w->closed || w->failed) {
+        exrw_discard(w);
+        return -1;
+    }
+    if (rename(w->tmp, w->path) != 0) {
+        fprintf(stderr, "zalpha: %s: cannot rename %s: %s\n", w->path, w->tmp, strerror(errno));
+        exrw_discard(w);
+        return -1;
+    }
+    exrw_free(w);
+    return 0;
+}
+
+void exrw_discard(exrw *w)
+{
+    if (!w)
+        return;
+    w->failed = 1; /* finishing a half-written context is not an error to report */
+    exrw_end_ctx(w);
+    exrw_msg[0] = '\0';
+    if (unlink(w->tmp) != 0 && errno != ENOENT)
+        fprintf(stderr, "zalpha: %s: cannot remove %s: %s\n", w->path, w->tmp, strerror(errno));
+    exrw_free(w);
+}
+
+/* ------------------------------------------------------------ light maps */
+
+exrw *exrw_light_map(const char *path, int light)
+{
+    static const char *const names[] = {"Z"};
+    static const exr_pixel_type_t types[] = {EXR_PIXEL_FLOAT};
+    static za_q16 row[EXRW_LIGHT_ROW_MAX];
+    za_light_map_info info;
+    za_status s;
+    exrw *w;
+    float *z;
+    int x, y;
+
+    s = za_light_map_row(light, 0, row, &info);
+    if (s != ZA_OK) {
+        fprintf(stderr, "zalpha: %s: light %d: %s\n", path, light, za_status_message(s));
+        return NULL;
+    }
+    if (info.width < 1 || info.width > EXRW_LIGHT_ROW_MAX || info.height < 1) {
+        fprintf(stderr, "zalpha: %s: light %d: bad depth map size %d x %d\n", path, light,
+                info.width, info.height);
+        return NULL;
+    }
+    w = exrw_create(path, info.width, info.height, 1, names, types);
+    if (!w)
+        return NULL;
+    for (y = 0; y < info.height; y++) {
+        if (y > 0 && (s = za_light_map_row(light, y, row, &info)) != ZA_OK) {
+            fprintf(stderr, "zalpha: %s: light %d row %d: %s\n", path, light, y,
+                    za_status_message(s));
+            w->failed = 1;
+            break;
+        }
+        if (info.width != w->width || info.height != w->height) {
+            fprintf(stderr, "zalpha: %s: light %d: depth map size changed\n", path, light);
+            w->failed = 1;
+            break;
+        }
+        z = exrw_row(w, 0, y);
+        for (x = 0; x < w->width; x++)
+            z[x] = q16_to_float(row[x]);
+        if (exrw_line_done(w) != 0)
+            break;
+    }
+    if (exrw_close(w) != 0) {
+        exrw_discard(w);
+        return NULL;
+    }
+    return w;
+}

@@ -1,0 +1,66 @@
+/* exr_writer.h - scanline OpenEXR output through OpenEXRCore.
+ *
+ * The image file holds, for a W x H render (data window = display window =
+ * the image):
+ *   R G B A   HALF   linear, premultiplied by coverage (as the core resolves)
+ *   Z         FLOAT  eye depth along the view axis, scene units, 0 where empty
+ *   vis.NAME  HALF   per light, visibility in [0,1]
+ * Compression ZIP (16 scanlines per chunk); lines are buffered one chunk at
+ * a time and then encoded, so memory is one chunk, not one image.
+ *
+ * Fixed point becomes half through float: Q3.13 and Q1.15 are exact in
+ * float, then rounded to the nearest half (ties to even).  Q16.16 depth
+ * becomes the nearest float.
+ *
+ * Every file is written to "PATH.tmp.PID" and renamed to PATH only when it
+ * is complete; on any failure the temporary file is removed, so PATH is
+ * either the previous file or a whole new one.  Errors are printed on
+ * stderr as "zalpha: PATH: message".
+ *
+ * This header does not include <openexr.h>: C99 users may include it.
+ */
+#ifndef ZX_EXR_WRITER_H
+#define ZX_EXR_WRITER_H
+
+#include <stdint.h>
+
+#include "zalpha.h"
+
+typedef struct exrw exrw; /* an image file being written (opaque) */
+
+/* Start the image file PATH (written as PATH.tmp.PID until exrw_commit).
+ * light_names[i] names vis channel i ("vis." + name).  NULL on failure
+ * (message printed). */
+exrw *exrw_open(const char *path, int width, int height, int n_lights,
+                const char *const light_names[]);
+
+/* A za_scanline_sink: ctx is the exrw.  Lines must arrive top row first,
+ * with the width and vis count given to exrw_open.  Returns non-zero on
+ * failure (message printed; the writer then refuses further lines). */
+int exrw_sink(void *ctx, const za_scanline *line);
+
+/* Finish the temporary file: all lines must have arrived.  0 on success;
+ * on failure the temporary file is already removed.  Either way call
+ * exrw_commit or exrw_discard next. */
+int exrw_close(exrw *w);
+
+/* Rename the closed temporary file to PATH and free the writer; 0 on
+ * success.  If the writer failed or was not closed, this discards. */
+int exrw_commit(exrw *w);
+
+/* Remove the temporary file (at any stage) and free the writer. */
+void exrw_discard(exrw *w);
+
+/* Write light `light`'s depth buffer (za_light_map_row, after za_render) as
+ * a single Z FLOAT channel (Q16.16 depth along the light's axis as float)
+ * into PATH's temporary file, and close it.  Returns the closed writer for
+ * exrw_commit / exrw_discard, or NULL on failure (message printed, nothing
+ * left on disk). */
+exrw *exrw_light_map(const char *path, int light);
+
+/* The conversions used above, exposed for tests.  Round to nearest even;
+ * overflow gives infinity, NaN stays NaN. */
+uint16_t exrw_float_to_half(float f);
+float exrw_half_to_float(uint16_t h);
+
+#endif

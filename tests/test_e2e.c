@@ -1,0 +1,968 @@
+/* test_e2e.c - the zalpha program end to end, and the host's file writers.
+ *
+ * Every scene file scenes/NAME.scn (found at run time; none is a failure) is rendered by
+ * the real binary (ZALPHA_BIN, default build/zalpha) into a temporary
+ * directory, and the EXR is read back with OpenEXR's own reader
+ * (exr_reader.c) and checked: size, channel set and types, finite values,
+ * coverage and premultiplied colour bounds, depth where covered, and enough
+ * content to show that something was rendered.  The PNG preview is read back
+ * with libpng, --light-maps must give one depth file per light, and a second
+ * render must give a byte-identical EXR.  Bad scenes, missing files and
+ * usage errors must fail with the documented status and leave no file.
+ *
+ * The writers are also checked directly on synthetic images without
+ * symmetry, so that swapped channels, flips and conversion errors show.
+ *
+ * Environment: ZALPHA_BIN (binary), ZALPHA_SCENES (scene folder, default
+ * "scenes").
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <glob.h>
+#include <math.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "exr_reader.h"
+#include "exr_writer.h"
+#include "png_preview.h"
+#include "scene_file.h"
+#include "zalpha.h"
+
+#define PATH_LEN 4096
+
+static char tmpdir[PATH_LEN];
+static za_scene scene; /* big: off the stack */
+
+/* What a test holds is released by its teardown, also when it fails (a
+ * failure longjmps out of the test). */
+static exrr_image img;
+static char *owned[8];
+
+static char *own(char *p)
+{
+    size_t i;
+    for (i = 0; i < sizeof owned / sizeof owned[0]; i++)
+        if (!owned[i]) {
+            owned[i] = p;
+            return p;
+        }
+    fail_msg("own(): too many buffers");
+    return p;
+}
+
+/* ------------------------------------------------------------ helpers */
+
+static const char *zalpha_bin(void)
+{
+    const char *b = getenv("ZALPHA_BIN");
+    return b && *b ? b : "build/zalpha";
+}
+
+static const char *scenes_dir(void)
+{
+    const char *d = getenv("ZALPHA_SCENES");
+    return d && *d ? d : "scenes";
+}
+
+static void tmp_path(char *dst, const char *name)
+{
+    int n = snprintf(dst, PATH_LEN, "%s/%s", tmpdir, name);
+    assert_true(n > 0 && n < PATH_LEN);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Run the binary with argv[1..] (argv[0] is filled in); stdout goes to
+ * /dev/null, stderr to err_path (or /dev/null).  Returns the exit status,
+ * or 128 + signal. */
+static int run(const char *argv[], const char *err_path)
+{
+    pid_t pid;
+    int status;
+
+    argv[0] = zalpha_bin();
+    fflush(NULL);
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int out = open("/dev/null", O_WRONLY);
+        int err = err_path ? open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644) : out;
+        if (out < 0 || err < 0)
+            _exit(126);
+        dup2(out, STDOUT_FILENO);
+        dup2(err, STDERR_FILENO);
+        execv(argv[0], (char *const *)argv);
+        _exit(127);
+    }
+    while (waitpid(pid, &status, 0) < 0)
+        assert_int_equal(errno, EINTR);
+    if (WIFEXITED(status)) {
+        if (WEXITSTATUS(status) == 127)
+            print_error("cannot run %s (set ZALPHA_BIN)\n", argv[0]);
+        return WEXITSTATUS(status);
+    }
+    return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+/* The whole file, NUL-terminated, or NULL. */
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    long n;
+    if (!f)
+        return NULL;
+    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0 &&
+        (buf = malloc((size_t)n + 1)) != NULL) {
+        if (fread(buf, 1, (size_t)n, f) != (size_t)n) {
+            free(buf);
+            buf = NULL;
+        } else {
+            buf[n] = '\0';
+            if (len)
+                *len = (size_t)n;
+        }
+    }
+    fclose(f);
+    return buf;
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fputs(text, f) >= 0, 1);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Files in tmpdir whose name starts with prefix (NULL: any) or contains
+ * ".tmp." (when tmp_only). */
+static int count_files(const char *prefix, int tmp_only)
+{
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    int n = 0;
+    assert_non_null(d);
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        if (tmp_only ? strstr(e->d_name, ".tmp.") != NULL
+                     : !prefix || strncmp(e->d_name, prefix, strlen(prefix)) == 0)
+            n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static void remove_all(void)
+{
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    char p[PATH_LEN];
+    if (!d)
+        return;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        tmp_path(p, e->d_name);
+        unlink(p);
+    }
+    closedir(d);
+}
+
+static int group_setup(void **state)
+{
+    const char *base = getenv("TMPDIR");
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "%s/zalpha_e2e.XXXXXX", base && *base ? base : "/tmp");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+/* After every test, whatever happened: an empty temporary folder. */
+static int clean(void **state)
+{
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof owned / sizeof owned[0]; i++) {
+        free(owned[i]);
+        owned[i] = NULL;
+    }
+    exrr_free(&img);
+    remove_all();
+    return 0;
+}
+
+static int group_teardown(void **state)
+{
+    (void)state;
+    remove_all();
+    rmdir(tmpdir);
+    return 0;
+}
+
+/* The channel, which must exist with this type. */
+static const exrr_channel *need(const exrr_image *im, const char *name, exrr_type type)
+{
+    const exrr_channel *c = exrr_find(im, name);
+    if (!c) {
+        fail_msg("channel %s missing", name);
+        return NULL;
+    }
+    if (c->type != type)
+        fail_msg("channel %s has type %d, expected %d", name, (int)c->type, (int)type);
+    return c;
+}
+
+static void load_exr(const char *path, exrr_image *im)
+{
+    char err[512];
+    if (exrr_load(path, im, err, sizeof err) != 0)
+        fail_msg("%s: %s", path, err);
+}
+
+/* ------------------------------------------------------ scene checks */
+
+/* The `size` statement read without the core's parser: W and H of the
+ * first line whose first token is "size", else the default 512 x 512. */
+static void scene_size_by_hand(const char *text, int *w, int *h)
+{
+    const char *p = text;
+    *w = *h = 512;
+    while (*p) {
+        const char *eol = strchr(p, '\n');
+        size_t n = eol ? (size_t)(eol - p) : strlen(p);
+        char line[256];
+        int a, b;
+        if (n >= sizeof line)
+            n = sizeof line - 1;
+        memcpy(line, p, n);
+        line[n] = '\0';
+        if (strchr(line, '#'))
+            *strchr(line, '#') = '\0';
+        if (sscanf(line, " size %d %d", &a, &b) == 2) {
+            *w = a;
+            *h = b;
+            return;
+        }
+        p = eol ? eol + 1 : p + n;
+    }
+}
+
+static int grey(const za_vec3 *c) { return c->x == c->y && c->y == c->z; }
+
+/* Does anything in the scene have colour (so R, G, B must differ)? */
+static int scene_has_colour(const za_scene *s)
+{
+    int i;
+    if (!grey(&s->ambient) && (s->ambient.x | s->ambient.y | s->ambient.z))
+        return 1;
+    for (i = 0; i < s->n_lights; i++)
+        if (!grey(&s->lights[i].color))
+            return 1;
+    for (i = 0; i < s->n_patches; i++)
+        if (!grey(&s->patches[i].kd))
+            return 1;
+    return 0;
+}
+
+/* Every property a rendered image must have. */
+static void check_image(const char *path, const exrr_image *im, const za_scene *s)
+{
+    const exrr_channel *r = need(im, "R", EXRR_HALF), *g = need(im, "G", EXRR_HALF);
+    const exrr_channel *b = need(im, "B", EXRR_HALF), *a = need(im, "A", EXRR_HALF);
+    const exrr_channel *z = need(im, "Z", EXRR_FLOAT);
+    const exrr_channel *vis[ZA_MAX_LIGHTS];
+    size_t n = (size_t)im->width * (size_t)im->height, i;
+    long opaque = 0, empty = 0, coloured = 0, varied = 0;
+    int l;
+
+    assert_int_equal(im->width, s->width);
+    assert_int_equal(im->height, s->height);
+    assert_int_equal(im->x_min, 0);
+    assert_int_equal(im->y_min, 0);
+    assert_int_equal(im->n_channels, 5 + s->n_lights);
+    for (l = 0; l < s->n_lights; l++) {
+        char name[64];
+        snprintf(name, sizeof name, "vis.%s", s->lights[l].name);
+        vis[l] = need(im, name, EXRR_HALF);
+    }
+    for (i = 0; i < n; i++) {
+        float A = a->data[i], rgb[3] = {r->data[i], g->data[i], b->data[i]};
+        float bound = A * 8.0f * (1.0f + 1.0f / 1024) + 1.0f / 8192;
+        int k;
+        if (!isfinite(A) || A < 0 || A > 1)
+            fail_msg("%s: pixel %zu: A = %g", path, i, A);
+        for (k = 0; k < 3; k++)
+            if (!isfinite(rgb[k]) || rgb[k] < 0 || rgb[k] > bound)
+                fail_msg("%s: pixel %zu: %c = %g with A = %g", path, i, "RGB"[k], rgb[k], A);
+        if (!isfinite(z->data[i]) || z->data[i] < 0)
+            fail_msg("%s: pixel %zu: Z = %g", path, i, z->data[i]);
+        if (A > 0 && !(z->data[i] > 0))
+            fail_msg("%s: pixel %zu: covered (A = %g) but Z = %g", path, i, A, z->data[i]);
+        if (A == 0 && z->data[i] != 0)
+            fail_msg("%s: pixel %zu: empty but Z = %g", path, i, z->data[i]);
+        for (l = 0; l < s->n_lights; l++) {
+            float v = vis[l]->data[i];
+            if (!isfinite(v) || v < 0 || v > 1)
+                fail_msg("%s: pixel %zu: vis.%s = %g", path, i, s->lights[l].name, v);
+        }
+        opaque += A == 1;
+        empty += A == 0;
+        coloured += rgb[0] != rgb[1] || rgb[1] != rgb[2];
+        varied += rgb[0] != r->data[0] || rgb[1] != g->data[0] || rgb[2] != b->data[0];
+    }
+    print_message("  %s: %dx%d, %ld opaque, %ld empty, %ld coloured pixels\n", path,
+                  im->width, im->height, opaque, empty, coloured);
+    if (opaque == 0)
+        fail_msg("%s: no pixel is fully covered", path);
+    if (empty == 0 && varied == 0)
+        fail_msg("%s: the image is one flat colour", path);
+    if (scene_has_colour(s) && coloured == 0)
+        fail_msg("%s: the scene has colour but R = G = B everywhere", path);
+}
+
+/* An 8-bit RGB PNG of the expected size, read with libpng. */
+static void check_png(const char *path, int width, int height)
+{
+    FILE *f = fopen(path, "rb");
+    png_structp png;
+    png_infop info;
+    png_uint_32 w, h;
+    int depth, type, ilace, y;
+    png_bytep row;
+    static int failed;
+
+    if (!f)
+        fail_msg("%s: %s", path, strerror(errno));
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    assert_non_null(png);
+    info = png_create_info_struct(png);
+    assert_non_null(info);
+    row = malloc((size_t)width * 3 + 16);
+    assert_non_null(row);
+    failed = 0;
+    if (setjmp(png_jmpbuf(png))) {
+        failed = 1;
+    } else {
+        png_init_io(png, f);
+        png_read_info(png, info);
+        png_get_IHDR(png, info, &w, &h, &depth, &type, &ilace, NULL, NULL);
+        if ((int)w == width && (int)h == height && depth == 8 && type == PNG_COLOR_TYPE_RGB) {
+            for (y = 0; y < height; y++)
+                png_read_row(png, row, NULL);
+            png_read_end(png, NULL);
+        }
+    }
+    png_destroy_read_struct(&png, &info, NULL);
+    free(row);
+    fclose(f);
+    if (failed)
+        fail_msg("%s: libpng cannot read it", path);
+    assert_int_equal((int)w, width);
+    assert_int_equal((int)h, height);
+    assert_int_equal(depth, 8);
+    assert_int_equal(type, PNG_COLOR_TYPE_RGB);
+}
+
+/* A light's depth map: one Z FLOAT channel, finite, >= 0, not empty. */
+static void check_light_map(const char *path)
+{
+    const exrr_channel *z;
+    size_t i, n, seen = 0;
+    load_exr(path, &img);
+    assert_int_equal(img.n_channels, 1);
+    z = need(&img, "Z", EXRR_FLOAT);
+    n = (size_t)img.width * (size_t)img.height;
+    for (i = 0; i < n; i++) {
+        if (!isfinite(z->data[i]) || z->data[i] < 0)
+            fail_msg("%s: texel %zu: Z = %g", path, i, z->data[i]);
+        seen += z->data[i] > 0;
+    }
+    if (seen == 0)
+        fail_msg("%s: the light sees nothing", path);
+    exrr_free(&img);
+}
+
+/* ------------------------------------------------------- scene tests */
+
+static void test_scenes_exist(void **state)
+{
+    char pat[PATH_LEN];
+    glob_t g;
+    (void)state;
+    snprintf(pat, sizeof pat, "%s/*.scn", scenes_dir());
+    if (glob(pat, 0, NULL, &g) != 0 || g.gl_pathc == 0)
+        fail_msg("no scenes match %s", pat);
+    globfree(&g);
+}
+
+static void test_scene(void **state)
+{
+    const char *scn = *state;
+    const char *base = strrchr(scn, '/') ? strrchr(scn, '/') + 1 : scn;
+    char stem[256], out[PATH_LEN], again[PATH_LEN], png[PATH_LEN], err[PATH_LEN],
+        prefix[300], lm[PATH_LEN], name[600];
+    char *text, *x1, *x2;
+    size_t n1 = 0, n2 = 0;
+    int w, h, l;
+
+    snprintf(stem, sizeof stem, "%.*s", (int)(strcspn(base, ".")), base);
+    snprintf(name, sizeof name, "%s.exr", stem);
+    tmp_path(out, name);
+    snprintf(name, sizeof name, "%s.again.exr", stem);
+    tmp_path(again, name);
+    snprintf(name, sizeof name, "%s.png", stem);
+    tmp_path(png, name);
+    snprintf(name, sizeof name, "%s.err", stem);
+    tmp_path(err, name);
+
+    /* What the image must be: the scene as the core and as a reader see it. */
+    assert_int_equal(scene_file_load(scn, &scene), 0);
+    text = own(slurp(scn, NULL));
+    assert_non_null(text);
+    scene_size_by_hand(text, &w, &h);
+    assert_int_equal(scene.width, w);
+    assert_int_equal(scene.height, h);
+
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--preview", png,
+                              "--light-maps", "--quiet", NULL};
+        int rc = run(argv, err);
+        if (rc != 0) {
+            char *msg = own(slurp(err, NULL));
+            fail_msg("zalpha render %s: exit %d: %s", scn, rc, msg ? msg : "");
+        }
+    }
+    assert_int_equal(count_files(NULL, 1), 0); /* no temporary file left */
+
+    load_exr(out, &img);
+    check_image(out, &img, &scene);
+    exrr_free(&img);
+    check_png(png, scene.width, scene.height);
+
+    snprintf(prefix, sizeof prefix, "%s.light.", stem);
+    assert_int_equal(count_files(prefix, 0), scene.n_lights);
+    for (l = 0; l < scene.n_lights; l++) {
+        snprintf(name, sizeof name, "%s.light.%s.exr", stem, scene.lights[l].name);
+        tmp_path(lm, name);
+        if (!exists(lm))
+            fail_msg("%s missing", lm);
+        check_light_map(lm);
+    }
+
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", again, "--quiet", NULL};
+        assert_int_equal(run(argv, NULL), 0);
+    }
+    x1 = own(slurp(out, &n1));
+    x2 = own(slurp(again, &n2));
+    assert_non_null(x1);
+    assert_non_null(x2);
+    if (n1 != n2 || memcmp(x1, x2, n1) != 0)
+        fail_msg("%s: two renders differ (%zu and %zu bytes)", scn, n1, n2);
+    remove_all();
+}
+
+/* ------------------------------------------------------- error tests */
+
+#define GOOD_SCENE                                                                         \
+    "size 32 24\n"                                                                         \
+    "camera eye 0 2 6 look 0 0 0 up 0 1 0 fov 40\n"                                        \
+    "light key point 3 5 3\n"                                                              \
+    "patch bezier\n"                                                                       \
+    " -2 0 -2  -1 0 -2  1 0 -2  2 0 -2   -2 0 -1  -1 1 -1  1 1 -1  2 0 -1\n"               \
+    " -2 0  1  -1 1  1  1 1  1  2 0  1   -2 0  2  -1 0  2  1 0  2  2 0  2\n"
+
+static void test_good_scene(void **state)
+{
+    char scn[PATH_LEN], out[PATH_LEN];
+    const char *argv[] = {NULL, "render", scn, "-o", out, "--quiet", NULL};
+    (void)state;
+    tmp_path(scn, "good.scn");
+    tmp_path(out, "good.exr");
+    write_text(scn, GOOD_SCENE);
+    assert_int_equal(run(argv, NULL), 0);
+    assert_true(exists(out));
+    remove_all();
+}
+
+static void test_bad_scene(void **state)
+{
+    char scn[PATH_LEN], out[PATH_LEN], png[PATH_LEN], err[PATH_LEN], want[PATH_LEN + 8];
+    const char *argv[] = {NULL, "render", scn, "-o", out, "--preview", png, "--light-maps",
+                          "--quiet", NULL};
+    char *msg;
+    (void)state;
+    tmp_path(scn, "bad.scn");
+    tmp_path(out, "bad.exr");
+    tmp_path(png, "bad.png");
+    tmp_path(err, "bad.err");
+    write_text(scn, "# a scene with a typo\n\nfrobnicate 1 2 3\n" GOOD_SCENE);
+    assert_int_not_equal(run(argv, err), 0);
+    msg = own(slurp(err, NULL));
+    assert_non_null(msg);
+    snprintf(want, sizeof want, "%s:3:", scn);
+    if (!strstr(msg, want))
+        fail_msg("stderr lacks \"%s\": %s", want, msg);
+    assert_int_equal(count_files("bad.", 0), 2); /* only bad.scn and bad.err */
+    remove_all();
+}
+
+static void test_missing_scene(void **state)
+{
+    char scn[PATH_LEN], out[PATH_LEN], err[PATH_LEN];
+    const char *argv[] = {NULL, "render", scn, "-o", out, NULL};
+    char *msg;
+    (void)state;
+    tmp_path(scn, "no_such.scn");
+    tmp_path(out, "no_such.exr");
+    tmp_path(err, "no_such.err");
+    assert_int_equal(run(argv, err), 1);
+    msg = own(slurp(err, NULL));
+    assert_non_null(msg);
+    if (!strstr(msg, scn) || !strstr(msg, strerror(ENOENT)))
+        fail_msg("unhelpful message: %s", msg);
+    assert_false(exists(out));
+    remove_all();
+}
+
+static void test_unwritable_output(void **state)
+{
+    char scn[PATH_LEN], out[PATH_LEN];
+    const char *argv[] = {NULL, "render", scn, "-o", out, "--quiet", NULL};
+    (void)state;
+    tmp_path(scn, "good.scn");
+    tmp_path(out, "no_such_dir/good.exr");
+    write_text(scn, GOOD_SCENE);
+    assert_int_equal(run(argv, NULL), 1);
+    assert_int_equal(count_files(NULL, 0), 1); /* just the scene */
+    remove_all();
+}
+
+static void test_usage(void **state)
+{
+    char scn[PATH_LEN], out[PATH_LEN];
+    (void)state;
+    tmp_path(scn, "good.scn");
+    tmp_path(out, "u.exr");
+    write_text(scn, GOOD_SCENE);
+    {
+        const char *argv[] = {NULL, NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "paint", scn, "-o", out, NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", "-o", out, NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--bias", "steep", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--frobnicate", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    assert_false(exists(out));
+    {
+        const char *argv[] = {NULL, "--help", NULL};
+        assert_int_equal(run(argv, NULL), 0);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--bias", "const", "--quiet",
+                              NULL};
+        assert_int_equal(run(argv, NULL), 0);
+    }
+    assert_true(exists(out));
+    remove_all();
+}
+
+/* ----------------------------------------------- the writers directly */
+
+/* A 13 x 21 test card without symmetry: an "F" (rows 2..18, columns 2..10)
+ * and per-channel ramps that differ, so any swap or flip shows. */
+#define CW 13
+#define CH 21
+
+static int card_f(int x, int y)
+{
+    if (x < 2 || x > 10 || y < 2 || y > 18)
+        return 0;
+    return x <= 4 || y <= 4 || (y >= 9 && y <= 11 && x <= 8);
+}
+
+typedef struct {
+    za_q3_13 r[CW], g[CW], b[CW];
+    za_q1_15 a[CW], v0[CW], v1[CW];
+    za_q16 z[CW];
+} card_row;
+
+static void card_line(int y, card_row *c, za_scanline *l)
+{
+    int x;
+    for (x = 0; x < CW; x++) {
+        int f = card_f(x, y);
+        c->a[x] = f ? ZA_Q1_15_ONE : (za_q1_15)(x * 1000 + y);
+        c->r[x] = (za_q3_13)(f ? 8192 + x * 1000 : x * 7 + y);
+        c->g[x] = (za_q3_13)(y * 3000 + 1);
+        c->b[x] = (za_q3_13)(65535 - x * y * 97);
+        c->v0[x] = (za_q1_15)(x * 2500);
+        c->v1[x] = (za_q1_15)(ZA_Q1_15_ONE - y * 1500);
+        c->z[x] = (za_q16)((x + 1) * 65536 + y * 4099 + 1);
+    }
+    memset(l, 0, sizeof *l);
+    l->y = y;
+    l->width = CW;
+    l->r = c->r;
+    l->g = c->g;
+    l->b = c->b;
+    l->a = c->a;
+    l->z = c->z;
+    l->n_vis = 2;
+    l->vis[0] = c->v0;
+    l->vis[1] = c->v1;
+}
+
+static void test_exr_writer_card(void **state)
+{
+    /* Light 0 is "zeta", light 1 "alpha": the file sorts them the other way. */
+    const char *const lights[] = {"zeta", "alpha"};
+    char out[PATH_LEN];
+    exrr_image *im = &img;
+    card_row c;
+    za_scanline l;
+    exrw *w;
+    int x, y;
+    (void)state;
+
+    tmp_path(out, "card.exr");
+    w = exrw_open(out, CW, CH, 2, lights);
+    assert_non_null(w);
+    for (y = 0; y < CH; y++) {
+        card_line(y, &c, &l);
+        assert_int_equal(exrw_sink(w, &l), 0);
+    }
+    assert_false(exists(out)); /* only the temporary file, so far */
+    assert_int_equal(exrw_close(w), 0);
+    assert_int_equal(exrw_commit(w), 0);
+    assert_int_equal(count_files(NULL, 1), 0);
+
+    load_exr(out, im);
+    assert_int_equal(im->width, CW);
+    assert_int_equal(im->height, CH);
+    assert_string_equal(im->compression, "zip");
+    assert_int_equal(im->n_channels, 7);
+    {
+        const char *order[] = {"A", "B", "G", "R", "Z", "vis.alpha", "vis.zeta"};
+        for (x = 0; x < 7; x++)
+            assert_string_equal(im->channels[x].name, order[x]);
+    }
+    for (y = 0; y < CH; y++) {
+        card_line(y, &c, &l);
+        for (x = 0; x < CW; x++) {
+            size_t i = (size_t)y * CW + (size_t)x;
+#define SAME(chan, type, want)                                                              \
+    do {                                                                                   \
+        float got_ = need(im, chan, type)->data[i], want_ = (want);                       \
+        if (got_ != want_)                                                                 \
+            fail_msg("%s(%d,%d) = %.9g, expected %.9g", chan, x, y, got_, want_);          \
+    } while (0)
+            SAME("R", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.r[x] / 8192.0f)));
+            SAME("G", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.g[x] / 8192.0f)));
+            SAME("B", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.b[x] / 8192.0f)));
+            SAME("A", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.a[x] / 32768.0f)));
+            SAME("vis.zeta", EXRR_HALF,
+                 exrw_half_to_float(exrw_float_to_half(c.v0[x] / 32768.0f)));
+            SAME("vis.alpha", EXRR_HALF,
+                 exrw_half_to_float(exrw_float_to_half(c.v1[x] / 32768.0f)));
+            SAME("Z", EXRR_FLOAT, (float)(c.z[x] / 65536.0));
+#undef SAME
+        }
+    }
+    /* The F reads the right way: top-left stroke set, top-right of the
+     * middle bar clear, bottom-right clear. */
+    assert_true(need(im, "A", EXRR_HALF)->data[2 * CW + 10] == 1.0f);
+    assert_true(need(im, "A", EXRR_HALF)->data[10 * CW + 10] < 1.0f);
+    assert_true(need(im, "A", EXRR_HALF)->data[18 * CW + 2] == 1.0f);
+    assert_true(need(im, "A", EXRR_HALF)->data[18 * CW + 10] < 1.0f);
+}
+
+/* Incomplete or refused images leave nothing behind. */
+static void test_exr_writer_failures(void **state)
+{
+    const char *const lights[] = {"key"};
+    char out[PATH_LEN];
+    card_row c;
+    za_scanline l;
+    exrw *w;
+    (void)state;
+
+    tmp_path(out, "short.exr");
+    w = exrw_open(out, CW, CH, 1, lights);
+    assert_non_null(w);
+    card_line(0, &c, &l);
+    l.n_vis = 1;
+    assert_int_equal(exrw_sink(w, &l), 0);
+    l.y = 2; /* a line skipped */
+    assert_int_not_equal(exrw_sink(w, &l), 0);
+    assert_int_not_equal(exrw_close(w), 0);
+    assert_int_not_equal(exrw_commit(w), 0);
+    assert_int_equal(count_files(NULL, 0), 0);
+
+    w = exrw_open(out, CW, CH, 1, lights);
+    assert_non_null(w);
+    assert_int_equal(exrw_sink(w, &l) != 0, 1); /* y = 2 first */
+    exrw_discard(w);
+    assert_int_equal(count_files(NULL, 0), 0);
+
+    w = exrw_open(out, CW, CH, 1, lights);
+    assert_non_null(w);
+    exrw_discard(w); /* nothing written at all */
+    assert_int_equal(count_files(NULL, 0), 0);
+
+    tmp_path(out, "no_such_dir/x.exr");
+    assert_null(exrw_open(out, CW, CH, 1, lights));
+}
+
+/* Random pixels barely compress: OpenEXRCore 3.1.5's ZIP encoder then
+ * sometimes stores deflated bytes exactly as long as the raw ones, which its
+ * decoder takes for raw data (OpenEXR issue #2306).  Without the writer's
+ * guard, several of these seeds come back corrupted. */
+static void test_exr_writer_incompressible(void **state)
+{
+    enum { RW = 8, RH = 16 };
+    static za_q3_13 r[RH][RW], g[RH][RW], b[RH][RW];
+    static za_q1_15 a[RH][RW];
+    static za_q16 z[RH][RW];
+    char out[PATH_LEN];
+    uint64_t s;
+    int seed, x, y;
+    (void)state;
+
+    tmp_path(out, "random.exr");
+    for (seed = 0; seed < 100; seed++) {
+        exrw *w = exrw_open(out, RW, RH, 0, NULL);
+        const exrr_channel *cr, *cz;
+        s = 0x9E3779B97F4A7C15ull * (uint64_t)(seed * 1000 + 1);
+        for (y = 0; y < RH; y++)
+            for (x = 0; x < RW; x++) {
+#define RND() (s ^= s << 13, s ^= s >> 7, s ^= s << 17, (uint32_t)(s >> 32))
+                r[y][x] = (za_q3_13)RND();
+                g[y][x] = (za_q3_13)RND();
+                b[y][x] = (za_q3_13)RND();
+                a[y][x] = (za_q1_15)(RND() & 0x7fff);
+                z[y][x] = (za_q16)RND();
+#undef RND
+            }
+        assert_non_null(w);
+        for (y = 0; y < RH; y++) {
+            za_scanline l;
+            memset(&l, 0, sizeof l);
+            l.y = y;
+            l.width = RW;
+            l.r = r[y];
+            l.g = g[y];
+            l.b = b[y];
+            l.a = a[y];
+            l.z = z[y];
+            assert_int_equal(exrw_sink(w, &l), 0);
+        }
+        assert_int_equal(exrw_close(w), 0);
+        assert_int_equal(exrw_commit(w), 0);
+        load_exr(out, &img);
+        cr = need(&img, "R", EXRR_HALF);
+        cz = need(&img, "Z", EXRR_FLOAT);
+        for (y = 0; y < RH; y++)
+            for (x = 0; x < RW; x++)
+                if (cr->data[y * RW + x] !=
+                        exrw_half_to_float(exrw_float_to_half(r[y][x] / 8192.0f)) ||
+                    cz->data[y * RW + x] != (float)(z[y][x] / 65536.0))
+                    fail_msg("seed %d: pixel (%d,%d) corrupted", seed, x, y);
+        exrr_free(&img);
+    }
+}
+
+/* float -> half is the nearest half, ties to even, for every Q3.13 and
+ * Q1.15 value, and the special cases behave. */
+static void test_half(void **state)
+{
+    uint32_t v;
+    (void)state;
+    for (v = 0; v < 65536; v++) {
+        int k;
+        for (k = 0; k < 2; k++) {
+            float f = (float)v / (k ? 32768.0f : 8192.0f);
+            uint16_t h = exrw_float_to_half(f);
+            float got = exrw_half_to_float(h), lo, hi;
+            lo = h > 0 ? exrw_half_to_float((uint16_t)(h - 1)) : -1;
+            hi = exrw_half_to_float((uint16_t)(h + 1));
+            if (fabsf(got - f) > fabsf(lo - f) || fabsf(got - f) > fabsf(hi - f) ||
+                ((fabsf(got - f) == fabsf(lo - f) || fabsf(got - f) == fabsf(hi - f)) &&
+                 (h & 1)))
+                fail_msg("%u/%s: half 0x%04x = %.9g is not the nearest even", v,
+                         k ? "32768" : "8192", h, got);
+        }
+    }
+    assert_int_equal(exrw_float_to_half(0.0f), 0x0000);
+    assert_int_equal(exrw_float_to_half(-0.0f), 0x8000);
+    assert_int_equal(exrw_float_to_half(1.0f), 0x3c00);
+    assert_int_equal(exrw_float_to_half(-2.0f), 0xc000);
+    assert_int_equal(exrw_float_to_half(65504.0f), 0x7bff);
+    assert_int_equal(exrw_float_to_half(65519.0f), 0x7bff);
+    assert_int_equal(exrw_float_to_half(65520.0f), 0x7c00);
+    assert_int_equal(exrw_float_to_half(1e9f), 0x7c00);
+    assert_int_equal(exrw_float_to_half(INFINITY), 0x7c00);
+    assert_int_equal(exrw_float_to_half(ldexpf(1, -24)), 0x0001);
+    assert_int_equal(exrw_float_to_half(ldexpf(1, -25)), 0x0000); /* tie to even */
+    assert_int_equal(exrw_float_to_half(ldexpf(3, -26)), 0x0001);
+    assert_int_equal(exrw_float_to_half(ldexpf(1, -14)), 0x0400);
+    assert_int_equal(exrw_float_to_half(1e-30f), 0x0000);
+    assert_true(isnan(exrw_half_to_float(exrw_float_to_half(NAN))));
+    assert_true(exrw_half_to_float(0x0001) == ldexpf(1, -24));
+    assert_true(exrw_half_to_float(0x7bff) == 65504.0f);
+}
+
+static void test_png_preview_card(void **state)
+{
+    char out[PATH_LEN];
+    card_row c;
+    za_scanline l;
+    pngp *p;
+    FILE *f;
+    png_structp png;
+    png_infop info;
+    png_byte row[CW * 3];
+    static int y, failed;
+    (void)state;
+
+    /* The transfer function at known points. */
+    assert_int_equal(pngp_srgb8(0), 0);
+    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE), 255);
+    assert_int_equal(pngp_srgb8(60000), 255);      /* clamped */
+    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE / 2), 188); /* 0.7354 * 255 = 187.5 */
+    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE / 100), 25); /* 0.01: 0.0998 * 255 */
+    assert_int_equal(pngp_srgb8(16), 6); /* 0.00195: linear part, 12.92 v */
+
+    tmp_path(out, "card.png");
+    p = pngp_open(out, CW, CH);
+    assert_non_null(p);
+    for (y = 0; y < CH; y++) {
+        card_line(y, &c, &l);
+        assert_int_equal(pngp_sink(p, &l), 0);
+    }
+    assert_int_equal(pngp_close(p), 0);
+    assert_int_equal(pngp_commit(p), 0);
+    assert_int_equal(count_files(NULL, 1), 0);
+    check_png(out, CW, CH);
+
+    f = fopen(out, "rb");
+    assert_non_null(f);
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = png_create_info_struct(png);
+    failed = 0;
+    if (setjmp(png_jmpbuf(png))) {
+        failed = 1;
+    } else {
+        png_init_io(png, f);
+        png_read_info(png, info);
+        assert_true(png_get_valid(png, info, PNG_INFO_sRGB) != 0);
+        for (y = 0; y < CH; y++) {
+            int x;
+            png_read_row(png, row, NULL);
+            card_line(y, &c, &l);
+            for (x = 0; x < CW; x++)
+                if (row[3 * x] != pngp_srgb8(c.r[x]) || row[3 * x + 1] != pngp_srgb8(c.g[x]) ||
+                    row[3 * x + 2] != pngp_srgb8(c.b[x]))
+                    break;
+            if (x < CW)
+                break;
+        }
+    }
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+    assert_false(failed);
+    if (y < CH)
+        fail_msg("PNG row %d differs", y);
+
+    p = pngp_open(out, CW, CH); /* an unfinished preview leaves the old file */
+    assert_non_null(p);
+    assert_int_not_equal(pngp_close(p), 0);
+    pngp_discard(p);
+    assert_true(exists(out));
+    assert_int_equal(count_files(NULL, 0), 1);
+    remove_all();
+}
+
+/* ---------------------------------------------------------------- main */
+
+int main(void)
+{
+    static const struct CMUnitTest fixed[] = {
+        cmocka_unit_test_teardown(test_half, clean),
+        cmocka_unit_test_teardown(test_exr_writer_card, clean),
+        cmocka_unit_test_teardown(test_exr_writer_failures, clean),
+        cmocka_unit_test_teardown(test_exr_writer_incompressible, clean),
+        cmocka_unit_test_teardown(test_png_preview_card, clean),
+        cmocka_unit_test_teardown(test_good_scene, clean),
+        cmocka_unit_test_teardown(test_bad_scene, clean),
+        cmocka_unit_test_teardown(test_missing_scene, clean),
+        cmocka_unit_test_teardown(test_unwritable_output, clean),
+        cmocka_unit_test_teardown(test_usage, clean),
+        cmocka_unit_test_teardown(test_scenes_exist, clean),
+    };
+    size_t nf = sizeof fixed / sizeof fixed[0], i, n;
+    struct CMUnitTest *tests;
+    char pat[PATH_LEN];
+    glob_t g;
+    int rc;
+
+    snprintf(pat, sizeof pat, "%s/*.scn", scenes_dir());
+    if (glob(pat, 0, NULL, &g) != 0)
+        g.gl_pathc = 0;
+    n = nf + g.gl_pathc;
+    tests = calloc(n, sizeof *tests);
+    if (!tests)
+        return 1;
+    memcpy(tests, fixed, sizeof fixed);
+    for (i = 0; i < g.gl_pathc; i++) {
+        struct CMUnitTest *t = &tests[nf + i];
+        t->name = g.gl_pathv[i];
+        t->test_func = test_scene;
+        t->teardown_func = clean;
+        t->initial_state = g.gl_pathv[i];
+    }
+    rc = _cmocka_run_group_tests("e2e", tests, n, group_setup, group_teardown);
+    free(tests);
+    if (g.gl_pathc)
+        globfree(&g);
+    return rc;
+}
