@@ -22,12 +22,11 @@ uint64_t za_isqrt64(uint64_t x)
     while (bit > x)
         bit >>= 2;
     while (bit != 0) {
-        if (x >= r + bit) {
-            x -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
+        /* branch-free: the test is data-dependent and mispredicts half the time */
+        uint64_t t = r + bit;
+        uint64_t take = (uint64_t)0 - (uint64_t)(x >= t); /* all ones or zero */
+        x -= t & take;
+        r = (r >> 1) + (bit & take);
         bit >>= 2;
     }
     return r;
@@ -176,11 +175,12 @@ static void mul64_wide(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
 static unsigned bit_length64(uint64_t x)
 {
     unsigned n = 0;
-    while (x != 0) {
-        x >>= 1;
-        n++;
-    }
-    return n;
+    for (unsigned step = 32; step != 0; step >>= 1)
+        if (x >> step) {
+            x >>= step;
+            n += step;
+        }
+    return n + (unsigned)(x != 0);
 }
 
 /* Method.  With a_i = |v_i| (up to 2^63, so INT64_MIN is fine):
@@ -242,13 +242,12 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
         uint64_t q = n / d;
         uint64_t r = n - q * d;        /* r < d <= 2^62: 2r never overflows */
         int k;
-        for (k = 0; k < 28; k++) {
+        for (k = 0; k < 28; k++) { /* branch-free, as in za_isqrt64 */
+            uint64_t take;
             r <<= 1;
-            q <<= 1;
-            if (r >= d) {
-                r -= d;
-                q |= 1;
-            }
+            take = (uint64_t)0 - (uint64_t)(r >= d);
+            r -= d & take;
+            q = (q << 1) | (take & 1);
         }
         if (r >= d - r)
             q++;                       /* ties away from zero */

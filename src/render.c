@@ -37,15 +37,30 @@ static void paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za_stat
     }
 }
 
+/* The 8 corners of the eye-space box of what the eye sees, in world space. */
+static int seen_corners(const za_hbox *b, za_vec3 out[8])
+{
+    if (b->empty)
+        return 0;
+    for (int i = 0; i < 8; i++) {
+        za_q16 e[3];
+        for (int k = 0; k < 3; k++)
+            e[k] = za_view_h_to_q16(&frame_eye, (i >> k) & 1 ? b->hi[k] : b->lo[k]);
+        za_view_world_q16(&frame_eye, e, &out[i]);
+    }
+    return 8;
+}
+
 za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn progress,
                     void *pctx, za_stats *stats)
 {
     za_stats local;
     za_status st;
-    za_vec3 centre[ZA_MAX_LIGHTS];
+    za_vec3 centre[ZA_MAX_LIGHTS], seen[8];
+    za_hbox box;
     za_shade_ctx shade;
     za_eye_ctx ec;
-    int done = 0, total;
+    int done = 0, total, n_seen;
     if (!stats)
         stats = &local;
     memset(stats, 0, sizeof *stats);
@@ -55,24 +70,28 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     st = za_view_camera(&frame_eye, s);
     if (st != ZA_OK)
         return st;
+    /* eye depths first: they also bound what the eye sees, which the
+     * light frusta are fitted to */
+    za_hbox_clear(&box);
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        int d;
+        za_view_patch(&frame_eye, &s->patches[p], &hp);
+        d = za_subdiv_depth(&frame_eye, &hp, &box);
+        patch_depth[p] = (int8_t)d;
+        if (d > stats->max_depth)
+            stats->max_depth = d;
+    }
+    n_seen = seen_corners(&box, seen);
     total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
         centre[l] = light_centre(&s->lights[l]);
-        st = za_shadow_build(l, s, &centre[l], stats, progress, pctx, &done, total);
+        st = za_shadow_build(l, s, &centre[l], seen, n_seen, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
     }
     za_shade_setup(&shade, s, &frame_eye, opt->bias, centre);
     za_eye_clear(s->width, s->height);
-    for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        int d;
-        za_view_patch(&frame_eye, &s->patches[p], &hp);
-        d = za_subdiv_depth(&frame_eye, &hp);
-        patch_depth[p] = (int8_t)d;
-        if (d > stats->max_depth)
-            stats->max_depth = d;
-    }
     ec.eye = &frame_eye;
     ec.shade = &shade;
     ec.n_lights = s->n_lights;

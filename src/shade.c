@@ -78,7 +78,6 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 
     za_q2_30 nn[3];
     za_vec3 p;
     za_q16 eq[3];
-    int64_t acc[3];
     for (int k = 0; k < 3; k++) {
         const int32_t *q = leaf->c[k];
         du_e[k] = ((int64_t)q[3] + q[15]) - ((int64_t)q[0] + q[12]);
@@ -86,15 +85,7 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 
         pe[k] = ((int64_t)q[0] + q[3] + q[12] + q[15]) / 4;
         eq[k] = za_view_h_to_q16(v, pe[k]);
     }
-    /* world position: origin + R^T e */
-    for (int k = 0; k < 3; k++) {
-        int64_t w = (int64_t)eq[0] * v->axis[0][k] + (int64_t)eq[1] * v->axis[1][k] +
-                    (int64_t)eq[2] * v->axis[2][k];
-        acc[k] = za_round_shift64(w, 30);
-    }
-    p.x = (za_q16)(v->origin.x + acc[0]);
-    p.y = (za_q16)(v->origin.y + acc[1]);
-    p.z = (za_q16)(v->origin.z + acc[2]);
+    za_view_world_q16(v, eq, &p);
     to_world_dir(v, du_e, du);
     to_world_dir(v, dv_e, dv);
     shrink_pair(du, dv);
@@ -107,13 +98,11 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 
         const za_q16 amb[3] = {s->ambient.x, s->ambient.y, s->ambient.z};
         const za_q16 kdv[3] = {kd->x, kd->y, kd->z};
         int have_n = za_normalize3(n, nn);
-        if (have_n) {
-            /* two-sided: face the eye (n . toeye >= 0) */
-            za_q2_30 te[3];
-            if (za_normalize3(toeye, te) && dot30(nn, te) < 0)
-                for (int k = 0; k < 3; k++)
-                    nn[k] = -nn[k];
-        }
+        /* two-sided: face the eye (only the sign of n . toeye matters;
+         * |toeye| < 2^33 and |nn| <= 2^30 keep the dot product in 64 bits) */
+        if (have_n && toeye[0] * nn[0] + toeye[1] * nn[1] + toeye[2] * nn[2] < 0)
+            for (int k = 0; k < 3; k++)
+                nn[k] = -nn[k];
         int64_t sum[3];
         for (int k = 0; k < 3; k++)
             sum[k] = ((int64_t)amb[k] * kdv[k]) >> 16;

@@ -10,6 +10,7 @@ typedef struct {
     za_q16 *buf;
     const za_view *v;
     uint32_t leaves;
+    int max_depth;
 } build_ctx;
 
 /* Twice the signed area of (a, b, p), Q.14. */
@@ -69,6 +70,8 @@ static const int corner_index[4] = {0, 3, 15, 12};
 static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
+    if (l->depth > c->max_depth)
+        c->max_depth = l->depth;
     za_q16 z[4];
     for (int i = 0; i < 4; i++)
         z[i] = za_view_h_to_q16(c->v, l->hp->c[2][corner_index[i]]);
@@ -77,30 +80,29 @@ static void build_leaf(void *ctx, const za_leaf *l)
     c->leaves++;
 }
 
-za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total)
+za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
 {
     build_ctx c;
-    za_status st = za_view_light(&light_view[li], s, pos, ZA_LIGHT_SIZE);
+    za_status st = za_view_light(&light_view[li], s, pos, ZA_LIGHT_SIZE, fit, n);
     if (st != ZA_OK)
         return st;
     c.buf = light_depth[li];
     c.v = &light_view[li];
     c.leaves = 0;
+    c.max_depth = 0;
     for (int i = 0; i < TEXELS; i++)
         c.buf[i] = ZA_DEPTH_EMPTY;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
-        int d;
         za_view_patch(c.v, &s->patches[p], &hp);
-        d = za_subdiv_depth(c.v, &hp);
-        if (d > stats->max_depth)
-            stats->max_depth = d;
-        za_subdiv_walk(c.v, &hp, d, build_leaf, &c, &stats->dropped);
+        za_subdiv_walk_adaptive(c.v, &hp, build_leaf, &c, &stats->dropped);
         if (progress)
             progress(pctx, ZA_PHASE_LIGHTS, ++*done, total);
     }
     stats->leaves_light += c.leaves;
+    if (c.max_depth > stats->max_depth)
+        stats->max_depth = c.max_depth;
     return ZA_OK;
 }
 

@@ -3,7 +3,11 @@
  *
  * Each light renders the scene from its position into a static 512x512
  * buffer of depths along the light's axis (Q16.16 scene units), its frustum
- * fitted to the scene's control points.  Leaves (within 2x2 texels) are
+ * fitted to the box of what the eye sees (section 3.3 fits the scene's
+ * bounds; every point whose shadow is looked up is in that box, and every
+ * blocker of such a point lies on a segment from the light into it, so
+ * inside the same frustum: nothing is lost, and texels are spent only where
+ * they are looked up).  Leaves (within 2x2 texels) are
  * point-sampled at texel centres as two triangles with a top-left fill rule,
  * so neighbouring pieces leave no holes, and depth is interpolated at each
  * texel centre.
@@ -30,9 +34,10 @@
 #define ZA_BIAS_CONST_TEXELS_Q16 (3 * ZA_Q16_ONE / 2) /* 1.5 texels */
 #define ZA_DEPTH_EMPTY INT32_MAX
 
-/* Render light `li`'s depth buffer from `pos`. */
-za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total);
+/* Render light `li`'s depth buffer from `pos`, its frustum fitted to the n
+ * points `fit` (see za_view_light). */
+za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
 
 const za_view *za_shadow_view(int li);
 

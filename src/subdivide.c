@@ -48,10 +48,20 @@ enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 static int classify(const za_view *v, const za_hpatch *p)
 {
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
-    int behind = 0;
-    for (int i = 0; i < 16; i++)
-        behind += p->c[2][i] <= v->w_near;
-    if (behind == 16)
+    int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
+    int behind = 0, out_l = 0, out_r = 0, out_t = 0, out_b = 0;
+    /* Clip-space culling: the planes px = 0, px = width, py = 0, py = height
+     * are linear in (x, y, w), so when every control point is outside one of
+     * them the whole hull is, whatever the sign of w. */
+    for (int i = 0; i < 16; i++) {
+        int64_t fx = v->focal_q16 * p->c[0][i], fy = v->focal_q16 * p->c[1][i], w = p->c[2][i];
+        behind += w <= v->w_near;
+        out_l += fx + v->cx_q16 * w < 0;
+        out_r += fx + right * w > 0;
+        out_t += v->cy_q16 * w - fy < 0;
+        out_b += bottom * w - fy > 0;
+    }
+    if (behind == 16 || out_l == 16 || out_r == 16 || out_t == 16 || out_b == 16)
         return NODE_CULL;
     if (behind)
         return NODE_STRADDLE;
@@ -67,33 +77,57 @@ static int classify(const za_view *v, const za_hpatch *p)
         if (py > y1)
             y1 = py;
     }
-    if (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16))
-        return NODE_CULL;
     if (x1 - x0 <= ((int64_t)ZA_LEAF_PX << 16) && y1 - y0 <= ((int64_t)ZA_LEAF_PX << 16))
         return NODE_FITS;
     return NODE_BIG;
 }
 
-static int depth_rec(const za_view *v, const za_hpatch *p, int d)
+void za_hbox_clear(za_hbox *b)
+{
+    for (int k = 0; k < 3; k++) {
+        b->lo[k] = INT32_MAX;
+        b->hi[k] = INT32_MIN;
+    }
+    b->empty = 1;
+}
+
+static void hbox_add(za_hbox *b, const za_hpatch *p)
+{
+    if (!b)
+        return;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 16; i++) {
+            b->lo[k] = za_min32(b->lo[k], p->c[k][i]);
+            b->hi[k] = za_max32(b->hi[k], p->c[k][i]);
+        }
+    b->empty = 0;
+}
+
+static int depth_rec(const za_view *v, const za_hpatch *p, int d, za_hbox *box)
 {
     za_hpatch q[4];
     int best = -1, k = classify(v, p);
     if (k == NODE_CULL)
         return -1;
-    if (k == NODE_FITS || (k == NODE_BIG && d == ZA_SUBDIV_MAX_DEPTH))
+    if (k == NODE_FITS || (k == NODE_BIG && d == ZA_SUBDIV_MAX_DEPTH)) {
+        hbox_add(box, p);
         return d;
+    }
     if (d == ZA_SUBDIV_MAX_DEPTH) /* straddling the near plane: clipped */
         return -1;
     za_split4(p, q);
     for (int i = 0; i < 4; i++) {
-        int c = depth_rec(v, &q[i], d + 1);
+        int c = depth_rec(v, &q[i], d + 1, box);
         if (c > best)
             best = c;
     }
     return best;
 }
 
-int za_subdiv_depth(const za_view *v, const za_hpatch *p) { return depth_rec(v, p, 0); }
+int za_subdiv_depth(const za_view *v, const za_hpatch *p, za_hbox *box)
+{
+    return depth_rec(v, p, 0, box);
+}
 
 /* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
 #define CORNER_MAX ((int64_t)1 << 36)
@@ -156,4 +190,26 @@ void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn 
 {
     if (depth >= 0)
         walk_rec(v, p, 0, depth, fn, ctx, dropped);
+}
+
+static void adaptive_rec(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
+                         uint32_t *dropped)
+{
+    za_hpatch q[4];
+    int k = classify(v, p);
+    if (k == NODE_CULL)
+        return;
+    if (k == NODE_FITS || d == ZA_SUBDIV_MAX_DEPTH) {
+        leaf(v, p, d, fn, ctx, dropped);
+        return;
+    }
+    za_split4(p, q);
+    for (int i = 0; i < 4; i++)
+        adaptive_rec(v, &q[i], d + 1, fn, ctx, dropped);
+}
+
+void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, za_leaf_fn fn, void *ctx,
+                             uint32_t *dropped)
+{
+    adaptive_rec(v, p, 0, fn, ctx, dropped);
 }

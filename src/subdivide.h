@@ -42,13 +42,30 @@ typedef struct {
 
 typedef void (*za_leaf_fn)(void *ctx, const za_leaf *leaf);
 
+/* Box of homogeneous coordinates (x, y, w), inclusive. */
+typedef struct {
+    int32_t lo[3], hi[3];
+    int empty;
+} za_hbox;
+
+void za_hbox_clear(za_hbox *b);
+
 /* The depth at which every visible piece of the patch falls within
- * ZA_LEAF_PX pixels in view v (capped), or -1 when nothing is visible. */
-int za_subdiv_depth(const za_view *v, const za_hpatch *p);
+ * ZA_LEAF_PX pixels in view v (capped), or -1 when nothing is visible.
+ * When box is not NULL it grows to contain the control points of every
+ * visible piece: a bound on what the view sees. */
+int za_subdiv_depth(const za_view *v, const za_hpatch *p, za_hbox *box);
 
 /* Split to `depth` everywhere and call fn for each leaf in front of the near
  * plane that touches the view; *dropped counts leaves crossing the near plane. */
 void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn fn, void *ctx,
                     uint32_t *dropped);
+
+/* Split adaptively: each branch stops as soon as it falls within
+ * ZA_LEAF_PX pixels (or at the depth cap).  Neighbouring leaves may then
+ * meet at T-junctions, leaving slivers far thinner than a pixel: harmless
+ * for point-sampled depth buffers, not for exact coverage. */
+void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, za_leaf_fn fn, void *ctx,
+                             uint32_t *dropped);
 
 #endif

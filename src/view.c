@@ -24,6 +24,17 @@ void za_view_eye_q16(const za_view *v, const za_vec3 *p, za_q16 out[3])
         out[i] = (za_q16)za_round_shift64(e[i], 30);
 }
 
+void za_view_world_q16(const za_view *v, const za_q16 e[3], za_vec3 *out)
+{
+    int64_t w[3];
+    for (int k = 0; k < 3; k++)
+        w[k] = za_round_shift64((int64_t)e[0] * v->axis[0][k] + (int64_t)e[1] * v->axis[1][k] +
+                                    (int64_t)e[2] * v->axis[2][k], 30);
+    out->x = (za_q16)(v->origin.x + w[0]);
+    out->y = (za_q16)(v->origin.y + w[1]);
+    out->z = (za_q16)(v->origin.z + w[2]);
+}
+
 za_q16 za_view_h_to_q16(const za_view *v, int64_t h)
 {
     int sh = v->hbits - 16;
@@ -135,25 +146,32 @@ za_status za_view_camera(za_view *v, const za_scene *s)
     return fit_depth(v, s);
 }
 
-za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size)
+/* The j-th point a light's frustum is fitted to. */
+static const za_vec3 *fit_point(const za_scene *s, const za_vec3 *fit, int n, int j)
+{
+    return n ? &fit[j] : &s->patches[j / 16].cp[j % 16];
+}
+
+za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size,
+                        const za_vec3 *fit, int n)
 {
     int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
     int64_t fwd[3], up[3] = {0, 65536, 0};
-    uint64_t tan_q16 = 0; /* max |x| / w over control points, Q16.16 */
+    int count = n ? n : 16 * s->n_patches;
+    uint64_t tan_q16 = 0; /* max |x| / w and |y| / w over the points, Q16.16 */
     za_status st;
-    for (int p = 0; p < s->n_patches; p++)
-        for (int i = 0; i < 16; i++) {
-            const za_vec3 *c = &s->patches[p].cp[i];
-            int64_t q[3] = {c->x, c->y, c->z};
-            for (int k = 0; k < 3; k++) {
-                if (q[k] < lo[k])
-                    lo[k] = q[k];
-                if (q[k] > hi[k])
-                    hi[k] = q[k];
-            }
+    for (int j = 0; j < count; j++) {
+        const za_vec3 *c = fit_point(s, fit, n, j);
+        int64_t q[3] = {c->x, c->y, c->z};
+        for (int k = 0; k < 3; k++) {
+            lo[k] = q[k] < lo[k] ? q[k] : lo[k];
+            hi[k] = q[k] > hi[k] ? q[k] : hi[k];
         }
-    for (int k = 0; k < 3; k++) /* centre of the bounding box minus the light */
-        fwd[k] = (lo[k] + hi[k]) / 2 - (k == 0 ? pos->x : k == 1 ? pos->y : pos->z);
+    }
+    /* aim at the centre of their bounding box */
+    fwd[0] = (lo[0] + hi[0]) / 2 - pos->x;
+    fwd[1] = (lo[1] + hi[1]) / 2 - pos->y;
+    fwd[2] = (lo[2] + hi[2]) / 2 - pos->z;
     if (fwd[0] == 0 && fwd[1] == 0 && fwd[2] == 0)
         fwd[1] = -65536; /* light at the centre: look down */
     {
@@ -170,22 +188,20 @@ za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int s
     st = set_axes(v, fwd, up);
     if (st != ZA_OK)
         return st;
-    for (int p = 0; p < s->n_patches; p++)
-        for (int i = 0; i < 16; i++) {
-            za_q16 e[3];
-            uint64_t ax, ay, t;
-            za_view_eye_q16(v, &s->patches[p].cp[i], e);
-            ax = (uint64_t)(e[0] < 0 ? -(int64_t)e[0] : e[0]);
-            ay = (uint64_t)(e[1] < 0 ? -(int64_t)e[1] : e[1]);
-            if (ay > ax)
-                ax = ay;
-            if (e[2] <= 0 || ax >= (uint64_t)ZA_LIGHT_TAN_MAX * (uint64_t)e[2])
-                t = (uint64_t)ZA_LIGHT_TAN_MAX << 16;
-            else
-                t = (ax << 16) / (uint64_t)e[2] + 1;
-            if (t > tan_q16)
-                tan_q16 = t;
-        }
+    for (int j = 0; j < count; j++) {
+        za_q16 e[3];
+        uint64_t ax, ay, t;
+        za_view_eye_q16(v, fit_point(s, fit, n, j), e);
+        ax = (uint64_t)(e[0] < 0 ? -(int64_t)e[0] : e[0]);
+        ay = (uint64_t)(e[1] < 0 ? -(int64_t)e[1] : e[1]);
+        if (ay > ax)
+            ax = ay;
+        if (e[2] <= 0 || ax >= (uint64_t)ZA_LIGHT_TAN_MAX * (uint64_t)e[2])
+            t = (uint64_t)ZA_LIGHT_TAN_MAX << 16;
+        else
+            t = (ax << 16) / (uint64_t)e[2] + 1;
+        tan_q16 = t > tan_q16 ? t : tan_q16;
+    }
     /* a little margin so the outermost points land inside the buffer */
     tan_q16 += tan_q16 / 64 + 1;
     v->focal_q16 = (((int64_t)size << 15) << 16) / (int64_t)tan_q16;

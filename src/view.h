@@ -35,10 +35,12 @@ typedef struct {
 /* The camera of the scene. */
 za_status za_view_camera(za_view *v, const za_scene *s);
 /* A square light view of `size` pixels from `pos`, aimed at the centre of
- * the scene's control points, its field of view fitted to contain them
- * (half-angle tangent capped at ZA_LIGHT_TAN_MAX). */
+ * the box of the n points `fit`, its field of view fitted to contain them
+ * (half-angle tangent capped at ZA_LIGHT_TAN_MAX); n == 0 fits the scene's
+ * control points.  Its depth range and hbits always cover the whole scene. */
 #define ZA_LIGHT_TAN_MAX 4
-za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size);
+za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size,
+                        const za_vec3 *fit, int n);
 
 /* Control points of a patch in the view's homogeneous coordinates, in the
  * Bezier basis (a B-spline patch is converted exactly in 64-bit and rounded
@@ -47,6 +49,8 @@ void za_view_patch(const za_view *v, const za_patch *p, za_hpatch *out);
 
 /* A world point (Q16.16) in the view's eye space, Q16.16. */
 void za_view_eye_q16(const za_view *v, const za_vec3 *p, za_q16 out[3]);
+/* An eye-space point (Q16.16) back in world coordinates. */
+void za_view_world_q16(const za_view *v, const za_q16 e[3], za_vec3 *out);
 /* Homogeneous units to Q16.16 scene units (rounded to nearest). */
 za_q16 za_view_h_to_q16(const za_view *v, int64_t h);
 
