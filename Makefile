@@ -43,6 +43,7 @@ OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:
+.SECONDARY:
 
 all: $(CORE_LIB) $(ZALPHA) $(TEST_BIN)
 
