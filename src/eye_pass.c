@@ -28,8 +28,6 @@ void za_eye_clear(int width, int height)
 
 za_q1_15 za_eye_front_coverage(int x, int y) { return eye_af[y * ZA_MAX_W + x]; }
 
-static const int corner_index[4] = {0, 3, 15, 12};
-
 /* Depth code (Q0.32 of [w_lo, w_hi]) of homogeneous w, clamped. */
 static uint32_t depth_code(const za_view *v, int64_t w)
 {
@@ -48,7 +46,7 @@ static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint
     uint32_t lo = UINT32_MAX, hi = 0;
     uint64_t t;
     for (int i = 0; i < 4; i++) {
-        int32_t w = l->hp->c[2][corner_index[i]];
+        int32_t w = l->hp->c[2][za_corner_index[i]];
         uint32_t c = depth_code(v, w);
         sum += w;
         lo = c < lo ? c : lo;

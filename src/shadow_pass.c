@@ -65,8 +65,6 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
         }
 }
 
-static const int corner_index[4] = {0, 3, 15, 12};
-
 static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
@@ -74,7 +72,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
         c->max_depth = l->depth;
     za_q16 z[4];
     for (int i = 0; i < 4; i++)
-        z[i] = za_view_h_to_q16(c->v, l->hp->c[2][corner_index[i]]);
+        z[i] = za_view_h_to_q16(c->v, l->hp->c[2][za_corner_index[i]]);
     raster_triangle(c, l->sx, l->sy, z, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, 0, 2, 3);
     c->leaves++;

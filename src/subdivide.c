@@ -132,7 +132,7 @@ int za_subdiv_depth(const za_view *v, const za_hpatch *p, za_hbox *box)
 /* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
 #define CORNER_MAX ((int64_t)1 << 36)
 
-static const int corner_index[4] = {0, 3, 15, 12}; /* P00, P03, P33, P30 */
+const int za_corner_index[4] = {0, 3, 15, 12};
 
 static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
                  uint32_t *dropped)
@@ -140,7 +140,7 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
     za_leaf l;
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
     for (int i = 0; i < 4; i++) {
-        int j = corner_index[i];
+        int j = za_corner_index[i];
         int64_t px, py;
         if (p->c[2][j] <= v->w_near) {
             ++*dropped;

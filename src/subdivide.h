@@ -34,6 +34,10 @@ void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
  *            q[2] = (u low, v high), q[3] = (u high, v high). */
 void za_split4(const za_hpatch *p, za_hpatch q[4]);
 
+/* Control-point indices of a piece's corners P00, P03, P33, P30 (the
+ * corners lie on the surface), in the order of za_leaf's quad. */
+extern const int za_corner_index[4];
+
 typedef struct {
     const za_hpatch *hp; /* the leaf's control points */
     int32_t sx[4], sy[4]; /* corners P00, P03, P33, P30 (a closed quad), Q24.7 pixels */
