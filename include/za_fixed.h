@@ -87,6 +87,7 @@ static inline za_q16 za_mul_q16_q2_30(za_q16 a, za_q2_30 b)
 static inline int32_t za_min32(int32_t a, int32_t b) { return a < b ? a : b; }
 static inline int32_t za_max32(int32_t a, int32_t b) { return a > b ? a : b; }
 static inline int64_t za_min64(int64_t a, int64_t b) { return a < b ? a : b; }
+static inline int64_t za_max64(int64_t a, int64_t b) { return a > b ? a : b; }
 static inline int32_t za_clamp32(int32_t x, int32_t lo, int32_t hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

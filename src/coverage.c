@@ -132,11 +132,21 @@ int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
             total += out->c[r][c];
         }
     }
-    if (total == 0)
-        return 0;
+    /* orientation from the exact area of the corners (shoelace), not from
+     * the rounded cells, so that slivers agree with their neighbours */
+    {
+        int64_t twice = 0;
+        for (int i = 0; i < n; i++) {
+            int j = i + 1 == n ? 0 : i + 1;
+            twice += (int64_t)sx[i] * sy[j] - (int64_t)sx[j] * sy[i];
+        }
+        if (twice == 0 || total == 0)
+            return 0;
+        out->orient = twice > 0 ? -1 : 1; /* the cells count the other way round */
+    }
     for (int r = 0; r < a.ny; r++)
         for (int c = 0; c < a.nx; c++) {
-            int32_t v = total < 0 ? -out->c[r][c] : out->c[r][c];
+            int32_t v = out->orient * out->c[r][c];
             out->c[r][c] = v > 0 ? v : 0;
         }
     return 1;

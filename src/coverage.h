@@ -26,6 +26,7 @@
 typedef struct {
     int32_t x0, y0; /* pixel of cell [0][0] */
     int nx, ny;     /* cells used */
+    int orient;     /* +1 when the corners run counter-clockwise on screen (y down), else -1 */
     int32_t c[ZA_COVER_CELLS][ZA_COVER_CELLS]; /* [row][column] coverage, Q1.15 (0..65536) */
 } za_cover;
 

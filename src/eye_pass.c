@@ -8,6 +8,7 @@
 #define ONE15 32768
 #define SAME_SURFACE_EPS ((uint32_t)1 << 20) /* 1/4096 of the depth range, Q0.32 */
 #define SAME_SURFACE_PX 4                    /* pixels of depth slope one surface may span */
+#define SAME_SURFACE_MAX ((int64_t)1 << 30)  /* cap: 1/4 of the depth range */
 
 static uint32_t eye_zf[PIX];
 static uint16_t eye_zb[PIX];
@@ -39,34 +40,48 @@ static uint32_t depth_code(const za_view *v, int64_t w)
     return (uint32_t)(((uint64_t)t << 32) / (uint64_t)range);
 }
 
-/* A piece's depth (mean of its corners) and same-surface tolerance. */
+/* Depth change over SAME_SURFACE_PX pixels of the plane through corners
+ * i, j, k: SAME_SURFACE_PX * (|dz/dx| + |dz/dy|), or -1 when the triangle
+ * is degenerate on screen. */
+static int64_t plane_tol(const za_leaf *l, const uint32_t *code, int i, int j, int k)
+{
+    int64_t ax = l->sx[j] - l->sx[i], ay = l->sy[j] - l->sy[i], az = (int64_t)code[j] - code[i];
+    int64_t bx = l->sx[k] - l->sx[i], by = l->sy[k] - l->sy[i], bz = (int64_t)code[k] - code[i];
+    int64_t nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    if (nz == 0)
+        return -1;
+    nx = nx < 0 ? -nx : nx;
+    ny = ny < 0 ? -ny : ny;
+    nz = nz < 0 ? -nz : nz;
+    /* corners are Q.7: per pixel is ZA_SUBPX_ONE times per unit */
+    return (int64_t)za_min64(((nx + ny) / nz) * (SAME_SURFACE_PX * ZA_SUBPX_ONE), SAME_SURFACE_MAX);
+}
+
+/* A piece's depth (mean of its corners) and same-surface tolerance: how
+ * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
+ * planes of its two triangles (exact for foreshortened pieces, whose depth
+ * extent alone says little), plus a floor for numerical noise. */
 static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
 {
-    int64_t sum = 0;
-    uint32_t lo = UINT32_MAX, hi = 0;
-    uint64_t t;
+    int64_t sum = 0, t;
+    uint32_t c[4];
     for (int i = 0; i < 4; i++) {
         int32_t w = l->hp->c[2][za_corner_index[i]];
-        uint32_t c = depth_code(v, w);
+        c[i] = depth_code(v, w);
         sum += w;
-        lo = c < lo ? c : lo;
-        hi = c > hi ? c : hi;
     }
     *code = depth_code(v, sum / 4);
-    /* The surface's depth change over SAME_SURFACE_PX pixels: the piece's
-     * depth extent scaled by its size (pieces far away are sub-pixel). */
-    {
-        int32_t x0 = l->sx[0], x1 = l->sx[0], y0 = l->sy[0], y1 = l->sy[0], size;
+    t = plane_tol(l, c, 0, 1, 2);
+    t = za_max64(t, plane_tol(l, c, 0, 2, 3));
+    if (t < 0) { /* both degenerate: the depth extent */
+        uint32_t lo = c[0], hi = c[0];
         for (int i = 1; i < 4; i++) {
-            x0 = za_min32(x0, l->sx[i]);
-            x1 = za_max32(x1, l->sx[i]);
-            y0 = za_min32(y0, l->sy[i]);
-            y1 = za_max32(y1, l->sy[i]);
+            lo = c[i] < lo ? c[i] : lo;
+            hi = c[i] > hi ? c[i] : hi;
         }
-        size = za_max32(za_max32(x1 - x0, y1 - y0), ZA_SUBPX_ONE / 16);
-        t = (uint64_t)(hi - lo) * (SAME_SURFACE_PX * ZA_SUBPX_ONE) / (uint64_t)size + SAME_SURFACE_EPS;
+        t = 2 * (int64_t)(hi - lo);
     }
-    *tol = t > UINT32_MAX ? UINT32_MAX : (uint32_t)t;
+    *tol = (uint32_t)za_min64(t + SAME_SURFACE_EPS, UINT32_MAX);
 }
 
 static int near32(uint32_t a, uint32_t b, uint32_t tol) { return (a > b ? a - b : b - a) <= tol; }
@@ -77,15 +92,30 @@ static za_q1_15 add_sat(za_q1_15 a, int32_t b)
     return (za_q1_15)(s > 0xFFFF ? 0xFFFF : s);
 }
 
+#define TAG_BITS 0xFFu /* low bits of zf: patch tag and orientation */
+
+static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv)
+{
+    return ((uint32_t)(e->patch & 0x7F) << 1) | (cv->orient > 0);
+}
+
+/* The far side of a fold of the front layer's own patch (see eye_pass.h). */
+static int fold_far_side(uint32_t zf, uint32_t tag)
+{
+    return (zf & TAG_BITS) == (tag ^ 1u);
+}
+
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
     za_cover cv;
-    uint32_t code, tol;
+    uint32_t code, tol, tag;
     uint16_t code16, tol16;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
+    tag = piece_tag(e, &cv);
+    code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
     e->leaves++;
@@ -96,19 +126,23 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
         for (int c = 0; c < cv.nx; c++) {
             int32_t x = cv.x0 + c, cov = cv.c[r][c];
             size_t i;
+            uint32_t zf;
             if (x < 0 || x >= eye_w || cov == 0)
                 continue;
             i = (size_t)y * ZA_MAX_W + (size_t)x;
+            zf = eye_zf[i] & ~TAG_BITS;
             if (eye_af[i] == 0) {
-                eye_zf[i] = code;
+                eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
-            } else if (near32(code, eye_zf[i], tol)) {
+            } else if (near32(code, zf, tol)) {
                 eye_af[i] = add_sat(eye_af[i], cov);
-            } else if (code < eye_zf[i]) { /* a nearer surface: front becomes back */
-                eye_zb[i] = (uint16_t)(eye_zf[i] >> 16);
+            } else if (code < zf) { /* a nearer surface: front becomes back */
+                eye_zb[i] = (uint16_t)(zf >> 16);
                 eye_ab[i] = eye_af[i];
-                eye_zf[i] = code;
+                eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+            } else if (fold_far_side(eye_zf[i], tag)) {
+                continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - tol16) {
                 eye_zb[i] = code16;
                 eye_ab[i] = add_sat(0, cov);
@@ -132,6 +166,7 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
+    code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
     for (int r = 0; r < cv.ny; r++)
@@ -145,7 +180,7 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
             i = (size_t)y * ZA_MAX_W + (size_t)x;
             af = eye_af[i];
             ab = eye_ab[i];
-            if (af > 0 && near32(code, eye_zf[i], tol))
+            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, tol))
                 weight[r][c] = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
             else if (ab > 0 && near32(code16, eye_zb[i], tol16))
                 weight[r][c] = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
@@ -205,7 +240,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, za_scanline_sink sink
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
             a[x] = (za_q1_15)alpha;
-            z[x] = eye_af[i] ? depth_q16(eye, eye_zf[i])
+            z[x] = eye_af[i] ? depth_q16(eye, eye_zf[i] & ~TAG_BITS)
                              : eye_ab[i] ? depth_q16(eye, (uint64_t)eye_zb[i] << 16) : 0;
             /* visibility of the surface seen, not premultiplied */
             for (int l = 0; l < n_lights; l++)

@@ -31,22 +31,49 @@ static void paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za_stat
         za_hpatch hp;
         za_view_patch(&frame_eye, &s->patches[p], &hp);
         ec->kd = &s->patches[p].kd;
+        ec->patch = p;
         za_subdiv_walk(&frame_eye, &hp, patch_depth[p], fn, ec, &st->dropped);
         if (progress)
             progress(pctx, ZA_PHASE_PAINT, ++*done, total);
     }
 }
 
-/* The 8 corners of the eye-space box of what the eye sees, in world space. */
-static int seen_corners(const za_hbox *b, za_vec3 out[8])
+/* Corners of a world box that holds everything the eye sees: the world
+ * bounds of the eye-space box of the visible pieces, intersected with the
+ * bounds of all control points (each alone can be loose). */
+static int seen_corners(const za_scene *s, const za_hbox *b, za_vec3 out[8])
 {
+    za_q16 lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
+    za_q16 slo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, shi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
     if (b->empty)
         return 0;
     for (int i = 0; i < 8; i++) {
         za_q16 e[3];
+        za_vec3 w;
         for (int k = 0; k < 3; k++)
             e[k] = za_view_h_to_q16(&frame_eye, (i >> k) & 1 ? b->hi[k] : b->lo[k]);
-        za_view_world_q16(&frame_eye, e, &out[i]);
+        za_view_world_q16(&frame_eye, e, &w);
+        lo[0] = za_min32(lo[0], w.x), hi[0] = za_max32(hi[0], w.x);
+        lo[1] = za_min32(lo[1], w.y), hi[1] = za_max32(hi[1], w.y);
+        lo[2] = za_min32(lo[2], w.z), hi[2] = za_max32(hi[2], w.z);
+    }
+    for (int p = 0; p < s->n_patches; p++)
+        for (int i = 0; i < 16; i++) {
+            const za_vec3 *c = &s->patches[p].cp[i];
+            slo[0] = za_min32(slo[0], c->x), shi[0] = za_max32(shi[0], c->x);
+            slo[1] = za_min32(slo[1], c->y), shi[1] = za_max32(shi[1], c->y);
+            slo[2] = za_min32(slo[2], c->z), shi[2] = za_max32(shi[2], c->z);
+        }
+    for (int k = 0; k < 3; k++) {
+        lo[k] = za_max32(lo[k], slo[k]);
+        hi[k] = za_min32(hi[k], shi[k]);
+        if (lo[k] > hi[k]) /* rounding: keep a valid box */
+            lo[k] = hi[k] = (za_q16)(((int64_t)slo[k] + shi[k]) / 2);
+    }
+    for (int i = 0; i < 8; i++) {
+        out[i].x = i & 1 ? hi[0] : lo[0];
+        out[i].y = i & 2 ? hi[1] : lo[1];
+        out[i].z = i & 4 ? hi[2] : lo[2];
     }
     return 8;
 }
@@ -82,7 +109,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         if (d > stats->max_depth)
             stats->max_depth = d;
     }
-    n_seen = seen_corners(&box, seen);
+    n_seen = seen_corners(s, &box, seen);
     total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
         centre[l] = light_centre(&s->lights[l]);
