@@ -39,12 +39,26 @@
  *     around the point land on the same surface in the same lit state (or
  *     past its silhouette on something farther): no shadow edge within the
  *     2 x 2 texels the percentage-closer test reads,
- * so the figures measure the bias, not the resolution of edges.
+ * so the figures measure the bias, not the resolution of edges.  The eye
+ * pass takes a piece for the surface already in a pixel when their depths
+ * differ by no more than the piece's own tolerance (its depth slope over 4
+ * pixels, capped at 1/4 of the range, + 1/4096 of the range); a hidden
+ * surface seen nearly edge-on has a large one and blends into the visible
+ * surface in front of it (the "Known limit" in src/eye_pass.h).  With the
+ * dome's corners running under the floor, that happens on the floor just
+ * outside the dome's base, 5 to 11 pixels from it, where the dome beneath
+ * is met at a grazing angle: such pixels resolve to vis 0.5 (half floor, lit,
+ * half dome, in the floor's shadow), which is not self-shadowing.  So the
+ * depth test above takes the larger of the two surfaces' tolerances.
  *
  * Measured from the resolved vis channel, on clean pixels of coverage 1:
  *   acne:    truly lit pixels facing the light, cos(theta) > 0.1 (theta <
  *            84.3 degrees, inside the tan cut-off of 86.4), with vis < 0.5
  *            (and, for the record, with vis < 0.9);
+ *   hidden-surface blend (printed): the same count on the pixels only the
+ *            hidden surface's tolerance excludes (clean by every other
+ *            test), out of the truly lit facing ones among them: the eye
+ *            pass's blend, plus any acne of the mode there;
  *   contact: of the floor pixels truly shadowed by the box, or by the card,
  *            within 0.75 (half their height) of the base, the fraction with
  *            vis < 0.5;
@@ -55,10 +69,14 @@
  * Asserted: tan has no acne, keeps >= 90% of both contact shadows and leaves
  * a gap of at most 1.5 light texels (what the exclusion around the card's
  * base, where the floor's truth changes, leaves out hides nothing else);
- * const shows acne or keeps less contact shadow.  All figures are printed.
+ * const shows acne or keeps less contact shadow, and still shows acne at
+ * theta > 70 degrees (the exclusions do not blind the measure); what the
+ * hidden surface's tolerance alone excludes is under 2% of the clean lit
+ * facing pixels.  All figures are printed.
  * ZA_BIAS_DUMP=DIR writes DIR/bias_truth.ppm (lit white, shadowed grey,
- * excluded purple, contact bands blue) and DIR/bias_{tan,const}_{rgb,vis}.ppm
- * (vis: acne red, contact shadow kept blue, lost yellow).
+ * excluded purple, excluded by the hidden surface's tolerance alone orange,
+ * contact bands blue) and DIR/bias_{tan,const}_{rgb,vis}.ppm (vis: acne red,
+ * hidden-surface blend magenta, contact shadow kept blue, lost yellow).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -101,6 +119,7 @@
 #define CONTACT_BAND 0.75 /* half the box's and the card's height */
 #define CONTACT_KEEP 0.90  /* asserted for tan */
 #define VIS_HALF 16384     /* vis < 0.5 is "shadowed" */
+#define BLEND_EXCL_MAX 0.02 /* of the clean lit facing pixels */
 
 static za_scene sc;
 
@@ -395,10 +414,21 @@ static void cam_setup(void)
     cam.focal = (H / 2.0) / tan(sc.fov_deg / 65536.0 / 2 * 3.14159265358979323846 / 180);
 }
 
+/* Depth slope on screen, |dw/dx| + |dw/dy| per pixel, of the tangent plane
+ * of surface s at p = eye + t d (t: depth along the view axis); capped at
+ * 1e300 when the ray grazes it. */
+static double depth_slope(int s, dvec p, dvec d, double t)
+{
+    dvec n = normal_at(s, p);
+    double nd = fabs(dot(n, d)), g = t * (fabs(dot(n, cam.right)) + fabs(dot(n, cam.up))) / cam.focal;
+    return g < 1e300 * nd ? g / nd : 1e300;
+}
+
 /* The surface seen at image position (px, py) (pixel units, centres at
  * +0.5), its point and lit state; depth (along the view axis) of the first
- * and of the next surface behind it (1e300 when none). */
-static int trace_eye(double px, double py, dvec *p, int *lit, int *blocker, double *z1, double *z2)
+ * and of the next surface behind it (1e300 when none), and that next
+ * surface's depth slope (depth_slope; 0 when none). */
+static int trace_eye(double px, double py, dvec *p, int *lit, int *blocker, double *z1, double *z2, double *g2)
 {
     dvec d = add(cam.fwd, add(scl(cam.right, (px - W / 2.0) / cam.focal), scl(cam.up, -(py - H / 2.0) / cam.focal)));
     int s, s2;
@@ -410,6 +440,7 @@ static int trace_eye(double px, double py, dvec *p, int *lit, int *blocker, doub
     *z1 = t; /* d has unit length along the view axis */
     t2 = hit_any(cam.eye, d, t * (1 + 1e-9) + 1e-9, 1e300, OBJ_NONE, &s2);
     *z2 = t2 < 0 ? 1e300 : t2;
+    *g2 = t2 < 0 ? 0 : depth_slope(s2, add(cam.eye, scl(d, t2)), d, t2);
     return s;
 }
 
@@ -484,6 +515,7 @@ enum { CLS_OUT = 0, CLS_LIT, CLS_SHADOW };
 enum { CONTACT_NONE = 0, CONTACT_BOX, CONTACT_CARD, N_CONTACT };
 static signed char t_surf[H][W];
 static unsigned char t_clean[H][W], t_state[H][W], t_facing[H][W], t_contact[H][W];
+static unsigned char t_blend[H][W]; /* clean but for the hidden surface's tolerance */
 static float t_cos[H][W], t_dist[H][W]; /* dist: floor pixels, to the blocker's base */
 
 /* Horizontal distance from floor point p to the base of object obj (the
@@ -510,11 +542,12 @@ static void compute_truth(void)
     for (int y = 0; y < H; y++)
         for (int x = 0; x < W; x++) {
             dvec p, q;
-            double z[5][5], z2[5][5], tol, gx, gy;
-            int lit, blocker, s = trace_eye(x + 0.5, y + 0.5, &p, &lit, &blocker, &z[2][2], &z2[2][2]);
-            int clean = s != SURF_NONE;
+            double z[5][5], z2[5][5], g2[5][5], tol, gx, gy;
+            int lit, blocker, s = trace_eye(x + 0.5, y + 0.5, &p, &lit, &blocker, &z[2][2], &z2[2][2], &g2[2][2]);
+            int clean = s != SURF_NONE, hidden = 0;
             t_surf[y][x] = (signed char)s;
             t_clean[y][x] = 0;
+            t_blend[y][x] = 0;
             t_contact[y][x] = 0;
             if (s == SURF_NONE)
                 continue;
@@ -522,30 +555,39 @@ static void compute_truth(void)
                 for (int i = -2; i <= 2 && clean; i++) {
                     int l2, b2;
                     if (trace_eye(x + 0.5 + 0.75 * i, y + 0.5 + 0.75 * j, &q, &l2, &b2, &z[j + 2][i + 2],
-                                  &z2[j + 2][i + 2]) != s ||
+                                  &z2[j + 2][i + 2], &g2[j + 2][i + 2]) != s ||
                         l2 != lit)
                         clean = 0;
                 }
             if (clean) {
-                /* The eye pass takes whatever lies within its same-surface
-                 * tolerance (the depth slope over 4 pixels + 1/4096 of the
-                 * range) for the same surface: a hidden surface that close
-                 * behind (at a shared edge) mixes into the pixel.  Such
-                 * pixels measure the eye pass, not the bias: twice that
-                 * tolerance must separate the seen surface from the next. */
+                /* The eye pass takes a piece within its same-surface
+                 * tolerance (its depth slope over 4 pixels, capped at 1/4 of
+                 * the range, + 1/4096 of the range) of a pixel's surface for
+                 * that surface: a hidden surface that close behind (at a
+                 * shared edge, or met at a grazing angle) mixes into the
+                 * pixel.  Such pixels measure the eye pass, not the bias:
+                 * twice the seen surface's tolerance, and twice the hidden
+                 * one's, must separate the two (hidden: only the latter
+                 * fails). */
                 gx = fabs(z[2][3] - z[2][1]) / 1.5;
                 gy = fabs(z[3][2] - z[1][2]) / 1.5;
                 tol = 2 * (4 * (gx + gy) + range / 4096);
                 for (int j = 0; j < 5; j++)
-                    for (int i = 0; i < 5; i++)
+                    for (int i = 0; i < 5; i++) {
+                        double g = 4 * g2[j][i] < range / 4 ? 4 * g2[j][i] : range / 4;
                         if (z2[j][i] - z[j][i] <= tol)
                             clean = 0;
+                        else if (z2[j][i] - z[j][i] <= 2 * (g + range / 4096))
+                            hidden = 1;
+                    }
             }
             t_cos[y][x] = (float)cos_nl(s, p);
             t_state[y][x] = lit ? CLS_LIT : CLS_SHADOW;
             t_facing[y][x] = t_cos[y][x] > COS_FACING;
             if (clean && t_cos[y][x] > 0)
                 clean = light_stable(s, p, lit);
+            t_blend[y][x] = (unsigned char)(clean && hidden);
+            clean = clean && !hidden;
             t_clean[y][x] = (unsigned char)clean;
             t_dist[y][x] = -1;
             if (s == 0 && !lit && (blocker == OBJ_BOX || blocker == OBJ_CARD)) {
@@ -591,6 +633,7 @@ typedef struct {
     double acne_min_theta;                  /* smallest theta with acne, degrees */
     double lost_max[N_CONTACT];             /* farthest lost contact pixel from the base */
     double lit_min_vis;                     /* lowest vis on a clean lit facing pixel */
+    int blend_n, blend;                     /* lit facing pixels t_blend excludes; of those, vis < 0.5 */
 } figures;
 
 static figures measure(void)
@@ -602,6 +645,10 @@ static figures measure(void)
     for (int y = 0; y < H; y++)
         for (int x = 0; x < W; x++) {
             int shadowed = r_vis[y][x] < VIS_HALF;
+            if (t_blend[y][x] && r_a[y][x] == ZA_Q1_15_ONE && t_state[y][x] == CLS_LIT && t_facing[y][x]) {
+                f.blend_n++;
+                f.blend += shadowed;
+            }
             if (!t_clean[y][x] || r_a[y][x] != ZA_Q1_15_ONE)
                 continue;
             if (t_state[y][x] == CLS_LIT && t_facing[y][x]) {
@@ -641,6 +688,9 @@ static void print_figures(const char *name, const figures *f)
            "%d with vis < 0.9; lowest vis %.3f); shadow kept %d of %d (%.1f%%)\n",
            name, f->acne, f->lit_n, f->acne_grazing, f->acne ? f->acne_min_theta : 0.0, f->darkened, f->lit_min_vis,
            f->shadow_kept, f->shadow_n, pct(f->shadow_kept, f->shadow_n));
+    printf("bias %-5s: hidden-surface blend (excluded above): vis < 0.5 on %d of the %d truly lit pixels facing "
+           "the light where a hidden surface lies within its own tolerance (%.1f%%)\n",
+           name, f->blend, f->blend_n, pct(f->blend, f->blend_n));
     for (int c = CONTACT_BOX; c < N_CONTACT; c++)
         printf("bias %-5s: contact shadow of the %-4s kept %d of %d (%.1f%%), lost up to %.3f from the base\n", name,
                what[c], f->contact_kept[c], f->contact_n[c], pct(f->contact_kept[c], f->contact_n[c]),
@@ -736,6 +786,9 @@ static void dump(const char *name)
                 int ok = t_clean[y][x] && r_a[y][x] == ZA_Q1_15_ONE, sh = r_vis[y][x] < VIS_HALF;
                 if (ok && t_state[y][x] == CLS_LIT && t_facing[y][x] && sh)
                     c[0] = 255, c[1] = 0, c[2] = 0;
+                else if (t_blend[y][x] && r_a[y][x] == ZA_Q1_15_ONE && t_state[y][x] == CLS_LIT &&
+                         t_facing[y][x] && sh)
+                    c[0] = 255, c[1] = 0, c[2] = 255;
                 else if (ok && t_contact[y][x])
                     c[0] = sh ? 0 : 255, c[1] = sh ? 0 : 255, c[2] = sh ? 255 : 0;
                 for (int k = 0; k < 3; k++)
@@ -752,7 +805,8 @@ static void dump_truth(void)
     FILE *f;
     if (!dir)
         return;
-    /* lit white, shadowed dark grey, excluded (not clean) purple, contact band blue */
+    /* lit white, shadowed dark grey, excluded (not clean) purple (orange when
+     * only the hidden surface's tolerance excludes it), contact band blue */
     snprintf(path, sizeof path, "%s/bias_truth.ppm", dir);
     if ((f = fopen(path, "wb")) == NULL)
         return;
@@ -761,7 +815,9 @@ static void dump_truth(void)
         for (int x = 0; x < W; x++) {
             int c[3] = {0, 0, 0};
             if (t_surf[y][x] != SURF_NONE) {
-                if (!t_clean[y][x])
+                if (t_blend[y][x])
+                    c[0] = 230, c[1] = 130, c[2] = 30;
+                else if (!t_clean[y][x])
                     c[0] = 120, c[1] = 40, c[2] = 120;
                 else if (t_contact[y][x])
                     c[0] = 40, c[1] = 80, c[2] = 255;
@@ -847,6 +903,8 @@ static void test_tan(void **state)
     print_figures("tan", &fig_tan);
     print_gaps("tan", &card_tan, &box_tan);
     assert_int_equal(fig_tan.acne, 0);
+    /* the hidden surfaces' exclusion leaves the measure nearly whole */
+    assert_true(fig_tan.blend_n < BLEND_EXCL_MAX * fig_tan.lit_n);
     for (int c = CONTACT_BOX; c < N_CONTACT; c++)
         assert_true(fig_tan.contact_kept[c] >= CONTACT_KEEP * fig_tan.contact_n[c]);
     /* what the band leaves out as edge resolution (1.5 light texels around
@@ -864,6 +922,8 @@ static void test_const(void **state)
     assert_true(fig_const.acne > 0 ||
                 fig_const.contact_kept[CONTACT_BOX] < CONTACT_KEEP * fig_const.contact_n[CONTACT_BOX] ||
                 fig_const.contact_kept[CONTACT_CARD] < CONTACT_KEEP * fig_const.contact_n[CONTACT_CARD]);
+    /* the exclusions leave the grazing acne of a constant bias in sight */
+    assert_true(fig_const.acne_grazing > 0);
 }
 
 int main(void)
