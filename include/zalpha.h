@@ -113,8 +113,22 @@ za_status za_scene_parse(const char *text, size_t len, za_scene *out, int *err_l
 
 typedef enum { ZA_BIAS_TAN, ZA_BIAS_CONST } za_bias_mode;
 
+/* How area lights (sphere, rect, segment of non-zero size) cast shadows;
+ * point lights always cast hard shadows.
+ *   SOFT       the two-z, two-alpha buffers, blockers' union over the light
+ *   FOSSUM     the report's method as written (n / m with the mean depth)
+ *   REFERENCE  the average hard shadow of reference_samples points spread
+ *              over the light (brute force; one buffer reused)
+ *   HARD       every light as a point at its centre */
+typedef enum { ZA_SHADOW_SOFT, ZA_SHADOW_FOSSUM, ZA_SHADOW_REFERENCE, ZA_SHADOW_HARD } za_shadow_mode;
+
+#define ZA_REFERENCE_DEFAULT 64
+#define ZA_REFERENCE_MAX 4096
+
 typedef struct {
-    za_bias_mode bias; /* default ZA_BIAS_TAN */
+    za_bias_mode bias;      /* default ZA_BIAS_TAN */
+    za_shadow_mode shadow;  /* default ZA_SHADOW_SOFT */
+    int reference_samples;  /* REFERENCE: 1..ZA_REFERENCE_MAX, default 64 */
 } za_options;
 
 void za_options_default(za_options *o);
@@ -153,11 +167,16 @@ typedef int (*za_scanline_sink)(void *ctx, const za_scanline *line);
 /* Stream the last render's image, top row first. */
 za_status za_resolve(za_scanline_sink sink, void *ctx);
 
-/* A light's depth buffer row (after za_render), for --light-maps: depth along
- * the light's axis in Q16.16 scene units, 0 where nothing was seen. */
+/* A light's buffers (after za_render), for --light-maps.  Each light keeps
+ * two layers per texel: the upper (closest surface) and the lower (the next
+ * surface); each with a depth along the light's axis (Q16.16 scene units, 0
+ * where empty) and an alpha (Q1.15): the upper layer's coverage, or, once
+ * soft shadows are computed, a layer's visibility of the light. */
+#define ZA_LIGHT_MAP_SIZE 512
 typedef struct {
     int width, height;
 } za_light_map_info;
-za_status za_light_map_row(int light, int y, za_q16 *out, za_light_map_info *info);
+za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 *alpha,
+                           za_light_map_info *info);
 
 #endif

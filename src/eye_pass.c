@@ -40,23 +40,6 @@ static uint32_t depth_code(const za_view *v, int64_t w)
     return (uint32_t)(((uint64_t)t << 32) / (uint64_t)range);
 }
 
-/* Depth change over SAME_SURFACE_PX pixels of the plane through corners
- * i, j, k: SAME_SURFACE_PX * (|dz/dx| + |dz/dy|), or -1 when the triangle
- * is degenerate on screen. */
-static int64_t plane_tol(const za_leaf *l, const uint32_t *code, int i, int j, int k)
-{
-    int64_t ax = l->sx[j] - l->sx[i], ay = l->sy[j] - l->sy[i], az = (int64_t)code[j] - code[i];
-    int64_t bx = l->sx[k] - l->sx[i], by = l->sy[k] - l->sy[i], bz = (int64_t)code[k] - code[i];
-    int64_t nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
-    if (nz == 0)
-        return -1;
-    nx = nx < 0 ? -nx : nx;
-    ny = ny < 0 ? -ny : ny;
-    nz = nz < 0 ? -nz : nz;
-    /* corners are Q.7: per pixel is ZA_SUBPX_ONE times per unit */
-    return (int64_t)za_min64(((nx + ny) / nz) * (SAME_SURFACE_PX * ZA_SUBPX_ONE), SAME_SURFACE_MAX);
-}
-
 /* A piece's depth (mean of its corners) and same-surface tolerance: how
  * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
@@ -65,15 +48,18 @@ static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint
 {
     int64_t sum = 0, t;
     uint32_t c[4];
+    int32_t c8[4]; /* the codes' top 24 bits, for the slope */
     for (int i = 0; i < 4; i++) {
         int32_t w = l->hp->c[2][za_corner_index[i]];
         c[i] = depth_code(v, w);
+        c8[i] = (int32_t)(c[i] >> 8);
         sum += w;
     }
     *code = depth_code(v, sum / 4);
-    t = plane_tol(l, c, 0, 1, 2);
-    t = za_max64(t, plane_tol(l, c, 0, 2, 3));
-    if (t < 0) { /* both degenerate: the depth extent */
+    t = za_leaf_slope(l, c8);
+    if (t >= 0) {
+        t = za_min64(t * 256 * SAME_SURFACE_PX, SAME_SURFACE_MAX);
+    } else { /* both triangles degenerate: the depth extent */
         uint32_t lo = c[0], hi = c[0];
         for (int i = 1; i < 4; i++) {
             lo = c[i] < lo ? c[i] : lo;
@@ -189,7 +175,7 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     if (!any)
         return; /* hidden: not worth shading */
     e->leaves++;
-    za_shade_piece(e->shade, l->hp, e->kd, rgb, vis);
+    za_shade_piece(e->shade, l->hp, e->patch, e->kd, rgb, vis);
     {
         int32_t col[3]; /* the piece's colour, Q3.13, saturated at 8 */
         for (int k = 0; k < 3; k++)

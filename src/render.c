@@ -3,25 +3,150 @@
 
 #include "eye_pass.h"
 #include "shadow_pass.h"
+#include "soft_shadow.h"
 
 static za_view frame_eye;
 static int frame_lights;
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
 
-void za_options_default(za_options *o) { o->bias = ZA_BIAS_TAN; }
-
-/* Until soft shadows land, every light shades and shadows as a point at its
- * centre (a segment's midpoint). */
-static za_vec3 light_centre(const za_light *l)
+void za_options_default(za_options *o)
 {
-    za_vec3 c = l->pos;
+    o->bias = ZA_BIAS_TAN;
+    o->shadow = ZA_SHADOW_SOFT;
+    o->reference_samples = ZA_REFERENCE_DEFAULT;
+}
+
+/* A light's frame: where its buffer is rendered from, how the buffer is
+ * oriented, and its half extents along the buffer's axes. */
+typedef struct {
+    za_vec3 centre;
+    int64_t axis_u[3], normal[3];
+    int has_axis, has_normal;
+    za_vec3 half_u, half_v; /* half edges (rect), half segment (segment, in half_u) */
+} light_frame;
+
+static light_frame frames[ZA_MAX_LIGHTS];
+
+static int64_t dot3(const int64_t a[3], const int64_t b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static light_frame frame_of(const za_light *l, const za_vec3 *seen_centre)
+{
+    light_frame f;
+    memset(&f, 0, sizeof f);
+    f.centre = l->pos;
     if (l->kind == ZA_LIGHT_SEGMENT) {
-        c.x = (za_q16)(((int64_t)l->pos.x + l->end.x) / 2);
-        c.y = (za_q16)(((int64_t)l->pos.y + l->end.y) / 2);
-        c.z = (za_q16)(((int64_t)l->pos.z + l->end.z) / 2);
+        f.centre.x = (za_q16)(((int64_t)l->pos.x + l->end.x) / 2);
+        f.centre.y = (za_q16)(((int64_t)l->pos.y + l->end.y) / 2);
+        f.centre.z = (za_q16)(((int64_t)l->pos.z + l->end.z) / 2);
+        f.half_u.x = (za_q16)(((int64_t)l->end.x - l->pos.x) / 2);
+        f.half_u.y = (za_q16)(((int64_t)l->end.y - l->pos.y) / 2);
+        f.half_u.z = (za_q16)(((int64_t)l->end.z - l->pos.z) / 2);
+        f.axis_u[0] = f.half_u.x, f.axis_u[1] = f.half_u.y, f.axis_u[2] = f.half_u.z;
+        f.has_axis = f.axis_u[0] || f.axis_u[1] || f.axis_u[2];
+    } else if (l->kind == ZA_LIGHT_RECT) {
+        const int64_t u[3] = {l->edge_u.x, l->edge_u.y, l->edge_u.z}, v[3] = {l->edge_v.x, l->edge_v.y, l->edge_v.z};
+        int64_t to[3] = {(int64_t)seen_centre->x - f.centre.x, (int64_t)seen_centre->y - f.centre.y,
+                         (int64_t)seen_centre->z - f.centre.z};
+        int64_t su[3], sv[3];
+        int sh = 0;
+        f.half_u.x = l->edge_u.x / 2, f.half_u.y = l->edge_u.y / 2, f.half_u.z = l->edge_u.z / 2;
+        f.half_v.x = l->edge_v.x / 2, f.half_v.y = l->edge_v.y / 2, f.half_v.z = l->edge_v.z / 2;
+        for (int k = 0; k < 3; k++)
+            f.axis_u[k] = u[k];
+        f.has_axis = u[0] || u[1] || u[2];
+        /* the panel looks along its normal, towards what the eye sees; the
+         * edges are shifted down first so the cross product fits */
+        {
+            int64_t m = 0;
+            for (int k = 0; k < 3; k++)
+                m = za_max64(m, za_max64(u[k] < 0 ? -u[k] : u[k], v[k] < 0 ? -v[k] : v[k]));
+            while ((m >> sh) >= ((int64_t)1 << 30))
+                sh++;
+        }
+        for (int k = 0; k < 3; k++) {
+            su[k] = za_asr64(u[k], (unsigned)sh);
+            sv[k] = za_asr64(v[k], (unsigned)sh);
+        }
+        f.normal[0] = su[1] * sv[2] - su[2] * sv[1];
+        f.normal[1] = su[2] * sv[0] - su[0] * sv[2];
+        f.normal[2] = su[0] * sv[1] - su[1] * sv[0];
+        f.has_normal = f.normal[0] || f.normal[1] || f.normal[2];
+        if (f.has_normal) {
+            int64_t n30[3];
+            za_q2_30 nn[3];
+            za_normalize3(f.normal, nn);
+            for (int k = 0; k < 3; k++)
+                n30[k] = nn[k];
+            if (dot3(n30, to) < 0)
+                for (int k = 0; k < 3; k++)
+                    f.normal[k] = -f.normal[k];
+        }
     }
-    return c;
+    return f;
+}
+
+/* Half extents of a light along its buffer's axes (Q16.16). */
+static void half_extents(const za_light *l, const light_frame *f, const za_view *v, int64_t *hx, int64_t *hy)
+{
+    if (l->kind == ZA_LIGHT_SPHERE) {
+        *hx = *hy = l->radius;
+        return;
+    }
+    {
+        const za_vec3 *a = &f->half_u, *b = &f->half_v;
+        int64_t ax = ((int64_t)a->x * v->axis[0][0] + (int64_t)a->y * v->axis[0][1] + (int64_t)a->z * v->axis[0][2]) >> 30;
+        int64_t ay = ((int64_t)a->x * v->axis[1][0] + (int64_t)a->y * v->axis[1][1] + (int64_t)a->z * v->axis[1][2]) >> 30;
+        int64_t bx = ((int64_t)b->x * v->axis[0][0] + (int64_t)b->y * v->axis[0][1] + (int64_t)b->z * v->axis[0][2]) >> 30;
+        int64_t by = ((int64_t)b->x * v->axis[1][0] + (int64_t)b->y * v->axis[1][1] + (int64_t)b->z * v->axis[1][2]) >> 30;
+        *hx = (ax < 0 ? -ax : ax) + (bx < 0 ? -bx : bx);
+        *hy = (ay < 0 ? -ay : ay) + (by < 0 ? -by : by);
+    }
+}
+
+/* The k-th of n sample points spread over a light (stratified). */
+static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_view *v, int k, int n)
+{
+    za_vec3 p = f->centre;
+    int64_t a, b; /* Q16.16 in [-1, 1] */
+    if (l->kind == ZA_LIGHT_SEGMENT) {
+        a = ((int64_t)(2 * k + 1 - n) << 16) / n;
+        p.x = (za_q16)(p.x + (f->half_u.x * a >> 16));
+        p.y = (za_q16)(p.y + (f->half_u.y * a >> 16));
+        p.z = (za_q16)(p.z + (f->half_u.z * a >> 16));
+        return p;
+    }
+    {
+        int m = 1;
+        while ((m + 1) * (m + 1) <= n)
+            m++;
+        if (l->kind == ZA_LIGHT_RECT) { /* an m x ceil(n/m) grid of cell centres */
+            int cols = (n + m - 1) / m, r = k / cols, c = k % cols;
+            a = ((int64_t)(2 * c + 1 - cols) << 16) / cols;
+            b = ((int64_t)(2 * r + 1 - m) << 16) / m;
+            p.x = (za_q16)(p.x + (f->half_u.x * a >> 16) + (f->half_v.x * b >> 16));
+            p.y = (za_q16)(p.y + (f->half_u.y * a >> 16) + (f->half_v.y * b >> 16));
+            p.z = (za_q16)(p.z + (f->half_u.z * a >> 16) + (f->half_v.z * b >> 16));
+            return p;
+        }
+        { /* sphere: the disc facing the scene, in rings of equal area */
+            int rings = m, per = (n + rings - 1) / rings, ring = k / per, j = k % per;
+            za_q2_30 sn, cs;
+            int64_t rad = (int64_t)za_isqrt64((uint64_t)(((2 * ring + 1) << 16) / (2 * rings)) << 16);
+            za_sincos_deg((za_q16)(((int64_t)360 << 16) * (2 * j + 1 + ring) / (2 * per)), &sn, &cs);
+            a = (int64_t)l->radius * rad >> 16; /* radius * sqrt((ring + 0.5) / rings) */
+            for (int q = 0; q < 3; q++) {
+                int64_t d = ((a * cs >> 30) * v->axis[0][q] + (a * sn >> 30) * v->axis[1][q]) >> 30;
+                if (q == 0)
+                    p.x = (za_q16)(p.x + d);
+                else if (q == 1)
+                    p.y = (za_q16)(p.y + d);
+                else
+                    p.z = (za_q16)(p.z + d);
+            }
+            return p;
+        }
+    }
 }
 
 static void paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za_stats *st,
@@ -84,6 +209,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     za_stats local;
     za_status st;
     za_vec3 centre[ZA_MAX_LIGHTS], seen[8];
+    int area[ZA_MAX_LIGHTS];
     za_hbox box;
     za_shade_ctx shade;
     za_eye_ctx ec;
@@ -112,12 +238,33 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     n_seen = seen_corners(s, &box, seen);
     total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
-        centre[l] = light_centre(&s->lights[l]);
-        st = za_shadow_build(l, s, &centre[l], seen, n_seen, stats, progress, pctx, &done, total);
+        light_frame *f = &frames[l];
+        int64_t hx, hy;
+        za_vec3 mid = s->lights[l].pos; /* a panel faces the middle of what the eye sees */
+        if (n_seen) {
+            mid.x = (za_q16)(((int64_t)seen[0].x + seen[7].x) / 2);
+            mid.y = (za_q16)(((int64_t)seen[0].y + seen[7].y) / 2);
+            mid.z = (za_q16)(((int64_t)seen[0].z + seen[7].z) / 2);
+        }
+        *f = frame_of(&s->lights[l], &mid);
+        centre[l] = f->centre;
+        st = za_shadow_build(l, s, &f->centre, seen, n_seen, f->has_axis ? f->axis_u : NULL,
+                             f->has_normal ? f->normal : NULL, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
+        half_extents(&s->lights[l], f, &za_shadow_light(l)->view, &hx, &hy);
+        area[l] = opt->shadow != ZA_SHADOW_HARD &&
+                  za_soft_setup(l, s->lights[l].kind, hx, hy,
+                                opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
+        if (area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
+            za_soft_prepare(l);
     }
-    za_shade_setup(&shade, s, &frame_eye, opt->bias, centre);
+    za_shade_setup(&shade, s, &frame_eye, opt->bias, opt->shadow == ZA_SHADOW_SOFT || opt->shadow == ZA_SHADOW_FOSSUM,
+                   centre);
+    if (opt->shadow == ZA_SHADOW_REFERENCE) /* area lights come in their own passes */
+        for (int l = 0; l < s->n_lights; l++)
+            if (area[l])
+                shade.weight[l] = 0;
     za_eye_clear(s->width, s->height);
     ec.eye = &frame_eye;
     ec.shade = &shade;
@@ -129,6 +276,24 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     ec.leaves = 0;
     paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
     stats->leaves_eye = ec.leaves;
+    if (opt->shadow == ZA_SHADOW_REFERENCE) {
+        /* the brute force: each area light as K points, one buffer reused */
+        int k_n = za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX);
+        for (int l = 0; l < s->n_lights; l++) {
+            if (!area[l])
+                continue;
+            for (int k = 0; k < k_n; k++) {
+                za_vec3 q = light_sample(&s->lights[l], &frames[l], &za_shadow_light(l)->view, k, k_n);
+                int d2 = 0, t2 = 0;
+                st = za_shadow_build(l, s, &q, seen, n_seen, NULL, NULL, stats, NULL, NULL, &d2, t2);
+                if (st != ZA_OK)
+                    return st;
+                /* the weights of the K passes sum to exactly 1 */
+                za_shade_only(&shade, l, &q, (int32_t)(((int64_t)(k + 1) << 15) / k_n - ((int64_t)k << 15) / k_n));
+                paint_pass(s, &ec, za_eye_paint_leaf, stats, NULL, NULL, &d2, t2);
+            }
+        }
+    }
     frame_lights = s->n_lights;
     frame_ready = 1;
     return ZA_OK;
@@ -141,14 +306,23 @@ za_status za_resolve(za_scanline_sink sink, void *ctx)
     return za_eye_resolve(&frame_eye, frame_lights, sink, ctx);
 }
 
-za_status za_light_map_row(int light, int y, za_q16 *out, za_light_map_info *info)
+za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 *alpha,
+                           za_light_map_info *info)
 {
-    const za_q16 *row;
-    if (!frame_ready || light < 0 || light >= frame_lights || y < 0 || y >= ZA_LIGHT_SIZE)
+    const za_light_buf *b;
+    const uint32_t *row;
+    if (!frame_ready || light < 0 || light >= frame_lights || layer < 0 || layer > 1 || y < 0 ||
+        y >= ZA_LIGHT_SIZE)
         return ZA_ERR_RANGE;
-    row = za_shadow_row(light, y);
-    for (int x = 0; x < ZA_LIGHT_SIZE; x++)
-        out[x] = row[x] == ZA_DEPTH_EMPTY ? 0 : row[x];
+    b = za_shadow_light(light);
+    row = (layer ? b->lower : b->upper) + y * ZA_LIGHT_SIZE;
+    for (int x = 0; x < ZA_LIGHT_SIZE; x++) {
+        int32_t c = za_layer_code(row[x]);
+        if (depth)
+            depth[x] = c ? za_shadow_depth(b, c) : 0;
+        if (alpha) /* 8 bits to Q1.15 */
+            alpha[x] = c ? (za_q1_15)(((row[x] & 0xFF) * ZA_Q1_15_ONE + 127) / 255) : 0;
+    }
     if (info) {
         info->width = ZA_LIGHT_SIZE;
         info->height = ZA_LIGHT_SIZE;

@@ -1,20 +1,36 @@
 /* shade.c - normals and diffuse shading of pieces. */
 #include "shade.h"
 #include "shadow_pass.h"
+#include "soft_shadow.h"
+
+static void set_light(za_shade_ctx *c, int l, const za_vec3 *pos, int32_t weight)
+{
+    const za_light *li = &c->scene->lights[l];
+    const za_q16 col[3] = {li->color.x, li->color.y, li->color.z};
+    c->light_pos[l] = *pos;
+    c->weight[l] = weight;
+    for (int k = 0; k < 3; k++) /* colour and intensity are >= 0: no overflow in 64 bits */
+        c->light_rgb[l][k] = (((int64_t)col[k] * li->intensity) >> 16) * weight >> 15;
+}
 
 void za_shade_setup(za_shade_ctx *c, const za_scene *s, const za_view *eye, za_bias_mode bias,
-                    const za_vec3 *light_pos)
+                    int soft, const za_vec3 *light_pos)
 {
     c->scene = s;
     c->eye = eye;
     c->bias = bias;
-    for (int l = 0; l < s->n_lights; l++) {
-        const za_light *li = &s->lights[l];
-        c->light_pos[l] = light_pos[l];
-        const za_q16 col[3] = {li->color.x, li->color.y, li->color.z};
-        for (int k = 0; k < 3; k++) /* colour and intensity are >= 0: no overflow in 64 bits */
-            c->light_rgb[l][k] = ((int64_t)col[k] * li->intensity) >> 16;
-    }
+    c->soft = soft;
+    c->ambient = 1;
+    for (int l = 0; l < s->n_lights; l++)
+        set_light(c, l, &light_pos[l], ZA_Q1_15_ONE);
+}
+
+void za_shade_only(za_shade_ctx *c, int l, const za_vec3 *pos, int32_t weight)
+{
+    c->ambient = 0;
+    for (int i = 0; i < c->scene->n_lights; i++)
+        c->weight[i] = 0;
+    set_light(c, l, pos, weight);
 }
 
 /* Eye-space vector (any units, 64-bit) to world orientation: R^T v, keeping
@@ -69,7 +85,7 @@ static za_q2_30 dot30(const za_q2_30 a[3], const za_q2_30 b[3])
     return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
 }
 
-void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 *kd,
+void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, const za_vec3 *kd,
                     za_q16 rgb[3], za_q1_15 vis[ZA_MAX_LIGHTS])
 {
     const za_view *v = c->eye;
@@ -105,18 +121,18 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 
                 nn[k] = -nn[k];
         int64_t sum[3];
         for (int k = 0; k < 3; k++)
-            sum[k] = ((int64_t)amb[k] * kdv[k]) >> 16;
+            sum[k] = c->ambient ? ((int64_t)amb[k] * kdv[k]) >> 16 : 0;
         for (int l = 0; l < s->n_lights; l++) {
             int64_t L[3] = {(int64_t)c->light_pos[l].x - p.x, (int64_t)c->light_pos[l].y - p.y,
                             (int64_t)c->light_pos[l].z - p.z};
             za_q2_30 ln[3], cs;
             vis[l] = 0;
-            if (!have_n || !za_normalize3(L, ln))
+            if (c->weight[l] == 0 || !have_n || !za_normalize3(L, ln))
                 continue;
             cs = dot30(nn, ln);
             if (cs <= 0)
                 continue; /* facing away: the surface itself hides the light */
-            vis[l] = za_shadow_test(l, &p, cs, c->bias);
+            vis[l] = c->soft ? za_soft_test(l, patch, &p, cs, c->bias) : za_shadow_test(l, &p, cs, c->bias);
             if (vis[l] == 0)
                 continue;
             for (int k = 0; k < 3; k++) {
@@ -126,6 +142,7 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, const za_vec3 
                 t = za_min64(t, (int64_t)1 << 31) * cs >> 30;
                 sum[k] += t * vis[l] >> 15;
             }
+            vis[l] = (za_q1_15)(((int32_t)vis[l] * c->weight[l] + (1 << 14)) >> 15);
         }
         for (int k = 0; k < 3; k++)
             rgb[k] = (za_q16)za_min64(sum[k], INT32_MAX);

@@ -1,17 +1,40 @@
-/* shadow_pass.c - light depth buffers and the biased shadow test. */
+/* shadow_pass.c - light buffers (two layers) and the biased hard test. */
 #include "shadow_pass.h"
 
 #define TEXELS (ZA_LIGHT_SIZE * ZA_LIGHT_SIZE)
+#define SAME_SURFACE_TEXELS 2 /* depth slope over this many texels is one surface */
 
-static za_view light_view[ZA_MAX_LIGHTS];
-static za_q16 light_depth[ZA_MAX_LIGHTS][TEXELS]; /* Q16.16 scene units along the light's axis */
+static za_light_buf light_buf[ZA_MAX_LIGHTS];
+static uint32_t light_upper[ZA_MAX_LIGHTS][TEXELS]; /* code << 8 | alpha */
+static uint32_t light_lower[ZA_MAX_LIGHTS][TEXELS];
 
 typedef struct {
-    za_q16 *buf;
-    const za_view *v;
+    za_light_buf *b;
+    uint32_t *upper, *lower;
     uint32_t leaves;
     int max_depth;
+    int patch;
 } build_ctx;
+
+int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16)
+{
+    int64_t a, c;
+    if (z_q16 <= 0)
+        return ZA_CODE_MAX;
+    a = ((int64_t)1 << 48) / z_q16;
+    if (a <= b->inv_far)
+        return 1;
+    if (a >= b->inv_near)
+        return ZA_CODE_MAX;
+    c = za_div_round64((a - b->inv_far) * ZA_CODE_MAX, b->inv_near - b->inv_far);
+    return c < 1 ? 1 : (int32_t)c;
+}
+
+za_q16 za_shadow_depth(const za_light_buf *b, int32_t code)
+{
+    int64_t a = b->inv_far + za_div_round64((int64_t)code * (b->inv_near - b->inv_far), ZA_CODE_MAX);
+    return (za_q16)za_div_round64((int64_t)1 << 48, a);
+}
 
 /* Twice the signed area of (a, b, p), Q.14. */
 static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
@@ -27,8 +50,27 @@ static int owns_edge(int32_t ax, int32_t ay, int32_t bx, int32_t by)
     return by > ay || (by == ay && bx > ax);
 }
 
-static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const za_q16 *z,
-                            int i0, int i1, int i2)
+/* One depth sample into the two layers: the nearest surface on top, the
+ * nearest different surface (beyond tol) below. */
+static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint32_t tag)
+{
+    int32_t u = za_layer_code(*up);
+    uint32_t t = (uint32_t)code << 8 | tag;
+    if (u == 0) {
+        *up = t;
+    } else if (code > u + tol) { /* a nearer surface: the upper moves down */
+        *lo = *up;
+        *up = t;
+    } else if (code >= u - tol) { /* the same surface: keep the nearest */
+        if (code > u)
+            *up = t;
+    } else if (code > za_layer_code(*lo)) {
+        *lo = t;
+    }
+}
+
+static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
+                            int32_t tol, uint32_t tag, int i0, int i1, int i2)
 {
     int64_t area = edge_fn(x[i0], y[i0], x[i1], y[i1], x[i2], y[i2]);
     int32_t xmin, xmax, ymin, ymax;
@@ -41,60 +83,83 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
         area = -area;
     }
     xmin = za_max32(za_asr32(za_min32(x[i0], za_min32(x[i1], x[i2])), ZA_SUBPX_BITS), 0);
-    xmax = za_min32(za_asr32(za_max32(x[i0], za_max32(x[i1], x[i2])), ZA_SUBPX_BITS), c->v->width - 1);
+    xmax = za_min32(za_asr32(za_max32(x[i0], za_max32(x[i1], x[i2])), ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
     ymin = za_max32(za_asr32(za_min32(y[i0], za_min32(y[i1], y[i2])), ZA_SUBPX_BITS), 0);
-    ymax = za_min32(za_asr32(za_max32(y[i0], za_max32(y[i1], y[i2])), ZA_SUBPX_BITS), c->v->height - 1);
+    ymax = za_min32(za_asr32(za_max32(y[i0], za_max32(y[i1], y[i2])), ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
     for (int32_t ty = ymin; ty <= ymax; ty++)
         for (int32_t tx = xmin; tx <= xmax; tx++) {
             int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
             int64_t e0 = edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
             int64_t e1 = edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
             int64_t e2 = edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
-            za_q16 d, *t;
+            int32_t d;
             if (e0 < 0 || e1 < 0 || e2 < 0)
                 continue;
             if ((e0 == 0 && !owns_edge(x[i1], y[i1], x[i2], y[i2])) ||
                 (e1 == 0 && !owns_edge(x[i2], y[i2], x[i0], y[i0])) ||
                 (e2 == 0 && !owns_edge(x[i0], y[i0], x[i1], y[i1])))
                 continue;
-            /* barycentric depth at the texel centre, rounded to nearest */
-            d = (za_q16)za_div_round64(e0 * z[i0] + e1 * z[i1] + e2 * z[i2], area);
-            t = &c->buf[ty * ZA_LIGHT_SIZE + tx];
-            if (d < *t)
-                *t = d;
+            /* 1/z is affine on screen: barycentric interpolation is exact */
+            d = (int32_t)za_div_round64(e0 * z[i0] + e1 * z[i1] + e2 * z[i2], area);
+            deposit(&c->upper[ty * ZA_LIGHT_SIZE + tx], &c->lower[ty * ZA_LIGHT_SIZE + tx],
+                    za_max32(d, 1), tol, tag);
         }
 }
 
 static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
+    int32_t z[4];
+    int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
+    uint32_t tag;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
-    za_q16 z[4];
-    for (int i = 0; i < 4; i++)
-        z[i] = za_view_h_to_q16(c->v, l->hp->c[2][za_corner_index[i]]);
-    raster_triangle(c, l->sx, l->sy, z, 0, 1, 2);
-    raster_triangle(c, l->sx, l->sy, z, 0, 2, 3);
+    for (int i = 0; i < 4; i++) {
+        z[i] = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, l->hp->c[2][za_corner_index[i]]));
+        lo = za_min64(lo, z[i]);
+        hi = za_max64(hi, z[i]);
+    }
+    slope = za_leaf_slope(l, z);
+    tol = slope >= 0 ? slope * SAME_SURFACE_TEXELS : 2 * (hi - lo);
+    tol = za_min64(tol + 16, ZA_CODE_MAX);
+    tag = (uint32_t)(c->patch & 0x7F) << 1 |
+          (uint32_t)(edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
+    raster_triangle(c, l->sx, l->sy, z, (int32_t)tol, tag, 0, 1, 2);
+    raster_triangle(c, l->sx, l->sy, z, (int32_t)tol, tag, 0, 2, 3);
     c->leaves++;
 }
 
 za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
+                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
+                          za_progress_fn progress, void *pctx, int *done, int total)
 {
     build_ctx c;
-    za_status st = za_view_light(&light_view[li], s, pos, ZA_LIGHT_SIZE, fit, n);
+    za_light_buf *b = &light_buf[li];
+    za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
+    int64_t near, far;
     if (st != ZA_OK)
         return st;
-    c.buf = light_depth[li];
-    c.v = &light_view[li];
+    /* depth codes span the scene's depth range from the light, a little
+     * wider so rounding never clamps a real depth */
+    near = za_max64(za_view_h_to_q16(&b->view, b->view.w_lo) - ZA_Q16_ONE / 256, ZA_Q16_ONE / 64);
+    far = za_view_h_to_q16(&b->view, b->view.w_hi);
+    far = za_max64(far + far / 64, near + ZA_Q16_ONE / 64);
+    b->inv_near = ((int64_t)1 << 48) / near;
+    b->inv_far = ((int64_t)1 << 48) / far;
+    b->upper = light_upper[li];
+    b->lower = light_lower[li];
+    c.b = b;
+    c.upper = light_upper[li];
+    c.lower = light_lower[li];
     c.leaves = 0;
     c.max_depth = 0;
     for (int i = 0; i < TEXELS; i++)
-        c.buf[i] = ZA_DEPTH_EMPTY;
+        c.upper[i] = c.lower[i] = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
-        za_view_patch(c.v, &s->patches[p], &hp);
-        za_subdiv_walk_adaptive(c.v, &hp, build_leaf, &c, &stats->dropped);
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        c.patch = p;
+        za_subdiv_walk_adaptive(&b->view, &hp, build_leaf, &c, &stats->dropped);
         if (progress)
             progress(pctx, ZA_PHASE_LIGHTS, ++*done, total);
     }
@@ -104,14 +169,12 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
     return ZA_OK;
 }
 
-const za_view *za_shadow_view(int li) { return &light_view[li]; }
-
-const za_q16 *za_shadow_row(int li, int y) { return &light_depth[li][y * ZA_LIGHT_SIZE]; }
+const za_light_buf *za_shadow_light(int li) { return &light_buf[li]; }
 
 /* tan(theta) from cos(theta) (Q2.30, > 0), Q16.16, capped. */
 static int64_t tan_q16(za_q2_30 c)
 {
-    uint64_t cc = (uint64_t)((int64_t)c * c);      /* Q4.60 */
+    uint64_t cc = (uint64_t)((int64_t)c * c); /* Q4.60 */
     uint64_t one = (uint64_t)1 << 60;
     uint64_t sn = cc >= one ? 0 : za_isqrt64(one - cc); /* Q2.30 */
     int64_t t;
@@ -121,34 +184,39 @@ static int64_t tan_q16(za_q2_30 c)
     return t < ZA_BIAS_TAN_MAX_Q16 ? t : ZA_BIAS_TAN_MAX_Q16;
 }
 
-/* Lit (1) or shadowed (0) against texel (tx, ty); outside the buffer is lit. */
-static int texel_lit(const za_q16 *buf, int64_t tx, int64_t ty, int64_t w_biased)
+int64_t za_shadow_bias(const za_light_buf *b, int64_t z_q16, za_q2_30 cos_nl, za_bias_mode mode)
+{
+    const za_view *v = &b->view;
+    if (mode == ZA_BIAS_TAN) /* texel footprint at this depth, Q16.16 scene units */
+        return ((z_q16 << 16) / v->focal_q16) * (ZA_BIAS_K0_Q16 + tan_q16(cos_nl)) >> 16;
+    {
+        int64_t mid = za_view_h_to_q16(v, ((int64_t)v->w_lo + v->w_hi) / 2);
+        return ((mid << 16) / v->focal_q16) * ZA_BIAS_CONST_TEXELS_Q16 >> 16;
+    }
+}
+
+/* Lit (1) or shadowed (0) against the upper layer at (tx, ty); outside the
+ * buffer is lit. */
+static int texel_lit(const uint32_t *up, int64_t tx, int64_t ty, int32_t code_biased)
 {
     if (tx < 0 || ty < 0 || tx >= ZA_LIGHT_SIZE || ty >= ZA_LIGHT_SIZE)
         return 1;
-    return w_biased <= buf[ty * ZA_LIGHT_SIZE + tx];
+    return code_biased >= za_layer_code(up[ty * ZA_LIGHT_SIZE + tx]);
 }
 
 za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode)
 {
-    const za_view *v = &light_view[li];
-    const za_q16 *buf = light_depth[li];
+    const za_light_buf *b = &light_buf[li];
+    const za_view *v = &b->view;
     za_q16 e[3];
-    int64_t px, py, tx, ty, fx, fy, texel_q16, bias, wb;
+    int64_t px, py, tx, ty, fx, fy;
+    int32_t cb;
     int l00, l10, l01, l11;
     za_view_eye_q16(v, p, e);
     if (e[2] <= 0)
         return ZA_Q1_15_ONE;
-    if (mode == ZA_BIAS_TAN) {
-        /* texel footprint at this depth, Q16.16 scene units */
-        texel_q16 = ((int64_t)e[2] << 16) / v->focal_q16;
-        bias = texel_q16 * (ZA_BIAS_K0_Q16 + tan_q16(cos_nl)) >> 16;
-    } else {
-        int64_t mid = za_view_h_to_q16(v, ((int64_t)v->w_lo + v->w_hi) / 2);
-        texel_q16 = (mid << 16) / v->focal_q16;
-        bias = texel_q16 * ZA_BIAS_CONST_TEXELS_Q16 >> 16;
-    }
-    wb = (int64_t)e[2] - bias;
+    /* lit when z - bias <= z_texel, i.e. code(z - bias) >= code_texel */
+    cb = za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, mode));
     /* bilinear filtering of the four nearest tests (percentage-closer), so a
      * hard shadow's edge is smooth at the texel scale, not a staircase;
      * offsets from texel centres (at +0.5) */
@@ -158,10 +226,10 @@ za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode 
     ty = za_asr64(py, 16);
     fx = (px - tx * ZA_Q16_ONE) >> 1; /* Q0.15 */
     fy = (py - ty * ZA_Q16_ONE) >> 1;
-    l00 = texel_lit(buf, tx, ty, wb);
-    l10 = texel_lit(buf, tx + 1, ty, wb);
-    l01 = texel_lit(buf, tx, ty + 1, wb);
-    l11 = texel_lit(buf, tx + 1, ty + 1, wb);
+    l00 = texel_lit(b->upper, tx, ty, cb);
+    l10 = texel_lit(b->upper, tx + 1, ty, cb);
+    l01 = texel_lit(b->upper, tx, ty + 1, cb);
+    l11 = texel_lit(b->upper, tx + 1, ty + 1, cb);
     {
         int64_t top = l00 * (32768 - fx) + l10 * fx, bot = l01 * (32768 - fx) + l11 * fx;
         return (za_q1_15)((top * (32768 - fy) + bot * fy + 16384) >> 15);

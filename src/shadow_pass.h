@@ -1,22 +1,31 @@
-/* shadow_pass.h - light depth buffers (Williams 1978) and the shadow test
- * with Fossum's angle-dependent bias (TR-86-23, section 1.2).
+/* shadow_pass.h - light buffers (Williams 1978, Fossum TR-86-23 section 2.2)
+ * and the hard shadow test with Fossum's angle-dependent bias (section 1.2).
  *
- * Each light renders the scene from its position into a static 512x512
- * buffer of depths along the light's axis (Q16.16 scene units), its frustum
- * fitted to the box of what the eye sees (section 3.3 fits the scene's
- * bounds; every point whose shadow is looked up is in that box, and every
- * blocker of such a point lies on a segment from the light into it, so
- * inside the same frustum: nothing is lost, and texels are spent only where
- * they are looked up).  Leaves (within 2x2 texels) are
- * point-sampled at texel centres as two triangles with a top-left fill rule,
- * so neighbouring pieces leave no holes, and depth is interpolated at each
- * texel centre.
+ * Each light renders the scene from its centre into two static 512x512
+ * layers: the upper (the closest surface at each texel) and the lower (the
+ * next surface: a different one, not another piece of the same).  A layer
+ * texel is 32 bits: a 24-bit depth code and an 8-bit alpha.  The depth code
+ * is 1/z, affine over [1/far, 1/near] of the light's depth range (0 = empty,
+ * larger = nearer): 1/z interpolates exactly across a plane on screen, and
+ * the soft-shadow geometry needs 1/z_blocker - 1/z_receiver.  The alpha holds
+ * a 7-bit tag of the patch seen and 1 bit of its orientation (so the soft
+ * pass knows which neighbouring texels belong to one surface); the fossum
+ * method overwrites it with the layer's visibility.
  *
- * The test: a point at light depth w, looked up in texel t, is lit when
- * w - bias <= depth[t]; the four texels around the point are tested and
- * their results interpolated bilinearly (percentage-closer filtering), so a
- * hard shadow's edge is one texel wide instead of a staircase.  The bias is measured in texels of the light's
- * buffer at the point's depth (s = w / focal):
+ * The frustum is fitted to the box of what the eye sees (section 3.3 fits
+ * the scene's bounds; every point whose shadow is looked up is in that box,
+ * and every blocker of such a point lies on a segment from the light into
+ * it, so inside the same frustum: nothing is lost, and texels go where they
+ * are looked up).  A rectangle light looks along its normal with its edges
+ * as axes, a segment light has its segment along the buffer's x axis, so
+ * that each light is axis-aligned in its own buffer.  Patches are split
+ * adaptively to pieces within 2x2 texels, point-sampled at texel centres as
+ * two triangles with a top-left rule.
+ *
+ * The hard test: a point at light depth w, looked up around texel t, is lit
+ * when w - bias <= depth[t]; the four texels around the point are tested and
+ * their results interpolated bilinearly (percentage-closer filtering).  The
+ * bias is measured in texels at the point's depth (s = w / focal):
  *   tan:   bias = s * (ZA_BIAS_K0 + min(tan(theta), ZA_BIAS_TAN_MAX))
  *          theta = angle between the normal and the direction to the light;
  *          one texel's footprint tilted by theta spans s * tan(theta) in depth.
@@ -28,24 +37,39 @@
 
 #include "subdivide.h"
 
-#define ZA_LIGHT_SIZE 512
-#define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)      /* 0.5 texel */
-#define ZA_BIAS_TAN_MAX_Q16 (16 * ZA_Q16_ONE) /* tan cut-off: theta ~ 86.4 degrees */
+#define ZA_LIGHT_SIZE ZA_LIGHT_MAP_SIZE
+#define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
+#define ZA_BIAS_TAN_MAX_Q16 (16 * ZA_Q16_ONE)         /* tan cut-off: theta ~ 86.4 degrees */
 #define ZA_BIAS_CONST_TEXELS_Q16 (3 * ZA_Q16_ONE / 2) /* 1.5 texels */
-#define ZA_DEPTH_EMPTY INT32_MAX
+#define ZA_CODE_MAX ((1 << 24) - 1)
 
-/* Render light `li`'s depth buffer from `pos`, its frustum fitted to the n
- * points `fit` (see za_view_light). */
+/* One light's buffers and the constants to read them. */
+typedef struct {
+    za_view view;
+    int64_t inv_far, inv_near; /* 2^48 / depth (Q16.16): 1/z in units of 2^-32 */
+    const uint32_t *upper, *lower;
+} za_light_buf;
+
+/* Render light li's buffers from `pos`, its frustum fitted to the n points
+ * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
+ * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
+ * (a rectangle's normal, towards the scene). */
 za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
+                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
+                          za_progress_fn progress, void *pctx, int *done, int total);
 
-const za_view *za_shadow_view(int li);
+const za_light_buf *za_shadow_light(int li);
 
-/* Visibility (0..1 in Q1.15) of world point p whose unit normal gives
- * cos_nl = N.L (Q2.30, > 0) towards light li. */
+/* Depth code of a depth along the light's axis (Q16.16), and back. */
+int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16);
+za_q16 za_shadow_depth(const za_light_buf *b, int32_t code);
+static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 8); }
+
+/* The bias (Q16.16 scene units) at light depth z for cos(theta) = cos_nl. */
+int64_t za_shadow_bias(const za_light_buf *b, int64_t z_q16, za_q2_30 cos_nl, za_bias_mode mode);
+
+/* Hard visibility (0..1 in Q1.15, filtered) of world point p whose unit
+ * normal gives cos_nl = N.L (Q2.30, > 0) towards light li. */
 za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode);
-
-/* Row y of light li's depth buffer (ZA_DEPTH_EMPTY where nothing was seen). */
-const za_q16 *za_shadow_row(int li, int y);
 
 #endif

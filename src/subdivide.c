@@ -213,3 +213,22 @@ void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, za_leaf_fn fn
 {
     adaptive_rec(v, p, 0, fn, ctx, dropped);
 }
+
+static int64_t plane_slope(const za_leaf *l, const int32_t *z, int i, int j, int k)
+{
+    int64_t ax = l->sx[j] - l->sx[i], ay = l->sy[j] - l->sy[i], az = (int64_t)z[j] - z[i];
+    int64_t bx = l->sx[k] - l->sx[i], by = l->sy[k] - l->sy[i], bz = (int64_t)z[k] - z[i];
+    int64_t nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    if (nz == 0)
+        return -1;
+    nx = nx < 0 ? -nx : nx;
+    ny = ny < 0 ? -ny : ny;
+    nz = nz < 0 ? -nz : nz;
+    /* corners are Q.7: per pixel is ZA_SUBPX_ONE times per unit */
+    return (nx + ny) * ZA_SUBPX_ONE / nz;
+}
+
+int64_t za_leaf_slope(const za_leaf *l, const int32_t z[4])
+{
+    return za_max64(plane_slope(l, z, 0, 1, 2), plane_slope(l, z, 0, 2, 3));
+}

@@ -46,6 +46,11 @@ typedef struct {
 
 typedef void (*za_leaf_fn)(void *ctx, const za_leaf *leaf);
 
+/* Depth slope of a leaf on screen: the larger over its two triangles
+ * (P00 P03 P33, P00 P33 P30) of |dz/dx| + |dz/dy| per pixel, for the corner
+ * values z[4] in the quad's order; -1 when both triangles are degenerate. */
+int64_t za_leaf_slope(const za_leaf *l, const int32_t z[4]);
+
 /* Box of homogeneous coordinates (x, y, w), inclusive. */
 typedef struct {
     int32_t lo[3], hi[3];

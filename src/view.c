@@ -153,7 +153,7 @@ static const za_vec3 *fit_point(const za_scene *s, const za_vec3 *fit, int n, in
 }
 
 za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size,
-                        const za_vec3 *fit, int n)
+                        const za_vec3 *fit, int n, const int64_t *axis_u, const int64_t *normal)
 {
     int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
     int64_t fwd[3], up[3] = {0, 65536, 0};
@@ -174,7 +174,38 @@ za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int s
     fwd[2] = (lo[2] + hi[2]) / 2 - pos->z;
     if (fwd[0] == 0 && fwd[1] == 0 && fwd[2] == 0)
         fwd[1] = -65536; /* light at the centre: look down */
-    {
+    if (normal)
+        for (int k = 0; k < 3; k++)
+            fwd[k] = normal[k];
+    if (axis_u) {
+        /* up = axis_u x forward makes right = forward x up lie along axis_u;
+         * shift both down first so the products fit */
+        int64_t a[3], f[3], m = 0;
+        int sh = 0;
+        for (int k = 0; k < 3; k++) {
+            int64_t x = axis_u[k] < 0 ? -axis_u[k] : axis_u[k], y = fwd[k] < 0 ? -fwd[k] : fwd[k];
+            m = x > m ? x : m;
+            m = y > m ? y : m;
+        }
+        while ((m >> sh) >= ((int64_t)1 << 30))
+            sh++;
+        for (int k = 0; k < 3; k++) {
+            a[k] = za_asr64(axis_u[k], (unsigned)sh);
+            f[k] = za_asr64(fwd[k], (unsigned)sh);
+        }
+        up[0] = a[1] * f[2] - a[2] * f[1];
+        up[1] = a[2] * f[0] - a[0] * f[2];
+        up[2] = a[0] * f[1] - a[1] * f[0];
+        if (up[0] == 0 && up[1] == 0 && up[2] == 0)
+            up[1] = 65536; /* axis_u along the view: any up will do */
+        /* set_axes multiplies the hint by Q2.30: keep it below 2^31 */
+        for (m = 0, sh = 0; sh < 3; sh++)
+            m = za_max64(m, up[sh] < 0 ? -up[sh] : up[sh]);
+        for (sh = 0; (m >> sh) >= ((int64_t)1 << 31); sh++)
+            ;
+        for (int k = 0; k < 3; k++)
+            up[k] = za_asr64(up[k], (unsigned)sh);
+    } else {
         /* up hint: world y, unless the axis is nearly vertical */
         int64_t ax = fwd[0] < 0 ? -fwd[0] : fwd[0], ay = fwd[1] < 0 ? -fwd[1] : fwd[1];
         int64_t az = fwd[2] < 0 ? -fwd[2] : fwd[2];

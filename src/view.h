@@ -39,8 +39,10 @@ za_status za_view_camera(za_view *v, const za_scene *s);
  * (half-angle tangent capped at ZA_LIGHT_TAN_MAX); n == 0 fits the scene's
  * control points.  Its depth range and hbits always cover the whole scene. */
 #define ZA_LIGHT_TAN_MAX 4
+/* When `normal` is not NULL the view looks along it instead (any scale);
+ * when `axis_u` is not NULL the view's x axis is aligned with it. */
 za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size,
-                        const za_vec3 *fit, int n);
+                        const za_vec3 *fit, int n, const int64_t *axis_u, const int64_t *normal);
 
 /* Control points of a patch in the view's homogeneous coordinates, in the
  * Bezier basis (a B-spline patch is converted exactly in 64-bit and rounded

@@ -464,7 +464,7 @@ static double lfocal;
 
 static void light_setup(void)
 {
-    const za_view *v = za_shadow_view(0);
+    const za_view *v = (&za_shadow_light(0)->view);
     for (int i = 0; i < 3; i++)
         lax[i] = dv(v->axis[i][0] / 1073741824.0, v->axis[i][1] / 1073741824.0, v->axis[i][2] / 1073741824.0);
     lfocal = (double)v->focal_q16 / 65536.0;

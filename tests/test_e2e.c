@@ -6,9 +6,13 @@
  * (exr_reader.c) and checked: size, channel set and types, finite values,
  * coverage and premultiplied colour bounds, depth where covered, and enough
  * content to show that something was rendered.  The PNG preview is read back
- * with libpng, --light-maps must give one depth file per light, and a second
+ * with libpng, --light-maps must give one file per light (upper.Z lower.Z
+ * float depths >= 0, upper.A lower.A half alphas in [0,1]), and a second
  * render must give a byte-identical EXR.  Bad scenes, missing files and
  * usage errors must fail with the documented status and leave no file.
+ * Every shadow mode renders each shipped scene that has an area light, and
+ * a scene of the test's own (a sphere light, a floor, a floating patch);
+ * bad --shadow values exit 2.
  *
  * The writers are also checked directly on synthetic images without
  * symmetry, so that swapped channels, flips and conversion errors show.
@@ -184,6 +188,24 @@ static void remove_all(void)
             continue;
         tmp_path(p, e->d_name);
         unlink(p);
+    }
+    closedir(d);
+}
+
+/* Everything in tmpdir but the file keep (a full path, or one elsewhere). */
+static void remove_all_but(const char *keep)
+{
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    char p[PATH_LEN];
+    if (!d)
+        return;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        tmp_path(p, e->d_name);
+        if (strcmp(p, keep) != 0)
+            unlink(p);
     }
     closedir(d);
 }
@@ -382,19 +404,33 @@ static void check_png(const char *path, int width, int height)
     assert_int_equal(type, PNG_COLOR_TYPE_RGB);
 }
 
-/* A light's depth map: one Z FLOAT channel, finite, >= 0, not empty. */
+/* A light map: upper.Z and lower.Z FLOAT (depths, finite, >= 0), upper.A and
+ * lower.A HALF (alphas in [0,1]), at most ZA_LIGHT_MAP_SIZE square, and the
+ * upper layer sees something. */
 static void check_light_map(const char *path)
 {
-    const exrr_channel *z;
+    static const char *const zs[] = {"upper.Z", "lower.Z"}, *const as[] = {"upper.A", "lower.A"};
+    const exrr_channel *z[2], *a[2];
     size_t i, n, seen = 0;
+    int k;
     load_exr(path, &img);
-    assert_int_equal(img.n_channels, 1);
-    z = need(&img, "Z", EXRR_FLOAT);
+    assert_int_equal(img.n_channels, 4);
+    assert_true(img.width >= 1 && img.width <= ZA_LIGHT_MAP_SIZE);
+    assert_true(img.height >= 1 && img.height <= ZA_LIGHT_MAP_SIZE);
+    for (k = 0; k < 2; k++) {
+        z[k] = need(&img, zs[k], EXRR_FLOAT);
+        a[k] = need(&img, as[k], EXRR_HALF);
+    }
     n = (size_t)img.width * (size_t)img.height;
     for (i = 0; i < n; i++) {
-        if (!isfinite(z->data[i]) || z->data[i] < 0)
-            fail_msg("%s: texel %zu: Z = %g", path, i, z->data[i]);
-        seen += z->data[i] > 0;
+        for (k = 0; k < 2; k++) {
+            float d = z[k]->data[i], al = a[k]->data[i];
+            if (!isfinite(d) || d < 0)
+                fail_msg("%s: texel %zu: %s = %g", path, i, zs[k], d);
+            if (!isfinite(al) || al < 0 || al > 1)
+                fail_msg("%s: texel %zu: %s = %g", path, i, as[k], al);
+        }
+        seen += z[0]->data[i] > 0;
     }
     if (seen == 0)
         fail_msg("%s: the light sees nothing", path);
@@ -599,6 +635,168 @@ static void test_usage(void **state)
     }
     {
         const char *argv[] = {NULL, "render", scn, "-o", out, "--bias", "const", "--quiet",
+                              NULL};
+        assert_int_equal(run(argv, NULL), 0);
+    }
+    assert_true(exists(out));
+    remove_all();
+}
+
+/* ------------------------------------------------------ shadow modes */
+
+/* A sphere light over a floor, a patch floating between them: a soft
+ * shadow whatever the shipped scenes hold. */
+#define AREA_SCENE                                                                         \
+    "size 64 48\n"                                                                         \
+    "camera eye 0 4 6 look 0 0.4 0 up 0 1 0 fov 45\n"                                      \
+    "ambient 0.05 0.05 0.05\n"                                                             \
+    "light lamp sphere 0.5 5 0.3 radius 0.8\n"                                             \
+    "patch bezier kd 0.7 0.7 0.7\n"                                                        \
+    " -4 0 4  -1.3333 0 4  1.3333 0 4  4 0 4\n"                                            \
+    " -4 0 1.3333  -1.3333 0 1.3333  1.3333 0 1.3333  4 0 1.3333\n"                        \
+    " -4 0 -1.3333  -1.3333 0 -1.3333  1.3333 0 -1.3333  4 0 -1.3333\n"                    \
+    " -4 0 -4  -1.3333 0 -4  1.3333 0 -4  4 0 -4\n"                                        \
+    "patch bezier kd 0.8 0.4 0.2\n"                                                        \
+    " -1 1.2 1  -0.3333 1.3 1  0.3333 1.1 1  1 1.2 1\n"                                    \
+    " -1 1.1 0.3333  -0.3333 1.4 0.3333  0.3333 1.2 0.3333  1 1.1 0.3333\n"                \
+    " -1 1.2 -0.3333  -0.3333 1.0 -0.3333  0.3333 1.3 -0.3333  1 1.2 -0.3333\n"            \
+    " -1 1.2 -1  -0.3333 1.3 -1  0.3333 1.1 -1  1 1.2 -1\n"
+
+static int has_area_light(const za_scene *s)
+{
+    int i;
+    for (i = 0; i < s->n_lights; i++)
+        if (s->lights[i].kind != ZA_LIGHT_POINT)
+            return 1;
+    return 0;
+}
+
+/* Render scn with `--shadow mode`, check the image (and, when lm, its light
+ * maps) and that --stats names the mode; *vis (when given) receives the
+ * first light's visibility channel, owned. */
+static void render_mode(const char *scn, const char *mode, int lm, float **vis)
+{
+    char out[PATH_LEN], err[PATH_LEN], want[64], name[600];
+    const char *argv[] = {NULL, "render", scn, "-o", out, "--shadow", mode,
+                          "--quiet", "--stats", lm ? "--light-maps" : NULL, NULL};
+    const char *base = strrchr(scn, '/') ? strrchr(scn, '/') + 1 : scn;
+    char *msg;
+    int rc, l;
+
+    snprintf(name, sizeof name, "mode.%.*s.exr", (int)strcspn(base, "."), base);
+    tmp_path(out, name);
+    tmp_path(err, "mode.err");
+    assert_int_equal(scene_file_load(scn, &scene), 0);
+    rc = run(argv, err);
+    msg = slurp(err, NULL);
+    if (rc != 0) {
+        own(msg);
+        fail_msg("zalpha render %s --shadow %s: exit %d: %s", scn, mode, rc, msg ? msg : "");
+    }
+    snprintf(want, sizeof want, " shadow=%s\n", mode);
+    if (!msg || !strstr(msg, want)) {
+        own(msg);
+        fail_msg("--shadow %s: the stats line lacks \"%s\": %s", mode, want, msg ? msg : "");
+    }
+    free(msg);
+    assert_int_equal(count_files(NULL, 1), 0);
+    print_message("  --shadow %s:\n", mode);
+    load_exr(out, &img);
+    check_image(out, &img, &scene);
+    if (vis) {
+        const exrr_channel *v;
+        size_t bytes = (size_t)img.width * (size_t)img.height * sizeof(float);
+        snprintf(name, sizeof name, "vis.%s", scene.lights[0].name);
+        v = need(&img, name, EXRR_HALF);
+        *vis = (float *)(void *)own(malloc(bytes));
+        assert_non_null(*vis);
+        memcpy(*vis, v->data, bytes);
+    }
+    exrr_free(&img);
+    for (l = 0; lm && l < scene.n_lights; l++) {
+        char lmp[PATH_LEN];
+        snprintf(name, sizeof name, "mode.%.*s.light.%s.exr", (int)strcspn(base, "."), base,
+                 scene.lights[l].name);
+        tmp_path(lmp, name);
+        if (!exists(lmp))
+            fail_msg("%s missing", lmp);
+        check_light_map(lmp);
+    }
+    remove_all_but(scn);
+}
+
+/* Every shipped scene with an area light, and a scene of our own, render
+ * with each shadow mode other than the default; the modes reach the core
+ * (a sphere light's penumbra: the reference differs from hard shadows). */
+static void test_shadow_modes(void **state)
+{
+    static const char *const modes[] = {"fossum", "hard", "reference=4"};
+    char pat[PATH_LEN], scn[PATH_LEN];
+    float *vis_hard = NULL, *vis_ref = NULL;
+    size_t i, k, n, differ = 0;
+    glob_t g;
+    int shipped = 0;
+    (void)state;
+
+    snprintf(pat, sizeof pat, "%s/*.scn", scenes_dir());
+    if (glob(pat, 0, NULL, &g) != 0)
+        g.gl_pathc = 0;
+    for (i = 0; i < g.gl_pathc; i++) {
+        if (scene_file_load(g.gl_pathv[i], &scene) != 0 || !has_area_light(&scene))
+            continue;
+        shipped++;
+        print_message("  %s (area light)\n", g.gl_pathv[i]);
+        for (k = 0; k < sizeof modes / sizeof modes[0]; k++)
+            render_mode(g.gl_pathv[i], modes[k], 0, NULL);
+    }
+    if (g.gl_pathc)
+        globfree(&g);
+    if (shipped == 0)
+        print_message("  no shipped scene has an area light\n");
+
+    tmp_path(scn, "area.scn");
+    write_text(scn, AREA_SCENE);
+    assert_int_equal(scene_file_load(scn, &scene), 0);
+    assert_true(has_area_light(&scene));
+    render_mode(scn, "soft", 1, NULL);
+    render_mode(scn, "fossum", 1, NULL);
+    render_mode(scn, "hard", 1, &vis_hard);
+    render_mode(scn, "reference=4", 1, &vis_ref);
+    n = (size_t)scene.width * (size_t)scene.height;
+    for (i = 0; i < n; i++)
+        differ += vis_hard[i] != vis_ref[i];
+    print_message("  hard vs reference=4: vis differs in %zu of %zu pixels\n", differ, n);
+    if (differ == 0)
+        fail_msg("--shadow hard and --shadow reference=4 give the same visibility");
+    remove_all();
+}
+
+static void test_shadow_usage(void **state)
+{
+    static const char *const bad[] = {"bogus", "reference=0", "reference=", "reference=4x",
+                                      "reference=-4", "reference=4097", "Soft", ""};
+    char scn[PATH_LEN], out[PATH_LEN], arg[64];
+    size_t i;
+    (void)state;
+    tmp_path(scn, "good.scn");
+    tmp_path(out, "u.exr");
+    write_text(scn, GOOD_SCENE);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--shadow", bad[i], NULL};
+        const char *argv_eq[] = {NULL, "render", scn, "-o", out, arg, NULL};
+        if (run(argv, NULL) != 2)
+            fail_msg("--shadow \"%s\" did not exit 2", bad[i]);
+        snprintf(arg, sizeof arg, "--shadow=%s", bad[i]);
+        if (run(argv_eq, NULL) != 2)
+            fail_msg("%s did not exit 2", arg);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--shadow", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    assert_false(exists(out));
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--shadow=reference", "--quiet",
                               NULL};
         assert_int_equal(run(argv, NULL), 0);
     }
@@ -937,6 +1135,8 @@ int main(void)
         cmocka_unit_test_teardown(test_missing_scene, clean),
         cmocka_unit_test_teardown(test_unwritable_output, clean),
         cmocka_unit_test_teardown(test_usage, clean),
+        cmocka_unit_test_teardown(test_shadow_usage, clean),
+        cmocka_unit_test_teardown(test_shadow_modes, clean),
         cmocka_unit_test_teardown(test_scenes_exist, clean),
     };
     size_t nf = sizeof fixed / sizeof fixed[0], i, n;

@@ -21,10 +21,6 @@
 #define EXRW_MAX_CH (5 + ZA_MAX_LIGHTS)
 #define EXRW_NAME_MAX (4 + ZA_NAME_MAX) /* "vis." + light name + NUL */
 #define EXRW_COMPRESSION EXR_COMPRESSION_ZIP
-/* Light maps: row buffer.  zalpha.h states no bound for a light map's size,
- * so the row buffer is generous and the reported width is checked. */
-#define EXRW_LIGHT_ROW_MAX 8192
-
 /* Channel order of an image file as the sink fills it. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_VIS0 };
 
@@ -468,46 +464,59 @@ void exrw_discard(exrw *w)
 
 /* ------------------------------------------------------------ light maps */
 
+/* Channel order of a light map as written here (the file sorts them). */
+enum { LM_UPPER_Z, LM_LOWER_Z, LM_UPPER_A, LM_LOWER_A, LM_NCH };
+
 exrw *exrw_light_map(const char *path, int light)
 {
-    static const char *const names[] = {"Z"};
-    static const exr_pixel_type_t types[] = {EXR_PIXEL_FLOAT};
-    static za_q16 row[EXRW_LIGHT_ROW_MAX];
+    static const char *const names[LM_NCH] = {"upper.Z", "lower.Z", "upper.A", "lower.A"};
+    static const exr_pixel_type_t types[LM_NCH] = {EXR_PIXEL_FLOAT, EXR_PIXEL_FLOAT,
+                                                   EXR_PIXEL_HALF, EXR_PIXEL_HALF};
+    static za_q16 depth[ZA_LIGHT_MAP_SIZE];
+    static za_q1_15 alpha[ZA_LIGHT_MAP_SIZE];
     za_light_map_info info;
-    za_status s;
+    za_status s = ZA_OK;
     exrw *w;
-    float *z;
-    int x, y;
+    int x, y, layer;
 
-    s = za_light_map_row(light, 0, row, &info);
+    /* The row buffers hold ZA_LIGHT_MAP_SIZE entries, zalpha.h's bound; the
+     * size the core reports is checked against it all the same. */
+    s = za_light_map_row(light, 0, 0, depth, alpha, &info);
     if (s != ZA_OK) {
         fprintf(stderr, "zalpha: %s: light %d: %s\n", path, light, za_status_message(s));
         return NULL;
     }
-    if (info.width < 1 || info.width > EXRW_LIGHT_ROW_MAX || info.height < 1) {
-        fprintf(stderr, "zalpha: %s: light %d: bad depth map size %d x %d\n", path, light,
+    if (info.width < 1 || info.width > ZA_LIGHT_MAP_SIZE || info.height < 1 ||
+        info.height > ZA_LIGHT_MAP_SIZE) {
+        fprintf(stderr, "zalpha: %s: light %d: bad light map size %d x %d\n", path, light,
                 info.width, info.height);
         return NULL;
     }
-    w = exrw_create(path, info.width, info.height, 1, names, types);
+    w = exrw_create(path, info.width, info.height, LM_NCH, names, types);
     if (!w)
         return NULL;
-    for (y = 0; y < info.height; y++) {
-        if (y > 0 && (s = za_light_map_row(light, y, row, &info)) != ZA_OK) {
-            fprintf(stderr, "zalpha: %s: light %d row %d: %s\n", path, light, y,
-                    za_status_message(s));
-            w->failed = 1;
-            break;
+    for (y = 0; y < w->height && !w->failed; y++) {
+        for (layer = 0; layer < 2; layer++) {
+            float *z = exrw_row(w, layer ? LM_LOWER_Z : LM_UPPER_Z, y);
+            uint16_t *a = exrw_row(w, layer ? LM_LOWER_A : LM_UPPER_A, y);
+            s = za_light_map_row(light, layer, y, depth, alpha, &info);
+            if (s != ZA_OK) {
+                fprintf(stderr, "zalpha: %s: light %d, layer %d, row %d: %s\n", path, light,
+                        layer, y, za_status_message(s));
+                w->failed = 1;
+                break;
+            }
+            if (info.width != w->width || info.height != w->height) {
+                fprintf(stderr, "zalpha: %s: light %d: light map size changed\n", path, light);
+                w->failed = 1;
+                break;
+            }
+            for (x = 0; x < w->width; x++) {
+                z[x] = q16_to_float(depth[x]);
+                a[x] = q1_15_to_half(alpha[x]);
+            }
         }
-        if (info.width != w->width || info.height != w->height) {
-            fprintf(stderr, "zalpha: %s: light %d: depth map size changed\n", path, light);
-            w->failed = 1;
-            break;
-        }
-        z = exrw_row(w, 0, y);
-        for (x = 0; x < w->width; x++)
-            z[x] = q16_to_float(row[x]);
-        if (exrw_line_done(w) != 0)
+        if (!w->failed && exrw_line_done(w) != 0)
             break;
     }
     if (exrw_close(w) != 0) {

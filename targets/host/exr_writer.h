@@ -5,6 +5,7 @@
  *   R G B A   HALF   linear, premultiplied by coverage (as the core resolves)
  *   Z         FLOAT  eye depth along the view axis, scene units, 0 where empty
  *   vis.NAME  HALF   per light, visibility in [0,1]
+ * Light maps (exrw_light_map) have their own channels, described there.
  * Compression ZIP (16 scanlines per chunk); lines are buffered one chunk at
  * a time and then encoded, so memory is one chunk, not one image.
  *
@@ -51,11 +52,19 @@ int exrw_commit(exrw *w);
 /* Remove the temporary file (at any stage) and free the writer. */
 void exrw_discard(exrw *w);
 
-/* Write light `light`'s depth buffer (za_light_map_row, after za_render) as
- * a single Z FLOAT channel (Q16.16 depth along the light's axis as float)
- * into PATH's temporary file, and close it.  Returns the closed writer for
- * exrw_commit / exrw_discard, or NULL on failure (message printed, nothing
- * left on disk). */
+/* Write light `light`'s buffers (za_light_map_row, after za_render) into
+ * PATH's temporary file, and close it.  A light map is W x H texels
+ * (za_light_map_info, at most ZA_LIGHT_MAP_SIZE each), one row of the file
+ * per row of the light's buffer, with four channels:
+ *   upper.Z  FLOAT  layer 0 (the closest surface): depth along the light's
+ *                   axis, scene units, 0 where empty
+ *   lower.Z  FLOAT  layer 1 (the next surface): the same
+ *   upper.A  HALF   layer 0's alpha in [0,1]: its coverage, or, once soft
+ *                   shadows are computed, its visibility of the light
+ *   lower.A  HALF   layer 1's alpha, the same
+ * with the conversions of the image file (Q16.16 -> nearest float, Q1.15 ->
+ * nearest half).  Returns the closed writer for exrw_commit / exrw_discard,
+ * or NULL on failure (message printed, nothing left on disk). */
 exrw *exrw_light_map(const char *path, int light);
 
 /* The conversions used above, exposed for tests.  Round to nearest even;

@@ -1,6 +1,7 @@
 /* main.c - the zalpha program: render a scene file into an OpenEXR image.
  *
- *   zalpha render SCENE -o OUT.exr [--bias tan|const] [--light-maps]
+ *   zalpha render SCENE -o OUT.exr [--bias tan|const]
+ *                 [--shadow soft|fossum|hard|reference[=K]] [--light-maps]
  *                 [--preview OUT.png] [--quiet] [--stats]
  *   zalpha --help
  *
@@ -26,7 +27,8 @@ typedef struct {
 
 static void usage(FILE *f)
 {
-    fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const] [--light-maps]\n"
+    fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const]\n"
+          "                     [--shadow soft|fossum|hard|reference[=K]] [--light-maps]\n"
           "                     [--preview OUT.png] [--quiet] [--stats]\n"
           "       zalpha --help\n",
           f);
@@ -35,25 +37,39 @@ static void usage(FILE *f)
 static void help(void)
 {
     usage(stdout);
-    fputs("\n"
-          "Renders the bicubic patches of SCENE into OUT.exr: channels R G B A (half,\n"
-          "linear, premultiplied), Z (float, eye depth) and vis.NAME (half) per light.\n"
-          "\n"
-          "  -o, --output OUT.exr  the image to write (required)\n"
-          "  --bias tan|const      shadow depth bias: slope-scaled (default) or constant\n"
-          "  --light-maps          also write each light's depth buffer, as a Z channel,\n"
-          "                        to OUT.light.NAME.exr (OUT without its .exr)\n"
-          "  --preview OUT.png     also write an 8-bit sRGB preview over black\n"
-          "  --quiet               no progress bar, no \"wrote\" lines\n"
-          "  --stats               print one line on stderr:\n"
-          "                        stats: parse_ms= lights_ms= paint_ms= render_ms=\n"
-          "                        write_ms= total_ms= leaves_light= leaves_eye= dropped=\n"
-          "                        max_depth=   (lights_ms + paint_ms = render_ms, split\n"
-          "                        at za_render's last light-buffer progress report, else\n"
-          "                        its first paint report; -1 if it reported nothing)\n"
-          "\n"
-          "Exit status: 0 done, 1 scene/render/output error, 2 usage error.\n",
-          stdout);
+    printf("\n"
+           "Renders the bicubic patches of SCENE into OUT.exr: channels R G B A (half,\n"
+           "linear, premultiplied), Z (float, eye depth) and vis.NAME (half) per light.\n"
+           "\n"
+           "  -o, --output OUT.exr  the image to write (required)\n"
+           "  --bias tan|const      shadow depth bias: slope-scaled (default) or constant\n"
+           "  --shadow MODE         how area lights (sphere, rect, segment) cast shadows;\n"
+           "                        point lights always cast hard ones.  MODE is one of\n"
+           "       soft             two depths and two alphas per light texel (default)\n"
+           "       fossum           the 1986 report's method as written\n"
+           "       hard             every light as a point at its centre\n"
+           "       reference[=K]    brute force, slow: the average hard shadow of K points\n"
+           "                        spread over the light, K = 1..%d (default %d)\n"
+           "  --light-maps          also write each light's buffers to OUT.light.NAME.exr\n"
+           "                        (OUT without its .exr): upper.Z, lower.Z (float, depth\n"
+           "                        along the light's axis, 0 where empty) and upper.A,\n"
+           "                        lower.A (half, in [0,1]: the upper layer's coverage,\n"
+           "                        or a layer's visibility of the light once soft\n"
+           "                        shadows are computed); upper = the closest surface,\n"
+           "                        lower = the next one\n"
+           "  --preview OUT.png     also write an 8-bit sRGB preview over black\n"
+           "  --quiet               no progress bar, no \"wrote\" lines\n"
+           "  --stats               print one line on stderr:\n"
+           "                        stats: parse_ms= lights_ms= paint_ms= render_ms=\n"
+           "                        write_ms= total_ms= leaves_light= leaves_eye= dropped=\n"
+           "                        max_depth= shadow=MODE\n"
+           "                        (lights_ms + paint_ms = render_ms, split at za_render's\n"
+           "                        last light-buffer progress report, else its first\n"
+           "                        paint report; -1 if it reported nothing; MODE is\n"
+           "                        spelt as --shadow takes it, reference=K with its K)\n"
+           "\n"
+           "Exit status: 0 done, 1 scene/render/output error, 2 usage error.\n",
+           ZA_REFERENCE_MAX, ZA_REFERENCE_DEFAULT);
 }
 
 static int usage_error(const char *msg, const char *arg)
@@ -61,6 +77,64 @@ static int usage_error(const char *msg, const char *arg)
     fprintf(stderr, "zalpha: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
     usage(stderr);
     return 2;
+}
+
+#define ZX_STR_(x) #x
+#define ZX_STR(x) ZX_STR_(x)
+#define SHADOW_VALUES                                                                      \
+    "--shadow takes soft, fossum, hard, reference or reference=K (K = 1.." ZX_STR(         \
+        ZA_REFERENCE_MAX) "), not"
+
+/* soft | fossum | hard | reference | reference=K, K = 1..ZA_REFERENCE_MAX in
+ * plain decimal digits.  0 with *o set, or -1. */
+static int parse_shadow(const char *v, za_options *o)
+{
+    if (!strcmp(v, "soft")) {
+        o->shadow = ZA_SHADOW_SOFT;
+    } else if (!strcmp(v, "fossum")) {
+        o->shadow = ZA_SHADOW_FOSSUM;
+    } else if (!strcmp(v, "hard")) {
+        o->shadow = ZA_SHADOW_HARD;
+    } else if (!strcmp(v, "reference")) {
+        o->shadow = ZA_SHADOW_REFERENCE;
+        o->reference_samples = ZA_REFERENCE_DEFAULT;
+    } else if (!strncmp(v, "reference=", 10)) {
+        const char *d = v + 10;
+        long k = 0;
+        if (!*d)
+            return -1;
+        for (; *d; d++) {
+            if (*d < '0' || *d > '9')
+                return -1;
+            k = k * 10 + (*d - '0');
+            if (k > ZA_REFERENCE_MAX)
+                return -1;
+        }
+        if (k < 1)
+            return -1;
+        o->shadow = ZA_SHADOW_REFERENCE;
+        o->reference_samples = (int)k;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
+/* The mode as --shadow spells it (reference=K with its K), for --stats. */
+static const char *shadow_name(const za_options *o, char *buf, size_t n)
+{
+    switch (o->shadow) {
+    case ZA_SHADOW_SOFT:
+        return "soft";
+    case ZA_SHADOW_FOSSUM:
+        return "fossum";
+    case ZA_SHADOW_HARD:
+        return "hard";
+    case ZA_SHADOW_REFERENCE:
+        snprintf(buf, n, "reference=%d", o->reference_samples);
+        return buf;
+    }
+    return "?";
 }
 
 /* 0: render; 1: help was printed; 2: usage error (printed). */
@@ -106,6 +180,14 @@ static int parse_args(int argc, char **argv, args *a)
             else
                 return usage_error("--bias takes tan or const, not", v);
             if (s[6] != '=')
+                i++;
+        } else if (!strcmp(s, "--shadow") || !strncmp(s, "--shadow=", 9)) {
+            const char *v = s[8] == '=' ? s + 9 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (parse_shadow(v, &a->opt) != 0)
+                return usage_error(SHADOW_VALUES, v);
+            if (s[8] != '=')
                 i++;
         } else if (!strcmp(s, "--light-maps")) {
             a->light_maps = 1;
@@ -238,14 +320,16 @@ static int render(const args *a)
          * progress report (else the first paint report). */
         double split = bar.last_ms_of[ZA_PHASE_LIGHTS] >= 0 ? bar.last_ms_of[ZA_PHASE_LIGHTS]
                                                             : bar.first_ms[ZA_PHASE_PAINT];
+        char mode[32];
         fprintf(stderr,
                 "stats: parse_ms=%.3f lights_ms=%.3f paint_ms=%.3f render_ms=%.3f "
                 "write_ms=%.3f total_ms=%.3f leaves_light=%lu leaves_eye=%lu dropped=%lu "
-                "max_depth=%d\n",
+                "max_depth=%d shadow=%s\n",
                 t_parsed - t0, split < 0 ? -1.0 : split - t_parsed,
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
-                (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth);
+                (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth,
+                shadow_name(&a->opt, mode, sizeof mode));
     }
     return ok ? 0 : 1;
 }

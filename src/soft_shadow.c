@@ -1,0 +1,408 @@
+/* soft_shadow.c - soft shadows from the two-layer light buffers (see soft_shadow.h). */
+#include "soft_shadow.h"
+
+#define N 16            /* light samples per axis (256 along a segment) */
+#define HALF_TEXEL 128  /* Q.8 */
+#define TEXEL 256       /* Q.8 */
+#define SEG_N 64        /* a segment's samples along it ... */
+#define SEG_ROWS 4      /* ... times rows across it */
+#define SEG_BAND 128    /* half-width of those rows, Q.8 texels */
+
+typedef struct {
+    int active;
+    za_shadow_mode mode;
+    za_light_kind kind;
+    int64_t fx_q8, fy_q8; /* focal (texels per unit of x/w) times half extent, Q.8 */
+    int64_t da_q16;       /* 1/z (units of 2^-32) per depth code, Q.16 */
+    int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
+    uint16_t shape[N];    /* which samples belong to the light */
+    int n_shape;
+} soft_light;
+
+static soft_light soft[ZA_MAX_LIGHTS];
+
+/* a * b >> n for a, b >= 0, dropping low bits first where the product
+ * would not fit; saturates. */
+static int64_t mul_shr(int64_t a, int64_t b, int n)
+{
+    while (a >= ((int64_t)1 << 31) && n > 0) {
+        a >>= 1;
+        n--;
+    }
+    while (b >= ((int64_t)1 << 31) && n > 0) {
+        b >>= 1;
+        n--;
+    }
+    if (a >= ((int64_t)1 << 31) || b >= ((int64_t)1 << 31))
+        return INT64_MAX / 4;
+    return (a * b) >> n;
+}
+
+static int popcount16(uint32_t x)
+{
+    x = x - ((x >> 1) & 0x5555u);
+    x = (x & 0x3333u) + ((x >> 2) & 0x3333u);
+    x = (x + (x >> 4)) & 0x0F0Fu;
+    return (int)((x + (x >> 8)) & 0x1Fu);
+}
+
+int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za_shadow_mode mode)
+{
+    soft_light *sl = &soft[li];
+    const za_light_buf *b = za_shadow_light(li);
+    int64_t f8 = b->view.focal_q16 >> 8;
+    sl->active = kind != ZA_LIGHT_POINT && (hx_q16 > 0 || hy_q16 > 0) &&
+                 (mode == ZA_SHADOW_SOFT || mode == ZA_SHADOW_FOSSUM);
+    if (!sl->active)
+        return 0;
+    sl->mode = mode;
+    sl->kind = kind;
+    sl->fx_q8 = mul_shr(f8, hx_q16, 16);
+    sl->fy_q8 = kind == ZA_LIGHT_SEGMENT ? 0 : mul_shr(f8, hy_q16, 16);
+    sl->da_q16 = ((b->inv_near - b->inv_far) << 16) / ZA_CODE_MAX;
+    sl->n_shape = 0;
+    for (int r = 0; r < N; r++) {
+        sl->shape[r] = 0;
+        for (int c = 0; c < N; c++) {
+            /* sample centres at (2i + 1 - N) / N; a disc keeps those inside */
+            int a = 2 * c + 1 - N, bb = 2 * r + 1 - N;
+            if (kind != ZA_LIGHT_SPHERE || a * a + bb * bb <= N * N) {
+                sl->shape[r] |= (uint16_t)(1u << c);
+                sl->n_shape++;
+            }
+        }
+    }
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
+        int tx0 = (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, ty0 = (t / ZA_SOFT_TILES) * ZA_SOFT_TILE;
+        int32_t m = 0;
+        for (int y = ty0; y < ty0 + ZA_SOFT_TILE; y++)
+            for (int x = tx0; x < tx0 + ZA_SOFT_TILE; x++)
+                m = za_max32(m, za_layer_code(b->upper[y * ZA_LIGHT_SIZE + x]));
+        sl->tile_max[t] = m; /* the lower layer is never nearer than the upper */
+    }
+    return 1;
+}
+
+/* The light's half-size in texels (Q.8) at a blocker dc codes nearer than the receiver. */
+static int64_t scale_x(const soft_light *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32); }
+static int64_t scale_y(const soft_light *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
+
+/* A boundary e (Q.8 texels from the receiver) on the light, as a fraction
+ * of its half extent, Q16.16; s > 0. */
+static int64_t on_light(int64_t e, int64_t s) { return (e * 65536) / s; }
+
+/* Sample index range [lo, hi] of light coordinates [a0, a1] (Q16.16). */
+static void sample_range(int64_t a0, int64_t a1, int n, int *lo, int *hi)
+{
+    int64_t t0 = (int64_t)n * a0 + (int64_t)(n - 1) * 65536, t1 = (int64_t)n * a1 + (int64_t)(n - 1) * 65536;
+    int64_t i0 = -za_asr64(-t0, 17), i1 = za_asr64(t1, 17); /* ceil, floor of t / 2^17 */
+    *lo = (int)za_max64(i0, 0);
+    *hi = (int)za_min64(i1, n - 1);
+}
+
+typedef struct {
+    const za_light_buf *b;
+    const soft_light *sl;
+    int64_t pos_x, pos_y; /* receiver, Q.8 texels */
+    int32_t cr, c0, c1;   /* receiver code; blocker threshold c0 (+ c1 * distance on its own patch) */
+    uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
+} receiver;
+
+/* A layer texel nearer than the receiver by more than the bias: texels of
+ * the receiver's own patch also by its slope over their distance (a tilted
+ * surface must not shadow itself), other patches' by the bias alone (so a
+ * far blocker is never lost). */
+static int is_blocker(const receiver *rc, uint32_t t, int d)
+{
+    int32_t c = za_layer_code(t);
+    return (t & 0xFEu) == rc->patch_tag ? c > rc->c0 + rc->c1 * d : c > rc->c0;
+}
+
+/* The code of a blocker at texel (x, y) in the layer tagged like `tag`,
+ * or 0; d is the texel's distance (for the threshold). */
+static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
+{
+    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
+        return 0;
+    for (int k = 0; k < 2; k++) {
+        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
+        if ((t & 0xFFu) == tag && is_blocker(rc, t, d))
+            return za_layer_code(t);
+    }
+    return 0;
+}
+
+/* The wider of a boundary's images on the light from this blocker's scale
+ * and its neighbour's (same patch), so neighbours' images meet. */
+static int64_t edge_on_light(const soft_light *sl, int64_t e, int64_t s, int32_t nb, const receiver *rc,
+                             int axis, int lower_end)
+{
+    int64_t a = on_light(e, s);
+    if (nb) {
+        int64_t sn = axis ? scale_y(sl, nb - rc->cr) : scale_x(sl, nb - rc->cr);
+        if (sn > 0) {
+            int64_t an = on_light(e, sn);
+            a = lower_end ? za_min64(a, an) : za_max64(a, an);
+        }
+    }
+    return a;
+}
+
+/* OR one blocker texel's image into the mask. */
+static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, uint16_t *mask)
+{
+    const soft_light *sl = rc->sl;
+    int32_t cb = za_layer_code(texel);
+    uint32_t tag = texel & 0xFFu;
+    int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
+    int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
+    int64_t ex1 = ex0 + TEXEL, ey1 = ey0 + TEXEL;
+    int c_lo, c_hi, r_lo, r_hi;
+    if (sx <= 0 || ex0 > sx || ex1 < -sx)
+        return;
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        if (ey0 > SEG_BAND || ey1 < -SEG_BAND)
+            return;
+    } else if (sy <= 0 || ey0 > sy || ey1 < -sy) {
+        return;
+    }
+    sample_range(edge_on_light(sl, ex0, sx, blocker_code(rc, x - 1, y, d, tag), rc, 0, 1),
+                 edge_on_light(sl, ex1, sx, blocker_code(rc, x + 1, y, d, tag), rc, 0, 0),
+                 sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &c_lo, &c_hi);
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        /* SEG_ROWS rows of SEG_N samples, 4 words a row; the rows sit
+         * across the segment within +-SEG_BAND of the receiver's row, a
+         * filter over the texel rows like the hard test's bilinear one */
+        for (int r = 0; r < SEG_ROWS; r++) {
+            int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
+            if (o < ey0 || o > ey1)
+                continue;
+            for (int i = c_lo; i <= c_hi; i++)
+                mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
+        }
+        return;
+    }
+    sample_range(edge_on_light(sl, ey0, sy, blocker_code(rc, x, y - 1, d, tag), rc, 1, 1),
+                 edge_on_light(sl, ey1, sy, blocker_code(rc, x, y + 1, d, tag), rc, 1, 0), N, &r_lo,
+                 &r_hi);
+    if (c_lo > c_hi)
+        return;
+    {
+        /* buffer y grows downwards, light samples upwards: rows flip */
+        uint16_t bits = (uint16_t)(((1u << (c_hi - c_lo + 1)) - 1) << c_lo);
+        for (int r = r_lo; r <= r_hi; r++)
+            mask[N - 1 - r] |= bits;
+    }
+}
+
+/* Overlap of [e0, e1] with [-s, s], Q.8. */
+static int64_t overlap(int64_t e0, int64_t e1, int64_t s)
+{
+    int64_t lo = za_max64(e0, -s), hi = za_min64(e1, s);
+    return hi > lo ? hi - lo : 0;
+}
+
+typedef struct {
+    int64_t n_q16;  /* summed overlap, texels Q.16 */
+    int64_t cw_q16; /* overlap-weighted codes */
+} fossum_sum;
+
+/* The report's accumulation: the fraction of a blocker square inside the
+ * light's image. */
+static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, fossum_sum *f)
+{
+    const soft_light *sl = rc->sl;
+    int32_t cb = za_layer_code(texel);
+    int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
+    int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y, ox, oy, w;
+    if (sl->kind == ZA_LIGHT_SPHERE) { /* the disc as the square of equal area */
+        sx = sx * 227 / 256;
+        sy = sx;
+    }
+    ox = overlap(ex0, ex0 + TEXEL, sx);
+    oy = sl->kind == ZA_LIGHT_SEGMENT ? overlap(ey0, ey0 + TEXEL, SEG_BAND)
+                                      : overlap(ey0, ey0 + TEXEL, sy);
+    w = ox * oy; /* Q.16 */
+    f->n_q16 += w;
+    f->cw_q16 += w * (cb - rc->cr) >> 8;
+}
+
+/* Visit every blocker texel of both layers that can reach the light. */
+static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
+{
+    const soft_light *sl = rc->sl;
+    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    int32_t cmax = 0;
+    int64_t rx, ry;
+    int x0, x1, y0, y1;
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
+        cmax = za_max32(cmax, sl->tile_max[t]);
+    if (cmax <= rc->c0)
+        return;
+    rx = scale_x(sl, cmax - rc->cr) + TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cmax - rc->cr)) + TEXEL;
+    x0 = (int)za_max64(za_asr64(rc->pos_x - rx, 8), 0);
+    x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1);
+    y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0);
+    y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1);
+    for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
+        for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
+            int32_t tm = sl->tile_max[ty * ZA_SOFT_TILES + tx];
+            int64_t trx, try_, gx0 = (int64_t)tx * ZA_SOFT_TILE * TEXEL, gy0 = (int64_t)ty * ZA_SOFT_TILE * TEXEL;
+            int64_t dx, dy;
+            if (tm <= rc->c0)
+                continue;
+            /* the tile's own bound: its nearest blocker's light image */
+            trx = scale_x(sl, tm - rc->cr) + TEXEL;
+            try_ = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, tm - rc->cr)) + TEXEL;
+            dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + ZA_SOFT_TILE * TEXEL)), 0);
+            dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + ZA_SOFT_TILE * TEXEL)), 0);
+            if (dx > trx || dy > try_)
+                continue;
+            for (int y = za_max32(y0, ty * ZA_SOFT_TILE); y <= za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1); y++)
+                for (int x = za_max32(x0, tx * ZA_SOFT_TILE); x <= za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1);
+                     x++) {
+                    int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
+                                     za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
+                    for (int k = 0; k < 2; k++) {
+                        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
+                        if (!is_blocker(rc, t, d))
+                            continue;
+                        if (mask)
+                            block_soft(rc, x, y, d, t, mask);
+                        else
+                            block_fossum(rc, x, y, t, f);
+                    }
+                }
+        }
+}
+
+/* Receiver set-up: position, code, and the blocker threshold (the hard
+ * bias, growing with the distance in texels along the receiver's slope). */
+static void receiver_at(receiver *rc, int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z_q16,
+                        int64_t bias, int64_t slope)
+{
+    rc->patch_tag = (uint32_t)(patch & 0x7F) << 1;
+    rc->b = za_shadow_light(li);
+    rc->sl = &soft[li];
+    rc->pos_x = pos_x;
+    rc->pos_y = pos_y;
+    rc->cr = za_shadow_code(rc->b, z_q16);
+    rc->c0 = za_shadow_code(rc->b, z_q16 - bias);
+    rc->c1 = za_max32(za_shadow_code(rc->b, z_q16 - bias - slope) - rc->c0, 0);
+}
+
+static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias,
+                            int64_t slope)
+{
+    receiver rc;
+    uint16_t mask[N] = {0};
+    int blocked = 0;
+    receiver_at(&rc, li, patch, pos_x, pos_y, z, bias, slope);
+    scan(&rc, mask, NULL);
+    for (int r = 0; r < N; r++)
+        blocked += popcount16(mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]));
+    {
+        int total = rc.sl->kind == ZA_LIGHT_SEGMENT ? N * N : rc.sl->n_shape;
+        return (za_q1_15)(((int64_t)(total - blocked) * ZA_Q1_15_ONE + total / 2) / total);
+    }
+}
+
+/* The report's n / m for a receiver. */
+static int fossum_vis255(int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
+{
+    receiver rc;
+    fossum_sum f = {0, 0};
+    int64_t dc, sx, sy, m_q16;
+    receiver_at(&rc, li, patch, pos_x, pos_y, z, bias, bias);
+    scan(&rc, NULL, &f);
+    if (f.n_q16 <= 0)
+        return 255;
+    dc = (f.cw_q16 << 8) / f.n_q16; /* the mean blocker's code, minus the receiver's */
+    sx = scale_x(rc.sl, dc);
+    sy = scale_y(rc.sl, dc);
+    if (rc.sl->kind == ZA_LIGHT_SPHERE)
+        m_q16 = 804 * sx * sx >> 8; /* pi s^2, Q.16 */
+    else if (rc.sl->kind == ZA_LIGHT_SEGMENT)
+        m_q16 = 2 * sx * TEXEL;
+    else
+        m_q16 = 4 * sx * sy;
+    if (m_q16 <= f.n_q16)
+        return 0;
+    return (int)(255 - (f.n_q16 * 255 + m_q16 / 2) / m_q16);
+}
+
+/* Replace each layer's alpha by its n / m visibility (the fossum method). */
+static void fossum_precompute(int li)
+{
+    const za_light_buf *b = za_shadow_light(li);
+    uint32_t *layers[2] = {(uint32_t *)b->upper, (uint32_t *)b->lower};
+    for (int y = 0; y < ZA_LIGHT_SIZE; y++)
+        for (int x = 0; x < ZA_LIGHT_SIZE; x++)
+            for (int k = 0; k < 2; k++) {
+                uint32_t *t = &layers[k][y * ZA_LIGHT_SIZE + x];
+                int32_t c = za_layer_code(*t);
+                int64_t z, texel;
+                if (c == 0)
+                    continue;
+                z = za_shadow_depth(b, c);
+                texel = (z << 16) / b->view.focal_q16; /* one texel at this depth */
+                *t = (uint32_t)c << 8 |
+                     (uint32_t)fossum_vis255(li, (int)(*t & 0xFF) >> 1, (int64_t)x * TEXEL + HALF_TEXEL,
+                                             (int64_t)y * TEXEL + HALF_TEXEL, z, texel);
+            }
+}
+
+/* fossum lookup: the alpha of the layer the receiver's depth matches in
+ * each of the four nearest texels, interpolated bilinearly. */
+static za_q1_15 fossum_lookup(int li, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
+{
+    const za_light_buf *b = za_shadow_light(li);
+    int32_t cb = za_shadow_code(b, z - bias);
+    int64_t px = pos_x - HALF_TEXEL, py = pos_y - HALF_TEXEL, tx = za_asr64(px, 8), ty = za_asr64(py, 8);
+    int64_t fx = px - tx * TEXEL, fy = py - ty * TEXEL, acc = 0;
+    for (int k = 0; k < 4; k++) {
+        int64_t x = tx + (k & 1), y = ty + (k >> 1), w, v;
+        w = ((k & 1) ? fx : TEXEL - fx) * ((k >> 1) ? fy : TEXEL - fy);
+        if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE) {
+            v = 255;
+        } else {
+            uint32_t up = b->upper[y * ZA_LIGHT_SIZE + x], lo = b->lower[y * ZA_LIGHT_SIZE + x];
+            if (cb >= za_layer_code(up))
+                v = za_layer_code(up) ? (up & 0xFF) : 255;
+            else if (cb >= za_layer_code(lo))
+                v = za_layer_code(lo) ? (lo & 0xFF) : 255;
+            else
+                v = 0;
+        }
+        acc += w * v;
+    }
+    /* acc: weights (Q.16, summing to 1) times alphas (0..255) */
+    return (za_q1_15)za_min64((acc + 255) / 510, ZA_Q1_15_ONE);
+}
+
+za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode bias_mode)
+{
+    const za_light_buf *b = za_shadow_light(li);
+    const za_view *v = &b->view;
+    za_q16 e[3];
+    int64_t pos_x, pos_y, bias;
+    if (!soft[li].active)
+        return za_shadow_test(li, p, cos_nl, bias_mode);
+    za_view_eye_q16(v, p, e);
+    if (e[2] <= 0)
+        return ZA_Q1_15_ONE;
+    pos_x = (v->cx_q16 + v->focal_q16 * e[0] / e[2]) >> 8;
+    pos_y = (v->cy_q16 - v->focal_q16 * e[1] / e[2]) >> 8;
+    bias = za_shadow_bias(b, e[2], cos_nl, bias_mode);
+    if (soft[li].mode == ZA_SHADOW_FOSSUM)
+        return fossum_lookup(li, pos_x, pos_y, e[2], bias);
+    return soft_direct(li, patch, pos_x, pos_y, e[2], bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN));
+}
+
+void za_soft_prepare(int li)
+{
+    if (soft[li].active && soft[li].mode == ZA_SHADOW_FOSSUM)
+        fossum_precompute(li);
+}

@@ -1,0 +1,46 @@
+/* soft_shadow.h - soft shadows of area lights from the two-layer light
+ * buffers (Fossum TR-86-23, sections 1.2 and 2.2).
+ *
+ * Geometry.  In a light's buffer the light is an axis-aligned disc (sphere),
+ * rectangle or segment of half extents hx, hy at depth 0.  A blocker at
+ * depth z_b seen from a receiver at depth z_r hides the part of the light
+ * around the blocker's offset from the receiver (in texels) scaled by
+ * 1 / s, s = focal * h * (1/z_b - 1/z_r): similar triangles, and since the
+ * buffers store 1/z, one subtraction and one multiply per blocker.
+ *
+ * soft (the default for area lights): each blocker texel (upper and lower
+ * layers within the neighbourhood that can reach the light) is a square
+ * whose image on the light is ORed into a 16x16 (256 along a segment) mask
+ * of light samples; the visibility is the unmasked fraction of the light.
+ * Neighbouring blocker texels of one patch share their edges' images, so a
+ * surface seen nearly edge-on leaves no gaps between its texels' images.
+ * Every receiver is evaluated directly at its own position and depth.  The
+ * neighbourhood is bounded per 16x16 tile by the tile's nearest depth.
+ *
+ * fossum (the report as written): for each texel and layer, n = the summed
+ * overlap of the blocker squares with the light's image, z = their mean
+ * depth, m = the light's image area at z in texels; the layer's alpha
+ * becomes 1 - min(1, n / m).  A receiver takes the alpha of the layer its
+ * depth matches, interpolated bilinearly between the four nearest texels.
+ */
+#ifndef ZA_SOFT_SHADOW_H
+#define ZA_SOFT_SHADOW_H
+
+#include "shadow_pass.h"
+
+#define ZA_SOFT_TILE 16 /* texels per side of a tile of the depth bound */
+#define ZA_SOFT_TILES (ZA_LIGHT_SIZE / ZA_SOFT_TILE)
+
+/* Prepare light li (after za_shadow_build) for soft shadows; hx, hy are the
+ * light's half extents along the buffer's axes (Q16.16 scene units).
+ * Returns 0 for a light of zero size, which then casts hard shadows. */
+int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za_shadow_mode mode);
+
+/* After za_soft_setup: the fossum method's per-texel visibilities. */
+void za_soft_prepare(int li);
+
+/* Visibility (Q1.15) of the light from world point p of patch `patch`
+ * (cos_nl as for za_shadow_test). */
+za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode bias);
+
+#endif
