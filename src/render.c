@@ -86,22 +86,23 @@ static light_frame frame_of(const za_light *l, const za_vec3 *seen_centre)
     return f;
 }
 
-/* Half extents of a light along its buffer's axes (Q16.16). */
+/* |v . axis| for a Q16.16 vector and a Q2.30 unit axis, Q16.16. */
+static int64_t along(const za_vec3 *v, const za_q2_30 *axis)
+{
+    int64_t d = za_asr64((int64_t)v->x * axis[0] + (int64_t)v->y * axis[1] + (int64_t)v->z * axis[2], 30);
+    return d < 0 ? -d : d;
+}
+
+/* Half extents of a light along its buffer's axes (Q16.16): the extents of
+ * its edges (rect) or half segment projected on the buffer's x and y. */
 static void half_extents(const za_light *l, const light_frame *f, const za_view *v, int64_t *hx, int64_t *hy)
 {
     if (l->kind == ZA_LIGHT_SPHERE) {
         *hx = *hy = l->radius;
         return;
     }
-    {
-        const za_vec3 *a = &f->half_u, *b = &f->half_v;
-        int64_t ax = ((int64_t)a->x * v->axis[0][0] + (int64_t)a->y * v->axis[0][1] + (int64_t)a->z * v->axis[0][2]) >> 30;
-        int64_t ay = ((int64_t)a->x * v->axis[1][0] + (int64_t)a->y * v->axis[1][1] + (int64_t)a->z * v->axis[1][2]) >> 30;
-        int64_t bx = ((int64_t)b->x * v->axis[0][0] + (int64_t)b->y * v->axis[0][1] + (int64_t)b->z * v->axis[0][2]) >> 30;
-        int64_t by = ((int64_t)b->x * v->axis[1][0] + (int64_t)b->y * v->axis[1][1] + (int64_t)b->z * v->axis[1][2]) >> 30;
-        *hx = (ax < 0 ? -ax : ax) + (bx < 0 ? -bx : bx);
-        *hy = (ay < 0 ? -ay : ay) + (by < 0 ? -by : by);
-    }
+    *hx = along(&f->half_u, v->axis[0]) + along(&f->half_v, v->axis[0]);
+    *hy = along(&f->half_u, v->axis[1]) + along(&f->half_v, v->axis[1]);
 }
 
 /* The k-th of n sample points spread over a light (stratified). */
@@ -110,10 +111,10 @@ static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_vi
     za_vec3 p = f->centre;
     int64_t a, b; /* Q16.16 in [-1, 1] */
     if (l->kind == ZA_LIGHT_SEGMENT) {
-        a = ((int64_t)(2 * k + 1 - n) << 16) / n;
-        p.x = (za_q16)(p.x + (f->half_u.x * a >> 16));
-        p.y = (za_q16)(p.y + (f->half_u.y * a >> 16));
-        p.z = (za_q16)(p.z + (f->half_u.z * a >> 16));
+        a = (int64_t)(2 * k + 1 - n) * 65536 / n;
+        p.x = (za_q16)(p.x + za_asr64((int64_t)f->half_u.x * a, 16));
+        p.y = (za_q16)(p.y + za_asr64((int64_t)f->half_u.y * a, 16));
+        p.z = (za_q16)(p.z + za_asr64((int64_t)f->half_u.z * a, 16));
         return p;
     }
     {
@@ -122,11 +123,11 @@ static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_vi
             m++;
         if (l->kind == ZA_LIGHT_RECT) { /* an m x ceil(n/m) grid of cell centres */
             int cols = (n + m - 1) / m, r = k / cols, c = k % cols;
-            a = ((int64_t)(2 * c + 1 - cols) << 16) / cols;
-            b = ((int64_t)(2 * r + 1 - m) << 16) / m;
-            p.x = (za_q16)(p.x + (f->half_u.x * a >> 16) + (f->half_v.x * b >> 16));
-            p.y = (za_q16)(p.y + (f->half_u.y * a >> 16) + (f->half_v.y * b >> 16));
-            p.z = (za_q16)(p.z + (f->half_u.z * a >> 16) + (f->half_v.z * b >> 16));
+            a = (int64_t)(2 * c + 1 - cols) * 65536 / cols;
+            b = (int64_t)(2 * r + 1 - m) * 65536 / m;
+            p.x = (za_q16)(p.x + za_asr64((int64_t)f->half_u.x * a, 16) + za_asr64((int64_t)f->half_v.x * b, 16));
+            p.y = (za_q16)(p.y + za_asr64((int64_t)f->half_u.y * a, 16) + za_asr64((int64_t)f->half_v.y * b, 16));
+            p.z = (za_q16)(p.z + za_asr64((int64_t)f->half_u.z * a, 16) + za_asr64((int64_t)f->half_v.z * b, 16));
             return p;
         }
         { /* sphere: the disc facing the scene, in rings of equal area */
@@ -136,7 +137,7 @@ static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_vi
             za_sincos_deg((za_q16)(((int64_t)360 << 16) * (2 * j + 1 + ring) / (2 * per)), &sn, &cs);
             a = (int64_t)l->radius * rad >> 16; /* radius * sqrt((ring + 0.5) / rings) */
             for (int q = 0; q < 3; q++) {
-                int64_t d = ((a * cs >> 30) * v->axis[0][q] + (a * sn >> 30) * v->axis[1][q]) >> 30;
+                int64_t d = za_asr64(za_asr64(a * cs, 30) * v->axis[0][q] + za_asr64(a * sn, 30) * v->axis[1][q], 30);
                 if (q == 0)
                     p.x = (za_q16)(p.x + d);
                 else if (q == 1)
