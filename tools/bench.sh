@@ -225,5 +225,6 @@ else
     }' "$tmp/nm" >"$tmp/perlight"
     printf '  %12s %11s  %-4s %-20s %s\n' bytes "" type object symbol
     cat "$tmp/perlight"
+    echo "  (symbols named light_* only; other per-light data is in make size)"
 fi
 exit "$status"
