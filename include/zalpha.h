@@ -170,8 +170,9 @@ za_status za_resolve(za_scanline_sink sink, void *ctx);
 /* A light's buffers (after za_render), for --light-maps.  Each light keeps
  * two layers per texel: the upper (closest surface) and the lower (the next
  * surface); each with a depth along the light's axis (Q16.16 scene units, 0
- * where empty) and an alpha (Q1.15): the upper layer's coverage, or, once
- * soft shadows are computed, a layer's visibility of the light. */
+ * where empty) and an alpha (Q1.15): with ZA_SHADOW_FOSSUM the layer's
+ * visibility of the light, otherwise its (point-sampled) coverage, 1 where
+ * the layer holds a surface. */
 #define ZA_LIGHT_MAP_SIZE 512
 typedef struct {
     int width, height;

@@ -7,6 +7,7 @@
 
 static za_view frame_eye;
 static int frame_lights;
+static za_shadow_mode frame_shadow;
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
 
@@ -296,6 +297,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         }
     }
     frame_lights = s->n_lights;
+    frame_shadow = opt->shadow;
     frame_ready = 1;
     return ZA_OK;
 }
@@ -321,8 +323,11 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
         int32_t c = za_layer_code(row[x]);
         if (depth)
             depth[x] = c ? za_shadow_depth(b, c) : 0;
-        if (alpha) /* 8 bits to Q1.15 */
-            alpha[x] = c ? (za_q1_15)(((row[x] & 0xFF) * ZA_Q1_15_ONE + 127) / 255) : 0;
+        /* fossum: the layer's visibility (8 bits to Q1.15); otherwise the
+         * point-sampled coverage: 1 where the layer holds a surface */
+        if (alpha)
+            alpha[x] = !c ? 0 : frame_shadow == ZA_SHADOW_FOSSUM ? (za_q1_15)(((row[x] & 0xFF) * ZA_Q1_15_ONE + 127) / 255)
+                                                               : ZA_Q1_15_ONE;
     }
     if (info) {
         info->width = ZA_LIGHT_SIZE;
