@@ -129,6 +129,8 @@ typedef struct {
     za_bias_mode bias;      /* default ZA_BIAS_TAN */
     za_shadow_mode shadow;  /* default ZA_SHADOW_SOFT */
     int reference_samples;  /* REFERENCE: 1..ZA_REFERENCE_MAX, default 64 */
+    int six_buffers;        /* SOFT, FOSSUM: also the layers' area coverage (the report's
+                               six-buffer variant, section 2.3); default 0 */
 } za_options;
 
 void za_options_default(za_options *o);

@@ -16,6 +16,7 @@ void za_options_default(za_options *o)
     o->bias = ZA_BIAS_TAN;
     o->shadow = ZA_SHADOW_SOFT;
     o->reference_samples = ZA_REFERENCE_DEFAULT;
+    o->six_buffers = 0;
 }
 
 /* A light's frame: where its buffer is rendered from, how the buffer is
@@ -258,6 +259,8 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         area[l] = opt->shadow != ZA_SHADOW_HARD &&
                   za_soft_setup(l, s->lights[l].kind, hx, hy,
                                 opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
+        if (area[l] && opt->six_buffers)
+            za_shadow_coverage(l, s, stats);
         if (area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
             za_soft_prepare(l);
     }

@@ -1,4 +1,5 @@
 /* shadow_pass.c - light buffers (two layers) and the biased hard test. */
+#include "coverage.h"
 #include "shadow_pass.h"
 
 #define TEXELS (ZA_LIGHT_SIZE * ZA_LIGHT_SIZE)
@@ -7,6 +8,7 @@
 static za_light_buf light_buf[ZA_MAX_LIGHTS];
 static uint32_t light_upper[ZA_MAX_LIGHTS][TEXELS]; /* code << 8 | alpha */
 static uint32_t light_lower[ZA_MAX_LIGHTS][TEXELS];
+static uint8_t light_cover[ZA_MAX_LIGHTS][2][TEXELS]; /* six-buffer variant, 255 = 1 */
 
 typedef struct {
     za_light_buf *b;
@@ -106,26 +108,33 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
         }
 }
 
-static void build_leaf(void *ctx, const za_leaf *l)
+/* A light piece's corner codes and its same-surface tolerance (codes). */
+static int32_t leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
 {
-    build_ctx *c = ctx;
-    int32_t z[4];
     int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
-    uint32_t tag;
-    if (l->depth > c->max_depth)
-        c->max_depth = l->depth;
     for (int i = 0; i < 4; i++) {
-        z[i] = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, l->hp->c[2][za_corner_index[i]]));
+        z[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, l->hp->c[2][za_corner_index[i]]));
         lo = za_min64(lo, z[i]);
         hi = za_max64(hi, z[i]);
     }
     slope = za_leaf_slope(l, z);
     tol = slope >= 0 ? slope * SAME_SURFACE_TEXELS : 2 * (hi - lo);
-    tol = za_min64(tol + 16, ZA_CODE_MAX);
+    return (int32_t)za_min64(tol + 16, ZA_CODE_MAX);
+}
+
+static void build_leaf(void *ctx, const za_leaf *l)
+{
+    build_ctx *c = ctx;
+    int32_t z[4];
+    int32_t tol;
+    uint32_t tag;
+    if (l->depth > c->max_depth)
+        c->max_depth = l->depth;
+    tol = leaf_codes(c->b, l, z);
     tag = (uint32_t)(c->patch & 0x7F) << 1 |
           (uint32_t)(edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
-    raster_triangle(c, l->sx, l->sy, z, (int32_t)tol, tag, 0, 1, 2);
-    raster_triangle(c, l->sx, l->sy, z, (int32_t)tol, tag, 0, 2, 3);
+    raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
+    raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
     c->leaves++;
 }
 
@@ -148,6 +157,7 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
     b->inv_far = ((int64_t)1 << 48) / far;
     b->upper = light_upper[li];
     b->lower = light_lower[li];
+    b->cover[0] = b->cover[1] = NULL;
     c.b = b;
     c.upper = light_upper[li];
     c.lower = light_lower[li];
@@ -170,6 +180,56 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
 }
 
 const za_light_buf *za_shadow_light(int li) { return &light_buf[li]; }
+
+typedef struct {
+    const za_light_buf *b;
+    uint8_t *cover[2];
+} cover_ctx;
+
+static void cover_leaf(void *ctx, const za_leaf *l)
+{
+    cover_ctx *c = ctx;
+    za_cover cv;
+    int32_t z[4], tol = leaf_codes(c->b, l, z);
+    int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
+    if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
+        return;
+    for (int r = 0; r < cv.ny; r++)
+        for (int k = 0; k < cv.nx; k++) {
+            int32_t x = cv.x0 + k, y = cv.y0 + r, i;
+            if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE || cv.c[r][k] == 0)
+                continue;
+            i = y * ZA_LIGHT_SIZE + x;
+            /* the layer this piece belongs to: its depth within its tolerance
+             * (plus its depth change across the piece) */
+            for (int layer = 0; layer < 2; layer++) {
+                int32_t code = za_layer_code(layer ? c->b->lower[i] : c->b->upper[i]);
+                if (code && code >= mid - 2 * tol && code <= mid + 2 * tol) {
+                    int32_t v = c->cover[layer][i] + ((cv.c[r][k] + 64) >> 7); /* Q1.15 -> /255 */
+                    c->cover[layer][i] = (uint8_t)(v > 255 ? 255 : v);
+                    break;
+                }
+            }
+        }
+}
+
+void za_shadow_coverage(int li, const za_scene *s, za_stats *stats)
+{
+    za_light_buf *b = &light_buf[li];
+    cover_ctx c;
+    c.b = b;
+    c.cover[0] = light_cover[li][0];
+    c.cover[1] = light_cover[li][1];
+    for (int i = 0; i < TEXELS; i++)
+        c.cover[0][i] = c.cover[1][i] = 0;
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        za_subdiv_walk_adaptive(&b->view, &hp, cover_leaf, &c, &stats->dropped);
+    }
+    b->cover[0] = c.cover[0];
+    b->cover[1] = c.cover[1];
+}
 
 /* tan(theta) from cos(theta) (Q2.30, > 0), Q16.16, capped. */
 static int64_t tan_q16(za_q2_30 c)

@@ -48,6 +48,7 @@ typedef struct {
     za_view view;
     int64_t inv_far, inv_near; /* 2^48 / depth (Q16.16): 1/z in units of 2^-32 */
     const uint32_t *upper, *lower;
+    const uint8_t *cover[2]; /* six-buffer variant: the layers' area coverage (255 = 1), or NULL */
 } za_light_buf;
 
 /* Render light li's buffers from `pos`, its frustum fitted to the n points
@@ -59,6 +60,12 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
                           za_progress_fn progress, void *pctx, int *done, int total);
 
 const za_light_buf *za_shadow_light(int li);
+
+/* The six-buffer variant (section 2.3): a second walk of light li's pieces
+ * sums each one's exact area coverage of its texels into the layer its
+ * depth matches, so that a blocker covering part of its texel can block
+ * only that part. */
+void za_shadow_coverage(int li, const za_scene *s, za_stats *stats);
 
 /* Depth code of a depth along the light's axis (Q16.16), and back. */
 int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16);

@@ -150,7 +150,10 @@ static int64_t edge_on_light(const soft_light *sl, int64_t e, int64_t s, int32_t
 }
 
 /* OR one blocker texel's image into the mask. */
-static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, uint16_t *mask)
+/* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
+static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
+
+static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, int cover, uint16_t *mask)
 {
     const soft_light *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
@@ -159,6 +162,14 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
     int64_t ex1 = ex0 + TEXEL, ey1 = ey0 + TEXEL;
     int c_lo, c_hi, r_lo, r_hi;
+    if (cover < 255) {
+        /* six-buffer variant: a partly covered texel blocks a square of its
+         * covered area about its centre, and shares no edges */
+        int64_t h = covered_half(cover);
+        ex0 += HALF_TEXEL - h, ex1 -= HALF_TEXEL - h;
+        ey0 += HALF_TEXEL - h, ey1 -= HALF_TEXEL - h;
+        tag = 0x100u; /* matches no neighbour */
+    }
     if (sx <= 0 || ex0 > sx || ex1 < -sx)
         return;
     if (sl->kind == ZA_LIGHT_SEGMENT) {
@@ -210,7 +221,7 @@ typedef struct {
 
 /* The report's accumulation: the fraction of a blocker square inside the
  * light's image. */
-static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, fossum_sum *f)
+static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int cover, fossum_sum *f)
 {
     const soft_light *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
@@ -223,7 +234,7 @@ static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, fossu
     ox = overlap(ex0, ex0 + TEXEL, sx);
     oy = sl->kind == ZA_LIGHT_SEGMENT ? overlap(ey0, ey0 + TEXEL, SEG_BAND)
                                       : overlap(ey0, ey0 + TEXEL, sy);
-    w = ox * oy; /* Q.16 */
+    w = ox * oy * cover / 255; /* Q.16; cover < 255 only in the six-buffer variant */
     f->n_q16 += w;
     f->cw_q16 += w * (cb - rc->cr) >> 8;
 }
@@ -269,10 +280,11 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
                         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
                         if (!is_blocker(rc, t, d))
                             continue;
+                        int cover = rc->b->cover[k] ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
                         if (mask)
-                            block_soft(rc, x, y, d, t, mask);
+                            block_soft(rc, x, y, d, t, cover, mask);
                         else
-                            block_fossum(rc, x, y, t, f);
+                            block_fossum(rc, x, y, t, cover, f);
                     }
                 }
         }

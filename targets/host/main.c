@@ -1,7 +1,7 @@
 /* main.c - the zalpha program: render a scene file into an OpenEXR image.
  *
  *   zalpha render SCENE -o OUT.exr [--bias tan|const]
- *                 [--shadow soft|fossum|hard|reference[=K]] [--light-maps]
+ *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
  *                 [--preview OUT.png] [--quiet] [--stats]
  *   zalpha --help
  *
@@ -28,7 +28,7 @@ typedef struct {
 static void usage(FILE *f)
 {
     fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const]\n"
-          "                     [--shadow soft|fossum|hard|reference[=K]] [--light-maps]\n"
+          "                     [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]\n"
           "                     [--preview OUT.png] [--quiet] [--stats]\n"
           "       zalpha --help\n",
           f);
@@ -50,6 +50,9 @@ static void help(void)
            "       hard             every light as a point at its centre\n"
            "       reference[=K]    brute force, slow: the average hard shadow of K points\n"
            "                        spread over the light, K = 1..%d (default %d)\n"
+           "  --six-buffers         soft and fossum: also keep each layer's area coverage,\n"
+           "                        so a blocker covering part of its texel blocks only\n"
+           "                        that part (the report's six-buffer variant)\n"
            "  --light-maps          also write each light's buffers to OUT.light.NAME.exr\n"
            "                        (OUT without its .exr): upper.Z, lower.Z (float, depth\n"
            "                        along the light's axis, 0 where empty) and upper.A,\n"
@@ -189,6 +192,8 @@ static int parse_args(int argc, char **argv, args *a)
                 return usage_error(SHADOW_VALUES, v);
             if (s[8] != '=')
                 i++;
+        } else if (!strcmp(s, "--six-buffers")) {
+            a->opt.six_buffers = 1;
         } else if (!strcmp(s, "--light-maps")) {
             a->light_maps = 1;
         } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) {
