@@ -145,6 +145,8 @@ typedef struct {
     uint32_t leaves_eye;   /* leaf pieces painted (per eye pass) */
     uint32_t dropped;      /* pieces dropped at the depth limit or the near plane */
     int max_depth;         /* deepest subdivision level used */
+    uint32_t soft_receivers;  /* soft / fossum: points whose visibility was evaluated */
+    uint64_t soft_texels;     /* soft / fossum: layer texels examined for them */
 } za_stats;
 
 /* Build every light's depth buffer and paint the scene into the eye buffers.

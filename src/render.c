@@ -221,6 +221,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         stats = &local;
     memset(stats, 0, sizeof *stats);
     frame_ready = 0;
+    za_soft_counts(&stats->soft_receivers, &stats->soft_texels); /* start the counts afresh */
     if (s->n_patches <= 0)
         return ZA_ERR_NO_PATCHES;
     st = za_view_camera(&frame_eye, s);
@@ -299,6 +300,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
             }
         }
     }
+    za_soft_counts(&stats->soft_receivers, &stats->soft_texels);
     frame_lights = s->n_lights;
     frame_shadow = opt->shadow;
     frame_ready = 1;

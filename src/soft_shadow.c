@@ -20,6 +20,16 @@ typedef struct {
 } soft_light;
 
 static soft_light soft[ZA_MAX_LIGHTS];
+static uint32_t count_receivers; /* for za_soft_counts */
+static uint64_t count_texels;
+
+void za_soft_counts(uint32_t *receivers, uint64_t *texels)
+{
+    *receivers = count_receivers;
+    *texels = count_texels;
+    count_receivers = 0;
+    count_texels = 0;
+}
 
 /* a * b >> n for a, b >= 0, dropping low bits first where the product
  * would not fit; saturates. */
@@ -247,6 +257,7 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
     int32_t cmax = 0;
     int64_t rx, ry;
     int x0, x1, y0, y1;
+    count_receivers++;
     for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
         cmax = za_max32(cmax, sl->tile_max[t]);
     if (cmax <= rc->c0)
@@ -276,6 +287,7 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
                      x++) {
                     int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
                                      za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
+                    count_texels += 2;
                     for (int k = 0; k < 2; k++) {
                         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
                         if (!is_blocker(rc, t, d))

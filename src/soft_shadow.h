@@ -36,6 +36,9 @@
  * Returns 0 for a light of zero size, which then casts hard shadows. */
 int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za_shadow_mode mode);
 
+/* Receivers evaluated and layer texels examined since the last call. */
+void za_soft_counts(uint32_t *receivers, uint64_t *texels);
+
 /* After za_soft_setup: the fossum method's per-texel visibilities. */
 void za_soft_prepare(int li);
 

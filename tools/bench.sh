@@ -152,19 +152,30 @@ for scn in $soft_scenes; do
     fi
     at512 "$scn" "$tmp/soft.scn"
     soft_ms=-
-    for mode in soft fossum reference=64 reference=256; do
+    hard_paint=-
+    n_area=$(grep -cE '^[[:space:]]*light[[:space:]]+[A-Za-z0-9_]+[[:space:]]+(sphere|rect|segment)' "$scn" || true)
+    for mode in hard soft fossum reference=64 reference=256; do
         case $mode in reference=*) n=1 ;; *) n=$runs ;; esac
         if run_mode "$tmp/soft.scn" "$mode" "$n" "$tmp/mode.stats"; then
             ms=$(median total_ms "$tmp/mode.stats")
             case $mode in
-            soft)
-                soft_ms=$ms
+            hard)
+                hard_paint=$(median paint_ms "$tmp/mode.stats")
                 printf '    %-14s %10s ms   (lights %s ms, paint %s ms)\n' "$mode" "$ms" \
-                    "$(median lights_ms "$tmp/mode.stats")" "$(median paint_ms "$tmp/mode.stats")"
+                    "$(median lights_ms "$tmp/mode.stats")" "$hard_paint"
                 ;;
-            fossum)
+            soft | fossum)
+                [ "$mode" = soft ] && soft_ms=$ms
+                paint=$(median paint_ms "$tmp/mode.stats")
                 printf '    %-14s %10s ms   (lights %s ms, paint %s ms)\n' "$mode" "$ms" \
-                    "$(median lights_ms "$tmp/mode.stats")" "$(median paint_ms "$tmp/mode.stats")"
+                    "$(median lights_ms "$tmp/mode.stats")" "$paint"
+                # the soft-shadow work sits inside the paint (fossum: its
+                # per-texel pass too): paint minus the hard-shadow paint
+                printf '    %-14s %10s ms per area light (paint - hard paint, %s area lights); %s layer texels examined per receiver (%s receivers)\n' \
+                    "" "$(awk -v a="$paint" -v b="$hard_paint" -v n="$n_area" \
+                        'BEGIN { if (b == "-" || n == 0) print "-"; else printf "%.1f", (a - b) / n }')" \
+                    "$n_area" "$(median soft_texels_per_receiver "$tmp/mode.stats")" \
+                    "$(median soft_receivers "$tmp/mode.stats")"
                 ;;
             *)
                 printf '    %-14s %10s ms   (1 run; %s x soft)\n' "$mode" "$ms" \
