@@ -693,7 +693,7 @@ static void render_mode(const char *scn, const char *mode, int lm, float **vis)
         own(msg);
         fail_msg("zalpha render %s --shadow %s: exit %d: %s", scn, mode, rc, msg ? msg : "");
     }
-    snprintf(want, sizeof want, " shadow=%s\n", mode);
+    snprintf(want, sizeof want, " shadow=%s ", mode);
     if (!msg || !strstr(msg, want)) {
         own(msg);
         fail_msg("--shadow %s: the stats line lacks \"%s\": %s", mode, want, msg ? msg : "");
