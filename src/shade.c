@@ -80,6 +80,8 @@ static void shrink_pair(int64_t a[3], int64_t b[3])
     }
 }
 
+#define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
+
 static za_q2_30 dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 {
     return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
@@ -130,11 +132,25 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, con
             if (c->weight[l] == 0 || !have_n || !za_normalize3(L, ln))
                 continue;
             cs = dot30(nn, ln);
-            if (cs <= 0)
-                continue; /* facing away: the surface itself hides the light */
-            vis[l] = c->soft ? za_soft_test(l, patch, &p, cs, c->bias) : za_shadow_test(l, &p, cs, c->bias);
-            if (vis[l] == 0)
-                continue;
+            if (c->soft && za_soft_direct(l)) {
+                /* an area light: part of it may be in front of the surface
+                 * even when its centre is not; shade towards the centre of
+                 * the part that is seen */
+                za_vec3 aim = c->light_pos[l];
+                int64_t La[3];
+                vis[l] = za_soft_test(l, patch, &p, nn, cs > MIN_COS ? cs : MIN_COS, c->bias, &aim);
+                La[0] = (int64_t)aim.x - p.x, La[1] = (int64_t)aim.y - p.y, La[2] = (int64_t)aim.z - p.z;
+                if (vis[l] == 0 || !za_normalize3(La, ln) || (cs = dot30(nn, ln)) <= 0) {
+                    vis[l] = (za_q1_15)(((int32_t)vis[l] * c->weight[l] + (1 << 14)) >> 15);
+                    continue;
+                }
+            } else {
+                if (cs <= 0)
+                    continue; /* facing away: the surface itself hides the light */
+                vis[l] = c->soft ? za_soft_test(l, patch, &p, nn, cs, c->bias, NULL) : za_shadow_test(l, &p, cs, c->bias);
+                if (vis[l] == 0)
+                    continue;
+            }
             for (int k = 0; k < 3; k++) {
                 /* kd * light * cos * vis, all non-negative, Q16.16, each
                  * product truncated; saturated at 2^15 before the multiply */

@@ -12,6 +12,7 @@ typedef struct {
     int active;
     za_shadow_mode mode;
     za_light_kind kind;
+    int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
     int64_t fx_q8, fy_q8; /* focal (texels per unit of x/w) times half extent, Q.8 */
     int64_t da_q16;       /* 1/z (units of 2^-32) per depth code, Q.16 */
     int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
@@ -67,6 +68,8 @@ int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za
         return 0;
     sl->mode = mode;
     sl->kind = kind;
+    sl->hx_q16 = hx_q16;
+    sl->hy_q16 = kind == ZA_LIGHT_SEGMENT ? 0 : hy_q16;
     sl->fx_q8 = mul_shr(f8, hx_q16, 16);
     sl->fy_q8 = kind == ZA_LIGHT_SEGMENT ? 0 : mul_shr(f8, hy_q16, 16);
     sl->da_q16 = ((b->inv_near - b->inv_far) << 16) / ZA_CODE_MAX;
@@ -116,16 +119,25 @@ typedef struct {
     int64_t pos_x, pos_y; /* receiver, Q.8 texels */
     int32_t cr, c0, c1;   /* receiver code; blocker threshold c0 (+ c1 * distance on its own patch) */
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
+    int has_plane;        /* own-patch texels against the tangent plane instead of c1: */
+    int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
 } receiver;
 
-/* A layer texel nearer than the receiver by more than the bias: texels of
- * the receiver's own patch also by its slope over their distance (a tilted
- * surface must not shadow itself), other patches' by the bias alone (so a
- * far blocker is never lost). */
-static int is_blocker(const receiver *rc, uint32_t t, int d)
+/* A layer texel (at centre offset dx, dy, Q.8; distance d texels) nearer
+ * than the receiver by more than the bias.  Texels of the receiver's own
+ * patch must also be nearer than its tangent plane there (a smooth surface
+ * does not shadow itself; without the plane, by its slope over d); other
+ * patches' by the bias alone, so a far blocker is never lost. */
+static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
-    return (t & 0xFEu) == rc->patch_tag ? c > rc->c0 + rc->c1 * d : c > rc->c0;
+    if ((t & 0xFEu) != rc->patch_tag)
+        return c > rc->c0;
+    if (!rc->has_plane)
+        return c > rc->c0 + rc->c1 * d;
+    if (rc->pq == 0)
+        return 0; /* the plane passes through the light: nothing of it can block */
+    return c > rc->c0 + za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
 }
 
 /* The code of a blocker at texel (x, y) in the layer tagged like `tag`,
@@ -137,29 +149,44 @@ static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t ta
         return 0;
     for (int k = 0; k < 2; k++) {
         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-        if ((t & 0xFFu) == tag && is_blocker(rc, t, d))
+        if ((t & 0xFFu) == tag &&
+            is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
             return za_layer_code(t);
     }
     return 0;
 }
 
-/* The wider of a boundary's images on the light from this blocker's scale
- * and its neighbour's (same patch), so neighbours' images meet. */
-static int64_t edge_on_light(const soft_light *sl, int64_t e, int64_t s, int32_t nb, const receiver *rc,
-                             int axis, int lower_end)
+/* Widen [*lo, *hi] (a blocker's image on the light, one axis) to the image
+ * of a neighbouring blocker's centre (code nb, offset e from the receiver):
+ * one surface spans the texels between, whose image lies between the two
+ * centres' images (nearer texels have larger images, so on a surface seen
+ * edge-on the order of the images can even flip). */
+static void bridge(const soft_light *sl, const receiver *rc, int32_t nb, int64_t e, int axis, int64_t *lo,
+                   int64_t *hi)
 {
-    int64_t a = on_light(e, s);
-    if (nb) {
-        int64_t sn = axis ? scale_y(sl, nb - rc->cr) : scale_x(sl, nb - rc->cr);
-        if (sn > 0) {
-            int64_t an = on_light(e, sn);
-            a = lower_end ? za_min64(a, an) : za_max64(a, an);
-        }
-    }
-    return a;
+    int64_t sn, a;
+    if (!nb)
+        return;
+    sn = axis ? scale_y(sl, nb - rc->cr) : scale_x(sl, nb - rc->cr);
+    if (sn <= 0)
+        return;
+    a = on_light(e, sn);
+    *lo = za_min64(*lo, a);
+    *hi = za_max64(*hi, a);
 }
 
-/* OR one blocker texel's image into the mask. */
+/* OR the samples [c0, c1] x [r0, r1] into a 16x16 mask (buffer y grows
+ * downwards, light samples upwards: rows flip). */
+static void or_rect(uint16_t *mask, int c0, int c1, int r0, int r1)
+{
+    uint16_t bits;
+    if (c0 > c1)
+        return;
+    bits = (uint16_t)(((1u << (c1 - c0 + 1)) - 1) << c0);
+    for (int r = r0; r <= r1; r++)
+        mask[N - 1 - r] |= bits;
+}
+
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
@@ -171,7 +198,7 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
     int64_t ex1 = ex0 + TEXEL, ey1 = ey0 + TEXEL;
-    int c_lo, c_hi, r_lo, r_hi;
+    int c_lo, c_hi, r_lo, r_hi, cb_lo, cb_hi, rb_lo, rb_hi;
     if (cover < 255) {
         /* six-buffer variant: a partly covered texel blocks a square of its
          * covered area about its centre, and shares no edges */
@@ -188,9 +215,13 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     } else if (sy <= 0 || ey0 > sy || ey1 < -sy) {
         return;
     }
-    sample_range(edge_on_light(sl, ex0, sx, blocker_code(rc, x - 1, y, d, tag), rc, 0, 1),
-                 edge_on_light(sl, ex1, sx, blocker_code(rc, x + 1, y, d, tag), rc, 0, 0),
-                 sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &c_lo, &c_hi);
+    {
+        int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &c_lo, &c_hi);
+        bridge(sl, rc, blocker_code(rc, x - 1, y, d, tag), cx - TEXEL, 0, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x + 1, y, d, tag), cx + TEXEL, 0, &lo, &hi);
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &cb_lo, &cb_hi);
+    }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         /* SEG_ROWS rows of SEG_N samples, 4 words a row; the rows sit
          * across the segment within +-SEG_BAND of the receiver's row, a
@@ -199,22 +230,23 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
             int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
             if (o < ey0 || o > ey1)
                 continue;
-            for (int i = c_lo; i <= c_hi; i++)
+            for (int i = cb_lo; i <= cb_hi; i++)
                 mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
         }
         return;
     }
-    sample_range(edge_on_light(sl, ey0, sy, blocker_code(rc, x, y - 1, d, tag), rc, 1, 1),
-                 edge_on_light(sl, ey1, sy, blocker_code(rc, x, y + 1, d, tag), rc, 1, 0), N, &r_lo,
-                 &r_hi);
-    if (c_lo > c_hi)
-        return;
     {
-        /* buffer y grows downwards, light samples upwards: rows flip */
-        uint16_t bits = (uint16_t)(((1u << (c_hi - c_lo + 1)) - 1) << c_lo);
-        for (int r = r_lo; r <= r_hi; r++)
-            mask[N - 1 - r] |= bits;
+        int64_t lo = on_light(ey0, sy), hi = on_light(ey1, sy), cy = (ey0 + ey1) / 2;
+        sample_range(lo, hi, N, &r_lo, &r_hi);
+        bridge(sl, rc, blocker_code(rc, x, y - 1, d, tag), cy - TEXEL, 1, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x, y + 1, d, tag), cy + TEXEL, 1, &lo, &hi);
+        sample_range(lo, hi, N, &rb_lo, &rb_hi);
     }
+    /* the square's image, and its bridges along x and along y separately
+     * (not their product, which would fill the corners) */
+    or_rect(mask, c_lo, c_hi, r_lo, r_hi);
+    or_rect(mask, cb_lo, cb_hi, r_lo, r_hi);
+    or_rect(mask, c_lo, c_hi, rb_lo, rb_hi);
 }
 
 /* Overlap of [e0, e1] with [-s, s], Q.8. */
@@ -290,7 +322,8 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
                     count_texels += 2;
                     for (int k = 0; k < 2; k++) {
                         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-                        if (!is_blocker(rc, t, d))
+                        if (!is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                        (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
                             continue;
                         int cover = rc->b->cover[k] ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
                         if (mask)
@@ -315,18 +348,80 @@ static void receiver_at(receiver *rc, int li, int patch, int64_t pos_x, int64_t 
     rc->cr = za_shadow_code(rc->b, z_q16);
     rc->c0 = za_shadow_code(rc->b, z_q16 - bias);
     rc->c1 = za_max32(za_shadow_code(rc->b, z_q16 - bias - slope) - rc->c0, 0);
+    rc->has_plane = 0;
 }
 
-static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias,
-                            int64_t slope)
+/* The receiver's tangent plane (normal nl in the light's frame, Q2.30, at
+ * light-space point e, Q16.16) as codes over texel offsets: along the
+ * plane, 1/w = 1/w_r + (n_x dx - n_y dy) / (focal k) with k = n . e, so
+ * code - cr = (n_x dx - n_y dy) 2^42 / (focal k da) in these units. */
+static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
+{
+    int64_t k = za_asr64(nl[0] * e[0] + nl[1] * e[1] + nl[2] * e[2], 30); /* Q16.16 */
+    int64_t den = (rc->b->view.focal_q16 >> 8) * ((k < 0 ? -k : k) >> 4);
+    rc->has_plane = 1;
+    rc->pnx = nl[0];
+    rc->pny = nl[1];
+    rc->pq = mul_shr(den, rc->sl->da_q16, 22);
+    if (k < 0)
+        rc->pq = -rc->pq;
+}
+
+/* Mark the light samples behind the receiver's tangent plane: the surface
+ * itself hides them (near a terminator, or a wall edge-on to the light).
+ * k0 + k1 a + k2 b > 0 keeps sample (a, b) of the light; Q16.16. */
+static void behind_plane(const soft_light *sl, int64_t k0, int64_t k1, int64_t k2, uint16_t *mask)
+{
+    if (k0 > (k1 < 0 ? -k1 : k1) + (k2 < 0 ? -k2 : k2))
+        return; /* the whole light is in front */
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        for (int i = 0; i < SEG_N; i++)
+            if (k0 * SEG_N + k1 * (2 * i + 1 - SEG_N) <= 0)
+                for (int r = 0; r < SEG_ROWS; r++)
+                    mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
+        return;
+    }
+    for (int m = 0; m < N; m++)
+        for (int c = 0; c < N; c++)
+            if (k0 * N + k1 * (2 * c + 1 - N) + k2 * (2 * m + 1 - N) <= 0)
+                mask[m] |= (uint16_t)(1u << c);
+}
+
+static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
+                            int64_t slope, const int64_t nl[3], const int64_t plane[3], int64_t aim[2])
 {
     receiver rc;
     uint16_t mask[N] = {0};
     int blocked = 0;
-    receiver_at(&rc, li, patch, pos_x, pos_y, z, bias, slope);
+    receiver_at(&rc, li, patch, pos_x, pos_y, e[2], bias, slope);
+    receiver_plane(&rc, nl, e);
+    behind_plane(rc.sl, plane[0], plane[1], plane[2], mask);
     scan(&rc, mask, NULL);
     for (int r = 0; r < N; r++)
         blocked += popcount16(mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]));
+    /* the centre of the part of the light that is seen, as fractions of the
+     * half extents (Q16.16), for the shading's direction to the light */
+    {
+        int64_t sa = 0, sb = 0, seen = 0;
+        for (int r = 0; r < N; r++)
+            for (int c = 0; c < N; c++) {
+                int shape = rc.sl->kind == ZA_LIGHT_SEGMENT || ((rc.sl->shape[r] >> c) & 1);
+                if (!shape || ((mask[r] >> c) & 1))
+                    continue;
+                seen++;
+                if (rc.sl->kind == ZA_LIGHT_SEGMENT) {
+                    sa += 2 * ((r & 3) * 16 + c) + 1 - SEG_N; /* word r = 4 row + index / 16 */
+                } else {
+                    sa += 2 * c + 1 - N;
+                    sb += 2 * r + 1 - N;
+                }
+            }
+        {
+            int n_samp = rc.sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N;
+            aim[0] = seen ? sa * 65536 / (seen * n_samp) : 0;
+            aim[1] = seen ? sb * 65536 / (seen * n_samp) : 0;
+        }
+    }
     {
         int total = rc.sl->kind == ZA_LIGHT_SEGMENT ? N * N : rc.sl->n_shape;
         return (za_q1_15)(((int64_t)(total - blocked) * ZA_Q1_15_ONE + total / 2) / total);
@@ -406,12 +501,16 @@ static za_q1_15 fossum_lookup(int li, int64_t pos_x, int64_t pos_y, int64_t z, i
     return (za_q1_15)za_min64((acc + 255) / 510, ZA_Q1_15_ONE);
 }
 
-za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode bias_mode)
+int za_soft_direct(int li) { return soft[li].active && soft[li].mode == ZA_SHADOW_SOFT; }
+
+za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal[3], za_q2_30 cos_nl,
+                      za_bias_mode bias_mode, za_vec3 *aim)
 {
     const za_light_buf *b = za_shadow_light(li);
     const za_view *v = &b->view;
+    const soft_light *sl = &soft[li];
     za_q16 e[3];
-    int64_t pos_x, pos_y, bias;
+    int64_t pos_x, pos_y, bias, nl[3], plane[3];
     if (!soft[li].active)
         return za_shadow_test(li, p, cos_nl, bias_mode);
     za_view_eye_q16(v, p, e);
@@ -422,7 +521,26 @@ za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, za_q2_30 cos_nl, za_b
     bias = za_shadow_bias(b, e[2], cos_nl, bias_mode);
     if (soft[li].mode == ZA_SHADOW_FOSSUM)
         return fossum_lookup(li, pos_x, pos_y, e[2], bias);
-    return soft_direct(li, patch, pos_x, pos_y, e[2], bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN));
+    /* the tangent plane in the light's frame: n . (sample - p), with the
+     * samples at (a hx, b hy, 0) */
+    for (int i = 0; i < 3; i++)
+        nl[i] = za_asr64((int64_t)v->axis[i][0] * normal[0] + (int64_t)v->axis[i][1] * normal[1] +
+                             (int64_t)v->axis[i][2] * normal[2], 30);
+    plane[0] = -za_asr64(nl[0] * e[0] + nl[1] * e[1] + nl[2] * e[2], 30);
+    plane[1] = za_asr64(nl[0] * sl->hx_q16, 30);
+    plane[2] = za_asr64(nl[1] * sl->hy_q16, 30);
+    {
+        int64_t off[2];
+        za_q1_15 vis = soft_direct(li, patch, pos_x, pos_y, e, bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN),
+                                   nl, plane, off);
+        if (aim) { /* centre + a hx right + b hy up, world */
+            int64_t ax = off[0] * sl->hx_q16 >> 16, by = off[1] * sl->hy_q16 >> 16;
+            aim->x = (za_q16)(v->origin.x + za_asr64(ax * v->axis[0][0] + by * v->axis[1][0], 30));
+            aim->y = (za_q16)(v->origin.y + za_asr64(ax * v->axis[0][1] + by * v->axis[1][1], 30));
+            aim->z = (za_q16)(v->origin.z + za_asr64(ax * v->axis[0][2] + by * v->axis[1][2], 30));
+        }
+        return vis;
+    }
 }
 
 void za_soft_prepare(int li)

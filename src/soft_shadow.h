@@ -12,8 +12,9 @@
  * layers within the neighbourhood that can reach the light) is a square
  * whose image on the light is ORed into a 16x16 (256 along a segment) mask
  * of light samples; the visibility is the unmasked fraction of the light.
- * Neighbouring blocker texels of one patch share their edges' images, so a
- * surface seen nearly edge-on leaves no gaps between its texels' images.
+ * A blocker texel's image reaches to the images of its neighbours' centres
+ * when they are blockers of the same patch, so a surface seen nearly edge-on
+ * leaves no gaps between its texels' images.
  * Every receiver is evaluated directly at its own position and depth.  The
  * neighbourhood is bounded per 16x16 tile by the tile's nearest depth.
  *
@@ -42,8 +43,14 @@ void za_soft_counts(uint32_t *receivers, uint64_t *texels);
 /* After za_soft_setup: the fossum method's per-texel visibilities. */
 void za_soft_prepare(int li);
 
-/* Visibility (Q1.15) of the light from world point p of patch `patch`
- * (cos_nl as for za_shadow_test). */
-za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode bias);
+/* Visibility (Q1.15) of the light from world point p of patch `patch` with
+ * unit normal `normal` (world, Q2.30; cos_nl as for za_shadow_test).  The
+ * part of the light behind the point's tangent plane counts as hidden. */
+za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal[3], za_q2_30 cos_nl,
+                      za_bias_mode bias, za_vec3 *aim);
+/* Whether light li is evaluated by the soft method (then za_soft_test also
+ * stores in *aim the centre of the part of the light the point sees, and a
+ * point facing away from the light's centre may still see part of it). */
+int za_soft_direct(int li);
 
 #endif
