@@ -105,9 +105,12 @@ static int64_t scale_y(const soft_light *sl, int64_t dc) { return mul_shr(dc * s
 static int64_t on_light(int64_t e, int64_t s) { return (e * 65536) / s; }
 
 /* Sample index range [lo, hi] of light coordinates [a0, a1] (Q16.16). */
-static void sample_range(int64_t a0, int64_t a1, int n, int *lo, int *hi)
+/* Samples i of n sit at (2i + 1 - n + j) / n, j in [-1, 1) a per-receiver
+ * shift of the grid (Q16.16) that dithers the steps of 1/n between
+ * neighbouring receivers into noise. */
+static void sample_range(int64_t a0, int64_t a1, int n, int64_t j, int *lo, int *hi)
 {
-    int64_t t0 = (int64_t)n * a0 + (int64_t)(n - 1) * 65536, t1 = (int64_t)n * a1 + (int64_t)(n - 1) * 65536;
+    int64_t t0 = (int64_t)n * a0 + (int64_t)(n - 1) * 65536 - j, t1 = (int64_t)n * a1 + (int64_t)(n - 1) * 65536 - j;
     int64_t i0 = -za_asr64(-t0, 17), i1 = za_asr64(t1, 17); /* ceil, floor of t / 2^17 */
     *lo = (int)za_max64(i0, 0);
     *hi = (int)za_min64(i1, n - 1);
@@ -121,6 +124,7 @@ typedef struct {
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
     int has_plane;        /* own-patch texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
+    int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
 } receiver;
 
 /* A layer texel (at centre offset dx, dy, Q.8; distance d texels) nearer
@@ -217,10 +221,10 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     }
     {
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &c_lo, &c_hi);
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &c_lo, &c_hi);
         bridge(sl, rc, blocker_code(rc, x - 1, y, d, tag), cx - TEXEL, 0, &lo, &hi);
         bridge(sl, rc, blocker_code(rc, x + 1, y, d, tag), cx + TEXEL, 0, &lo, &hi);
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, &cb_lo, &cb_hi);
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &cb_lo, &cb_hi);
     }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         /* SEG_ROWS rows of SEG_N samples, 4 words a row; the rows sit
@@ -237,10 +241,10 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     }
     {
         int64_t lo = on_light(ey0, sy), hi = on_light(ey1, sy), cy = (ey0 + ey1) / 2;
-        sample_range(lo, hi, N, &r_lo, &r_hi);
+        sample_range(lo, hi, N, rc->jy, &r_lo, &r_hi);
         bridge(sl, rc, blocker_code(rc, x, y - 1, d, tag), cy - TEXEL, 1, &lo, &hi);
         bridge(sl, rc, blocker_code(rc, x, y + 1, d, tag), cy + TEXEL, 1, &lo, &hi);
-        sample_range(lo, hi, N, &rb_lo, &rb_hi);
+        sample_range(lo, hi, N, rc->jy, &rb_lo, &rb_hi);
     }
     /* the square's image, and its bridges along x and along y separately
      * (not their product, which would fill the corners) */
@@ -349,6 +353,16 @@ static void receiver_at(receiver *rc, int li, int patch, int64_t pos_x, int64_t 
     rc->c0 = za_shadow_code(rc->b, z_q16 - bias);
     rc->c1 = za_max32(za_shadow_code(rc->b, z_q16 - bias - slope) - rc->c0, 0);
     rc->has_plane = 0;
+    {
+        /* a hash of the receiver's position in the buffer (Q.8): the same
+         * point gets the same shift on every run and every machine */
+        uint32_t h = (uint32_t)pos_x * 0x9E3779B1u ^ (uint32_t)pos_y * 0x85EBCA77u;
+        h ^= h >> 15;
+        h *= 0x2C1B3C6Du;
+        h ^= h >> 13;
+        rc->jx = (int64_t)(h & 0x1FFFF) - 65536;
+        rc->jy = (int64_t)((h >> 15) & 0x1FFFF) - 65536;
+    }
 }
 
 /* The receiver's tangent plane (normal nl in the light's frame, Q2.30, at
@@ -370,20 +384,22 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
 /* Mark the light samples behind the receiver's tangent plane: the surface
  * itself hides them (near a terminator, or a wall edge-on to the light).
  * k0 + k1 a + k2 b > 0 keeps sample (a, b) of the light; Q16.16. */
-static void behind_plane(const soft_light *sl, int64_t k0, int64_t k1, int64_t k2, uint16_t *mask)
+static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2, uint16_t *mask)
 {
+    const soft_light *sl = rc->sl;
     if (k0 > (k1 < 0 ? -k1 : k1) + (k2 < 0 ? -k2 : k2))
         return; /* the whole light is in front */
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         for (int i = 0; i < SEG_N; i++)
-            if (k0 * SEG_N + k1 * (2 * i + 1 - SEG_N) <= 0)
+            if (k0 * SEG_N * 65536 + k1 * ((int64_t)(2 * i + 1 - SEG_N) * 65536 + rc->jx) <= 0)
                 for (int r = 0; r < SEG_ROWS; r++)
                     mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
         return;
     }
     for (int m = 0; m < N; m++)
         for (int c = 0; c < N; c++)
-            if (k0 * N + k1 * (2 * c + 1 - N) + k2 * (2 * m + 1 - N) <= 0)
+            if (k0 * N * 65536 + k1 * ((int64_t)(2 * c + 1 - N) * 65536 + rc->jx) +
+                    k2 * ((int64_t)(2 * m + 1 - N) * 65536 - rc->jy) <= 0)
                 mask[m] |= (uint16_t)(1u << c);
 }
 
@@ -395,7 +411,7 @@ static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, con
     int blocked = 0;
     receiver_at(&rc, li, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
-    behind_plane(rc.sl, plane[0], plane[1], plane[2], mask);
+    behind_plane(&rc, plane[0], plane[1], plane[2], mask);
     scan(&rc, mask, NULL);
     for (int r = 0; r < N; r++)
         blocked += popcount16(mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]));
@@ -409,17 +425,17 @@ static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, con
                 if (!shape || ((mask[r] >> c) & 1))
                     continue;
                 seen++;
-                if (rc.sl->kind == ZA_LIGHT_SEGMENT) {
-                    sa += 2 * ((r & 3) * 16 + c) + 1 - SEG_N; /* word r = 4 row + index / 16 */
+                if (rc.sl->kind == ZA_LIGHT_SEGMENT) { /* word r = 4 row + index / 16 */
+                    sa += (int64_t)(2 * ((r & 3) * 16 + c) + 1 - SEG_N) * 65536 + rc.jx;
                 } else {
-                    sa += 2 * c + 1 - N;
-                    sb += 2 * r + 1 - N;
+                    sa += (int64_t)(2 * c + 1 - N) * 65536 + rc.jx;
+                    sb += (int64_t)(2 * r + 1 - N) * 65536 - rc.jy;
                 }
             }
         {
             int n_samp = rc.sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N;
-            aim[0] = seen ? sa * 65536 / (seen * n_samp) : 0;
-            aim[1] = seen ? sb * 65536 / (seen * n_samp) : 0;
+            aim[0] = seen ? sa / (seen * n_samp) : 0;
+            aim[1] = seen ? sb / (seen * n_samp) : 0;
         }
     }
     {
