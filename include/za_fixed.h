@@ -93,6 +93,24 @@ static inline int32_t za_clamp32(int32_t x, int32_t lo, int32_t hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
+/* The right shift that brings every component of the 3-vectors a and b
+ * (b may be NULL) below 2^bits in magnitude, so that their products fit:
+ * shift by it (za_asr64) before a cross or dot product. */
+static inline unsigned za_fit_shift3(const int64_t a[3], const int64_t b[3], unsigned bits)
+{
+    uint64_t m = 0;
+    unsigned sh = 0;
+    for (int i = 0; i < 3; i++) {
+        uint64_t x = a[i] < 0 ? (uint64_t)0 - (uint64_t)a[i] : (uint64_t)a[i];
+        uint64_t y = !b ? 0 : b[i] < 0 ? (uint64_t)0 - (uint64_t)b[i] : (uint64_t)b[i];
+        m = x > m ? x : m;
+        m = y > m ? y : m;
+    }
+    while ((m >> sh) >= ((uint64_t)1 << bits))
+        sh++;
+    return sh;
+}
+
 /* floor(sqrt(x)), exact for every uint64_t. */
 uint64_t za_isqrt64(uint64_t x);
 

@@ -51,7 +51,7 @@ static light_frame frame_of(const za_light *l, const za_vec3 *seen_centre)
         int64_t to[3] = {(int64_t)seen_centre->x - f.centre.x, (int64_t)seen_centre->y - f.centre.y,
                          (int64_t)seen_centre->z - f.centre.z};
         int64_t su[3], sv[3];
-        int sh = 0;
+        unsigned sh;
         f.half_u.x = l->edge_u.x / 2, f.half_u.y = l->edge_u.y / 2, f.half_u.z = l->edge_u.z / 2;
         f.half_v.x = l->edge_v.x / 2, f.half_v.y = l->edge_v.y / 2, f.half_v.z = l->edge_v.z / 2;
         for (int k = 0; k < 3; k++)
@@ -59,16 +59,10 @@ static light_frame frame_of(const za_light *l, const za_vec3 *seen_centre)
         f.has_axis = u[0] || u[1] || u[2];
         /* the panel looks along its normal, towards what the eye sees; the
          * edges are shifted down first so the cross product fits */
-        {
-            int64_t m = 0;
-            for (int k = 0; k < 3; k++)
-                m = za_max64(m, za_max64(u[k] < 0 ? -u[k] : u[k], v[k] < 0 ? -v[k] : v[k]));
-            while ((m >> sh) >= ((int64_t)1 << 30))
-                sh++;
-        }
+        sh = za_fit_shift3(u, v, 30);
         for (int k = 0; k < 3; k++) {
-            su[k] = za_asr64(u[k], (unsigned)sh);
-            sv[k] = za_asr64(v[k], (unsigned)sh);
+            su[k] = za_asr64(u[k], sh);
+            sv[k] = za_asr64(v[k], sh);
         }
         f.normal[0] = su[1] * sv[2] - su[2] * sv[1];
         f.normal[1] = su[2] * sv[0] - su[0] * sv[2];

@@ -37,17 +37,10 @@ void za_shade_only(za_shade_ctx *c, int l, const za_vec3 *pos, int32_t weight)
  * the scale; inputs are shifted so that the products fit. */
 static void to_world_dir(const za_view *v, const int64_t e[3], int64_t w[3])
 {
-    int64_t m = 0, s[3];
-    int sh = 0;
-    for (int i = 0; i < 3; i++) {
-        int64_t a = e[i] < 0 ? -e[i] : e[i];
-        if (a > m)
-            m = a;
-    }
-    while ((m >> sh) >= ((int64_t)1 << 30))
-        sh++;
+    unsigned sh = za_fit_shift3(e, NULL, 30);
+    int64_t s[3];
     for (int i = 0; i < 3; i++)
-        s[i] = za_asr64(e[i], (unsigned)sh);
+        s[i] = za_asr64(e[i], sh);
     for (int k = 0; k < 3; k++)
         w[k] = s[0] * v->axis[0][k] + s[1] * v->axis[1][k] + s[2] * v->axis[2][k];
 }
@@ -63,20 +56,10 @@ static void cross(const int64_t a[3], const int64_t b[3], int64_t out[3])
  * that cross products fit in 63 bits. */
 static void shrink_pair(int64_t a[3], int64_t b[3])
 {
-    int64_t m = 0;
-    int sh = 0;
+    unsigned sh = za_fit_shift3(a, b, 30);
     for (int i = 0; i < 3; i++) {
-        int64_t x = a[i] < 0 ? -a[i] : a[i], y = b[i] < 0 ? -b[i] : b[i];
-        if (x > m)
-            m = x;
-        if (y > m)
-            m = y;
-    }
-    while ((m >> sh) >= ((int64_t)1 << 30))
-        sh++;
-    for (int i = 0; i < 3; i++) {
-        a[i] = za_asr64(a[i], (unsigned)sh);
-        b[i] = za_asr64(b[i], (unsigned)sh);
+        a[i] = za_asr64(a[i], sh);
+        b[i] = za_asr64(b[i], sh);
     }
 }
 

@@ -180,18 +180,11 @@ za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int s
     if (axis_u) {
         /* up = axis_u x forward makes right = forward x up lie along axis_u;
          * shift both down first so the products fit */
-        int64_t a[3], f[3], m = 0;
-        int sh = 0;
+        int64_t a[3], f[3];
+        unsigned sh = za_fit_shift3(axis_u, fwd, 30);
         for (int k = 0; k < 3; k++) {
-            int64_t x = axis_u[k] < 0 ? -axis_u[k] : axis_u[k], y = fwd[k] < 0 ? -fwd[k] : fwd[k];
-            m = x > m ? x : m;
-            m = y > m ? y : m;
-        }
-        while ((m >> sh) >= ((int64_t)1 << 30))
-            sh++;
-        for (int k = 0; k < 3; k++) {
-            a[k] = za_asr64(axis_u[k], (unsigned)sh);
-            f[k] = za_asr64(fwd[k], (unsigned)sh);
+            a[k] = za_asr64(axis_u[k], sh);
+            f[k] = za_asr64(fwd[k], sh);
         }
         up[0] = a[1] * f[2] - a[2] * f[1];
         up[1] = a[2] * f[0] - a[0] * f[2];
@@ -199,12 +192,9 @@ za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int s
         if (up[0] == 0 && up[1] == 0 && up[2] == 0)
             up[1] = 65536; /* axis_u along the view: any up will do */
         /* set_axes multiplies the hint by Q2.30: keep it below 2^31 */
-        for (m = 0, sh = 0; sh < 3; sh++)
-            m = za_max64(m, up[sh] < 0 ? -up[sh] : up[sh]);
-        for (sh = 0; (m >> sh) >= ((int64_t)1 << 31); sh++)
-            ;
+        sh = za_fit_shift3(up, NULL, 31);
         for (int k = 0; k < 3; k++)
-            up[k] = za_asr64(up[k], (unsigned)sh);
+            up[k] = za_asr64(up[k], sh);
     } else {
         /* up hint: world y, unless the axis is nearly vertical */
         int64_t ax = fwd[0] < 0 ? -fwd[0] : fwd[0], ay = fwd[1] < 0 ? -fwd[1] : fwd[1];
