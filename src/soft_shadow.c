@@ -16,6 +16,7 @@ typedef struct {
     int64_t fx_q8, fy_q8; /* focal (texels per unit of x/w) times half extent, Q.8 */
     int64_t da_q16;       /* 1/z (units of 2^-32) per depth code, Q.16 */
     int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
+    int32_t max_code;     /* the nearest code of all */
     uint16_t shape[N];    /* which samples belong to the light */
     int n_shape;
 } soft_light;
@@ -85,6 +86,7 @@ int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za
             }
         }
     }
+    sl->max_code = 0;
     for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
         int tx0 = (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, ty0 = (t / ZA_SOFT_TILES) * ZA_SOFT_TILE;
         int32_t m = 0;
@@ -92,6 +94,7 @@ int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za
             for (int x = tx0; x < tx0 + ZA_SOFT_TILE; x++)
                 m = za_max32(m, za_layer_code(b->upper[y * ZA_LIGHT_SIZE + x]));
         sl->tile_max[t] = m; /* the lower layer is never nearer than the upper */
+        sl->max_code = za_max32(sl->max_code, m);
     }
     return 1;
 }
@@ -290,12 +293,10 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
 {
     const soft_light *sl = rc->sl;
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
-    int32_t cmax = 0;
+    int32_t cmax = sl->max_code;
     int64_t rx, ry;
     int x0, x1, y0, y1;
     count_receivers++;
-    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
-        cmax = za_max32(cmax, sl->tile_max[t]);
     if (cmax <= rc->c0)
         return;
     rx = scale_x(sl, cmax - rc->cr) + TEXEL;
