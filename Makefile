@@ -32,12 +32,19 @@ C11_HOST  := $(B)/host/exr_writer.o $(B)/host/exr_reader.o
 # Host objects without main(), shared with the tests.
 HOST_LIBOBJ := $(filter-out $(B)/host/main.o,$(HOST_OBJ))
 
+# The board program: framebuffer, GPIO buttons (libgpiod v1), keys.
+FB_SRC    := $(wildcard targets/fbdev/*.c)
+FB_OBJ    := $(FB_SRC:targets/fbdev/%.c=$(B)/fbdev/%.o)
+FB_LIBOBJ := $(filter-out $(B)/fbdev/main.o,$(FB_OBJ))
+LDLIBS_GPIO := -lgpiod
+
 TEST_SRC  := $(wildcard tests/test_*.c)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 TEST_SUPPORT := $(filter-out tests/test_%,$(wildcard tests/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT:tests/%.c=$(B)/tests/%.o)
 
 ZALPHA    := $(B)/zalpha
+ZALPHA_FB := $(B)/zalpha-fb
 SCENES    := $(wildcard scenes/*.scn)
 OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 
@@ -45,7 +52,7 @@ OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 .DELETE_ON_ERROR:
 .SECONDARY:
 
-all: $(CORE_LIB) $(ZALPHA) $(TEST_BIN)
+all: $(CORE_LIB) $(ZALPHA) $(ZALPHA_FB) $(TEST_BIN)
 
 setup:
 	@tools/setup.sh
@@ -69,9 +76,20 @@ $(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h)
 $(ZALPHA): $(HOST_OBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
 
+$(B)/fbdev/%.o: targets/fbdev/%.c $(wildcard include/*.h targets/fbdev/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) -c $< -o $@
+
+$(ZALPHA_FB): $(FB_OBJ) $(CORE_LIB)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_GPIO)
+
 $(B)/tests/%.o: tests/%.c $(wildcard include/*.h src/*.h tests/*.h targets/host/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(C11_CFLAGS) -Isrc -Itargets/host -c $< -o $@
+	$(CC) $(C11_CFLAGS) -Isrc -Itargets/host -Itargets/fbdev -c $< -o $@
+
+# Tests of the board program link its objects instead of the host's.
+$(B)/tests/test_fb_%: $(B)/tests/test_fb_%.o $(TEST_SUPPORT_OBJ) $(FB_LIBOBJ) $(CORE_LIB)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_GPIO) -lm
 
 $(B)/tests/test_%: $(B)/tests/test_%.o $(TEST_SUPPORT_OBJ) $(HOST_LIBOBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
@@ -83,8 +101,8 @@ host-run: setup $(ZALPHA)
 	  $(ZALPHA) render $$s -o out/$$n.exr --preview out/$$n.png || exit 1; done
 
 # The tests find the binary and the scenes through these variables.
-unit: $(TEST_BIN) $(ZALPHA)
-	@for t in $(TEST_BIN); do echo "== $$t"; ZALPHA_BIN=$(ZALPHA) $$t || exit 1; done
+unit: $(TEST_BIN) $(ZALPHA) $(ZALPHA_FB)
+	@for t in $(TEST_BIN); do echo "== $$t"; ZALPHA_BIN=$(ZALPHA) ZALPHA_FB_BIN=$(ZALPHA_FB) $$t || exit 1; done
 
 # The core must compile without the FPU (no float, no double) and without
 # libc's heap or stdio.
