@@ -25,17 +25,21 @@ CORE_SRC  := $(wildcard src/*.c)
 CORE_OBJ  := $(CORE_SRC:src/%.c=$(B)/core/%.o)
 CORE_LIB  := $(B)/libzalpha.a
 
+# Shared by the host and the board programs (stdio, Linux).
+COMMON_SRC := $(wildcard targets/common/*.c)
+COMMON_OBJ := $(COMMON_SRC:targets/common/%.c=$(B)/common/%.o)
+
 HOST_SRC  := $(wildcard targets/host/*.c)
 HOST_OBJ  := $(HOST_SRC:targets/host/%.c=$(B)/host/%.o)
 # Files built as C11 because they include <openexr.h>.
 C11_HOST  := $(B)/host/exr_writer.o $(B)/host/exr_reader.o
 # Host objects without main(), shared with the tests.
-HOST_LIBOBJ := $(filter-out $(B)/host/main.o,$(HOST_OBJ))
+HOST_LIBOBJ := $(filter-out $(B)/host/main.o,$(HOST_OBJ)) $(COMMON_OBJ)
 
 # The board program: framebuffer, GPIO buttons (libgpiod v1), keys.
 FB_SRC    := $(wildcard targets/fbdev/*.c)
 FB_OBJ    := $(FB_SRC:targets/fbdev/%.c=$(B)/fbdev/%.o)
-FB_LIBOBJ := $(filter-out $(B)/fbdev/main.o,$(FB_OBJ))
+FB_LIBOBJ := $(filter-out $(B)/fbdev/main.o,$(FB_OBJ)) $(COMMON_OBJ)
 LDLIBS_GPIO := -lgpiod
 
 TEST_SRC  := $(wildcard tests/test_*.c)
@@ -67,25 +71,29 @@ $(CORE_LIB): $(CORE_OBJ)
 
 $(C11_HOST): $(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(C11_CFLAGS) -c $< -o $@
+	$(CC) $(C11_CFLAGS) -Itargets/common -c $< -o $@
 
-$(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h)
+$(B)/host/%.o: targets/host/%.c $(wildcard include/*.h targets/host/*.h targets/common/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) -Itargets/common -c $< -o $@
+
+$(B)/common/%.o: targets/common/%.c $(wildcard include/*.h targets/common/*.h)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) -c $< -o $@
 
-$(ZALPHA): $(HOST_OBJ) $(CORE_LIB)
+$(ZALPHA): $(HOST_OBJ) $(COMMON_OBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
 
-$(B)/fbdev/%.o: targets/fbdev/%.c $(wildcard include/*.h targets/fbdev/*.h)
+$(B)/fbdev/%.o: targets/fbdev/%.c $(wildcard include/*.h targets/fbdev/*.h targets/common/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(HOST_CFLAGS) -Itargets/common -c $< -o $@
 
-$(ZALPHA_FB): $(FB_OBJ) $(CORE_LIB)
+$(ZALPHA_FB): $(FB_OBJ) $(COMMON_OBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_GPIO)
 
 $(B)/tests/%.o: tests/%.c $(wildcard include/*.h src/*.h tests/*.h targets/host/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(C11_CFLAGS) -Isrc -Itargets/host -Itargets/fbdev -c $< -o $@
+	$(CC) $(C11_CFLAGS) -Isrc -Itargets/host -Itargets/fbdev -Itargets/common -c $< -o $@
 
 # Tests of the board program link its objects instead of the host's.
 $(B)/tests/test_fb_%: $(B)/tests/test_fb_%.o $(TEST_SUPPORT_OBJ) $(FB_LIBOBJ) $(CORE_LIB)

@@ -15,9 +15,6 @@
  * a value exactly on one rounds up. */
 uint8_t za_srgb8(za_q3_13 linear);
 
-/* Linear value of an 8-bit sRGB code, Q0.16 (rounded to nearest). */
-uint16_t za_srgb8_decode_q0_16(uint8_t code);
-
 /* One colour channel's bitfield in a pixel, as fbdev reports it. */
 typedef struct {
     uint8_t offset, length; /* length 0: the channel is absent */

@@ -109,6 +109,13 @@ const char *za_status_message(za_status s);
  * *out is fully initialised with the defaults first. */
 za_status za_scene_parse(const char *text, size_t len, za_scene *out, int *err_line);
 
+/* Write a scene back as scene-file text, in pieces through `sink` (return
+ * non-zero from it to stop: ZA_ERR_SINK).  Every number is the shortest
+ * decimal (at most 5 fraction digits) that parses back to the same Q16.16
+ * value, so za_scene_parse of the text gives the scene back exactly. */
+typedef int (*za_text_sink)(void *ctx, const char *text, size_t len);
+za_status za_scene_write(const za_scene *s, za_text_sink sink, void *ctx);
+
 /* -------------------------------------------------------------- rendering */
 
 typedef enum { ZA_BIAS_TAN, ZA_BIAS_CONST } za_bias_mode;
