@@ -43,6 +43,7 @@
 #include "exr_reader.h"
 #include "exr_writer.h"
 #include "png_preview.h"
+#include "za_pixel.h"
 #include "scene_file.h"
 #include "zalpha.h"
 
@@ -1063,12 +1064,12 @@ static void test_png_preview_card(void **state)
     (void)state;
 
     /* The transfer function at known points. */
-    assert_int_equal(pngp_srgb8(0), 0);
-    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE), 255);
-    assert_int_equal(pngp_srgb8(60000), 255);      /* clamped */
-    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE / 2), 188); /* 0.7354 * 255 = 187.5 */
-    assert_int_equal(pngp_srgb8(ZA_Q3_13_ONE / 100), 25); /* 0.01: 0.0998 * 255 */
-    assert_int_equal(pngp_srgb8(16), 6); /* 0.00195: linear part, 12.92 v */
+    assert_int_equal(za_srgb8(0), 0);
+    assert_int_equal(za_srgb8(ZA_Q3_13_ONE), 255);
+    assert_int_equal(za_srgb8(60000), 255);      /* clamped */
+    assert_int_equal(za_srgb8(ZA_Q3_13_ONE / 2), 188); /* 0.7354 * 255 = 187.5 */
+    assert_int_equal(za_srgb8(ZA_Q3_13_ONE / 100), 25); /* 0.01: 0.0998 * 255 */
+    assert_int_equal(za_srgb8(16), 6); /* 0.00195: linear part, 12.92 v */
 
     tmp_path(out, "card.png");
     p = pngp_open(out, CW, CH);
@@ -1098,8 +1099,8 @@ static void test_png_preview_card(void **state)
             png_read_row(png, row, NULL);
             card_line(y, &c, &l);
             for (x = 0; x < CW; x++)
-                if (row[3 * x] != pngp_srgb8(c.r[x]) || row[3 * x + 1] != pngp_srgb8(c.g[x]) ||
-                    row[3 * x + 2] != pngp_srgb8(c.b[x]))
+                if (row[3 * x] != za_srgb8(c.r[x]) || row[3 * x + 1] != za_srgb8(c.g[x]) ||
+                    row[3 * x + 2] != za_srgb8(c.b[x]))
                     break;
             if (x < CW)
                 break;

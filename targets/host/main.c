@@ -3,6 +3,7 @@
  *   zalpha render SCENE -o OUT.exr [--bias tan|const]
  *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
  *                 [--preview OUT.png] [--quiet] [--stats]
+ *   zalpha wire SCENE -o OUT.exr [...]   (the testbed's wire-frame screen)
  *   zalpha --help
  *
  * Exit status: 0 success, 1 scene, render or output error, 2 usage error.
@@ -17,6 +18,7 @@
 #include "png_preview.h"
 #include "progress.h"
 #include "scene_file.h"
+#include "wire_cmd.h"
 #include "zalpha.h"
 
 typedef struct {
@@ -30,6 +32,8 @@ static void usage(FILE *f)
     fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const]\n"
           "                     [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]\n"
           "                     [--preview OUT.png] [--quiet] [--stats]\n"
+          "       zalpha wire SCENE -o OUT.exr [--screen W H] [--select N] [--orbit STEPS]\n"
+          "                   [--eye-sep S] [--preview OUT.png]   (zalpha wire --help)\n"
           "       zalpha --help\n",
           f);
 }
@@ -344,7 +348,10 @@ static int render(const args *a)
 int main(int argc, char **argv)
 {
     args a;
-    int rc = parse_args(argc, argv, &a);
+    int rc;
+    if (argc >= 2 && !strcmp(argv[1], "wire"))
+        return wire_main(argc - 1, argv + 1);
+    rc = parse_args(argc, argv, &a);
     if (rc == 1)
         return 0;
     if (rc != 0)

@@ -5,8 +5,9 @@
  */
 #include "png_preview.h"
 
+#include "za_pixel.h"
+
 #include <errno.h>
-#include <math.h>
 #include <png.h>
 #include <setjmp.h>
 #include <stdio.h>
@@ -23,31 +24,6 @@ struct pngp {
     uint8_t *row; /* width * 3 bytes */
     int failed, closed;
 };
-
-/* ------------------------------------------------------------- colour */
-
-/* sRGB code for every Q3.13 value in [0,1]: 8193 entries. */
-static uint8_t pngp_lut[ZA_Q3_13_ONE + 1];
-static int pngp_lut_ready;
-
-static void pngp_make_lut(void)
-{
-    int i;
-    for (i = 0; i <= ZA_Q3_13_ONE; i++) {
-        double v = (double)i / ZA_Q3_13_ONE, s;
-        s = v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
-        s = floor(s * 255.0 + 0.5);
-        pngp_lut[i] = (uint8_t)(s < 0 ? 0 : s > 255 ? 255 : s);
-    }
-    pngp_lut_ready = 1;
-}
-
-uint8_t pngp_srgb8(za_q3_13 v)
-{
-    if (!pngp_lut_ready)
-        pngp_make_lut();
-    return pngp_lut[v > ZA_Q3_13_ONE ? ZA_Q3_13_ONE : v];
-}
 
 /* ------------------------------------------------------------ libpng */
 
@@ -125,8 +101,6 @@ pngp *pngp_open(const char *path, int width, int height)
     snprintf(p->tmp, n, "%s.tmp.%ld", path, (long)getpid());
     p->width = width;
     p->height = height;
-    if (!pngp_lut_ready)
-        pngp_make_lut();
     p->f = fopen(p->tmp, "wb");
     if (!p->f) {
         fprintf(stderr, "zalpha: %s: %s\n", p->tmp, strerror(errno));
@@ -159,8 +133,6 @@ static int pngp_write_row(pngp *p)
 int pngp_sink(void *ctx, const za_scanline *line)
 {
     pngp *p = ctx;
-    uint8_t *o = p->row;
-    int x;
 
     if (p->failed || p->closed)
         return 1;
@@ -170,11 +142,7 @@ int pngp_sink(void *ctx, const za_scanline *line)
         p->failed = 1;
         return 1;
     }
-    for (x = 0; x < p->width; x++) {
-        *o++ = pngp_srgb8(line->r[x]);
-        *o++ = pngp_srgb8(line->g[x]);
-        *o++ = pngp_srgb8(line->b[x]);
-    }
+    za_scanline_srgb8(line, p->row);
     if (pngp_write_row(p) != 0)
         return 1;
     p->next_y++;

@@ -2,9 +2,9 @@
  *
  * The image is composited over black: the core's colour is premultiplied,
  * so premultiplied RGB already is "over black".  Each channel is clamped to
- * [0,1] and encoded with the exact sRGB transfer function (linear segment
- * below 0.0031308, 1.055 v^(1/2.4) - 0.055 above), rounded to nearest.  The
- * file carries an sRGB chunk (with gAMA and cHRM for older readers).
+ * [0,1] and encoded to the nearest 8-bit sRGB code by the core's za_srgb8
+ * (integer thresholds of the exact transfer function), the same bytes a
+ * board's 24- or 32-bit framebuffer gets.  The file carries an sRGB chunk (with gAMA and cHRM for older readers).
  *
  * Written row by row from the scanline sink to "PATH.tmp.PID" and renamed
  * to PATH only when complete; on failure the temporary file is removed.
@@ -33,8 +33,5 @@ int pngp_commit(pngp *p);
 
 /* Remove the temporary file (at any stage) and free. */
 void pngp_discard(pngp *p);
-
-/* Linear Q3.13 colour to an 8-bit sRGB code (clamped), for tests. */
-uint8_t pngp_srgb8(za_q3_13 v);
 
 #endif
