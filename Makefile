@@ -51,6 +51,8 @@ ZALPHA    := $(B)/zalpha
 ZALPHA_FB := $(B)/zalpha-fb
 SCENES    := $(wildcard scenes/*.scn)
 OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
+include mk/cross.mk
+include mk/board.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:
@@ -97,7 +99,7 @@ $(B)/tests/%.o: tests/%.c $(wildcard include/*.h src/*.h tests/*.h targets/host/
 
 # Tests of the board program link its objects instead of the host's.
 $(B)/tests/test_fb_%: $(B)/tests/test_fb_%.o $(TEST_SUPPORT_OBJ) $(FB_LIBOBJ) $(CORE_LIB)
-	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_GPIO) -lm
+	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_GPIO) $(LDLIBS_PNG) -lm
 
 $(B)/tests/test_%: $(B)/tests/test_%.o $(TEST_SUPPORT_OBJ) $(HOST_LIBOBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_EXR) $(LDLIBS_PNG) -lm
@@ -125,6 +127,9 @@ test: setup
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory nofpu
 	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory cross-test
+	$(MAKE) --no-print-directory freestanding
+	$(MAKE) --no-print-directory board-test
 	$(MAKE) --no-print-directory san
 	@echo "make test: all passed"
 
