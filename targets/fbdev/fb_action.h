@@ -7,13 +7,13 @@
 
 typedef enum {
     FB_ACT_NONE = 0,
-    FB_ACT_NEXT,        /* next patch */
-    FB_ACT_PREV,        /* previous patch */
-    FB_ACT_INC,         /* increase the current setting */
-    FB_ACT_DEC,         /* decrease it */
-    FB_ACT_ORBIT_LEFT,  /* orbit the camera left */
+    FB_ACT_NEXT,        /* select the next valuator */
+    FB_ACT_PREV,        /* select the previous one */
+    FB_ACT_INC,         /* raise the selected value by 1/16 */
+    FB_ACT_DEC,         /* lower it */
+    FB_ACT_ORBIT_LEFT,  /* orbit the eye left (10 degrees) */
     FB_ACT_ORBIT_RIGHT, /* orbit it right */
-    FB_ACT_PAINT,       /* render the patch (filled) */
+    FB_ACT_PAINT,       /* paint the scene; from a painted image, any action returns */
     FB_ACT_QUIT,
     FB_ACT_COUNT
 } fb_action;
