@@ -87,6 +87,9 @@ fail() {
 # ------------------------------------------------------------------ build
 t=$(now)
 mkdir -p "$tools"
+# One board at a time in this tree (build/board/run is shared).
+exec 8>"$tools/.lock"
+flock -w 900 8 || fail "another board test has held $tools/.lock for 900 s"
 for tool in qemu-system-aarch64 cpio gzip depmod; do
     command -v $tool >/dev/null 2>&1 || fail "'$tool' not found (run tools/setup.sh)"
 done
@@ -191,7 +194,7 @@ wait_line "zalpha-fb: mode wire" 1 60
 shot wire
 [ -n "$demo" ] || check wire "$run/wire.ppm"
 t_wire=$(since "$t")
-say "wire frame: on screen and checked in ${t_wire}s"
+if [ -n "$demo" ]; then say "wire frame: on screen in ${t_wire}s"; else say "wire frame: on screen and checked in ${t_wire}s"; fi
 
 # ------------------------------------------------------------------ paint
 t=$(now)

@@ -33,24 +33,46 @@ dpkg --print-foreign-architectures | grep -qx arm64 ||
     die "Debian architecture arm64 is not enabled (run tools/setup.sh as root)"
 
 # The kernel the archive serves now: the metapackage's dependency.
-kpkg=$(apt-cache depends linux-image-arm64:arm64 2>/dev/null |
-       sed -n 's/^ *Depends: \(linux-image-[0-9][^ :]*-arm64\)\(:arm64\)\{0,1\}$/\1/p' | head -n 1)
-[ -n "$kpkg" ] ||
-    die "apt-cache does not know linux-image-arm64:arm64 (run 'apt-get update' first)"
+kernel_pkg() {
+    apt-cache depends linux-image-arm64:arm64 2>/dev/null |
+        sed -n 's/^ *Depends: \(linux-image-[0-9][^ :]*-arm64\)\(:arm64\)\{0,1\}$/\1/p' | head -n 1
+}
+# download PKG...: 0 when apt-get download got them all into debs.tmp.
+download() {
+    rm -rf "$cache/debs.tmp"
+    mkdir -p "$cache/debs.tmp"
+    for p in "$@"; do
+        # apt-get download warns about the _apt sandbox when run as root.
+        (cd "$cache/debs.tmp" && apt-get download -q "$p") >"$cache/apt.log" 2>&1 || return 1
+    done
+}
+
+kpkg=$(kernel_pkg)
+if [ -z "$kpkg" ] || ! { echo "fetch: downloading $kpkg-unsigned:arm64 and busybox-static:arm64"; \
+                         download "$kpkg-unsigned:arm64" busybox-static:arm64; }; then
+    # An old package list names files the archive no longer has: refresh it
+    # once when we may.
+    if [ "$(id -u)" = 0 ]; then
+        echo "fetch: refreshing the package lists (apt-get update)"
+        apt-get update -q >"$cache/apt-update.log" 2>&1 || {
+            sed 's/^/fetch:   /' "$cache/apt-update.log" >&2
+            die "apt-get update failed: the Debian archive is unreachable"
+        }
+        kpkg=$(kernel_pkg)
+        [ -n "$kpkg" ] || die "apt-cache does not know linux-image-arm64:arm64 even after apt-get update"
+        echo "fetch: downloading $kpkg-unsigned:arm64 and busybox-static:arm64"
+        download "$kpkg-unsigned:arm64" busybox-static:arm64 || {
+            sed 's/^/fetch:   /' "$cache/apt.log" >&2
+            die "could not download $kpkg-unsigned:arm64 / busybox-static:arm64 from the Debian archive (is it reachable?)"
+        }
+    else
+        [ -z "$kpkg" ] || sed 's/^/fetch:   /' "$cache/apt.log" >&2
+        die "could not get the arm64 kernel from the Debian archive: unreachable, or an old package list (run 'sudo apt-get update')"
+    fi
+fi
 kver=${kpkg#linux-image-}
 upkg=$kpkg-unsigned
-
-rm -rf "$cache/debs.tmp" "$cache/kernel" "$cache/busybox" "$cache/ready" "$cache/board.env"
-mkdir -p "$cache/debs.tmp"
-echo "fetch: downloading $upkg:arm64 and busybox-static:arm64"
-for p in "$upkg:arm64" "busybox-static:arm64"; do
-    # apt-get download warns about the _apt sandbox when run as root.
-    if ! (cd "$cache/debs.tmp" && apt-get download -q "$p") >"$cache/apt.log" 2>&1; then
-        sed 's/^/fetch:   /' "$cache/apt.log" >&2
-        die "could not download $p from the Debian archive (network down, or a stale package list: run 'apt-get update')"
-    fi
-done
-rm -rf "$cache/debs"
+rm -rf "$cache/debs" "$cache/kernel" "$cache/busybox" "$cache/ready" "$cache/board.env"
 mv "$cache/debs.tmp" "$cache/debs"
 
 kdeb=$(ls "$cache"/debs/"$upkg"_*_arm64.deb)
