@@ -9,11 +9,62 @@
 #   TOOL_PREFIX is put before "size" and "nm" (e.g. arm-none-eabi- or
 #   riscv64-linux-gnu-); without it, $CROSS_COMPILE is used, and without
 #   that the host's tools.  $SIZE and $NM, when set, name the tools outright.
+#        tools/size.sh --summary NAME:TOOL_PREFIX:ARCHIVE[:ELF]...
+#   one table: per architecture the .text/.data/.bss summed over the
+#   archive's objects (the core alone), and, when given, the totals of a
+#   linked ELF (the core with its support code and libgcc).  An empty
+#   TOOL_PREFIX is the host's tools.  The ARCHIVE form prints this table
+#   too, after its listing, when $ZA_SIZE_SUMMARY holds such entries
+#   (separated by blanks; `make size` sets it, mk/cross.mk).
 #
 # nm's symbol types: b B (.bss), s S (small .bss, e.g. RISC-V .sbss) and C
 # (common) are zero-initialised RAM; d D and g G (small data) are
 # initialised RAM; r R are read-only tables (flash on a microcontroller).
 set -eu
+
+# Berkeley sizes "text data bss" of FILE (summed over an archive's members).
+sum_sections() {
+    "$1" "$2" | awk 'NR > 1 && $1 ~ /^[0-9]+$/ { t += $1; d += $2; b += $3 }
+        END { printf "%d %d %d\n", t, d, b }'
+}
+
+summary() {
+    echo "== the core per architecture: bytes summed over libzalpha.a's objects"
+    echo "   (.text includes .rodata; ELF: the linked bare-metal program, core +"
+    echo "   targets/freestanding/start.c + libgcc, .bss with its 64 KiB stack)"
+    printf '%-10s %9s %7s %10s %10s    %s\n' arch .text .data .bss total "linked ELF: .text .data .bss = total"
+    for entry in "$@"; do
+        name=${entry%%:*}
+        rest=${entry#*:}
+        pfx=${rest%%:*}
+        rest=${rest#*:}
+        case $rest in
+        *:*) arc=${rest%%:*} elf=${rest#*:} ;;
+        *) arc=$rest elf= ;;
+        esac
+        tool=${pfx}size
+        if ! command -v "$tool" >/dev/null 2>&1; then
+            echo "size.sh: $tool not found (tool prefix: '$pfx')" >&2
+            exit 1
+        fi
+        [ -f "$arc" ] || { echo "size.sh: no such archive: $arc" >&2; exit 1; }
+        set -- $(sum_sections "$tool" "$arc")
+        line=$(printf '%-10s %9d %7d %10d %10d' "$name" "$1" "$2" "$3" $(($1 + $2 + $3)))
+        if [ -n "$elf" ]; then
+            [ -f "$elf" ] || { echo "size.sh: no such ELF: $elf" >&2; exit 1; }
+            set -- $("$tool" "$elf" | awk 'NR == 2 { print $1, $2, $3 }')
+            line="$line    $(printf '%6d %4d %8d = %d' "$1" "$2" "$3" $(($1 + $2 + $3)))"
+        fi
+        echo "$line"
+    done
+}
+
+if [ "${1-}" = --summary ]; then
+    shift
+    [ $# -gt 0 ] || { echo "usage: $0 --summary NAME:TOOL_PREFIX:ARCHIVE[:ELF]..." >&2; exit 2; }
+    summary "$@"
+    exit 0
+fi
 
 if [ $# -lt 1 ] || [ $# -gt 2 ]; then
     echo "usage: $0 ARCHIVE [TOOL_PREFIX]" >&2
@@ -102,3 +153,9 @@ END {
     else h = b " B"
     printf "total .bss: %d bytes (%s)\n", b, h
 }' "$tmp/size"
+
+if [ -n "${ZA_SIZE_SUMMARY-}" ]; then
+    echo
+    # shellcheck disable=SC2086 # entries are separated by blanks
+    summary $ZA_SIZE_SUMMARY
+fi

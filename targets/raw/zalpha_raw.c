@@ -1,0 +1,173 @@
+/* zalpha_raw.c - render a scene with the core alone and write the resolved
+ * image's exact integers, for comparing architectures byte for byte.
+ *
+ *   zalpha-raw SCENE OUT.raw
+ *
+ * Only the core and stdio: read SCENE, za_scene_parse, za_options_default
+ * (soft shadows, tan bias), za_render, za_resolve.  OUT.raw has no header;
+ * per scanline, top row first, the za_scanline channels one after the
+ * other, each `width` little-endian values:
+ *   r, g, b (Q3.13, 2 bytes), a (Q1.15, 2 bytes), z (Q16.16, 4 bytes),
+ *   then vis[0 .. n_vis-1] (Q1.15, 2 bytes each), in the scene's light order.
+ * So a W x H scene with L lights gives W * H * (12 + 2 L) bytes.
+ *
+ * The file is written as OUT.raw.tmp and renamed, so a failed run leaves no
+ * OUT.raw.  Errors go to stderr as `file:line: message` (or `file: message`)
+ * and the exit status is 1; a usage error exits 2.
+ */
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "zalpha.h"
+
+#define SCENE_MAX (4u << 20) /* 4 MiB of scene text, as the host program */
+
+static char scene_text[SCENE_MAX + 1];
+static za_scene scene;
+static unsigned char row[ZA_MAX_W * 4];
+
+typedef struct {
+    FILE *f;
+    int err; /* errno of the first failed write */
+} sink_ctx;
+
+static int put16(sink_ctx *c, const uint16_t *v, int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        row[2 * i] = (unsigned char)(v[i] & 0xff);
+        row[2 * i + 1] = (unsigned char)(v[i] >> 8);
+    }
+    if (fwrite(row, 2, (size_t)n, c->f) != (size_t)n) {
+        c->err = errno ? errno : EIO;
+        return -1;
+    }
+    return 0;
+}
+
+static int put32(sink_ctx *c, const int32_t *v, int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        uint32_t u = (uint32_t)v[i];
+        row[4 * i] = (unsigned char)(u & 0xff);
+        row[4 * i + 1] = (unsigned char)((u >> 8) & 0xff);
+        row[4 * i + 2] = (unsigned char)((u >> 16) & 0xff);
+        row[4 * i + 3] = (unsigned char)(u >> 24);
+    }
+    if (fwrite(row, 4, (size_t)n, c->f) != (size_t)n) {
+        c->err = errno ? errno : EIO;
+        return -1;
+    }
+    return 0;
+}
+
+static int sink(void *ctx, const za_scanline *l)
+{
+    sink_ctx *c = ctx;
+    int k;
+
+    if (put16(c, l->r, l->width) || put16(c, l->g, l->width) || put16(c, l->b, l->width) ||
+        put16(c, l->a, l->width) || put32(c, l->z, l->width))
+        return 1;
+    for (k = 0; k < l->n_vis; k++)
+        if (put16(c, l->vis[k], l->width))
+            return 1;
+    return 0;
+}
+
+static void status_error(const char *path, int line, za_status s)
+{
+    if (line > 0)
+        fprintf(stderr, "%s:%d: %s\n", path, line, za_status_message(s));
+    else
+        fprintf(stderr, "%s: %s\n", path, za_status_message(s));
+}
+
+int main(int argc, char **argv)
+{
+    const char *in, *out;
+    char *tmp;
+    size_t len;
+    FILE *f;
+    int line = 0, err;
+    za_status s;
+    za_options opt;
+    sink_ctx c;
+
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s SCENE OUT.raw\n", argc > 0 ? argv[0] : "zalpha-raw");
+        return 2;
+    }
+    in = argv[1];
+    out = argv[2];
+
+    f = fopen(in, "rb");
+    if (!f) {
+        fprintf(stderr, "%s: %s\n", in, strerror(errno));
+        return 1;
+    }
+    errno = 0;
+    len = fread(scene_text, 1, sizeof scene_text, f);
+    err = ferror(f) ? (errno ? errno : EIO) : 0;
+    fclose(f);
+    if (err) {
+        fprintf(stderr, "%s: %s\n", in, strerror(err));
+        return 1;
+    }
+    if (len > SCENE_MAX) {
+        fprintf(stderr, "%s: larger than %u MiB\n", in, SCENE_MAX >> 20);
+        return 1;
+    }
+    s = za_scene_parse(scene_text, len, &scene, &line);
+    if (s != ZA_OK) {
+        status_error(in, line, s);
+        return 1;
+    }
+
+    za_options_default(&opt);
+    s = za_render(&scene, &opt, NULL, NULL, NULL);
+    if (s != ZA_OK) {
+        status_error(in, 0, s);
+        return 1;
+    }
+
+    tmp = malloc(strlen(out) + 5);
+    if (!tmp) {
+        fprintf(stderr, "%s: out of memory\n", out);
+        return 1;
+    }
+    strcpy(tmp, out);
+    strcat(tmp, ".tmp");
+    c.f = fopen(tmp, "wb");
+    if (!c.f) {
+        fprintf(stderr, "%s: %s\n", tmp, strerror(errno));
+        free(tmp);
+        return 1;
+    }
+    c.err = 0;
+    errno = 0;
+    s = za_resolve(sink, &c);
+    if (fclose(c.f) != 0 && c.err == 0)
+        c.err = errno ? errno : EIO;
+    if (s != ZA_OK || c.err) {
+        if (c.err)
+            fprintf(stderr, "%s: %s\n", tmp, strerror(c.err));
+        else
+            status_error(in, 0, s);
+        remove(tmp);
+        free(tmp);
+        return 1;
+    }
+    if (rename(tmp, out) != 0) {
+        fprintf(stderr, "%s: %s\n", out, strerror(errno));
+        remove(tmp);
+        free(tmp);
+        return 1;
+    }
+    free(tmp);
+    return 0;
+}

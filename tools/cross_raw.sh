@@ -1,0 +1,177 @@
+#!/bin/sh
+# cross_raw.sh - the same scene must give the same image bytes on every
+# architecture.  Each scene is rendered by zalpha-raw (targets/raw: the
+# resolved scanlines' integers, little-endian) natively and by each cross
+# build under its qemu-user command (called explicitly: no binfmt), JOBS
+# scenes at a time; every cross image is compared with the host's (cmp).
+# A difference prints the scene, the first differing byte offset and what
+# sits there (row, channel, pixel), and the script fails.  Per scene and per
+# architecture the times are printed.
+#
+# Usage: tools/cross_raw.sh [-j JOBS] -o DIR HOST_RAW [TRIPLET "QEMU" CROSS_RAW]... -- SCENE...
+#   DIR/host/NAME.raw and DIR/TRIPLET/NAME.raw are left behind.
+set -eu
+usage() {
+    echo "usage: $0 [-j JOBS] -o DIR HOST_RAW [TRIPLET \"QEMU COMMAND\" CROSS_RAW]... -- SCENE..." >&2
+    exit 2
+}
+jobs=2
+outdir=
+while getopts j:o: opt; do
+    case $opt in
+    j) jobs=$OPTARG ;;
+    o) outdir=$OPTARG ;;
+    *) usage ;;
+    esac
+done
+shift $((OPTIND - 1))
+[ -n "$outdir" ] && [ $# -ge 2 ] || usage
+host=$1
+shift
+n=0
+while [ $# -gt 0 ] && [ "$1" != -- ]; do
+    [ $# -ge 3 ] || usage
+    n=$((n + 1))
+    eval "label_$n=\$1 qemu_$n=\$2 bin_$n=\$3"
+    shift 3
+done
+[ "${1-}" = -- ] || usage
+shift
+[ $# -gt 0 ] || usage
+
+now_ms() { echo $(($(date +%s%N) / 1000000)); }
+secs() { echo "$(($1 / 1000)).$(printf %03d $(($1 % 1000)))"; }
+
+mkdir -p "$outdir"
+list=$outdir/scenes.list
+: >"$list"
+for s in "$@"; do
+    [ -f "$s" ] || { echo "cross_raw: no such scene: $s" >&2; exit 1; }
+    printf '%s\n' "$s" >>"$list"
+done
+
+# render LABEL "QEMU" BIN [ORDER]: every scene (of the file ORDER, else in
+# the given order) into $outdir/LABEL/, JOBS at a time; sets wall (ms) and
+# returns 1 if a render failed.
+render() {
+    dir=$outdir/$1
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    echo "cross_raw: rendering $(wc -l <"$list") scenes: $1 ($([ -n "$2" ] && echo "$2 ")$3, $jobs at a time)"
+    t0=$(now_ms)
+    rc=0
+    ZA_QEMU=$2 ZA_BIN=$3 ZA_DIR=$dir xargs -P "$jobs" -I{} sh -c '
+        s=$1
+        n=$(basename "$s" .scn)
+        t0=$(date +%s%N)
+        set -f
+        if $ZA_QEMU "$ZA_BIN" "$s" "$ZA_DIR/$n.raw" 2>"$ZA_DIR/$n.err"; then
+            echo $((($(date +%s%N) - t0) / 1000000)) >"$ZA_DIR/$n.ms"
+        else
+            echo "cross_raw: $ZA_QEMU $ZA_BIN $s failed:" >&2
+            cat "$ZA_DIR/$n.err" >&2
+            exit 1
+        fi' sh {} <"${4:-$list}" || rc=1
+    wall=$(($(now_ms) - t0))
+    return $rc
+}
+
+# where OFFSET (0-based) lies in SCENE's raw image: row, channel, pixel
+locate() {
+    awk -v off="$2" '
+    $1 == "size" { w = $2; h = $3 }
+    $1 == "light" { l++ }
+    END {
+        if (w == "") { w = 512; h = 512 }
+        row = w * (12 + 2 * l)
+        y = int(off / row); r = off % row
+        if (r < 8 * w) { split("r g b a", ch, " "); c = ch[int(r / (2 * w)) + 1]; x = int((r % (2 * w)) / 2) }
+        else if (r < 12 * w) { c = "z"; x = int((r - 8 * w) / 4) }
+        else { k = int((r - 12 * w) / (2 * w)); c = "vis[" k "]"; x = int(((r - 12 * w) % (2 * w)) / 2) }
+        printf "row y=%d, channel %s, pixel x=%d (%dx%d, %d lights)", y, c, x, w, h, l
+    }' "$1"
+}
+
+fail=0
+render host "" "$host" || fail=1
+wall_host=$wall
+# The cross runs take the scenes longest first (by the host's times), so
+# that no long scene starts last.
+order=$outdir/scenes.order
+while IFS= read -r s; do
+    ms=$(cat "$outdir/host/$(basename "$s" .scn).ms" 2>/dev/null || echo 0)
+    printf '%s %s\n' "$ms" "$s"
+done <"$list" | sort -k1,1nr | cut -d' ' -f2- >"$order"
+i=1
+while [ $i -le $n ]; do
+    eval "label=\$label_$i qemu=\$qemu_$i bin=\$bin_$i"
+    render "$label" "$qemu" "$bin" "$order" || fail=1
+    eval "wall_$i=\$wall"
+    i=$((i + 1))
+done
+
+# compare
+same=0
+while IFS= read -r s; do
+    nm=$(basename "$s" .scn)
+    i=1
+    while [ $i -le $n ]; do
+        eval "label=\$label_$i"
+        a=$outdir/host/$nm.raw
+        b=$outdir/$label/$nm.raw
+        if [ -f "$a" ] && [ -f "$b" ]; then
+            if msg=$(cmp -- "$a" "$b" 2>&1); then
+                same=$((same + 1))
+            else
+                fail=1
+                off=$(echo "$msg" | sed -n 's/.* differ: \(byte\|char\) \([0-9]*\).*/\2/p')
+                if [ -n "$off" ]; then
+                    off=$((off - 1))
+                    echo "cross_raw: $s: $label differs from host at byte offset $off: $(locate "$s" "$off")" >&2
+                else
+                    # one file is a prefix of the other: they differ where it ends
+                    off=$(echo "$msg" | sed -n 's/.*EOF on .* after byte \([0-9]*\).*/\1/p')
+                    echo "cross_raw: $s: $label differs from host at byte offset ${off:-?}:" \
+                        "$(wc -c <"$a") bytes on host, $(wc -c <"$b") on $label ($msg)" >&2
+                fi
+            fi
+        fi
+        i=$((i + 1))
+    done
+done <"$list"
+
+# times
+printf '\ncross_raw: seconds per scene (%d at a time)\n' "$jobs"
+printf '  %-22s %10s' scene host
+i=1
+while [ $i -le $n ]; do eval "printf ' %20s' \"\$label_$i\""; i=$((i + 1)); done
+echo
+while IFS= read -r s; do
+    nm=$(basename "$s" .scn)
+    printf '  %-22s' "$nm.scn"
+    for label in host $(i=1; while [ $i -le $n ]; do eval "echo \$label_$i"; i=$((i + 1)); done); do
+        w=10
+        [ "$label" = host ] || w=20
+        if [ -f "$outdir/$label/$nm.ms" ]; then
+            printf " %${w}s" "$(secs "$(cat "$outdir/$label/$nm.ms")")"
+        else
+            printf " %${w}s" failed
+        fi
+    done
+    echo
+done <"$list"
+printf '  %-22s %10s' "wall clock, all" "$(secs "$wall_host")"
+i=1
+while [ $i -le $n ]; do eval "printf ' %20s' \"\$(secs \$wall_$i)\""; i=$((i + 1)); done
+echo
+i=1
+while [ $i -le $n ]; do
+    eval "printf '  %s: %s x the host\n' \"\$label_$i\" \"\$(awk -v a=\$wall_$i -v b=$wall_host 'BEGIN { printf \"%.1f\", a / b }')\""
+    i=$((i + 1))
+done
+
+if [ $fail != 0 ]; then
+    echo "cross_raw: FAILED: images differ between architectures or a render failed" >&2
+    exit 1
+fi
+echo "cross_raw: $(wc -l <"$list") scenes x $n architectures: every image byte-identical to the host's ($same comparisons)"
