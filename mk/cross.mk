@@ -21,7 +21,7 @@ za_saved_goal := $(.DEFAULT_GOAL)
 
 # The core tests: cmocka tests that need nothing but libzalpha.a, cmocka and
 # libm (no OpenEXR, libpng or host program).  Adding one is one word here.
-CORE_TESTS := test_fixed test_scene test_subdivide test_coverage
+CORE_TESTS := test_fixed test_scene test_subdivide test_coverage test_pixel test_testbed
 # Per triplet, the core tests that cannot be built there, and why:
 #   test_subdivide's exact-blossom references are __int128, which 32-bit
 #   targets lack (gcc: "__int128 is not supported on this target").
