@@ -9,7 +9,8 @@
 # architecture the times are printed.
 #
 # Usage: tools/cross_raw.sh [-j JOBS] -o DIR HOST_RAW [TRIPLET "QEMU" CROSS_RAW]... -- SCENE...
-#   DIR/host/NAME.raw and DIR/TRIPLET/NAME.raw are left behind.
+#   DIR/host/NAME.raw stay; DIR/TRIPLET/NAME.raw are removed when they are
+#   all equal to the host's and kept for inspection otherwise.
 set -eu
 usage() {
     echo "usage: $0 [-j JOBS] -o DIR HOST_RAW [TRIPLET \"QEMU COMMAND\" CROSS_RAW]... -- SCENE..." >&2
@@ -174,4 +175,9 @@ if [ $fail != 0 ]; then
     echo "cross_raw: FAILED: images differ between architectures or a render failed" >&2
     exit 1
 fi
+i=1
+while [ $i -le $n ]; do
+    eval "rm -f \"\$outdir/\$label_$i\"/*.raw"
+    i=$((i + 1))
+done
 echo "cross_raw: $(wc -l <"$list") scenes x $n architectures: every image byte-identical to the host's ($same comparisons)"
