@@ -27,11 +27,13 @@ typedef struct {
 } za_testbed;
 
 void za_testbed_init(za_testbed *t, za_scene *s);
-/* Valuator i's value, Q16.16, clamped to [-1, 1]. */
+/* Valuator i's value, Q16.16, clamped to [-1, 1] (as its bar shows it). */
 za_q16 za_valuator(const za_testbed *t, int i);
 /* Select another valuator, wrapping around. */
 void za_testbed_select(za_testbed *t, int delta);
-/* Change the selected valuator by delta steps, clamped to [-1, 1]. */
+/* Change the selected coordinate by delta steps: within [-1, 1] it stays
+ * there (clamped); a coordinate outside moves by the steps from where it is
+ * (its bar stays at the end until it comes back in). */
 void za_testbed_adjust(za_testbed *t, int delta);
 /* Orbit the eye by delta steps (positive: the eye moves to its right). */
 void za_testbed_orbit(za_testbed *t, int delta);
@@ -43,12 +45,15 @@ void za_testbed_orbit(za_testbed *t, int delta);
 #define ZA_WIRE_LEFT 1    /* mask bit: the left eye's wire frame (red) */
 #define ZA_WIRE_RIGHT 2   /* mask bit: the right eye's wire frame (blue) */
 
-/* Draw every patch of the scene for two eyes eye_sep apart along the
+/* Draw every patch of the scene (the valuators edit only the first) for two eyes eye_sep apart along the
  * camera's right axis (Q16.16 scene units; 0 picks 1/30 of the distance to
  * `look`), with parallel axes and the frustum shifted so the two images
  * coincide at the distance of `look`: a point at depth w then shows the
  * parallax  x_left - x_right = focal * eye_sep * (1/w - 1/distance).
- * Replaces the mask's previous contents. */
+ * Points on the curves are rounded to nearest Q16.16 once per direction of
+ * the tensor product; a projected point is drawn in the pixel it falls in
+ * (floor of its Q16.16 pixel position); segments are clipped to w >=
+ * distance / 64 before projection.  Replaces the mask's previous contents. */
 za_status za_wire_draw(const za_scene *s, za_q16 eye_sep);
 /* Row y of the mask (ZA_WIRE_* bits per pixel, the scene's width), and
  * the mask's size (0 x 0 before the first draw). */
@@ -61,14 +66,19 @@ typedef struct {
     int x, y, w, h;
 } za_rect;
 
+/* The smallest screen the layout serves: 3 columns per bar cluster. */
+#define ZA_SCREEN_MIN_W 192
+#define ZA_SCREEN_MIN_H 64
+
 typedef struct {
     int width, height; /* the screen, pixels */
     za_rect image;     /* the image: centred on the screen, or in its left three
                           quarters when it would reach the bars; may reach past
                           the screen's edges (callers clip) */
     za_rect bars;      /* the valuators: the rightmost quarter, at most 512 high */
-    za_rect progress;  /* the progress bar, 8 rows: under the image, else above
-                          it, else over its bottom rows */
+    za_rect progress;  /* the progress bar, 8 rows, as wide as the part of the
+                          image left of the bars and on the screen: under the
+                          image, else above it, else over its bottom rows */
 } za_layout;
 
 void za_layout_make(za_layout *l, int screen_w, int screen_h, int image_w, int image_h);
@@ -76,7 +86,8 @@ void za_layout_make(za_layout *l, int screen_w, int screen_h, int image_w, int i
 /* The columns bar i occupies and the rows of its track (value +1 at
  * track.y, -1 at track.y + track.h - 1, 0 at the middle row). */
 void za_bar_rect(const za_layout *l, int i, za_rect *track);
-/* The row a value (Q16.16, clamped to [-1, 1]) reaches on a track. */
+/* The row a value (Q16.16, clamped to [-1, 1]) reaches on a track:
+ * middle - value * (h / 2), rounded to nearest, ties away from zero. */
 int za_bar_value_row(const za_rect *track, za_q16 v);
 
 /* Screen row y of the wire-frame screen as 8-bit sRGB (3 * l->width bytes):

@@ -98,7 +98,8 @@ typedef enum {
     ZA_ERR_BAD_CAMERA,       /* eye == look, or up parallel to the view */
     ZA_ERR_NO_PATCHES,       /* nothing to render */
     ZA_ERR_SCENE_RANGE,      /* the scene's extent overflows the renderer's formats */
-    ZA_ERR_SINK              /* the scanline sink reported a failure */
+    ZA_ERR_SINK,             /* the scanline sink reported a failure */
+    ZA_ERR_STOPPED           /* the progress callback asked to stop */
 } za_status;
 
 /* A short English message for a status (static storage). */
@@ -144,8 +145,13 @@ void za_options_default(za_options *o);
 
 typedef enum { ZA_PHASE_LIGHTS, ZA_PHASE_PAINT } za_phase;
 
-/* Called at a steady pace while rendering; done <= total. */
-typedef void (*za_progress_fn)(void *ctx, za_phase phase, int done, int total);
+/* Called while rendering, done <= total within a phase: in the light phase
+ * once a patch per light, in the paint phase ZA_PROGRESS_PER_PATCH times a
+ * patch per pass.  Return 0 to go on, non-zero to stop: za_render then
+ * returns ZA_ERR_STOPPED soon after (the leaves of the patch being
+ * subdivided are skipped) and za_resolve has nothing to stream. */
+#define ZA_PROGRESS_PER_PATCH 32
+typedef int (*za_progress_fn)(void *ctx, za_phase phase, int done, int total);
 
 typedef struct {
     uint32_t leaves_light; /* leaf pieces written into light buffers */

@@ -146,18 +146,61 @@ static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_vi
     }
 }
 
-static void paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za_stats *st,
-                       za_progress_fn progress, void *pctx, int *done, int total)
+/* A paint pass's leaves go through here: it reports progress every
+ * 1/ZA_PROGRESS_PER_PATCH of a patch's 4^depth leaves (fewer when pieces
+ * are culled: the patch's end then catches up) and skips the remaining
+ * leaves once the callback asks to stop. */
+typedef struct {
+    za_leaf_fn fn;
+    void *ctx;
+    za_progress_fn progress;
+    void *pctx;
+    int *done, total;
+    uint32_t count, every;
+    int tick, stopped;
+} ticker;
+
+static int report(ticker *t, int done)
 {
+    *t->done = done;
+    if (t->progress && !t->stopped && t->progress(t->pctx, ZA_PHASE_PAINT, done, t->total))
+        t->stopped = 1;
+    return t->stopped;
+}
+
+static void ticked_leaf(void *ctx, const za_leaf *leaf)
+{
+    ticker *t = ctx;
+    if (t->stopped)
+        return;
+    t->fn(t->ctx, leaf);
+    if (++t->count == t->every && t->tick < ZA_PROGRESS_PER_PATCH - 1) {
+        t->count = 0;
+        report(t, *t->done + 1);
+        t->tick++;
+    }
+}
+
+static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za_stats *st,
+                            za_progress_fn progress, void *pctx, int *done, int total)
+{
+    ticker t;
+    t.fn = fn, t.ctx = ec, t.progress = progress, t.pctx = pctx;
+    t.done = done, t.total = total, t.stopped = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
+        int start = *done;
         za_view_patch(&frame_eye, &s->patches[p], &hp);
         ec->kd = &s->patches[p].kd;
         ec->patch = p;
-        za_subdiv_walk(&frame_eye, &hp, patch_depth[p], fn, ec, &st->dropped);
-        if (progress)
-            progress(pctx, ZA_PHASE_PAINT, ++*done, total);
+        t.count = 0, t.tick = 0;
+        t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
+                      za_max32(1, (int32_t)(((uint32_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH));
+        za_subdiv_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
+        if (report(&t, start + ZA_PROGRESS_PER_PATCH))
+            return ZA_ERR_STOPPED;
     }
+    return ZA_OK;
 }
 
 /* Corners of a world box that holds everything the eye sees: the world
@@ -271,10 +314,20 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     ec.n_lights = s->n_lights;
     ec.leaves = 0;
     done = 0;
-    total = 2 * s->n_patches;
-    paint_pass(s, &ec, za_eye_visibility_leaf, stats, progress, pctx, &done, total);
+    {
+        /* the two passes, then with REFERENCE one more per light sample */
+        int passes = 2;
+        for (int l = 0; l < s->n_lights; l++)
+            if (opt->shadow == ZA_SHADOW_REFERENCE && area[l])
+                passes += za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX);
+        total = passes * s->n_patches * ZA_PROGRESS_PER_PATCH;
+    }
+    st = paint_pass(s, &ec, za_eye_visibility_leaf, stats, progress, pctx, &done, total);
     ec.leaves = 0;
-    paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
+    if (st == ZA_OK)
+        st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
+    if (st != ZA_OK)
+        return st;
     stats->leaves_eye = ec.leaves;
     if (opt->shadow == ZA_SHADOW_REFERENCE) {
         /* the brute force: each area light as K points, one buffer reused */
@@ -290,7 +343,9 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
                     return st;
                 /* the weights of the K passes sum to exactly 1 */
                 za_shade_only(&shade, l, &q, (int32_t)(((int64_t)(k + 1) << 15) / k_n - ((int64_t)k << 15) / k_n));
-                paint_pass(s, &ec, za_eye_paint_leaf, stats, NULL, NULL, &d2, t2);
+                st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
+                if (st != ZA_OK)
+                    return st;
             }
         }
     }

@@ -30,7 +30,9 @@ void za_layout_make(za_layout *l, int screen_w, int screen_h, int image_w, int i
     if (l->image.x + image_w > l->bars.x)
         l->image.x = (l->bars.x - image_w) / 2; /* centred in the left three quarters */
     l->image.y = (screen_h - image_h) / 2;
-    l->progress.x = l->image.x, l->progress.w = image_w, l->progress.h = PROGRESS_H;
+    l->progress.x = za_max32(0, l->image.x);
+    l->progress.w = za_max32(1, za_min32(l->bars.x, l->image.x + image_w) - l->progress.x);
+    l->progress.h = PROGRESS_H;
     if (l->image.y + image_h + PROGRESS_GAP + PROGRESS_H <= screen_h)
         l->progress.y = l->image.y + image_h + PROGRESS_GAP;
     else if (l->image.y >= PROGRESS_GAP + PROGRESS_H)

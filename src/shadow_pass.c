@@ -170,8 +170,8 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p;
         za_subdiv_walk_adaptive(&b->view, &hp, build_leaf, &c, &stats->dropped);
-        if (progress)
-            progress(pctx, ZA_PHASE_LIGHTS, ++*done, total);
+        if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
+            return ZA_ERR_STOPPED;
     }
     stats->leaves_light += c.leaves;
     if (c.max_depth > stats->max_depth)

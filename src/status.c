@@ -37,6 +37,8 @@ const char *za_status_message(za_status s)
         return "scene too large for the renderer's formats";
     case ZA_ERR_SINK:
         return "scanline sink failed";
+    case ZA_ERR_STOPPED:
+        return "stopped";
     }
     return "unknown status";
 }

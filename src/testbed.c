@@ -30,8 +30,10 @@ void za_testbed_select(za_testbed *t, int delta)
 void za_testbed_adjust(za_testbed *t, int delta)
 {
     za_q16 *c = coord(&t->scene->patches[0].cp[t->selected / 3], t->selected % 3);
-    int64_t v = (int64_t)za_valuator(t, t->selected) + (int64_t)delta * ZA_VALUATOR_STEP_Q16;
-    *c = (za_q16)za_max64(-ONE_Q16, za_min64(ONE_Q16, v));
+    int64_t v = (int64_t)*c + (int64_t)delta * ZA_VALUATOR_STEP_Q16;
+    if (*c >= -ONE_Q16 && *c <= ONE_Q16)
+        v = za_max64(-ONE_Q16, za_min64(ONE_Q16, v));
+    *c = (za_q16)za_max64(INT32_MIN, za_min64(INT32_MAX, v));
 }
 
 /* A far eye orbiting may leave Q16.16: it stops at the edge. */

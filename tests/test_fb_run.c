@@ -177,6 +177,13 @@ static void put(uint8_t *screen, const geometry *g, int x, int y, const uint8_t 
         za_pack_row(f, rgb8, n, x, y, screen + (size_t)y * g->stride + (size_t)x * f->bytes_per_pixel);
 }
 
+/* zalpha-fb starts by blanking the visible screen; row padding stays. */
+static void expect_clear(uint8_t *screen, const geometry *g)
+{
+    for (int y = 0; y < g->h; y++)
+        memset(screen + (size_t)y * g->stride, 0, (size_t)g->w * (size_t)(g->bpp / 8));
+}
+
 /* The wire-frame screen for the testbed state t, drawn over `screen`. */
 static void expect_wire(uint8_t *screen, const geometry *g, const za_testbed *t, const za_layout *l)
 {
@@ -260,6 +267,7 @@ static void test_paint_each_format(void **state)
         za_testbed_init(&t, &scene);
         za_layout_make(&l, g->w, g->h, scene.width, scene.height);
         memset(want, 0x5A, n);
+        expect_clear(want, g);
         expect_wire(want, g, &t, &l);
         expect_paint(want, g, &l, rgb, w, h);
         got = run_fb(g, "p", NULL, 0, "paint done", SCENE);
@@ -301,6 +309,7 @@ static void test_keys_drive_the_testbed(void **state)
         za_testbed_orbit(&t, cases[i].orbit);
         za_layout_make(&l, g.w, g.h, scene.width, scene.height);
         memset(want, 0x5A, n);
+        expect_clear(want, &g);
         expect_wire(want, &g, &t, &l);
         got = run_fb(&g, cases[i].keys, NULL, 0, "exit 0", SCENE);
         if (memcmp(got, want, n) != 0)

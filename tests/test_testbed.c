@@ -6,7 +6,9 @@
  *   - the anaglyph wire frame: the two eyes' images differ by the parallax
  *     f * sep * (1/w - 1/D) computed here from the camera, with the sign
  *     of the depth, and coincide at the distance of `look`;
- *   - the bars move by the expected rows when a value changes; the layout.
+ *   - the bars move by the expected rows when a value changes; the layout;
+ *   - za_render's progress: every report advances, both phases reach their
+ *     totals, and a callback asking to stop stops it with nothing to stream.
  * Core only (plus stdio to read scenes): runs on the host and under qemu.
  */
 #include <math.h>
@@ -158,11 +160,16 @@ static void test_valuators(void **state)
     assert_int_equal(scene_a.patches[0].cp[1].z, -65536); /* clamped */
     za_testbed_adjust(&t, 1000);
     assert_int_equal(scene_a.patches[0].cp[1].z, 65536);
-    /* out-of-range coordinates show clamped; a step starts from the clamp */
+    /* out-of-range coordinates show clamped and step from where they are */
     scene_a.patches[0].cp[1].z = 5 * 65536;
     assert_int_equal(za_valuator(&t, 5), 65536);
     za_testbed_adjust(&t, -1);
-    assert_int_equal(scene_a.patches[0].cp[1].z, 65536 - ZA_VALUATOR_STEP_Q16);
+    assert_int_equal(scene_a.patches[0].cp[1].z, 5 * 65536 - ZA_VALUATOR_STEP_Q16);
+    za_testbed_adjust(&t, 1000);
+    assert_int_equal(scene_a.patches[0].cp[1].z, 5 * 65536 + 999 * ZA_VALUATOR_STEP_Q16);
+    scene_a.patches[0].cp[1].z = INT32_MAX - 10;
+    za_testbed_adjust(&t, 1);
+    assert_int_equal(scene_a.patches[0].cp[1].z, INT32_MAX); /* saturates */
 }
 
 static void test_orbit(void **state)
@@ -298,6 +305,8 @@ static void test_layout(void **state)
     assert_true(l.image.x + l.image.w <= l.bars.x); /* moved left of the bars */
     assert_true(l.image.y == -16);
     assert_true(l.progress.y >= 0 && l.progress.y + l.progress.h <= 480);
+    za_layout_make(&l, 320, 240, 512, 512); /* a small TFT: the bar spans what is visible */
+    assert_true(l.progress.x == 0 && l.progress.w == l.bars.x);
     for (int i = 0; i < ZA_VALUATORS; i++) {
         za_rect a, b;
         za_bar_rect(&l, i, &a);
@@ -365,6 +374,55 @@ static void test_bars_move(void **state)
     }
 }
 
+/* ------------------------------------------------------------- progress */
+
+typedef struct {
+    int calls[2], last[2], total[2], stop_after;
+} progress_log;
+
+static int on_progress(void *ctx, za_phase phase, int done, int total)
+{
+    progress_log *p = ctx;
+    int ph = phase == ZA_PHASE_PAINT;
+    assert_true(done > p->last[ph] && done <= total); /* steady: every call advances */
+    assert_true(p->total[ph] == 0 || p->total[ph] == total);
+    if (ph == 1)
+        assert_int_equal(p->last[0], p->total[0]); /* the lights finished first */
+    p->last[ph] = done, p->total[ph] = total, p->calls[ph]++;
+    return p->stop_after && p->calls[1] == p->stop_after;
+}
+
+static int count_lines(void *ctx, const za_scanline *line)
+{
+    (void)line;
+    ++*(int *)ctx;
+    return 0;
+}
+
+static void test_progress_and_stop(void **state)
+{
+    progress_log p;
+    za_options o;
+    int lines = 0;
+    (void)state;
+    load("scenes/testbed.scn", &scene_a);
+    za_options_default(&o);
+    memset(&p, 0, sizeof p);
+    assert_int_equal(za_render(&scene_a, &o, on_progress, &p, NULL), ZA_OK);
+    /* lights: a step per light and patch; paint: 32 per patch and pass, one at a time */
+    assert_true(p.calls[0] == 2 && p.last[0] == 2);
+    assert_int_equal(p.total[1], 2 * ZA_PROGRESS_PER_PATCH);
+    assert_int_equal(p.calls[1], p.total[1]);
+    assert_int_equal(p.last[1], p.total[1]);
+    /* asking to stop: za_render returns at once, nothing to stream */
+    memset(&p, 0, sizeof p);
+    p.stop_after = 10;
+    assert_int_equal(za_render(&scene_a, &o, on_progress, &p, NULL), ZA_ERR_STOPPED);
+    assert_int_equal(p.calls[1], 10);
+    assert_int_not_equal(za_resolve(count_lines, &lines), ZA_OK);
+    assert_int_equal(lines, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -377,6 +435,7 @@ int main(void)
         cmocka_unit_test(test_wire_behind_eye),
         cmocka_unit_test(test_layout),
         cmocka_unit_test(test_bars_move),
+        cmocka_unit_test(test_progress_and_stop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,10 +29,13 @@ int fb_console_graphics(fb_console *c, const char *path, char *err, unsigned lon
 
 const char *fb_console_restore(fb_console *c)
 {
+    int ok;
     if (c->fd < 0)
         return NULL;
-    ioctl(c->fd, KDSETMODE, c->saved_mode);
+    ok = ioctl(c->fd, KDSETMODE, c->saved_mode) == 0;
     close(c->fd);
-    c->fd = -1;
+    c->fd = ok ? -1 : -2;
+    if (!ok)
+        return NULL;
     return c->saved_mode == KD_TEXT ? "text" : "graphics";
 }

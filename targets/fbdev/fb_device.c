@@ -50,8 +50,8 @@ int fb_open_device(fb_device *d, const char *path, char *err, size_t errlen)
         fail(err, errlen, path, "not a framebuffer device (FBIOGET_*SCREENINFO failed)");
         goto bad;
     }
-    if (fix.type != FB_TYPE_PACKED_PIXELS ||
-        (fix.visual != FB_VISUAL_TRUECOLOR && fix.visual != FB_VISUAL_DIRECTCOLOR)) {
+    /* direct colour would need an identity colour map loaded first */
+    if (fix.type != FB_TYPE_PACKED_PIXELS || fix.visual != FB_VISUAL_TRUECOLOR) {
         snprintf(what, sizeof what, "unsupported framebuffer: type %u visual %u (need packed-pixel true colour)",
                  fix.type, fix.visual);
         fail(err, errlen, path, what);
@@ -112,7 +112,7 @@ int fb_open_file(fb_device *d, const char *path, int width, int height, int bpp,
         return -1;
     }
     if (stride < width * d->fmt.bytes_per_pixel || stride > 65536 * 4) {
-        fail(err, errlen, path, "--fb-file: the stride is shorter than a row");
+        fail(err, errlen, path, "--fb-file: the stride must hold a row (W * BPP / 8 .. 262144 bytes)");
         return -1;
     }
     d->width = width, d->height = height, d->stride = stride;

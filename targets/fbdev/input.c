@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <poll.h>
+#include <termios.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,8 @@
 struct fb_input {
     fb_gpio *gpio;       /* NULL: no buttons */
     int key_fd;          /* -1: no keys, or they reached EOF */
+    int wake_fd;         /* -1, or readable once the caller wants to stop */
+    int scripted;        /* keys from a pipe or file: every one counts */
     fb_key_tty tty;
     fb_key_decoder dec;
     fb_action queue[QUEUE];
@@ -52,6 +55,7 @@ fb_input *fb_input_open(const fb_board_config *cfg, int key_fd, char *err, size_
         return NULL;
     }
     in->key_fd = key_fd < 0 ? -1 : key_fd;
+    in->wake_fd = -1;
     in->tty.fd = -1;
     fb_key_decoder_init(&in->dec);
     if (cfg != NULL && (in->gpio = fb_gpio_open(cfg, err, errlen)) == NULL) {
@@ -63,6 +67,7 @@ fb_input *fb_input_open(const fb_board_config *cfg, int key_fd, char *err, size_
         fb_input_close(in);
         return NULL;
     }
+    in->scripted = in->key_fd >= 0 && in->tty.fd < 0;
     return in;
 }
 
@@ -127,10 +132,17 @@ static int read_keys(fb_input *in, char *err, size_t errlen)
  * -2 error, -3 interrupted. */
 static int wait_once(fb_input *in, int wait_ms, char *err, size_t errlen)
 {
-    struct pollfd pfd[1 + FB_ACT_COUNT];
-    int n = 0, ng, r, i, key_slot = -1;
+    struct pollfd pfd[2 + FB_ACT_COUNT];
+    int n = 0, ng, r, i, key_slot = -1, wake_slot = -1;
     fb_action a;
 
+    if (in->wake_fd >= 0) {
+        wake_slot = n;
+        pfd[n].fd = in->wake_fd;
+        pfd[n].events = POLLIN;
+        pfd[n].revents = 0;
+        n++;
+    }
     if (in->key_fd >= 0) {
         key_slot = n;
         pfd[n].fd = in->key_fd;
@@ -139,7 +151,7 @@ static int wait_once(fb_input *in, int wait_ms, char *err, size_t errlen)
         n++;
     }
     ng = in->gpio ? fb_gpio_pollfds(in->gpio, pfd + n, FB_ACT_COUNT) : 0;
-    if (n + ng == 0)
+    if (n + ng - (wake_slot >= 0) == 0)
         return -1;
     r = poll(pfd, (nfds_t)(n + ng), wait_ms);
     if (r < 0) {
@@ -150,7 +162,11 @@ static int wait_once(fb_input *in, int wait_ms, char *err, size_t errlen)
     }
     if (r == 0)
         return 0;
+    if (wake_slot >= 0 && pfd[wake_slot].revents)
+        return -3; /* as a signal: the caller checks why */
     for (i = 0; i < n + ng; i++) {
+        if (i == wake_slot)
+            continue;
         if (pfd[i].revents == 0)
             continue;
         if (pfd[i].revents & POLLNVAL) {
@@ -171,6 +187,32 @@ static int wait_once(fb_input *in, int wait_ms, char *err, size_t errlen)
             return r;
     }
     return 1;
+}
+
+void fb_input_wake_on(fb_input *in, int fd)
+{
+    in->wake_fd = fd;
+}
+
+void fb_input_drain(fb_input *in)
+{
+    struct pollfd pfd[FB_ACT_COUNT];
+    fb_action a;
+    char err[128];
+    int ng = in->gpio ? fb_gpio_pollfds(in->gpio, pfd, FB_ACT_COUNT) : 0;
+    if (!in->scripted)
+        in->qlen = 0;
+    if (in->tty.fd >= 0)
+        tcflush(in->tty.fd, TCIFLUSH);
+    /* every edge already queued in the kernel, without waiting */
+    while (ng > 0 && poll(pfd, (nfds_t)ng, 0) > 0) {
+        int progress = 0;
+        for (int i = 0; i < ng; i++)
+            if (pfd[i].revents & POLLIN)
+                progress |= fb_gpio_read(in->gpio, i, &a, err, sizeof err) >= 0;
+        if (!progress)
+            break;
+    }
 }
 
 int fb_input_next(fb_input *in, int timeout_ms, fb_action *act, char *err, size_t errlen)

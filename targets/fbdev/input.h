@@ -31,6 +31,17 @@ fb_input *fb_input_open(const fb_board_config *cfg, int key_fd, char *err, size_
  * reached EOF and there is no GPIO); -2 on an error (message in err). */
 int fb_input_next(fb_input *in, int timeout_ms, fb_action *act, char *err, size_t errlen);
 
+/* Also wake on fd (e.g. the read end of a pipe a signal handler writes
+ * to): once it is readable, fb_input_next returns 0 at once, as for a
+ * signal, and keeps doing so.  Closes the window between checking a stop
+ * flag and waiting.  -1 turns it off. */
+void fb_input_wake_on(fb_input *in, int fd);
+
+/* Forget what arrived so far: queued actions, GPIO edges waiting in the
+ * kernel, keys typed on a terminal (a pipe of scripted keys is kept: a
+ * script means every key). */
+void fb_input_drain(fb_input *in);
+
 /* Releases the lines, closes the chip, restores the terminal; NULL is a no-op. */
 void fb_input_close(fb_input *in);
 

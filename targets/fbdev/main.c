@@ -2,8 +2,8 @@
  *
  *   zalpha-fb [options] SCENE
  *
- * Shows the scene's first patch as an anaglyph wire frame with its 48
- * valuator bars on the framebuffer; buttons (GPIO lines through libgpiod) or
+ * Shows the scene as an anaglyph wire frame, with the 48 valuator bars of
+ * its first patch, on the framebuffer; buttons (GPIO lines through libgpiod) or
  * keys select and change valuators, orbit the eye and paint.  A paint builds
  * the light buffers and paints with a progress bar, streams the image a
  * scanline at a time, saves the scene and the image, and returns to the
@@ -16,6 +16,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "board_config.h"
 #include "console.h"
@@ -37,12 +39,18 @@ typedef struct {
 } fb_args;
 
 static volatile sig_atomic_t stop_requested;
+static int wake_pipe[2] = {-1, -1}; /* the handler writes a byte: waits end at once */
 static za_scene scene;
 
 static void on_signal(int sig)
 {
+    int saved = errno;
     (void)sig;
     stop_requested = 1;
+    if (wake_pipe[1] >= 0 && write(wake_pipe[1], "", 1) < 0) {
+        /* full: a byte is already waiting */
+    }
+    errno = saved;
 }
 
 static void say(const char *msg)
@@ -94,7 +102,8 @@ static int parse_int(const char *s, int *v)
 static int parse_args(int argc, char **argv, fb_args *a)
 {
     char err[ERR_MAX];
-    int gpio_given = 0;
+    int gpio_given = 0, n_sets = 0;
+    const char *sets[64]; /* --gpio KEY=VALUE, applied on top of the file */
     memset(a, 0, sizeof *a);
     a->fb = "/dev/fb0";
     a->save_dir = ".";
@@ -125,10 +134,13 @@ static int parse_args(int argc, char **argv, fb_args *a)
                     a->opt.shadow = ZA_SHADOW_HARD;
                 else
                     return usage_error("--shadow takes soft, fossum or hard, not", val);
+            } else if (!strcmp(s, "--gpio")) {
+                if (n_sets == (int)(sizeof sets / sizeof sets[0]))
+                    return usage_error("too many --gpio settings", NULL);
+                sets[n_sets++] = val;
+                gpio_given = 1;
             } else {
-                int bad = !strcmp(s, "--gpio") ? fb_board_config_set(&a->board, val, err, sizeof err)
-                                                : fb_board_config_load(&a->board, val, err, sizeof err);
-                if (bad) {
+                if (fb_board_config_load(&a->board, val, err, sizeof err)) {
                     fprintf(stderr, "%s\n", err);
                     return 2;
                 }
@@ -154,6 +166,11 @@ static int parse_args(int argc, char **argv, fb_args *a)
             a->scene = s;
         }
     }
+    for (int i = 0; i < n_sets; i++)
+        if (fb_board_config_set(&a->board, sets[i], err, sizeof err)) {
+            fprintf(stderr, "zalpha-fb: --gpio %s\n", err);
+            return 2;
+        }
     if (!a->scene)
         return usage_error("no scene file", NULL);
     a->gpio = gpio_given || !a->keys;
@@ -189,7 +206,8 @@ static int paint(fb_app *app)
         say(err);
         return -1;
     }
-    snprintf(msg, sizeof msg, "paint done progress=%d rows=%d ms=%ld", r.progress_draws, r.rows, r.ms);
+    snprintf(msg, sizeof msg, "paint %s progress=%d rows=%d ms=%ld", r.stopped ? "stopped" : "done",
+             r.progress_draws, r.rows, r.ms);
     say(msg);
     if (r.scene_path[0])
         fprintf(stderr, "zalpha-fb: saved %s %s\n", r.scene_path, r.image_path);
@@ -201,6 +219,7 @@ static int run(fb_app *app)
 {
     char err[ERR_MAX];
     int painted = 0;
+    fb_screen_clear(&app->screen); /* whatever the console left */
     show_wire(app, FB_DRAW_ALL);
     say("mode wire");
     while (!stop_requested) {
@@ -242,6 +261,7 @@ static int run(fb_app *app)
         case FB_ACT_PAINT:
             if (paint(app) < 0)
                 return -1;
+            fb_input_drain(app->input); /* presses made while painting do not leave the image */
             painted = 1;
             break;
         default:
@@ -252,22 +272,32 @@ static int run(fb_app *app)
 }
 
 /* Everything that can fail is opened before anything is drawn, so an error
- * leaves the screen as it was. */
+ * leaves the screen as it was: the inputs first (they touch nothing), then
+ * the framebuffer (a stand-in file is created or grown here), the console
+ * last. */
 static int open_all(fb_app *app, char *err, size_t errlen)
 {
     fb_args *a = app->args;
-    int ok = a->file_path ? fb_open_file(&app->fb, a->file_path, a->file_w, a->file_h, a->file_bpp,
-                                         a->file_stride, err, errlen)
-                          : fb_open_device(&app->fb, a->fb, err, errlen);
+    int ok;
+    app->input = fb_input_open(a->gpio ? &a->board : NULL, a->keys ? 0 : -1, err, errlen);
+    if (!app->input)
+        return -1;
+    fb_input_wake_on(app->input, wake_pipe[0]);
+    ok = a->file_path ? fb_open_file(&app->fb, a->file_path, a->file_w, a->file_h, a->file_bpp,
+                                     a->file_stride, err, errlen)
+                      : fb_open_device(&app->fb, a->fb, err, errlen);
     if (ok < 0)
         return -1;
+    if (app->fb.width < ZA_SCREEN_MIN_W || app->fb.height < ZA_SCREEN_MIN_H) {
+        snprintf(err, errlen, "%s: a %dx%d screen is smaller than the testbed's %dx%d",
+                 a->file_path ? a->file_path : a->fb, app->fb.width, app->fb.height, ZA_SCREEN_MIN_W,
+                 ZA_SCREEN_MIN_H);
+        return -1;
+    }
     if (fb_screen_init(&app->screen, &app->fb, scene.width, scene.height) < 0) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    app->input = fb_input_open(a->gpio ? &a->board : NULL, a->keys ? 0 : -1, err, errlen);
-    if (!app->input)
-        return -1;
     if (strcmp(a->tty, "none") != 0 && fb_console_graphics(&app->console, a->tty, err, errlen) < 0)
         return -1;
     return 0;
@@ -276,6 +306,8 @@ static int open_all(fb_app *app, char *err, size_t errlen)
 static void close_all(fb_app *app)
 {
     const char *mode = fb_console_restore(&app->console);
+    if (app->console.fd == -2)
+        say("could not restore the console's mode");
     fb_input_close(app->input);
     fb_screen_free(&app->screen);
     fb_close(&app->fb);
@@ -306,6 +338,11 @@ int main(int argc, char **argv)
     zs = za_wire_draw(&scene, 0);
     if (zs != ZA_OK) {
         fprintf(stderr, "%s: %s\n", args.scene, za_status_message(zs));
+        return 1;
+    }
+    if (pipe(wake_pipe) != 0 || fcntl(wake_pipe[0], F_SETFL, O_NONBLOCK) != 0 ||
+        fcntl(wake_pipe[1], F_SETFL, O_NONBLOCK) != 0) {
+        perror("zalpha-fb: pipe");
         return 1;
     }
     memset(&sa, 0, sizeof sa);

@@ -16,11 +16,18 @@ static long now_ms(void)
     return (long)t.tv_sec * 1000 + t.tv_nsec / 1000000;
 }
 
-/* Lights fill the first half of the bar, the paint the second. */
-static void on_progress(void *ctx, za_phase phase, int done, int total)
+typedef struct {
+    fb_screen *screen;
+    volatile sig_atomic_t *stop;
+} progress_ctx;
+
+/* Lights fill the first half of the bar, the paint the second; a stop
+ * request (a signal) ends the render. */
+static int on_progress(void *ctx, za_phase phase, int done, int total)
 {
-    fb_screen *s = ctx;
-    fb_screen_progress(s, (phase == ZA_PHASE_PAINT ? total : 0) + done, 2 * total);
+    progress_ctx *p = ctx;
+    fb_screen_progress(p->screen, (phase == ZA_PHASE_PAINT ? total : 0) + done, 2 * total);
+    return *p->stop != 0;
 }
 
 typedef struct {
@@ -60,19 +67,16 @@ static int write_text(void *ctx, const char *text, size_t len)
     return fwrite(text, 1, len, ctx) != len;
 }
 
-/* Write the scene to path through a temporary file and a rename. */
-static int save_scene(const za_scene *scene, const char *path, char *err, size_t errlen)
+/* The scene into its temporary file. */
+static int write_scene(const za_scene *scene, const char *tmp, char *err, size_t errlen)
 {
-    char tmp[600];
-    FILE *f;
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    f = fopen(tmp, "w");
+    FILE *f = fopen(tmp, "w");
     if (!f) {
         snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
         return -1;
     }
-    if (za_scene_write(scene, write_text, f) != ZA_OK || fclose(f) != 0 || rename(tmp, path) != 0) {
-        snprintf(err, errlen, "%s: cannot write the scene", path);
+    if (za_scene_write(scene, write_text, f) != ZA_OK || fclose(f) != 0) {
+        snprintf(err, errlen, "%s: cannot write the scene", tmp);
         unlink(tmp);
         return -1;
     }
@@ -84,56 +88,68 @@ int fb_paint(fb_screen *s, const za_scene *scene, const za_options *opt, const c
 {
     long t0 = now_ms();
     stream st;
-    char tmp[600] = "";
+    progress_ctx pc;
+    char tmp_img[600] = "", tmp_scn[600] = "";
     za_stats stats;
     za_status zs;
+    int ok;
     memset(r, 0, sizeof *r);
     memset(&st, 0, sizeof st);
     st.screen = s, st.stop = stop, st.rgb8 = s->row;
     s->progress_draws = 0;
     s->progress_fill = -1;
     if (save_dir) {
+        /* the scene as painted, and the image as it streams: both under
+         * temporary names, renamed only when both are complete */
         if (pick_names(save_dir, r) < 0) {
             snprintf(err, errlen, "%s: no free zalpha-paint-NNNN name", save_dir);
             return -1;
         }
-        snprintf(tmp, sizeof tmp, "%s.tmp", r->image_path);
-        st.ppm = fopen(tmp, "wb");
+        snprintf(tmp_scn, sizeof tmp_scn, "%s.tmp", r->scene_path);
+        snprintf(tmp_img, sizeof tmp_img, "%s.tmp", r->image_path);
+        if (write_scene(scene, tmp_scn, err, errlen) < 0)
+            return -1;
+        st.ppm = fopen(tmp_img, "wb");
         if (!st.ppm) {
-            snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+            snprintf(err, errlen, "%s: %s", tmp_img, strerror(errno));
+            unlink(tmp_scn);
             return -1;
         }
         fprintf(st.ppm, "P6\n%d %d\n255\n", scene->width, scene->height);
     }
+    pc.screen = s, pc.stop = stop;
     fb_screen_progress(s, 0, 1);
-    zs = za_render(scene, opt, on_progress, s, &stats);
-    if (zs == ZA_OK && !*stop) {
+    zs = za_render(scene, opt, on_progress, &pc, &stats);
+    if (zs == ZA_OK) {
         fb_screen_progress_clear(s);
         zs = za_resolve(on_scanline, &st);
     }
     fb_flush(s->fb);
     r->progress_draws = s->progress_draws;
     r->rows = st.rows;
+    r->ms = now_ms() - t0;
+    r->stopped = *stop && (zs == ZA_ERR_STOPPED || zs == ZA_ERR_SINK);
+    ok = zs == ZA_OK;
     if (st.ppm) {
-        int closed = fclose(st.ppm) == 0;
-        if (!(zs == ZA_OK && !*stop && closed && rename(tmp, r->image_path) == 0)) {
-            int failed = zs == ZA_OK && !*stop;
-            if (failed)
-                snprintf(err, errlen, "%s: cannot write the image", r->image_path);
-            unlink(tmp);
-            r->image_path[0] = 0;
-            if (failed)
-                return -1;
+        ok = fclose(st.ppm) == 0 && ok;
+        if (ok && (rename(tmp_img, r->image_path) != 0 || rename(tmp_scn, r->scene_path) != 0)) {
+            snprintf(err, errlen, "%s: %s", save_dir, strerror(errno));
+            unlink(r->image_path);
+            zs = ZA_ERR_SINK, ok = 0;
+        } else if (!ok && zs == ZA_OK) {
+            snprintf(err, errlen, "%s: cannot write the image", tmp_img);
+            zs = ZA_ERR_SINK;
+        }
+        if (!ok) {
+            unlink(tmp_img);
+            unlink(tmp_scn);
+            r->scene_path[0] = r->image_path[0] = 0;
         }
     }
-    if (zs != ZA_OK && !(zs == ZA_ERR_SINK && *stop)) {
-        snprintf(err, errlen, "paint: %s", za_status_message(zs));
+    if (!ok && !r->stopped) {
+        if (zs != ZA_ERR_SINK)
+            snprintf(err, errlen, "paint: %s", za_status_message(zs));
         return -1;
     }
-    if (save_dir && !*stop && save_scene(scene, r->scene_path, err, errlen) < 0)
-        return -1;
-    if (*stop)
-        r->scene_path[0] = 0;
-    r->ms = now_ms() - t0;
     return 0;
 }

@@ -20,6 +20,13 @@ void fb_screen_free(fb_screen *s)
     s->row = NULL;
 }
 
+void fb_screen_clear(fb_screen *s)
+{
+    memset(s->row, 0, 3 * (size_t)s->fb->width);
+    for (int y = 0; y < s->fb->height; y++)
+        fb_put_row(s->fb, 0, y, s->row, s->fb->width);
+}
+
 void fb_screen_wire(fb_screen *s, const za_testbed *t, fb_draw what)
 {
     const za_layout *l = &s->layout;

@@ -25,6 +25,9 @@ void fb_screen_free(fb_screen *s);
 typedef enum { FB_DRAW_ALL, FB_DRAW_BARS } fb_draw;
 void fb_screen_wire(fb_screen *s, const za_testbed *t, fb_draw what);
 
+/* Black over the whole visible screen. */
+void fb_screen_clear(fb_screen *s);
+
 /* The progress bar at done of total, redrawn only when its fill changes. */
 void fb_screen_progress(fb_screen *s, int done, int total);
 /* Blank the progress bar's rows (before the image is streamed over them). */

@@ -37,7 +37,7 @@ static void progress_draw(const progress *p, int pct)
     fflush(stderr);
 }
 
-void progress_update(void *ctx, za_phase phase, int done, int total)
+int progress_update(void *ctx, za_phase phase, int done, int total)
 {
     progress *p = ctx;
     int ph = phase == ZA_PHASE_PAINT ? 1 : 0, pct;
@@ -47,7 +47,7 @@ void progress_update(void *ctx, za_phase phase, int done, int total)
         p->first_ms[ph] = now;
     p->last_ms_of[ph] = now;
     if (!p->enabled)
-        return;
+        return 0;
     pct = total > 0 ? (int)((long long)done * 100 / total) : 100;
     pct = pct < 0 ? 0 : pct > 100 ? 100 : pct;
     if (ph != p->shown) {
@@ -58,11 +58,12 @@ void progress_update(void *ctx, za_phase phase, int done, int total)
         }
         p->shown = ph;
     } else if (pct == p->last_pct || (pct < 100 && now - p->last_ms < REDRAW_MS)) {
-        return;
+        return 0;
     }
     progress_draw(p, pct);
     p->last_pct = pct;
     p->last_ms = now;
+    return 0;
 }
 
 void progress_end(progress *p)

@@ -23,8 +23,8 @@ typedef struct {
 /* want: the caller would like a bar (e.g. not --quiet). */
 void progress_init(progress *p, int want);
 
-/* A za_progress_fn: ctx is the progress. */
-void progress_update(void *ctx, za_phase phase, int done, int total);
+/* A za_progress_fn: ctx is the progress; never asks to stop (returns 0). */
+int progress_update(void *ctx, za_phase phase, int done, int total);
 
 /* Finish the bar's line, if one is shown (as it stands: a failed render
  * does not claim 100%). */

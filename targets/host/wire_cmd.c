@@ -94,8 +94,8 @@ static int parse(int argc, char **argv, wire_args *a)
         } else if (!strcmp(s, "--eye-sep")) {
             char *end;
             double d = v ? strtod(v, &end) : -1;
-            if (!v || *end || !(d > 0 && d < 32767))
-                return wire_usage_error("--eye-sep takes a distance > 0, not", v);
+            if (!v || *end || !(d >= 1.0 / 65536 && d < 32767))
+                return wire_usage_error("--eye-sep takes a distance of 1/65536 .. 32767, not", v);
             a->eye_sep = (za_q16)lround(d * 65536);
             i++;
         } else if (s[0] == '-' && s[1]) {
@@ -141,6 +141,11 @@ int wire_main(int argc, char **argv)
         return 1;
     if (!a.screen_w)
         a.screen_w = 2 * scene.width, a.screen_h = scene.height;
+    if (a.screen_w < ZA_SCREEN_MIN_W || a.screen_h < ZA_SCREEN_MIN_H) {
+        fprintf(stderr, "zalpha: a %dx%d screen is smaller than the testbed's %dx%d\n", a.screen_w,
+                a.screen_h, ZA_SCREEN_MIN_W, ZA_SCREEN_MIN_H);
+        return 2;
+    }
     za_testbed_init(&tb, &scene);
     za_testbed_select(&tb, a.select);
     za_testbed_orbit(&tb, a.orbit);
