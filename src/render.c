@@ -249,7 +249,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     za_stats local;
     za_status st;
     za_vec3 centre[ZA_MAX_LIGHTS], seen[8];
-    int area[ZA_MAX_LIGHTS];
+    int area[ZA_MAX_LIGHTS] = {0}; /* each set in the light loop; zeroed as gcc (arm-none-eabi) cannot tell */
     za_hbox box;
     za_shade_ctx shade;
     za_eye_ctx ec;
