@@ -422,6 +422,21 @@ static void test_errors_leave_the_screen(void **state)
         check_error(a, "gpiochip99: no such GPIO chip", 1);
     }
     {
+        /* a stand-in file is not even created when the buttons fail */
+        char fresh[PATH_LEN], err[PATH_LEN];
+        struct stat st;
+        tmp_path(fresh, "never.raw");
+        tmp_path(err, "never.err");
+        const char *argv[] = {bin("ZALPHA_FB_BIN", "build/zalpha-fb"), "--fb-file", fresh, "640", "480", "32",
+                              "2560", "--gpio", "chip=gpiochip99", SCENE, NULL};
+        assert_int_equal(run(argv, "p", err), 1);
+        assert_int_not_equal(stat(fresh, &st), 0);
+    }
+    {
+        const char *a[] = {"--fb-file", "FB", "100", "480", "32", "400", "--keys", SCENE, NULL};
+        check_error(a, "a 100x480 screen is smaller than the testbed's 192x64", 1);
+    }
+    {
         const char *a[] = {"--fb", "/nonexistent/fb9", "--keys", SCENE, NULL};
         check_error(a, "/nonexistent/fb9: No such file or directory", 1);
     }

@@ -81,6 +81,15 @@ static void test_pack_formats(void **state)
     /* 85 * 63 / 255 = 21 exactly: a whole level, no dither */
     pack1(&za_format_rgb565, 0, 85, 0, px);
     assert_int_equal(word(px, 2), 21u << 5);
+    /* mid grey 128: v = 128 * 31 / 255 = 15.56 (red, blue), 128 * 63 / 255 =
+     * 31.62 (green); Bayer threshold (2b + 1) / 128 with b = 0 at (0, 0)
+     * gives 15 / 31 / 15, with b = 32 at (1, 0) 16 / 32 / 16 */
+    {
+        uint8_t grey[6] = {128, 128, 128, 128, 128, 128};
+        za_pack_row(&za_format_rgb565, grey, 2, 0, 0, px);
+        assert_int_equal(word(px, 2), 0x7BEF);
+        assert_int_equal(word(px + 2, 2), 0x8410);
+    }
     /* little-endian byte order */
     pack1(&za_format_rgb565, 255, 0, 0, px);
     assert_int_equal(px[0], 0x00);
