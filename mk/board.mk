@@ -3,9 +3,11 @@
 #
 #   make board-test    zalpha-fb under qemu-system-aarch64 (Debian's arm64
 #                      kernel, busybox, virtio-gpu framebuffer, PL061 GPIO):
-#                      wire frame, a paint equal to the host's PNG preview
-#                      pixel for pixel, progress, clean exit
-#                      (tools/board/board_test.sh)
+#                      missing GPIO line / chip refused, the wire-frame screen
+#                      and a paint equal to the host's PNGs pixel for pixel,
+#                      progress (and the bar mid-paint), console mode kept,
+#                      clean exit (tools/board/board_test.sh; B relative or
+#                      absolute)
 #   make board-demo    boots, paints scenes/testbed.scn, leaves the screen in
 #                      out/board-demo.png
 #   make board-fetch   only downloads the kernel and busybox into .cache/board

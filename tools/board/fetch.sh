@@ -9,6 +9,14 @@
 # Idempotent: a finished cache (CACHE/ready) is used as it is, without
 # asking the archive; delete CACHE to fetch the current kernel again.
 #
+# Locking: CACHE/.lock (flock), whoever runs us (board tests with different
+# B share the cache).  A finished cache is checked under a shared lock; the
+# fetch itself, from the re-check to CACHE/ready, holds the exclusive lock,
+# so one fetch at a time and nobody reads a half-made cache.  A reader that
+# must keep the files (board_test.sh, until QEMU has read the kernel) takes
+# the shared lock itself after we return.  FETCH_LOCK_WAIT=S bounds the
+# wait (default 900 s).
+#
 # On success CACHE/board.env holds (sourceable):
 #   KVER=...  KERNEL=CACHE/kernel/boot/vmlinuz-KVER  MODROOT=CACHE/kernel
 #   BUSYBOX=CACHE/busybox/bin/busybox
@@ -17,13 +25,28 @@ cache=${1:-.cache/board}
 mkdir -p "$cache"
 cache=$(cd "$cache" && pwd)
 die() { echo "fetch: $*" >&2; exit 1; }
+wait_s=${FETCH_LOCK_WAIT:-900}
+command -v flock >/dev/null 2>&1 || die "'flock' not found (util-linux)"
 
-if [ -f "$cache/ready" ] && [ -f "$cache/board.env" ]; then
+# 0 when the cache is finished and whole.
+cached() {
+    [ -f "$cache/ready" ] && [ -f "$cache/board.env" ] || return 1
     . "$cache/board.env"
-    [ -f "$KERNEL" ] && [ -x "$BUSYBOX" ] && [ -f "$MODROOT/lib/modules/$KVER/modules.dep" ] && {
-        echo "fetch: using cached kernel $KVER and busybox ($cache)"
-        exit 0
-    }
+    [ -f "$KERNEL" ] && [ -x "$BUSYBOX" ] && [ -f "$MODROOT/lib/modules/$KVER/modules.dep" ]
+}
+
+exec 9>"$cache/.lock"
+flock -s -w "$wait_s" 9 || die "$cache/.lock: another fetch has held it for $wait_s s"
+if cached; then
+    echo "fetch: using cached kernel $KVER and busybox ($cache)"
+    exit 0
+fi
+# Fetch: the exclusive lock (a conversion: another fetch may get in first,
+# so look again once we have it).
+flock -x -w "$wait_s" 9 || die "$cache/.lock: held by others for $wait_s s"
+if cached; then
+    echo "fetch: using cached kernel $KVER and busybox ($cache), fetched meanwhile by another run"
+    exit 0
 fi
 
 for t in apt-get apt-cache dpkg-deb depmod; do

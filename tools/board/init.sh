@@ -5,13 +5,26 @@
 #
 # Protocol on the serial console (the host is tools/board/board_test.sh):
 #   guest: "board: fb0 ready ..."         /dev/fb0 is there, timings
+#   guest: "board: console mode start=M"  KDGETMODE of /dev/tty0 (kdmode):
+#                                          text, graphics (or an error)
+#                                          (then a line of text goes to
+#                                          /dev/tty0: zalpha-fb must clear it)
+#   guest: "board: gpio-error line rc=N mode=M: MESSAGE"
+#   guest: "board: gpio-error chip rc=N mode=M: MESSAGE"
+#                                          zalpha-fb run with a line the
+#                                          PL061 does not have (paint=8) and
+#                                          with a chip that does not exist
+#                                          (chip=gpiochip5): its exit status,
+#                                          the console's mode after it, its
+#                                          stderr on one line
+#   guest: "board: console mode before=M" just before the real run
 #   guest: "board: running zalpha-fb pid=N"
 #   zalpha-fb's own stderr lines ("zalpha-fb: mode wire", ...)
 #   host:  "stop"                          /init sends SIGTERM to zalpha-fb,
 #                                          waits (bounded) for it to exit
 #   guest: "board: zalpha-fb exited rc=N"  (or "... killed" after 10 s)
-#   guest: "board: console mode text"      KDGETMODE of /dev/tty0 (kdmode);
-#                                          a line of text goes to /dev/tty0
+#   guest: "board: console mode after=M"   kdmode again; then a line of text
+#                                          goes to /dev/tty0
 #   guest: "board: halt"                   the host may screendump now
 #   host:  "off"                           (or 60 s pass) -> poweroff -f
 # (other lines from the host are answered "board: ignored '...'").
@@ -77,17 +90,57 @@ if [ ! -c /dev/fb0 ]; then
 fi
 echo "board: fb0 ready at $(up)s (init ${t_init}s, modules loaded ${t_mod}s) $(cat /sys/class/graphics/fb0/virtual_size 2>/dev/null) bpp $(cat /sys/class/graphics/fb0/bits_per_pixel 2>/dev/null)"
 
-zalpha-fb --fb /dev/fb0 --tty /dev/tty0 --gpio-config /etc/zalpha/qemu-virt.conf \
-    --save-dir /tmp /scene.scn </dev/null &
-pid=$!
-echo "board: running zalpha-fb pid=$pid"
-
+# The console's KD mode: text, graphics, or the reason there is none.
+kd() {
+    if [ -x /bin/kdmode ]; then
+        kdmode /dev/tty0 2>&1 | tr '\n' ' ' | sed 's/ *$//'
+    else
+        echo "unknown (no /bin/kdmode)"
+    fi
+}
 # Alive (and not a zombie waiting to be reaped)?
 alive() {
     [ -r /proc/$pid/stat ] || return 1
     s=$(cut -d' ' -f3 /proc/$pid/stat 2>/dev/null)
     [ -n "$s" ] && [ "$s" != Z ]
 }
+echo "board: console mode start=$(kd)"
+# Something on the screen before zalpha-fb: it must clear it (the host
+# compares the whole screen with the wire frame).
+echo "zalpha board: starting zalpha-fb" >/dev/tty0
+
+# gpio_error NAME ARG...: zalpha-fb with a GPIO set-up that must fail; it
+# should exit 1 at once with a one-line message.  Bounded: killed (SIGTERM,
+# then SIGKILL) when it still runs after 10 s.
+gpio_error() {
+    name=$1
+    shift
+    zalpha-fb --fb /dev/fb0 --tty /dev/tty0 --gpio-config /etc/zalpha/qemu-virt.conf \
+        "$@" /scene.scn </dev/null >/tmp/gpio-error.out 2>&1 &
+    pid=$!
+    i=0
+    while alive && [ $i -lt 100 ]; do
+        usleep 100000
+        i=$((i + 1))
+    done
+    if alive; then
+        echo "board: gpio-error $name: zalpha-fb still running after 10 s: killed"
+        kill -TERM $pid
+        usleep 500000
+        alive && kill -KILL $pid
+    fi
+    wait $pid
+    rc=$?
+    echo "board: gpio-error $name rc=$rc mode=$(kd): $(tr '\n' ' ' </tmp/gpio-error.out | sed 's/ *$//')"
+}
+gpio_error line --gpio paint=8
+gpio_error chip --gpio chip=gpiochip5
+
+echo "board: console mode before=$(kd)"
+zalpha-fb --fb /dev/fb0 --tty /dev/tty0 --gpio-config /etc/zalpha/qemu-virt.conf \
+    --save-dir /tmp /scene.scn </dev/null &
+pid=$!
+echo "board: running zalpha-fb pid=$pid"
 
 limit=$((${zboard_timeout:-600} * 10))
 n=0
@@ -123,9 +176,7 @@ fi
 wait $pid
 echo "board: zalpha-fb exited rc=$? at $(up)s"
 
-if [ -x /bin/kdmode ]; then
-    echo "board: console mode $(kdmode /dev/tty0 2>&1)"
-fi
+echo "board: console mode after=$(kd)"
 # A line on the screen's console: fbcon draws it only in text mode.  Then
 # give fbcon a moment before the host looks.
 echo "zalpha board: zalpha-fb has exited, this is the text console" >/dev/tty0

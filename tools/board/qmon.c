@@ -1,6 +1,6 @@
 /* qmon.c - one command to QEMU's human monitor on a unix socket.
  *
- *   qmon SOCKET TIMEOUT_S COMMAND...
+ *   qmon [-e] SOCKET TIMEOUT_S COMMAND...
  *
  * Connects to the monitor (QEMU started with
  * -monitor unix:SOCKET,server=on,wait=off), waits for the "(qemu) "
@@ -10,9 +10,15 @@
  * the echoed command and terminal escapes, goes to stdout.  Every wait is
  * bounded by TIMEOUT_S seconds in all.
  *
- * Exit status 0, or 1 when the socket cannot be reached or QEMU does not
- * answer in time.  Used by tools/board/board_test.sh instead of socat or
- * nc, which a fresh Debian does not have.
+ * Exit status 0; 1 when the socket cannot be reached, QEMU does not answer
+ * in time, or the reply is an error: a line of the monitor's error forms
+ * ("Error: ...", "unknown command: ...", a usage error followed by
+ * 'Try "help ..."'), or with -e (for commands whose normal reply is empty,
+ * such as screendump and system_powerdown) any non-blank reply.  On an
+ * error the reply also goes to stderr, after "qmon: 'COMMAND': ", so that a
+ * caller capturing stderr shows the cause.  Used by
+ * tools/board/board_test.sh instead of socat or nc, which a fresh Debian
+ * does not have.
  */
 #include <errno.h>
 #include <poll.h>
@@ -64,15 +70,36 @@ static int read_prompt(int fd, long long deadline)
 
 /* The reply: what follows the echoed command line (readline redraws it
  * character by character, with escapes), less the prompt and carriage
- * returns. */
-static void print_reply(void)
+ * returns; into buf, NUL-terminated.  Returns its length. */
+static size_t take_reply(void)
 {
-    size_t i = 0, end = len - strlen(PROMPT);
+    size_t i = 0, o = 0, end = len - strlen(PROMPT);
     while (i < end && buf[i] != '\n')
         i++;
     for (i++; i < end; i++)
         if (buf[i] != '\r')
-            putchar(buf[i]);
+            buf[o++] = buf[i];
+    buf[o] = 0;
+    return o;
+}
+
+static int starts(const char *s, const char *p) { return !strncmp(s, p, strlen(p)); }
+
+/* 1 when the reply holds one of HMP's error forms (or, with any_text, any
+ * non-blank character). */
+static int is_error(const char *r, int any_text)
+{
+    const char *l;
+    if (any_text) {
+        for (l = r; *l; l++)
+            if (*l != ' ' && *l != '\t' && *l != '\n')
+                return 1;
+        return 0;
+    }
+    for (l = r; *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : l + strlen(l))
+        if (starts(l, "Error: ") || starts(l, "unknown command:") || starts(l, "Try \"help"))
+            return 1;
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -81,9 +108,13 @@ int main(int argc, char **argv)
     char cmd[4096];
     size_t c = 0;
     long long deadline;
-    int fd, i;
+    int fd, i, empty = 0;
+    if (argc > 1 && !strcmp(argv[1], "-e")) {
+        empty = 1;
+        argv++, argc--;
+    }
     if (argc < 4) {
-        fprintf(stderr, "usage: qmon SOCKET TIMEOUT_S COMMAND...\n");
+        fprintf(stderr, "usage: qmon [-e] SOCKET TIMEOUT_S COMMAND...\n");
         return 2;
     }
     deadline = now_ms() + atoi(argv[2]) * 1000LL;
@@ -126,7 +157,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "qmon: '%s' not finished within %s s\n", cmd, argv[2]);
         return 1;
     }
-    print_reply();
     close(fd);
+    take_reply();
+    fputs(buf, stdout);
+    if (is_error(buf, empty)) {
+        size_t n = strlen(buf);
+        while (n && buf[n - 1] == '\n')
+            buf[--n] = 0;
+        fflush(stdout);
+        fprintf(stderr, "qmon: '%s': %s\n", cmd, buf);
+        return 1;
+    }
     return 0;
 }

@@ -12,17 +12,29 @@
  *                                         x >= 3/4 of the width, black
  *                                         everywhere else
  *   screen_check equal  DUMP.ppm REF.png  the window equals REF pixel for
- *                                         pixel (8-bit RGB)
+ *                                         pixel (8-bit RGB); a REF as large
+ *                                         as the screen is the whole screen
+ *                                         (the window is then the screen);
+ *                                         a failure gives the count, the
+ *                                         first differing pixel and the
+ *                                         rows the differences span
  *   screen_check differ DUMP.ppm REF.png  the window is not REF any more:
  *                                         at least half of REF's non-black
  *                                         pixels differ on the screen
  *   screen_check text   DUMP.ppm          the text console is drawn again:
  *                                         non-black pixels in its top
  *                                         line (y < 16), where /init wrote
+ *   screen_check bar    DUMP.ppm          the progress bar's 8 rows, 4 px
+ *                                         under the window (as wide as it):
+ *                                         each row black (not drawn yet) or
+ *                                         the bar, done (224,224,224) from
+ *                                         the left, then the rest (56,56,56);
+ *                                         exit 3 when all 8 rows are black
  *   screen_check png    DUMP.ppm OUT.png  writes the screen as an RGB PNG
  *
  * Exit status 0 when the check passes, 1 when it fails (with a message
- * saying what was wrong on stderr), 2 on bad usage or unreadable files.
+ * saying what was wrong on stderr), 2 on bad usage or unreadable files, 3
+ * for bar when there is no bar.
  * Figures go to stdout as one line starting "screen_check:".
  */
 #include <png.h>
@@ -254,7 +266,7 @@ static int check_wire(const image *s)
 /* Window vs reference: the number of differing pixels, and of those the
  * number where the reference is not black. */
 static long compare(const image *s, const image *ref, int x0, int y0, int *fx, int *fy,
-                    long *lit, long *lit_diff)
+                    int *ly, long *lit, long *lit_diff)
 {
     int x, y;
     long diff = 0;
@@ -270,6 +282,7 @@ static long compare(const image *s, const image *ref, int x0, int y0, int *fx, i
                     *fx = x;
                     *fy = y;
                 }
+                *ly = y;
                 diff++;
             }
         }
@@ -278,19 +291,21 @@ static long compare(const image *s, const image *ref, int x0, int y0, int *fx, i
 
 static int check_equal(const image *s, const image *ref, int want_equal)
 {
-    int x0, y0, fx = 0, fy = 0;
+    int x0, y0, fx = 0, fy = 0, ly = 0;
     long diff, lit, lit_diff, total = (long)ref->w * ref->h;
     if (!window_fits(s, ref->w, ref->h, &x0, &y0))
         return 1;
-    diff = compare(s, ref, x0, y0, &fx, &fy, &lit, &lit_diff);
+    diff = compare(s, ref, x0, y0, &fx, &fy, &ly, &lit, &lit_diff);
     printf("screen_check: %s: window %dx%d at %d,%d: %ld of %ld pixels differ from the reference "
            "(%ld of its %ld non-black ones)\n",
            want_equal ? "equal" : "differ", ref->w, ref->h, x0, y0, diff, total, lit_diff, lit);
     if (want_equal && diff) {
         const unsigned char *a = px(s, x0 + fx, y0 + fy), *b = px(ref, fx, fy);
         fprintf(stderr, "%s: equal: %ld of %ld window pixels differ; first at image (%d,%d) "
-                        "= screen (%d,%d): screen %d %d %d, reference %d %d %d\n",
-                prog, diff, total, fx, fy, x0 + fx, y0 + fy, a[0], a[1], a[2], b[0], b[1], b[2]);
+                        "= screen (%d,%d): screen %d %d %d, reference %d %d %d; "
+                        "differences on screen rows %d..%d\n",
+                prog, diff, total, fx, fy, x0 + fx, y0 + fy, a[0], a[1], a[2], b[0], b[1], b[2],
+                y0 + fy, y0 + ly);
         return 1;
     }
     if (!want_equal && (lit == 0 || lit_diff * 2 < lit)) {
@@ -319,10 +334,61 @@ static int check_text(const image *s)
     return 0;
 }
 
+#define BAR_GAP 4
+#define BAR_H 8
+static const unsigned char bar_done[3] = { 224, 224, 224 }, bar_todo[3] = { 56, 56, 56 };
+
+static int check_bar(const image *s)
+{
+    int x0, y0, bx, by, x, y, rows = 0, fmin = WIN_DEFAULT + 1, fmax = -1, bad = 0;
+    if (!window_fits(s, WIN_DEFAULT, WIN_DEFAULT, &x0, &y0))
+        return 1;
+    bx = x0, by = y0 + WIN_DEFAULT + BAR_GAP;
+    if (by + BAR_H > s->h) {
+        fprintf(stderr, "%s: bar: rows %d..%d are off the %dx%d screen\n", prog, by, by + BAR_H - 1,
+                s->w, s->h);
+        return 1;
+    }
+    for (y = by; y < by + BAR_H && !bad; y++) {
+        int fill = 0, black = 0;
+        for (x = bx; x < bx + WIN_DEFAULT; x++) {
+            const unsigned char *p = px(s, x, y);
+            black += !(p[0] || p[1] || p[2]);
+        }
+        if (black == WIN_DEFAULT)
+            continue;
+        for (x = bx; x < bx + WIN_DEFAULT && !memcmp(px(s, x, y), bar_done, 3); x++)
+            fill++;
+        for (; x < bx + WIN_DEFAULT && !memcmp(px(s, x, y), bar_todo, 3); x++)
+            ;
+        if (x < bx + WIN_DEFAULT) {
+            const unsigned char *p = px(s, x, y);
+            fprintf(stderr, "%s: bar: row %d is not the progress bar: at x %d (after %d done "
+                            "pixels) %d %d %d, want %s\n", prog, y, x, fill, p[0], p[1], p[2],
+                    x - bx == fill ? "224 224 224 or 56 56 56" : "56 56 56");
+            bad = 1;
+        }
+        rows++;
+        fmin = fill < fmin ? fill : fmin;
+        fmax = fill > fmax ? fill : fmax;
+    }
+    if (bad)
+        return 1;
+    if (!rows) {
+        printf("screen_check: bar: rows %d..%d x %d..%d: black (no bar)\n", by, by + BAR_H - 1, bx,
+               bx + WIN_DEFAULT - 1);
+        return 3;
+    }
+    printf("screen_check: bar: rows %d..%d x %d..%d: the bar on %d of %d rows, done %d..%d of %d "
+           "pixels\n", by, by + BAR_H - 1, bx, bx + WIN_DEFAULT - 1, rows, BAR_H, fmin, fmax,
+           WIN_DEFAULT);
+    return 0;
+}
+
 static void usage(void)
 {
     fprintf(stderr, "usage: %s wire DUMP.ppm | equal DUMP.ppm REF.png | differ DUMP.ppm REF.png | "
-                    "text DUMP.ppm | png DUMP.ppm OUT.png\n", prog);
+                    "text DUMP.ppm | bar DUMP.ppm | png DUMP.ppm OUT.png\n", prog);
     exit(2);
 }
 
@@ -334,6 +400,10 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "wire") && argc == 3) {
         s = read_ppm(argv[2]);
         return check_wire(&s);
+    }
+    if (!strcmp(argv[1], "bar") && argc == 3) {
+        s = read_ppm(argv[2]);
+        return check_bar(&s);
     }
     if (!strcmp(argv[1], "text") && argc == 3) {
         s = read_ppm(argv[2]);
