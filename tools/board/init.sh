@@ -177,8 +177,10 @@ wait $pid
 echo "board: zalpha-fb exited rc=$? at $(up)s"
 
 echo "board: console mode after=$(kd)"
-# A line on the screen's console: fbcon draws it only in text mode.  Then
-# give fbcon a moment before the host looks.
-echo "zalpha board: zalpha-fb has exited, this is the text console" >/dev/tty0
+# A line on the screen's console, at the top of a cleared console (fbcon
+# redraws its old text when the mode goes back to text; the host looks for
+# this line in the top rows): fbcon draws it only in text mode.  Then give
+# fbcon a moment before the host looks.
+printf '\033[H\033[2Jzalpha board: zalpha-fb has exited, this is the text console\n' >/dev/tty0
 sleep 1
 halt
