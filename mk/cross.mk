@@ -5,8 +5,9 @@
 #       into $(B)/TRIPLET/: zalpha-fb (static), zalpha-raw, the core tests
 #       (tests/CORE_TESTS), libzalpha.a
 #   make cross-test     both Linux triplets: the core tests under qemu-user,
-#                       then every scenes/*.scn rendered by zalpha-raw on each
-#                       must give the host's bytes exactly
+#                       then every scenes/*.scn rendered by zalpha-raw on each,
+#                       and RAW_VARIANTS (other options), must give the host's
+#                       bytes exactly
 #   make freestanding   the core with no C library: arm-none-eabi (Cortex-M7)
 #                       and riscv64-unknown-elf, linked with
 #                       targets/freestanding/start.c into zalpha-bare.elf; the
@@ -22,10 +23,21 @@ za_saved_goal := $(.DEFAULT_GOAL)
 # The core tests: cmocka tests that need nothing but libzalpha.a, cmocka and
 # libm (no OpenEXR, libpng or host program).  Adding one is one word here.
 CORE_TESTS := test_fixed test_scene test_subdivide test_coverage test_pixel test_testbed
-# Per triplet, the core tests that cannot be built there, and why:
-#   test_subdivide's exact-blossom references are __int128, which 32-bit
-#   targets lack (gcc: "__int128 is not supported on this target").
-CORE_TESTS_SKIP_arm-linux-gnueabihf := test_subdivide
+# Per triplet, the core tests that cannot be built there, and why (none at
+# present: test_subdivide's exact references are its own 128-bit integers,
+# not __int128, so it runs on 32-bit targets too), e.g.
+#   CORE_TESTS_SKIP_arm-linux-gnueabihf := test_x
+
+# The image identity check also renders these option variants
+# (SCENE,OPTION...: zalpha-raw's options, one word each), on the cheaper
+# scenes: armhf under qemu is some 25x slower than the host.  Every
+# --shadow mode other than the default soft, --six-buffers and --bias const,
+# over the three kinds of area light (rect, sphere, segment).
+RAW_VARIANTS := scenes/soft_panel.scn,--shadow=fossum \
+                scenes/soft_panel.scn,--shadow=reference=4 \
+                scenes/testbed_soft.scn,--six-buffers \
+                scenes/testbed.scn,--bias=const \
+                scenes/soft_tube.scn,--shadow=hard
 
 CROSS_LINUX := aarch64-linux-gnu arm-linux-gnueabihf
 CROSS_BARE  := arm-none-eabi riscv64-unknown-elf
@@ -178,10 +190,10 @@ cross-test:
 	@tools/setup.sh
 	$(MAKE) --no-print-directory cross-build
 	@$(foreach t,$(CROSS_LINUX),$(if $(CORE_TESTS_SKIP_$(t)),echo "cross-test: $(t): \
-	  not built there: $(CORE_TESTS_SKIP_$(t)) (see mk/cross.mk)" &&) tools/cross_unit.sh $(t) \
+	  not built there: $(CORE_TESTS_SKIP_$(t)) (see mk/cross.mk)" &&) tools/cross_unit.sh -j $(CROSS_JOBS) $(t) \
 	  "$(QEMU_$(t))" $(CORE_TESTS_$(t):%=$(B)/$(t)/tests/%) &&) true
 	@tools/cross_raw.sh -j $(CROSS_JOBS) -o $(B)/raw-check $(RAW_HOST) \
-	  $(foreach t,$(CROSS_LINUX),$(t) "$(QEMU_$(t))" $(B)/$(t)/zalpha-raw) -- $(SCENES)
+	  $(foreach t,$(CROSS_LINUX),$(t) "$(QEMU_$(t))" $(B)/$(t)/zalpha-raw) -- $(SCENES) $(RAW_VARIANTS)
 
 freestanding:
 	@tools/setup.sh

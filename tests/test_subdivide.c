@@ -5,9 +5,12 @@
  * [u0,u1] x [v0,v1] has control point (i, j) = the patch's blossom at
  * (u0^(3-i), u1^i ; v0^(3-j), v1^j), a de Casteljau evaluation with a
  * different parameter at each of its three levels.  With u0 = k / 2^d the
- * blossom is computed exactly as an __int128 numerator over 2^(6d).
+ * blossom is computed exactly as a 128-bit numerator over 2^(6d), in the
+ * portable s128 below (32-bit targets have no __int128), so the check is
+ * the same, bit for bit, on every architecture.
  *
  * Checked:
+ *  - s128 itself, against values computed independently;
  *  - with coordinates multiples of 2^(6d), d levels of za_split4 are exact;
  *  - with full 30-bit coordinates, down to ZA_SUBDIV_MAX_DEPTH, every
  *    coordinate lies within [exact - 3d, exact] (subdivide.h's bound); the
@@ -36,7 +39,132 @@
 #include "subdivide.h"
 #include "zalpha.h"
 
-__extension__ typedef __int128 i128;
+/* ---------------------------------------------------------------------- */
+/* s128: an exact signed 128-bit integer                                   */
+/* ---------------------------------------------------------------------- */
+
+/* Two's complement in two 64-bit halves, arithmetic modulo 2^128 like
+ * __int128's; only what the reference needs.  Its values stay below 2^102
+ * in magnitude (2^29 times 2^(6 * 12)), so nothing wraps. */
+typedef struct {
+    uint64_t lo, hi;
+} s128;
+
+static s128 s128_of(int64_t v)
+{
+    s128 r = {(uint64_t)v, v < 0 ? UINT64_MAX : 0};
+    return r;
+}
+static s128 s128_add(s128 a, s128 b)
+{
+    s128 r = {a.lo + b.lo, a.hi + b.hi};
+    r.hi += r.lo < a.lo;
+    return r;
+}
+static s128 s128_sub(s128 a, s128 b)
+{
+    s128 r = {a.lo - b.lo, a.hi - b.hi};
+    r.hi -= a.lo < b.lo;
+    return r;
+}
+static s128 s128_neg(s128 a) { return s128_sub(s128_of(0), a); }
+static int s128_is_neg(s128 a) { return (int)(a.hi >> 63); }
+/* a * b, b a signed 64-bit integer: |a| * |b| from 32-bit partial products. */
+static s128 s128_mul(s128 a, int64_t b)
+{
+    uint64_t m = b < 0 ? 0 - (uint64_t)b : (uint64_t)b;
+    uint64_t a0 = a.lo & 0xffffffffu, a1 = a.lo >> 32, m0 = m & 0xffffffffu, m1 = m >> 32;
+    uint64_t p00 = a0 * m0, p01 = a0 * m1, p10 = a1 * m0, p11 = a1 * m1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu); /* < 2^34 */
+    s128 r;
+    r.lo = (mid << 32) | (p00 & 0xffffffffu);
+    r.hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32) + a.hi * m;
+    return b < 0 ? s128_neg(r) : r;
+}
+/* a * 2^n, 0 <= n < 128. */
+static s128 s128_shl(s128 a, int n)
+{
+    s128 r;
+    if (n == 0)
+        return a;
+    if (n >= 64) {
+        r.hi = a.lo << (n - 64);
+        r.lo = 0;
+    } else {
+        r.hi = (a.hi << n) | (a.lo >> (64 - n));
+        r.lo = a.lo << n;
+    }
+    return r;
+}
+/* -1, 0 or 1 as a <, = or > b (signed). */
+static int s128_cmp(s128 a, s128 b)
+{
+    uint64_t ah = a.hi ^ (UINT64_C(1) << 63), bh = b.hi ^ (UINT64_C(1) << 63);
+    if (ah != bh)
+        return ah < bh ? -1 : 1;
+    return a.lo < b.lo ? -1 : a.lo > b.lo;
+}
+static int s128_sign(s128 a) { return s128_cmp(a, s128_of(0)); }
+/* The nearest double (ties to even), as (double) of an __int128 gives: the
+ * top 64 bits, with every lower bit folded into the last one (sticky), are
+ * rounded once by the uint64_t conversion, then scaled exactly. */
+static double s128_to_double(s128 a)
+{
+    int neg = s128_is_neg(a), n = 0;
+    uint64_t top;
+    double r;
+    if (neg)
+        a = s128_neg(a); /* the magnitude, unsigned */
+    if (a.hi == 0) {
+        r = (double)a.lo;
+    } else {
+        while (n < 64 && (a.hi >> n) != 0)
+            n++; /* bits of the high half, 1..64 */
+        top = n == 64 ? a.hi : (a.hi << (64 - n)) | (a.lo >> n);
+        top |= (n == 64 ? a.lo : a.lo & ((UINT64_C(1) << n) - 1)) != 0;
+        r = ldexp((double)top, n);
+    }
+    return neg ? -r : r;
+}
+
+/* s128 against values computed independently (Python integers): carries
+ * between the halves and the 32-bit partial products, signs, the shift,
+ * the comparison, and the rounding of s128_to_double on both of its paths
+ * (ties to even, sticky low bits). */
+static void assert_s128(s128 got, uint64_t lo, uint64_t hi)
+{
+    if (got.lo != lo || got.hi != hi)
+        fail_msg("s128 %016llx %016llx, expected %016llx %016llx", (unsigned long long)got.hi,
+                 (unsigned long long)got.lo, (unsigned long long)hi, (unsigned long long)lo);
+}
+
+static void test_s128(void **state)
+{
+    /* a = -(2^80 + 0x123456789abcdef), b = 2^101 - 0xfedcba987654321 */
+    s128 a = s128_sub(s128_neg(s128_shl(s128_of(1), 80)), s128_of(0x123456789abcdef));
+    s128 b = s128_sub(s128_shl(s128_of(1), 101), s128_of(0xfedcba987654321));
+    (void)state;
+    assert_s128(a, UINT64_C(0xfedcba9876543211), UINT64_C(0xfffffffffffeffff));
+    assert_s128(b, UINT64_C(0xf0123456789abcdf), UINT64_C(0x0000001fffffffff));
+    assert_s128(s128_add(a, b), UINT64_C(0xeeeeeeeeeeeeeef0), UINT64_C(0x0000001ffffeffff));
+    assert_s128(s128_sub(a, b), UINT64_C(0x0eca8641fdb97532), UINT64_C(0xffffffdfffff0000));
+    assert_s128(s128_mul(a, -((INT64_C(1) << 40) + 0xfedcba97)), UINT64_C(0x579bdf11235a1df9),
+                UINT64_C(0x0100fedddefe618a));
+    assert_s128(s128_mul(b, -0x7fffff), UINT64_C(0xc4d5e6f8091abcdf), UINT64_C(0xf00000200007f6e5));
+    assert_s128(s128_mul(b, 0), 0, 0);
+    assert_s128(s128_shl(s128_of(-0x1234567), 72), 0, UINT64_C(0xfffffffedcba9900));
+    assert_true(s128_cmp(a, b) < 0 && s128_cmp(b, a) > 0 && s128_cmp(a, a) == 0);
+    assert_true(s128_sign(s128_of(-1)) < 0 && s128_sign(s128_of(0)) == 0);
+    assert_true(s128_cmp(s128_of(INT64_MIN), s128_of(INT64_MAX)) < 0);
+    assert_true(s128_cmp(s128_shl(s128_of(1), 64), s128_of(INT64_MAX)) > 0);
+    assert_true(s128_to_double(a) == -0x1.0000012345679p80);
+    assert_true(s128_to_double(s128_of(INT64_MIN)) == -0x1p63);
+    /* 2^100 + 2^47: halfway, to even; + 1 more: up */
+    assert_true(s128_to_double(s128_add(s128_shl(s128_of(1), 100), s128_of(INT64_C(1) << 47))) == 0x1p100);
+    assert_true(s128_to_double(s128_add(s128_shl(s128_of(1), 100), s128_of((INT64_C(1) << 47) + 1))) ==
+                0x1.0000000000001p100);
+    assert_true(s128_to_double(s128_sub(s128_of(0), s128_shl(s128_of(3), 100))) == -0x3p100);
+}
 
 /* splitmix64: a fixed, portable random sequence, so failures reproduce. */
 static uint64_t rng_state = UINT64_C(0x3c6ef372fe94f82b);
@@ -56,26 +184,26 @@ static int32_t rng_sym(int64_t m) { return (int32_t)((int64_t)(rng64() % (uint64
 
 /* Blossom of the cubic with control values p[0..3] at (t1, t2, t3), t = k / D:
  * de Casteljau with t1, t2, t3 at the three levels, numerator over D^3. */
-static i128 blossom(const i128 p[4], const int64_t k[3], int64_t D)
+static s128 blossom(const s128 p[4], const int64_t k[3], int64_t D)
 {
-    i128 a[4] = {p[0], p[1], p[2], p[3]};
+    s128 a[4] = {p[0], p[1], p[2], p[3]};
     for (int lev = 0; lev < 3; lev++)
         for (int i = 0; i < 3 - lev; i++)
-            a[i] = (i128)(D - k[lev]) * a[i] + (i128)k[lev] * a[i + 1];
+            a[i] = s128_add(s128_mul(a[i], D - k[lev]), s128_mul(a[i + 1], k[lev]));
     return a[0];
 }
 
 /* The 16 control values of coordinate array `in` (index r*4 + c, c along u,
  * r along v) restricted to [ku, ku+1] / D x [kv, kv+1] / D, D = 2^d: exact
  * numerators over D^6. */
-static void ref_restrict(const int32_t in[16], int d, int64_t ku, int64_t kv, i128 out[16])
+static void ref_restrict(const int32_t in[16], int d, int64_t ku, int64_t kv, s128 out[16])
 {
     int64_t D = (int64_t)1 << d;
-    i128 rowb[4][4]; /* [r][i]: row r's u-blossom for control index i, over D^3 */
+    s128 rowb[4][4]; /* [r][i]: row r's u-blossom for control index i, over D^3 */
     for (int r = 0; r < 4; r++) {
-        i128 p[4];
+        s128 p[4];
         for (int c = 0; c < 4; c++)
-            p[c] = in[r * 4 + c];
+            p[c] = s128_of(in[r * 4 + c]);
         for (int i = 0; i < 4; i++) {
             int64_t k[3];
             for (int l = 0; l < 3; l++)
@@ -84,7 +212,7 @@ static void ref_restrict(const int32_t in[16], int d, int64_t ku, int64_t kv, i1
         }
     }
     for (int i = 0; i < 4; i++) {
-        i128 p[4] = {rowb[0][i], rowb[1][i], rowb[2][i], rowb[3][i]};
+        s128 p[4] = {rowb[0][i], rowb[1][i], rowb[2][i], rowb[3][i]};
         for (int j = 0; j < 4; j++) {
             int64_t k[3];
             for (int l = 0; l < 3; l++)
@@ -95,13 +223,13 @@ static void ref_restrict(const int32_t in[16], int d, int64_t ku, int64_t kv, i1
 }
 
 /* The 1-D analogue (v untouched) for za_split_u alone: over D^3. */
-static void ref_restrict_u(const int32_t in[16], int64_t ku, int d, i128 out[16])
+static void ref_restrict_u(const int32_t in[16], int64_t ku, int d, s128 out[16])
 {
     int64_t D = (int64_t)1 << d;
     for (int r = 0; r < 4; r++) {
-        i128 p[4];
+        s128 p[4];
         for (int c = 0; c < 4; c++)
-            p[c] = in[r * 4 + c];
+            p[c] = s128_of(in[r * 4 + c]);
         for (int i = 0; i < 4; i++) {
             int64_t k[3];
             for (int l = 0; l < 3; l++)
@@ -144,14 +272,14 @@ static void test_split_exact_with_guard_bits(void **state)
                 kv = 2 * kv + (quad >> 1);
             }
             for (int k = 0; k < 3; k++) {
-                i128 ref[16];
+                s128 ref[16];
                 ref_restrict(p0.c[k], d, ku, kv, ref);
                 for (int i = 0; i < 16; i++) {
-                    i128 got = (i128)p.c[k][i] * ((i128)1 << (6 * d));
-                    if (got != ref[i])
+                    s128 got = s128_shl(s128_of(p.c[k][i]), 6 * d);
+                    if (s128_cmp(got, ref[i]) != 0)
                         fail_msg("d=%d case %d path (%lld,%lld) coord %d point %d: got %ld, exact %.6f",
                                  d, n, (long long)ku, (long long)kv, k, i, (long)p.c[k][i],
-                                 (double)ref[i] / (double)((i128)1 << (6 * d)));
+                                 s128_to_double(ref[i]) / ldexp(1, 6 * d));
                 }
             }
         }
@@ -174,19 +302,19 @@ static void test_split_u_v_single(void **state)
         transpose16(in, t);
         za_split_v(t, tl, th);
         for (int half = 0; half < 2; half++) {
-            i128 ref[16];
+            s128 ref[16];
             const int32_t *got = half ? hi : lo;
             const int32_t *gotv = half ? th : tl;
             ref_restrict_u(in, half, 1, ref);
             for (int i = 0; i < 16; i++) {
                 int r = i / 4, c = i % 4;
-                i128 e = ref[i] - (i128)got[i] * 8; /* eighths of an LSB */
+                s128 e = s128_sub(ref[i], s128_of((int64_t)got[i] * 8)); /* eighths of an LSB */
                 if (exact8)
-                    assert_true(e == 0);
+                    assert_true(s128_sign(e) == 0);
                 else
-                    assert_true(e >= 0 && e <= 12);
-                if ((double)e / 8 > maxe)
-                    maxe = (double)e / 8;
+                    assert_true(s128_sign(e) >= 0 && s128_cmp(e, s128_of(12)) <= 0);
+                if (s128_to_double(e) / 8 > maxe)
+                    maxe = s128_to_double(e) / 8;
                 assert_int_equal(gotv[c * 4 + r], got[i]);
             }
         }
@@ -219,22 +347,22 @@ static void test_split_rounding_bound(void **state)
         p = p0;
         for (int d = 1; d <= ZA_SUBDIV_MAX_DEPTH; d++) {
             int quad = (int)(rng64() & 3);
-            i128 den = (i128)1 << (6 * d);
+            s128 den = s128_shl(s128_of(1), 6 * d);
             za_split4(&p, q);
             p = q[quad];
             ku = 2 * ku + (quad & 1);
             kv = 2 * kv + (quad >> 1);
             for (int k = 0; k < 3; k++) {
-                i128 ref[16];
+                s128 ref[16];
                 ref_restrict(p0.c[k], d, ku, kv, ref);
                 for (int i = 0; i < 16; i++) {
-                    i128 e = ref[i] - (i128)p.c[k][i] * den; /* exact - got, over den */
-                    double ed = (double)e / (double)den;
-                    if (e < 0 || e > (i128)(3 * d) * den)
+                    s128 e = s128_sub(ref[i], s128_shl(s128_of(p.c[k][i]), 6 * d)); /* exact - got, over den */
+                    double ed = s128_to_double(e) / s128_to_double(den);
+                    if (s128_sign(e) < 0 || s128_cmp(e, s128_shl(s128_of(3 * d), 6 * d)) > 0)
                         fail_msg("d=%d case %d coord %d point %d: got %ld, exact - got = %.6f LSB, "
                                  "bound [0, %d]",
                                  d, n, k, i, (long)p.c[k][i], ed, 3 * d);
-                    nonzero += e != 0;
+                    nonzero += s128_sign(e) != 0;
                     if (ed > maxe[d])
                         maxe[d] = ed;
                 }
@@ -802,6 +930,7 @@ static void test_render_deterministic(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_s128),
         cmocka_unit_test(test_split_exact_with_guard_bits),
         cmocka_unit_test(test_split_u_v_single),
         cmocka_unit_test(test_split_rounding_bound),

@@ -1,10 +1,13 @@
 /* zalpha_raw.c - render a scene with the core alone and write the resolved
  * image's exact integers, for comparing architectures byte for byte.
  *
- *   zalpha-raw SCENE OUT.raw
+ *   zalpha-raw [--shadow soft|fossum|hard|reference|reference=K]
+ *              [--bias tan|const] [--six-buffers] SCENE OUT.raw
  *
  * Only the core and stdio: read SCENE, za_scene_parse, za_options_default
- * (soft shadows, tan bias), za_render, za_resolve.  OUT.raw has no header;
+ * (soft shadows, tan bias) changed by the options, za_render, za_resolve.
+ * The options are spelt as `zalpha render`'s (targets/host/main.c), also
+ * as --shadow=MODE, --bias=MODE; `--` ends them.  OUT.raw has no header;
  * per scanline, top row first, the za_scanline channels one after the
  * other, each `width` little-endian values:
  *   r, g, b (Q3.13, 2 bytes), a (Q1.15, 2 bytes), z (Q16.16, 4 bytes),
@@ -79,6 +82,103 @@ static int sink(void *ctx, const za_scanline *l)
     return 0;
 }
 
+#define ZR_STR_(x) #x
+#define ZR_STR(x) ZR_STR_(x)
+
+static int usage_error(const char *msg, const char *arg)
+{
+    fprintf(stderr, "zalpha-raw: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
+    fputs("usage: zalpha-raw [--shadow soft|fossum|hard|reference|reference=K] [--bias tan|const]\n"
+          "                  [--six-buffers] SCENE OUT.raw\n",
+          stderr);
+    return 2;
+}
+
+/* --shadow's values, as `zalpha render` takes them. */
+static int parse_shadow(const char *v, za_options *o)
+{
+    if (!strcmp(v, "soft")) {
+        o->shadow = ZA_SHADOW_SOFT;
+    } else if (!strcmp(v, "fossum")) {
+        o->shadow = ZA_SHADOW_FOSSUM;
+    } else if (!strcmp(v, "hard")) {
+        o->shadow = ZA_SHADOW_HARD;
+    } else if (!strcmp(v, "reference")) {
+        o->shadow = ZA_SHADOW_REFERENCE;
+        o->reference_samples = ZA_REFERENCE_DEFAULT;
+    } else if (!strncmp(v, "reference=", 10)) {
+        const char *d = v + 10;
+        long k = 0;
+        if (!*d)
+            return -1;
+        for (; *d; d++) {
+            if (*d < '0' || *d > '9')
+                return -1;
+            k = k * 10 + (*d - '0');
+            if (k > ZA_REFERENCE_MAX)
+                return -1;
+        }
+        if (k < 1)
+            return -1;
+        o->shadow = ZA_SHADOW_REFERENCE;
+        o->reference_samples = (int)k;
+    } else {
+        return -1;
+    }
+    return 0;
+}
+
+/* The options and the two file names; 0, or 2 after a usage message. */
+static int parse_args(int argc, char **argv, za_options *opt, const char **in, const char **out)
+{
+    const char *files[2];
+    int i, n = 0, only_files = 0;
+
+    za_options_default(opt);
+    for (i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (only_files || s[0] != '-' || !strcmp(s, "-")) {
+            if (n == 2)
+                return usage_error("more than two files", s);
+            files[n++] = s;
+        } else if (!strcmp(s, "--")) {
+            only_files = 1;
+        } else if (!strcmp(s, "--bias") || !strncmp(s, "--bias=", 7)) {
+            const char *v = s[6] == '=' ? s + 7 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (!strcmp(v, "tan"))
+                opt->bias = ZA_BIAS_TAN;
+            else if (!strcmp(v, "const"))
+                opt->bias = ZA_BIAS_CONST;
+            else
+                return usage_error("--bias takes tan or const, not", v);
+            if (s[6] != '=')
+                i++;
+        } else if (!strcmp(s, "--shadow") || !strncmp(s, "--shadow=", 9)) {
+            const char *v = s[8] == '=' ? s + 9 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (parse_shadow(v, opt) != 0)
+                return usage_error("--shadow takes soft, fossum, hard, reference or reference=K (K = "
+                                   "1.." ZR_STR(ZA_REFERENCE_MAX) "), not",
+                                   v);
+            if (s[8] != '=')
+                i++;
+        } else if (!strcmp(s, "--six-buffers")) {
+            opt->six_buffers = 1;
+        } else {
+            return usage_error("unknown option", s);
+        }
+    }
+    if (n < 2)
+        return usage_error(n ? "no output file" : "no scene file", NULL);
+    *in = files[0];
+    *out = files[1];
+    return 0;
+}
+
 static void status_error(const char *path, int line, za_status s)
 {
     if (line > 0)
@@ -89,7 +189,7 @@ static void status_error(const char *path, int line, za_status s)
 
 int main(int argc, char **argv)
 {
-    const char *in, *out;
+    const char *in = NULL, *out = NULL;
     char *tmp;
     size_t len;
     FILE *f;
@@ -98,12 +198,8 @@ int main(int argc, char **argv)
     za_options opt;
     sink_ctx c;
 
-    if (argc != 3) {
-        fprintf(stderr, "usage: %s SCENE OUT.raw\n", argc > 0 ? argv[0] : "zalpha-raw");
+    if (parse_args(argc, argv, &opt, &in, &out) != 0)
         return 2;
-    }
-    in = argv[1];
-    out = argv[2];
 
     f = fopen(in, "rb");
     if (!f) {
@@ -128,7 +224,6 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    za_options_default(&opt);
     s = za_render(&scene, &opt, NULL, NULL, NULL);
     if (s != ZA_OK) {
         status_error(in, 0, s);
