@@ -95,11 +95,12 @@ $(B)/$(1)/zalpha-fb: $(FB_SRC:targets/fbdev/%.c=$(B)/$(1)/fbdev/%.o) \
                      $(COMMON_SRC:targets/common/%.c=$(B)/$(1)/common/%.o) $(B)/$(1)/libzalpha.a
 	$(1)-gcc $$(OPT) $$(EXTRA_CFLAGS) -static $$^ -o $$@ $$(LDLIBS_GPIO)
 
-$(B)/$(1)/raw/%.o: targets/raw/%.c $(CORE_HDR)
+$(B)/$(1)/raw/%.o: targets/raw/%.c $(CORE_HDR) $(wildcard targets/common/*.h)
 	@mkdir -p $$(@D)
-	$(1)-gcc $$(HOST_CFLAGS) -c $$< -o $$@
+	$(1)-gcc $$(HOST_CFLAGS) -Itargets/common -c $$< -o $$@
 
-$(B)/$(1)/zalpha-raw: $(B)/$(1)/raw/zalpha_raw.o $(B)/$(1)/libzalpha.a
+$(B)/$(1)/zalpha-raw: $(B)/$(1)/raw/zalpha_raw.o $(COMMON_SRC:targets/common/%.c=$(B)/$(1)/common/%.o) \
+                      $(B)/$(1)/libzalpha.a
 	$(1)-gcc $$(OPT) $$(EXTRA_CFLAGS) $$^ -o $$@
 
 $(B)/$(1)/tests/%.o: tests/%.c $(CORE_HDR) $(wildcard tests/*.h)
@@ -161,11 +162,11 @@ $(B)/freestanding/tiny_scene.inc: $(BARE_SCENE)
 	@mkdir -p $(@D)
 	sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/.*/"&\\n"/' $< >$@
 
-$(B)/raw/%.o: targets/raw/%.c $(CORE_HDR)
+$(B)/raw/%.o: targets/raw/%.c $(CORE_HDR) $(wildcard targets/common/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(HOST_CFLAGS) -Itargets/common -c $< -o $@
 
-$(RAW_HOST): $(B)/raw/zalpha_raw.o $(CORE_LIB)
+$(RAW_HOST): $(B)/raw/zalpha_raw.o $(COMMON_OBJ) $(CORE_LIB)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@
 
 $(B)/freestanding/tiny.raw: $(RAW_HOST) $(BARE_SCENE)

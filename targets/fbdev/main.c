@@ -26,6 +26,7 @@
 #include "paint.h"
 #include "scene_file.h"
 #include "screen.h"
+#include "shadow_option.h"
 
 #define ERR_MAX 512
 
@@ -72,7 +73,7 @@ static void usage(FILE *f)
           "  --gpio KEY=VALUE      one setting on top, e.g. paint=3, chip=gpiochip1\n"
           "  --save-dir DIR        where each paint's scene and image go (default .)\n"
           "  --no-save             save nothing\n"
-          "  --shadow soft|fossum|hard   area-light shadows (default soft)\n"
+          "  --shadow soft|fossum|hard|reference[=K]   area-light shadows (default soft)\n"
           "GPIO buttons are used unless --keys is given alone.  Keys: n/] next and\n"
           "b/[ previous valuator, +/- change it (arrows too), a/d orbit the eye,\n"
           "space or p paint, q quit.\n",
@@ -126,14 +127,8 @@ static int parse_args(int argc, char **argv, fb_args *a)
             else if (!strcmp(s, "--save-dir"))
                 a->save_dir = val;
             else if (!strcmp(s, "--shadow")) {
-                if (!strcmp(val, "soft"))
-                    a->opt.shadow = ZA_SHADOW_SOFT;
-                else if (!strcmp(val, "fossum"))
-                    a->opt.shadow = ZA_SHADOW_FOSSUM;
-                else if (!strcmp(val, "hard"))
-                    a->opt.shadow = ZA_SHADOW_HARD;
-                else
-                    return usage_error("--shadow takes soft, fossum or hard, not", val);
+                if (shadow_option_parse(val, &a->opt) != 0)
+                    return usage_error("--shadow takes soft, fossum, hard, reference or reference=K, not", val);
             } else if (!strcmp(s, "--gpio")) {
                 if (n_sets == (int)(sizeof sets / sizeof sets[0]))
                     return usage_error("too many --gpio settings", NULL);

@@ -18,6 +18,7 @@
 #include "png_preview.h"
 #include "progress.h"
 #include "scene_file.h"
+#include "shadow_option.h"
 #include "wire_cmd.h"
 #include "zalpha.h"
 
@@ -93,58 +94,6 @@ static int usage_error(const char *msg, const char *arg)
     "--shadow takes soft, fossum, hard, reference or reference=K (K = 1.." ZX_STR(         \
         ZA_REFERENCE_MAX) "), not"
 
-/* soft | fossum | hard | reference | reference=K, K = 1..ZA_REFERENCE_MAX in
- * plain decimal digits.  0 with *o set, or -1. */
-static int parse_shadow(const char *v, za_options *o)
-{
-    if (!strcmp(v, "soft")) {
-        o->shadow = ZA_SHADOW_SOFT;
-    } else if (!strcmp(v, "fossum")) {
-        o->shadow = ZA_SHADOW_FOSSUM;
-    } else if (!strcmp(v, "hard")) {
-        o->shadow = ZA_SHADOW_HARD;
-    } else if (!strcmp(v, "reference")) {
-        o->shadow = ZA_SHADOW_REFERENCE;
-        o->reference_samples = ZA_REFERENCE_DEFAULT;
-    } else if (!strncmp(v, "reference=", 10)) {
-        const char *d = v + 10;
-        long k = 0;
-        if (!*d)
-            return -1;
-        for (; *d; d++) {
-            if (*d < '0' || *d > '9')
-                return -1;
-            k = k * 10 + (*d - '0');
-            if (k > ZA_REFERENCE_MAX)
-                return -1;
-        }
-        if (k < 1)
-            return -1;
-        o->shadow = ZA_SHADOW_REFERENCE;
-        o->reference_samples = (int)k;
-    } else {
-        return -1;
-    }
-    return 0;
-}
-
-/* The mode as --shadow spells it (reference=K with its K), for --stats. */
-static const char *shadow_name(const za_options *o, char *buf, size_t n)
-{
-    switch (o->shadow) {
-    case ZA_SHADOW_SOFT:
-        return "soft";
-    case ZA_SHADOW_FOSSUM:
-        return "fossum";
-    case ZA_SHADOW_HARD:
-        return "hard";
-    case ZA_SHADOW_REFERENCE:
-        snprintf(buf, n, "reference=%d", o->reference_samples);
-        return buf;
-    }
-    return "?";
-}
-
 /* 0: render; 1: help was printed; 2: usage error (printed). */
 static int parse_args(int argc, char **argv, args *a)
 {
@@ -193,7 +142,7 @@ static int parse_args(int argc, char **argv, args *a)
             const char *v = s[8] == '=' ? s + 9 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (parse_shadow(v, &a->opt) != 0)
+            if (shadow_option_parse(v, &a->opt) != 0)
                 return usage_error(SHADOW_VALUES, v);
             if (s[8] != '=')
                 i++;
@@ -339,7 +288,7 @@ static int render(const args *a)
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
                 (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth,
-                shadow_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
+                shadow_option_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
                 st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0);
     }
     return ok ? 0 : 1;

@@ -4,7 +4,7 @@
  *   zalpha-raw [--shadow soft|fossum|hard|reference|reference=K]
  *              [--bias tan|const] [--six-buffers] SCENE OUT.raw
  *
- * Only the core and stdio: read SCENE, za_scene_parse, za_options_default
+ * Only the core, stdio and targets/common: read SCENE (scene_file_load), za_options_default
  * (soft shadows, tan bias) changed by the options, za_render, za_resolve.
  * The options are spelt as `zalpha render`'s (targets/host/main.c), also
  * as --shadow=MODE, --bias=MODE; `--` ends them.  OUT.raw has no header;
@@ -24,11 +24,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "scene_file.h"
+#include "shadow_option.h"
 #include "zalpha.h"
 
-#define SCENE_MAX (4u << 20) /* 4 MiB of scene text, as the host program */
-
-static char scene_text[SCENE_MAX + 1];
 static za_scene scene;
 static unsigned char row[ZA_MAX_W * 4];
 
@@ -94,40 +93,6 @@ static int usage_error(const char *msg, const char *arg)
     return 2;
 }
 
-/* --shadow's values, as `zalpha render` takes them. */
-static int parse_shadow(const char *v, za_options *o)
-{
-    if (!strcmp(v, "soft")) {
-        o->shadow = ZA_SHADOW_SOFT;
-    } else if (!strcmp(v, "fossum")) {
-        o->shadow = ZA_SHADOW_FOSSUM;
-    } else if (!strcmp(v, "hard")) {
-        o->shadow = ZA_SHADOW_HARD;
-    } else if (!strcmp(v, "reference")) {
-        o->shadow = ZA_SHADOW_REFERENCE;
-        o->reference_samples = ZA_REFERENCE_DEFAULT;
-    } else if (!strncmp(v, "reference=", 10)) {
-        const char *d = v + 10;
-        long k = 0;
-        if (!*d)
-            return -1;
-        for (; *d; d++) {
-            if (*d < '0' || *d > '9')
-                return -1;
-            k = k * 10 + (*d - '0');
-            if (k > ZA_REFERENCE_MAX)
-                return -1;
-        }
-        if (k < 1)
-            return -1;
-        o->shadow = ZA_SHADOW_REFERENCE;
-        o->reference_samples = (int)k;
-    } else {
-        return -1;
-    }
-    return 0;
-}
-
 /* The options and the two file names; 0, or 2 after a usage message. */
 static int parse_args(int argc, char **argv, za_options *opt, const char **in, const char **out)
 {
@@ -160,7 +125,7 @@ static int parse_args(int argc, char **argv, za_options *opt, const char **in, c
             const char *v = s[8] == '=' ? s + 9 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (parse_shadow(v, opt) != 0)
+            if (shadow_option_parse(v, opt) != 0)
                 return usage_error("--shadow takes soft, fossum, hard, reference or reference=K (K = "
                                    "1.." ZR_STR(ZA_REFERENCE_MAX) "), not",
                                    v);
@@ -179,21 +144,15 @@ static int parse_args(int argc, char **argv, za_options *opt, const char **in, c
     return 0;
 }
 
-static void status_error(const char *path, int line, za_status s)
+static void status_error(const char *path, za_status s)
 {
-    if (line > 0)
-        fprintf(stderr, "%s:%d: %s\n", path, line, za_status_message(s));
-    else
-        fprintf(stderr, "%s: %s\n", path, za_status_message(s));
+    fprintf(stderr, "%s: %s\n", path, za_status_message(s));
 }
 
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
     char *tmp;
-    size_t len;
-    FILE *f;
-    int line = 0, err;
     za_status s;
     za_options opt;
     sink_ctx c;
@@ -201,32 +160,12 @@ int main(int argc, char **argv)
     if (parse_args(argc, argv, &opt, &in, &out) != 0)
         return 2;
 
-    f = fopen(in, "rb");
-    if (!f) {
-        fprintf(stderr, "%s: %s\n", in, strerror(errno));
+    if (scene_file_load(in, &scene) != 0)
         return 1;
-    }
-    errno = 0;
-    len = fread(scene_text, 1, sizeof scene_text, f);
-    err = ferror(f) ? (errno ? errno : EIO) : 0;
-    fclose(f);
-    if (err) {
-        fprintf(stderr, "%s: %s\n", in, strerror(err));
-        return 1;
-    }
-    if (len > SCENE_MAX) {
-        fprintf(stderr, "%s: larger than %u MiB\n", in, SCENE_MAX >> 20);
-        return 1;
-    }
-    s = za_scene_parse(scene_text, len, &scene, &line);
-    if (s != ZA_OK) {
-        status_error(in, line, s);
-        return 1;
-    }
 
     s = za_render(&scene, &opt, NULL, NULL, NULL);
     if (s != ZA_OK) {
-        status_error(in, 0, s);
+        status_error(in, s);
         return 1;
     }
 
@@ -252,7 +191,7 @@ int main(int argc, char **argv)
         if (c.err)
             fprintf(stderr, "%s: %s\n", tmp, strerror(c.err));
         else
-            status_error(in, 0, s);
+            status_error(in, s);
         remove(tmp);
         free(tmp);
         return 1;
