@@ -26,9 +26,10 @@
 #include "paint.h"
 #include "scene_file.h"
 #include "screen.h"
-#include "shadow_option.h"
+#include "cli_option.h"
 
 #define ERR_MAX 512
+#define NUM_MAX 1000000L /* --fb-file's numbers; fb_open_file checks the real ranges */
 
 typedef struct {
     const char *scene, *fb, *tty, *save_dir;
@@ -87,18 +88,6 @@ static int usage_error(const char *msg, const char *arg)
     return 2;
 }
 
-static int parse_int(const char *s, int *v)
-{
-    char *end;
-    long x;
-    errno = 0;
-    x = strtol(s, &end, 10);
-    if (errno || end == s || *end || x < -1000000 || x > 1000000)
-        return -1;
-    *v = (int)x;
-    return 0;
-}
-
 /* 0: run; 1: help printed; 2: usage error printed. */
 static int parse_args(int argc, char **argv, fb_args *a)
 {
@@ -127,7 +116,7 @@ static int parse_args(int argc, char **argv, fb_args *a)
             else if (!strcmp(s, "--save-dir"))
                 a->save_dir = val;
             else if (!strcmp(s, "--shadow")) {
-                if (shadow_option_parse(val, &a->opt) != 0)
+                if (cli_shadow_parse(val, &a->opt) != 0)
                     return usage_error("--shadow takes soft, fossum, hard, reference or reference=K, not", val);
             } else if (!strcmp(s, "--gpio")) {
                 if (n_sets == (int)(sizeof sets / sizeof sets[0]))
@@ -145,8 +134,10 @@ static int parse_args(int argc, char **argv, fb_args *a)
             if (i + 5 >= argc)
                 return usage_error("--fb-file takes PATH W H BPP STRIDE", NULL);
             a->file_path = argv[i + 1];
-            if (parse_int(argv[i + 2], &a->file_w) || parse_int(argv[i + 3], &a->file_h) ||
-                parse_int(argv[i + 4], &a->file_bpp) || parse_int(argv[i + 5], &a->file_stride))
+            if (cli_int_parse(argv[i + 2], -NUM_MAX, NUM_MAX, &a->file_w) ||
+                cli_int_parse(argv[i + 3], -NUM_MAX, NUM_MAX, &a->file_h) ||
+                cli_int_parse(argv[i + 4], -NUM_MAX, NUM_MAX, &a->file_bpp) ||
+                cli_int_parse(argv[i + 5], -NUM_MAX, NUM_MAX, &a->file_stride))
                 return usage_error("--fb-file: W H BPP STRIDE must be whole numbers", NULL);
             i += 5;
         } else if (!strcmp(s, "--keys")) {

@@ -18,7 +18,7 @@
 #include "png_preview.h"
 #include "progress.h"
 #include "scene_file.h"
-#include "shadow_option.h"
+#include "cli_option.h"
 #include "wire_cmd.h"
 #include "zalpha.h"
 
@@ -130,11 +130,7 @@ static int parse_args(int argc, char **argv, args *a)
             const char *v = s[6] == '=' ? s + 7 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (!strcmp(v, "tan"))
-                a->opt.bias = ZA_BIAS_TAN;
-            else if (!strcmp(v, "const"))
-                a->opt.bias = ZA_BIAS_CONST;
-            else
+            if (cli_bias_parse(v, &a->opt) != 0)
                 return usage_error("--bias takes tan or const, not", v);
             if (s[6] != '=')
                 i++;
@@ -142,7 +138,7 @@ static int parse_args(int argc, char **argv, args *a)
             const char *v = s[8] == '=' ? s + 9 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (shadow_option_parse(v, &a->opt) != 0)
+            if (cli_shadow_parse(v, &a->opt) != 0)
                 return usage_error(SHADOW_VALUES, v);
             if (s[8] != '=')
                 i++;
@@ -288,7 +284,7 @@ static int render(const args *a)
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
                 (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth,
-                shadow_option_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
+                cli_shadow_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
                 st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0);
     }
     return ok ? 0 : 1;

@@ -8,12 +8,12 @@
  * bytes exactly. */
 #include "wire_cmd.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_option.h"
 #include "exr_writer.h"
 #include "png_preview.h"
 #include "scene_file.h"
@@ -53,18 +53,6 @@ static int wire_usage_error(const char *msg, const char *arg)
     return 2;
 }
 
-static int int_arg(const char *s, long lo, long hi, int *v)
-{
-    char *end;
-    long x;
-    errno = 0;
-    x = strtol(s, &end, 10);
-    if (errno || end == s || *end || x < lo || x > hi)
-        return -1;
-    *v = (int)x;
-    return 0;
-}
-
 static int parse(int argc, char **argv, wire_args *a)
 {
     memset(a, 0, sizeof *a);
@@ -79,16 +67,16 @@ static int parse(int argc, char **argv, wire_args *a)
             *(s[2] == 'p' ? &a->preview : &a->out) = v;
             i++;
         } else if (!strcmp(s, "--screen")) {
-            if (i + 2 >= argc || int_arg(argv[i + 1], 1, SCREEN_MAX, &a->screen_w) ||
-                int_arg(argv[i + 2], 1, SCREEN_MAX, &a->screen_h))
+            if (i + 2 >= argc || cli_int_parse(argv[i + 1], 1, SCREEN_MAX, &a->screen_w) ||
+                cli_int_parse(argv[i + 2], 1, SCREEN_MAX, &a->screen_h))
                 return wire_usage_error("--screen takes W H, 1..8192 each", NULL);
             i += 2;
         } else if (!strcmp(s, "--select")) {
-            if (!v || int_arg(v, 0, ZA_VALUATORS - 1, &a->select))
+            if (!v || cli_int_parse(v, 0, ZA_VALUATORS - 1, &a->select))
                 return wire_usage_error("--select takes 0..47, not", v);
             i++;
         } else if (!strcmp(s, "--orbit")) {
-            if (!v || int_arg(v, -1000, 1000, &a->orbit))
+            if (!v || cli_int_parse(v, -1000, 1000, &a->orbit))
                 return wire_usage_error("--orbit takes a whole number of steps, not", v);
             i++;
         } else if (!strcmp(s, "--eye-sep")) {

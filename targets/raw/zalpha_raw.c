@@ -25,7 +25,7 @@
 #include <string.h>
 
 #include "scene_file.h"
-#include "shadow_option.h"
+#include "cli_option.h"
 #include "zalpha.h"
 
 static za_scene scene;
@@ -113,11 +113,7 @@ static int parse_args(int argc, char **argv, za_options *opt, const char **in, c
             const char *v = s[6] == '=' ? s + 7 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (!strcmp(v, "tan"))
-                opt->bias = ZA_BIAS_TAN;
-            else if (!strcmp(v, "const"))
-                opt->bias = ZA_BIAS_CONST;
-            else
+            if (cli_bias_parse(v, opt) != 0)
                 return usage_error("--bias takes tan or const, not", v);
             if (s[6] != '=')
                 i++;
@@ -125,7 +121,7 @@ static int parse_args(int argc, char **argv, za_options *opt, const char **in, c
             const char *v = s[8] == '=' ? s + 9 : val;
             if (!v)
                 return usage_error("missing value after", s);
-            if (shadow_option_parse(v, opt) != 0)
+            if (cli_shadow_parse(v, opt) != 0)
                 return usage_error("--shadow takes soft, fossum, hard, reference or reference=K (K = "
                                    "1.." ZR_STR(ZA_REFERENCE_MAX) "), not",
                                    v);

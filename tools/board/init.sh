@@ -104,6 +104,18 @@ alive() {
     s=$(cut -d' ' -f3 /proc/$pid/stat 2>/dev/null)
     [ -n "$s" ] && [ "$s" != Z ]
 }
+
+# gone_within TENTHS: wait until $pid has ended, at most TENTHS x 0.1 s;
+# fails when it still runs.
+gone_within() {
+    i=0
+    while alive && [ $i -lt "$1" ]; do
+        usleep 100000
+        i=$((i + 1))
+    done
+    ! alive
+}
+
 echo "board: console mode start=$(kd)"
 # Something on the screen before zalpha-fb: it must clear it (the host
 # compares the whole screen with the wire frame).
@@ -118,12 +130,7 @@ gpio_error() {
     zalpha-fb --fb /dev/fb0 --tty /dev/tty0 --gpio-config /etc/zalpha/qemu-virt.conf \
         "$@" /scene.scn </dev/null >/tmp/gpio-error.out 2>&1 &
     pid=$!
-    i=0
-    while alive && [ $i -lt 100 ]; do
-        usleep 100000
-        i=$((i + 1))
-    done
-    if alive; then
+    if ! gone_within 100; then
         echo "board: gpio-error $name: zalpha-fb still running after 10 s: killed"
         kill -TERM $pid
         usleep 500000
@@ -161,12 +168,7 @@ done
 if alive; then
     echo "board: stopping zalpha-fb (SIGTERM) at $(up)s"
     kill -TERM $pid
-    i=0
-    while alive && [ $i -lt 100 ]; do
-        usleep 100000
-        i=$((i + 1))
-    done
-    if alive; then
+    if ! gone_within 100; then
         echo "board: zalpha-fb still running 10 s after SIGTERM: killed"
         kill -KILL $pid
     fi

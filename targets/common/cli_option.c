@@ -1,10 +1,12 @@
-/* shadow_option.c - see shadow_option.h. */
-#include "shadow_option.h"
+/* cli_option.c - see cli_option.h. */
+#include "cli_option.h"
 
+#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-int shadow_option_parse(const char *v, za_options *o)
+int cli_shadow_parse(const char *v, za_options *o)
 {
     if (!strcmp(v, "soft")) {
         o->shadow = ZA_SHADOW_SOFT;
@@ -37,7 +39,7 @@ int shadow_option_parse(const char *v, za_options *o)
     return 0;
 }
 
-const char *shadow_option_name(const za_options *o, char *buf, size_t n)
+const char *cli_shadow_name(const za_options *o, char *buf, size_t n)
 {
     switch (o->shadow) {
     case ZA_SHADOW_SOFT:
@@ -51,4 +53,27 @@ const char *shadow_option_name(const za_options *o, char *buf, size_t n)
         return buf;
     }
     return "?";
+}
+
+int cli_bias_parse(const char *v, za_options *o)
+{
+    if (!strcmp(v, "tan"))
+        o->bias = ZA_BIAS_TAN;
+    else if (!strcmp(v, "const"))
+        o->bias = ZA_BIAS_CONST;
+    else
+        return -1;
+    return 0;
+}
+
+int cli_int_parse(const char *s, long lo, long hi, int *v)
+{
+    char *end;
+    long x;
+    errno = 0;
+    x = strtol(s, &end, 10);
+    if (errno || end == s || *end || x < lo || x > hi)
+        return -1;
+    *v = (int)x;
+    return 0;
 }
