@@ -1,6 +1,7 @@
 # zalpha - build, test, render, measure.
 #   make            core library, host program, tests
 #   make host-run   render every scenes/*.scn into out/NAME.exr (and out/NAME.png)
+#   make check      the host unit tests alone, in parallel (the edit loop)
 #   make test       unit tests, end-to-end EXR checks, no-FPU check, ASan+UBSan run
 #   make bench      timing and instruction figures (see README)
 #   make size       static footprint of the core's buffers
@@ -110,21 +111,38 @@ host-run: setup $(ZALPHA)
 	  echo "render $$s -> out/$$n.exr"; \
 	  $(ZALPHA) render $$s -o out/$$n.exr --preview out/$$n.png || exit 1; done
 
-# The tests find the binary and the scenes through these variables.
+# The host unit tests, JOBS at a time (default: one per core), the slowest
+# first; each test's output goes to $(B)/tests/NAME.log and is printed when
+# it fails.  The tests find the binaries and the scenes through ZALPHA_BIN,
+# ZALPHA_FB_BIN and the working directory.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+UNIT_SLOW := test_soft test_e2e test_bias
+UNIT_RUN  := $(addprefix run-,$(filter $(TEST_BIN:$(B)/tests/%=%),$(UNIT_SLOW)) \
+                              $(filter-out $(UNIT_SLOW),$(TEST_BIN:$(B)/tests/%=%)))
+.PHONY: check $(UNIT_RUN)
 unit: $(TEST_BIN) $(ZALPHA) $(ZALPHA_FB)
-	@for t in $(TEST_BIN); do echo "== $$t"; ZALPHA_BIN=$(ZALPHA) ZALPHA_FB_BIN=$(ZALPHA_FB) $$t || exit 1; done
+	@$(MAKE) --no-print-directory -j$(JOBS) $(UNIT_RUN)
+	@echo "unit: $(words $(UNIT_RUN)) test programs passed ($(B))"
+check: unit
+
+$(UNIT_RUN): run-%: $(B)/tests/%
+	@t0=$$(date +%s); if ZALPHA_BIN=$(ZALPHA) ZALPHA_FB_BIN=$(ZALPHA_FB) $< >$(B)/tests/$*.log 2>&1; \
+	then echo "== $< ok ($$(($$(date +%s) - t0)) s)"; \
+	else echo "== $< FAILED ($$(($$(date +%s) - t0)) s):"; cat $(B)/tests/$*.log; exit 1; fi
 
 # The core must compile without the FPU (no float, no double) and without
 # libc's heap or stdio.
 nofpu:
 	@tools/check_core.sh
 
+SAN_MAKE = $(MAKE) --no-print-directory B=build/san OPT="-O2 -g" \
+  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 san:
-	$(MAKE) --no-print-directory B=build/san OPT="-O1 -g" \
-	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" unit
+	$(SAN_MAKE) -j$(JOBS) all
+	$(SAN_MAKE) unit
 
 test: setup
-	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory -j$(JOBS) all
 	$(MAKE) --no-print-directory nofpu
 	$(MAKE) --no-print-directory unit
 	$(MAKE) --no-print-directory cross-test

@@ -21,8 +21,9 @@
 za_saved_goal := $(.DEFAULT_GOAL)
 
 # The core tests: cmocka tests that need nothing but libzalpha.a, cmocka and
-# libm (no OpenEXR, libpng or host program).  Adding one is one word here.
-CORE_TESTS := test_fixed test_scene test_subdivide test_coverage test_pixel test_testbed
+# libm (no OpenEXR, libpng or host program).  Adding one is one word here;
+# the slowest first (they run CROSS_JOBS at a time).
+CORE_TESTS := test_subdivide test_fixed test_scene test_coverage test_pixel test_testbed
 # Per triplet, the core tests that cannot be built there, and why (none at
 # present: test_subdivide's exact references are its own 128-bit integers,
 # not __int128, so it runs on 32-bit targets too), e.g.
@@ -38,6 +39,17 @@ RAW_VARIANTS := scenes/soft_panel.scn,--shadow=fossum \
                 scenes/testbed_soft.scn,--six-buffers \
                 scenes/testbed.scn,--bias=const \
                 scenes/soft_tube.scn,--shadow=hard
+
+# Under qemu a 512x512 frame costs up to minutes (armhf ~20x the host), so
+# every scene and variant is compared at CROSS_FRAME x CROSS_FRAME (the same
+# view, zalpha-raw --size; the light buffers keep their full size) and
+# CROSS_FULL at the scene's own 512x512; the core tests' large renders are
+# CROSS_FRAME square too (ZA_TEST_FRAME, tests/test_subdivide.c).
+comma := ,
+CROSS_FRAME := 128
+CROSS_FULL  := scenes/testbed_soft.scn
+CROSS_IMAGES := $(addsuffix $(comma)--size=$(CROSS_FRAME)x$(CROSS_FRAME),$(SCENES) $(RAW_VARIANTS)) \
+                $(CROSS_FULL)
 
 CROSS_LINUX := aarch64-linux-gnu arm-linux-gnueabihf
 CROSS_BARE  := arm-none-eabi riscv64-unknown-elf
@@ -67,7 +79,7 @@ CORE_HDR    := $(wildcard include/*.h src/*.h)
 BARE_SCENE  := targets/freestanding/tiny.scn
 
 RAW_HOST  := $(B)/zalpha-raw
-CROSS_JOBS ?= 2
+CROSS_JOBS ?= $(JOBS)
 
 .PHONY: target cross-test cross-build freestanding
 
@@ -189,12 +201,12 @@ cross-build: $(foreach t,$(CROSS_LINUX),za-target-$(t)) $(RAW_HOST)
 
 cross-test:
 	@tools/setup.sh
-	$(MAKE) --no-print-directory cross-build
+	$(MAKE) --no-print-directory -j$(CROSS_JOBS) cross-build
 	@$(foreach t,$(CROSS_LINUX),$(if $(CORE_TESTS_SKIP_$(t)),echo "cross-test: $(t): \
-	  not built there: $(CORE_TESTS_SKIP_$(t)) (see mk/cross.mk)" &&) tools/cross_unit.sh -j $(CROSS_JOBS) $(t) \
-	  "$(QEMU_$(t))" $(CORE_TESTS_$(t):%=$(B)/$(t)/tests/%) &&) true
+	  not built there: $(CORE_TESTS_SKIP_$(t)) (see mk/cross.mk)" &&) ZA_TEST_FRAME=$(CROSS_FRAME) \
+	  tools/cross_unit.sh -j $(CROSS_JOBS) $(t) "$(QEMU_$(t))" $(CORE_TESTS_$(t):%=$(B)/$(t)/tests/%) &&) true
 	@tools/cross_raw.sh -j $(CROSS_JOBS) -o $(B)/raw-check $(RAW_HOST) \
-	  $(foreach t,$(CROSS_LINUX),$(t) "$(QEMU_$(t))" $(B)/$(t)/zalpha-raw) -- $(SCENES) $(RAW_VARIANTS)
+	  $(foreach t,$(CROSS_LINUX),$(t) "$(QEMU_$(t))" $(B)/$(t)/zalpha-raw) -- $(CROSS_IMAGES)
 
 freestanding:
 	@tools/setup.sh

@@ -23,6 +23,10 @@
  *    alpha and front coverage exactly 1.0 in every pixel, and the leaves of
  *    za_subdiv_walk alone sum to exactly 1.0 in every pixel;
  *  - two renders of a scene hash alike, and a 1/65536 change does not.
+ * The full-view renders are 512x512, or ZA_TEST_FRAME x ZA_TEST_FRAME when
+ * that is set (make cross-test: 128 under qemu, where a 512x512 render costs
+ * minutes; the host keeps 512, and the cross images are compared with the
+ * host's bytes by cross_raw.sh).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -30,6 +34,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -631,6 +636,14 @@ static za_vec3 v3(double x, double y, double z)
     return v;
 }
 
+/* The side of the large full-view renders (see the top comment). */
+static int frame_side(void)
+{
+    const char *e = getenv("ZA_TEST_FRAME");
+    int n = e ? atoi(e) : 0;
+    return n >= 16 && n <= 512 ? n : 512;
+}
+
 static void scene_init(int w, int h, za_vec3 eye, za_vec3 look, za_vec3 up, double fov)
 {
     memset(&scene, 0, sizeof scene);
@@ -788,7 +801,7 @@ static long render_full_cover(const char *what, int allow_drop, int strict)
 
 static void test_render_flat_from_above(void **state)
 {
-    static const int sizes[][2] = {{64, 48}, {512, 512}, {37, 5}};
+    const int sizes[][2] = {{64, 48}, {frame_side(), frame_side()}, {37, 5}};
     (void)state;
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
         scene_init(sizes[i][0], sizes[i][1], v3(0, 0, 10), v3(0, 0, 0), v3(0, 1, 0), 60);
@@ -806,7 +819,7 @@ static void test_render_flat_perspective(void **state)
     add_rect(-30, -30, 105, 105, 0);
     assert_plane_covers_rect(-30, -30, 105, 105, 1);
     render_full_cover("flat, tilted", 0, 1);
-    scene_init(512, 512, v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
+    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
     add_rect(-24, -24, 66, 66, 0);
     assert_plane_covers_rect(-24, -24, 66, 66, 1);
     render_full_cover("flat, tilted", 0, 1);
@@ -815,7 +828,7 @@ static void test_render_flat_perspective(void **state)
     add_patch(192, 0);
     assert_plane_covers_view(192, 1);
     render_full_cover("flat, tilted, behind the eye too", 1, 1);
-    scene_init(512, 512, v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
+    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
     add_patch(192, 0);
     assert_plane_covers_view(192, 1);
     render_full_cover("flat, tilted, behind the eye too", 1, 1);
@@ -828,11 +841,11 @@ static void test_render_curved(void **state)
     add_patch(48, 6);
     assert_plane_covers_view(48, 1);
     render_full_cover("bump, from above", 0, 1);
-    scene_init(512, 512, v3(0, 0, 20), v3(0, 0, 0), v3(0, 1, 0), 60);
+    scene_init(frame_side(), frame_side(), v3(0, 0, 20), v3(0, 0, 0), v3(0, 1, 0), 60);
     add_patch(48, 6);
     assert_plane_covers_view(48, 1);
     render_full_cover("bump, from above", 0, 1);
-    scene_init(512, 512, v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
+    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
     add_patch(192, 30);
     assert_plane_covers_view(192, 1);
     render_full_cover("big bump, tilted, behind the eye too", 1, 1);
@@ -853,7 +866,7 @@ static void test_render_grazing(void **state)
     add_rect(-30, -30, 105, 105, 8);
     assert_plane_covers_rect(-30, -30, 105, 105, 1);
     bad += render_full_cover("bump, tilted", 0, 0);
-    scene_init(512, 512, v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
+    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 50);
     add_rect(-24, -24, 66, 66, 8);
     assert_plane_covers_rect(-24, -24, 66, 66, 1);
     bad += render_full_cover("bump, tilted", 0, 0);

@@ -112,13 +112,16 @@ render() {
     return $rc
 }
 
-# where OFFSET (0-based) lies in SCENE's raw image: row, channel, pixel
+# where OFFSET (0-based) lies in SCENE's raw image (OPTS: its options, for
+# --size=WxH): row, channel, pixel
 locate() {
-    awk -v off="$2" '
+    size=$(printf '%s\n' $3 | sed -n 's/^--size=\([0-9]*\)x\([0-9]*\)$/\1 \2/p')
+    awk -v off="$2" -v size="$size" '
     $1 == "size" { w = $2; h = $3 }
     $1 == "light" { l++ }
     END {
         if (w == "") { w = 512; h = 512 }
+        if (size != "") { split(size, wh, " "); w = wh[1]; h = wh[2] }
         row = w * (12 + 2 * l)
         y = int(off / row); r = off % row
         if (r < 8 * w) { split("r g b a", ch, " "); c = ch[int(r / (2 * w)) + 1]; x = int((r % (2 * w)) / 2) }
@@ -165,7 +168,7 @@ while IFS= read -r line; do
                 off=$(echo "$msg" | sed -n 's/.* differ: \(byte\|char\) \([0-9]*\).*/\2/p')
                 if [ -n "$off" ]; then
                     off=$((off - 1))
-                    echo "cross_raw: $s: $label differs from host at byte offset $off: $(locate "$scene" "$off")" >&2
+                    echo "cross_raw: $s: $label differs from host at byte offset $off: $(locate "$scene" "$off" "$opts")" >&2
                 else
                     # one file is a prefix of the other: they differ where it ends
                     off=$(echo "$msg" | sed -n 's/.*EOF on .* after byte \([0-9]*\).*/\1/p')

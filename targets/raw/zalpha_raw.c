@@ -2,12 +2,14 @@
  * image's exact integers, for comparing architectures byte for byte.
  *
  *   zalpha-raw [--shadow soft|fossum|hard|reference|reference=K]
- *              [--bias tan|const] [--six-buffers] SCENE OUT.raw
+ *              [--bias tan|const] [--six-buffers] [--size WxH] SCENE OUT.raw
  *
  * Only the core, stdio and targets/common: read SCENE (scene_file_load), za_options_default
  * (soft shadows, tan bias) changed by the options, za_render, za_resolve.
  * The options are spelt as `zalpha render`'s (targets/host/main.c), also
- * as --shadow=MODE, --bias=MODE; `--` ends them.  OUT.raw has no header;
+ * as --shadow=MODE, --bias=MODE; `--` ends them.  --size (also --size=WxH)
+ * replaces the scene's `size` line (the same view at another resolution:
+ * the cross-architecture check renders most scenes small).  OUT.raw has no header;
  * per scanline, top row first, the za_scanline channels one after the
  * other, each `width` little-endian values:
  *   r, g, b (Q3.13, 2 bytes), a (Q1.15, 2 bytes), z (Q16.16, 4 bytes),
@@ -88,13 +90,31 @@ static int usage_error(const char *msg, const char *arg)
 {
     fprintf(stderr, "zalpha-raw: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
     fputs("usage: zalpha-raw [--shadow soft|fossum|hard|reference|reference=K] [--bias tan|const]\n"
-          "                  [--six-buffers] SCENE OUT.raw\n",
+          "                  [--six-buffers] [--size WxH] SCENE OUT.raw\n",
           stderr);
     return 2;
 }
 
-/* The options and the two file names; 0, or 2 after a usage message. */
-static int parse_args(int argc, char **argv, za_options *opt, const char **in, const char **out)
+/* "WxH", each 1..ZA_MAX_W / ZA_MAX_H, into *w, *h; 0, or -1 if malformed. */
+static int parse_size(const char *v, int *w, int *h)
+{
+    char *end;
+    long x = strtol(v, &end, 10), y;
+    if (end == v || *end != 'x')
+        return -1;
+    v = end + 1;
+    y = strtol(v, &end, 10);
+    if (end == v || *end || x < 1 || x > ZA_MAX_W || y < 1 || y > ZA_MAX_H)
+        return -1;
+    *w = (int)x;
+    *h = (int)y;
+    return 0;
+}
+
+/* The options and the two file names; 0, or 2 after a usage message.
+ * *w stays 0 without --size. */
+static int parse_args(int argc, char **argv, za_options *opt, int *w, int *h, const char **in,
+                      const char **out)
 {
     const char *files[2];
     int i, n = 0, only_files = 0;
@@ -127,6 +147,16 @@ static int parse_args(int argc, char **argv, za_options *opt, const char **in, c
                                    v);
             if (s[8] != '=')
                 i++;
+        } else if (!strcmp(s, "--size") || !strncmp(s, "--size=", 7)) {
+            const char *v = s[6] == '=' ? s + 7 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (parse_size(v, w, h) != 0)
+                return usage_error("--size takes WxH (1.." ZR_STR(ZA_MAX_W) " x 1.." ZR_STR(
+                                       ZA_MAX_H) "), not",
+                                   v);
+            if (s[6] != '=')
+                i++;
         } else if (!strcmp(s, "--six-buffers")) {
             opt->six_buffers = 1;
         } else {
@@ -148,16 +178,21 @@ static void status_error(const char *path, za_status s)
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
+    int w = 0, h = 0;
     char *tmp;
     za_status s;
     za_options opt;
     sink_ctx c;
 
-    if (parse_args(argc, argv, &opt, &in, &out) != 0)
+    if (parse_args(argc, argv, &opt, &w, &h, &in, &out) != 0)
         return 2;
 
     if (scene_file_load(in, &scene) != 0)
         return 1;
+    if (w) {
+        scene.width = w;
+        scene.height = h;
+    }
 
     s = za_render(&scene, &opt, NULL, NULL, NULL);
     if (s != ZA_OK) {
