@@ -31,6 +31,9 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <glob.h>
+/* half.h's conversions alone, header-only: no libImath to link. */
+#define IMATH_HALF_NO_LOOKUP_TABLE
+#include <Imath/half.h>
 #include <math.h>
 #include <png.h>
 #include <stdio.h>
@@ -895,14 +898,14 @@ static void test_exr_writer_card(void **state)
         if (got_ != want_)                                                                 \
             fail_msg("%s(%d,%d) = %.9g, expected %.9g", chan, x, y, got_, want_);          \
     } while (0)
-            SAME("R", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.r[x] / 8192.0f)));
-            SAME("G", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.g[x] / 8192.0f)));
-            SAME("B", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.b[x] / 8192.0f)));
-            SAME("A", EXRR_HALF, exrw_half_to_float(exrw_float_to_half(c.a[x] / 32768.0f)));
+            SAME("R", EXRR_HALF, imath_half_to_float(imath_float_to_half(c.r[x] / 8192.0f)));
+            SAME("G", EXRR_HALF, imath_half_to_float(imath_float_to_half(c.g[x] / 8192.0f)));
+            SAME("B", EXRR_HALF, imath_half_to_float(imath_float_to_half(c.b[x] / 8192.0f)));
+            SAME("A", EXRR_HALF, imath_half_to_float(imath_float_to_half(c.a[x] / 32768.0f)));
             SAME("vis.zeta", EXRR_HALF,
-                 exrw_half_to_float(exrw_float_to_half(c.v0[x] / 32768.0f)));
+                 imath_half_to_float(imath_float_to_half(c.v0[x] / 32768.0f)));
             SAME("vis.alpha", EXRR_HALF,
-                 exrw_half_to_float(exrw_float_to_half(c.v1[x] / 32768.0f)));
+                 imath_half_to_float(imath_float_to_half(c.v1[x] / 32768.0f)));
             SAME("Z", EXRR_FLOAT, (float)(c.z[x] / 65536.0));
 #undef SAME
         }
@@ -1003,15 +1006,16 @@ static void test_exr_writer_incompressible(void **state)
         for (y = 0; y < RH; y++)
             for (x = 0; x < RW; x++)
                 if (cr->data[y * RW + x] !=
-                        exrw_half_to_float(exrw_float_to_half(r[y][x] / 8192.0f)) ||
+                        imath_half_to_float(imath_float_to_half(r[y][x] / 8192.0f)) ||
                     cz->data[y * RW + x] != (float)(z[y][x] / 65536.0))
                     fail_msg("seed %d: pixel (%d,%d) corrupted", seed, x, y);
         exrr_free(&img);
     }
 }
 
-/* float -> half is the nearest half, ties to even, for every Q3.13 and
- * Q1.15 value, and the special cases behave. */
+/* The writer's rounding (Imath's float -> half) is the nearest half, ties
+ * to even, for every Q3.13 and Q1.15 value, and the special cases give the
+ * bit patterns IEEE 754 binary16 prescribes. */
 static void test_half(void **state)
 {
     uint32_t v;
@@ -1020,10 +1024,10 @@ static void test_half(void **state)
         int k;
         for (k = 0; k < 2; k++) {
             float f = (float)v / (k ? 32768.0f : 8192.0f);
-            uint16_t h = exrw_float_to_half(f);
-            float got = exrw_half_to_float(h), lo, hi;
-            lo = h > 0 ? exrw_half_to_float((uint16_t)(h - 1)) : -1;
-            hi = exrw_half_to_float((uint16_t)(h + 1));
+            uint16_t h = imath_float_to_half(f);
+            float got = imath_half_to_float(h), lo, hi;
+            lo = h > 0 ? imath_half_to_float((uint16_t)(h - 1)) : -1;
+            hi = imath_half_to_float((uint16_t)(h + 1));
             if (fabsf(got - f) > fabsf(lo - f) || fabsf(got - f) > fabsf(hi - f) ||
                 ((fabsf(got - f) == fabsf(lo - f) || fabsf(got - f) == fabsf(hi - f)) &&
                  (h & 1)))
@@ -1031,23 +1035,23 @@ static void test_half(void **state)
                          k ? "32768" : "8192", h, got);
         }
     }
-    assert_int_equal(exrw_float_to_half(0.0f), 0x0000);
-    assert_int_equal(exrw_float_to_half(-0.0f), 0x8000);
-    assert_int_equal(exrw_float_to_half(1.0f), 0x3c00);
-    assert_int_equal(exrw_float_to_half(-2.0f), 0xc000);
-    assert_int_equal(exrw_float_to_half(65504.0f), 0x7bff);
-    assert_int_equal(exrw_float_to_half(65519.0f), 0x7bff);
-    assert_int_equal(exrw_float_to_half(65520.0f), 0x7c00);
-    assert_int_equal(exrw_float_to_half(1e9f), 0x7c00);
-    assert_int_equal(exrw_float_to_half(INFINITY), 0x7c00);
-    assert_int_equal(exrw_float_to_half(ldexpf(1, -24)), 0x0001);
-    assert_int_equal(exrw_float_to_half(ldexpf(1, -25)), 0x0000); /* tie to even */
-    assert_int_equal(exrw_float_to_half(ldexpf(3, -26)), 0x0001);
-    assert_int_equal(exrw_float_to_half(ldexpf(1, -14)), 0x0400);
-    assert_int_equal(exrw_float_to_half(1e-30f), 0x0000);
-    assert_true(isnan(exrw_half_to_float(exrw_float_to_half(NAN))));
-    assert_true(exrw_half_to_float(0x0001) == ldexpf(1, -24));
-    assert_true(exrw_half_to_float(0x7bff) == 65504.0f);
+    assert_int_equal(imath_float_to_half(0.0f), 0x0000);
+    assert_int_equal(imath_float_to_half(-0.0f), 0x8000);
+    assert_int_equal(imath_float_to_half(1.0f), 0x3c00);
+    assert_int_equal(imath_float_to_half(-2.0f), 0xc000);
+    assert_int_equal(imath_float_to_half(65504.0f), 0x7bff);
+    assert_int_equal(imath_float_to_half(65519.0f), 0x7bff);
+    assert_int_equal(imath_float_to_half(65520.0f), 0x7c00);
+    assert_int_equal(imath_float_to_half(1e9f), 0x7c00);
+    assert_int_equal(imath_float_to_half(INFINITY), 0x7c00);
+    assert_int_equal(imath_float_to_half(ldexpf(1, -24)), 0x0001);
+    assert_int_equal(imath_float_to_half(ldexpf(1, -25)), 0x0000); /* tie to even */
+    assert_int_equal(imath_float_to_half(ldexpf(3, -26)), 0x0001);
+    assert_int_equal(imath_float_to_half(ldexpf(1, -14)), 0x0400);
+    assert_int_equal(imath_float_to_half(1e-30f), 0x0000);
+    assert_true(isnan(imath_half_to_float(imath_float_to_half(NAN))));
+    assert_true(imath_half_to_float(0x0001) == ldexpf(1, -24));
+    assert_true(imath_half_to_float(0x7bff) == 65504.0f);
 }
 
 static void test_png_preview_card(void **state)

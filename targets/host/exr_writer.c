@@ -12,6 +12,7 @@
 #include "exr_writer.h"
 
 #include <errno.h>
+#include <Imath/half.h>
 #include <OpenEXR/openexr.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,75 +71,12 @@ static void exrw_fail(exrw *w, const char *what, exr_result_t rv)
 
 /* --------------------------------------------------------- conversions */
 
-uint16_t exrw_float_to_half(float f)
-{
-    uint32_t x, ax, sign, e, mant, h, rem, shift, halfway;
-    memcpy(&x, &f, sizeof x);
-    sign = (x >> 16) & 0x8000u;
-    ax = x & 0x7fffffffu;
-    if (ax >= 0x7f800000u) /* infinity, NaN (keep it a quiet NaN) */
-        return (uint16_t)(sign | 0x7c00u | (ax > 0x7f800000u ? 0x200u | ((ax >> 13) & 0x3ffu) : 0));
-    if (ax >= 0x47800000u) /* >= 65536: beyond the largest half */
-        return (uint16_t)(sign | 0x7c00u);
-    e = ax >> 23;
-    mant = ax & 0x7fffffu;
-    if (e >= 113) { /* normal half: exponent e - 127 >= -14 */
-        h = ((e - 112) << 10) | (mant >> 13);
-        rem = mant & 0x1fffu;
-        if (rem > 0x1000u || (rem == 0x1000u && (h & 1u)))
-            h++; /* a carry rolls into the exponent, up to infinity */
-        return (uint16_t)(sign | h);
-    }
-    /* subnormal half: units of 2^-24 */
-    shift = 126 - e; /* value = (mant | 2^23) * 2^(e - 150) */
-    if (shift > 24)
-        return (uint16_t)sign; /* below 2^-25: rounds to zero */
-    mant |= 0x800000u;
-    h = mant >> shift;
-    rem = mant & ((1u << shift) - 1u);
-    halfway = 1u << (shift - 1);
-    if (rem > halfway || (rem == halfway && (h & 1u)))
-        h++;
-    return (uint16_t)(sign | h);
-}
-
-float exrw_half_to_float(uint16_t hv)
-{
-    uint32_t sign = (uint32_t)(hv & 0x8000u) << 16;
-    uint32_t e = (hv >> 10) & 0x1fu, mant = hv & 0x3ffu, x;
-    float f;
-    if (e == 0x1f) {
-        x = sign | 0x7f800000u | (mant << 13);
-    } else if (e != 0) {
-        x = sign | ((e + 112) << 23) | (mant << 13);
-    } else if (mant == 0) {
-        x = sign;
-    } else { /* subnormal: normalise */
-        e = 113;
-        while (!(mant & 0x400u)) {
-            mant <<= 1;
-            e--;
-        }
-        x = sign | (e << 23) | ((mant & 0x3ffu) << 13);
-    }
-    memcpy(&f, &x, sizeof f);
-    return f;
-}
-
-static uint16_t q3_13_to_half(za_q3_13 v) { return exrw_float_to_half((float)v / 8192.0f); }
-static uint16_t q1_15_to_half(za_q1_15 v) { return exrw_float_to_half((float)v / 32768.0f); }
+/* Imath's C conversion: nearest half, ties to even, overflow to infinity. */
+static uint16_t q3_13_to_half(za_q3_13 v) { return imath_float_to_half((float)v / 8192.0f); }
+static uint16_t q1_15_to_half(za_q1_15 v) { return imath_float_to_half((float)v / 32768.0f); }
 static float q16_to_float(za_q16 v) { return (float)((double)v / 65536.0); }
 
 /* ---------------------------------------------------------- the writer */
-
-static char *exrw_strdup(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
 
 static void exrw_free(exrw *w)
 {
@@ -183,7 +121,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
         return NULL;
     }
     w = calloc(1, sizeof *w);
-    if (!w || !(w->path = exrw_strdup(path))) {
+    if (!w || !(w->path = strdup(path))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
         free(w);
         return NULL;

@@ -10,7 +10,8 @@
  * a time and then encoded, so memory is one chunk, not one image.
  *
  * Fixed point becomes half through float: Q3.13 and Q1.15 are exact in
- * float, then rounded to the nearest half (ties to even).  Q16.16 depth
+ * float, then rounded to the nearest half, ties to even (Imath's
+ * imath_float_to_half, <Imath/half.h>).  Q16.16 depth
  * becomes the nearest float.
  *
  * Every file is written to "PATH.tmp.PID" and renamed to PATH only when it
@@ -22,8 +23,6 @@
  */
 #ifndef ZX_EXR_WRITER_H
 #define ZX_EXR_WRITER_H
-
-#include <stdint.h>
 
 #include "zalpha.h"
 
@@ -66,10 +65,5 @@ void exrw_discard(exrw *w);
  * nearest half).  Returns the closed writer for exrw_commit / exrw_discard,
  * or NULL on failure (message printed, nothing left on disk). */
 exrw *exrw_light_map(const char *path, int light);
-
-/* The conversions used above, exposed for tests.  Round to nearest even;
- * overflow gives infinity, NaN stays NaN. */
-uint16_t exrw_float_to_half(float f);
-float exrw_half_to_float(uint16_t h);
 
 #endif
