@@ -4,6 +4,7 @@
 #   make test       unit tests, end-to-end EXR checks, no-FPU check, ASan+UBSan run
 #   make bench      timing and instruction figures (see README)
 #   make size       static footprint of the core's buffers
+#   make install    PREFIX=/usr/local DESTDIR= (mk/install.mk); make uninstall
 
 CC      ?= gcc
 ifeq ($(origin CC),default)
@@ -53,6 +54,7 @@ SCENES    := $(wildcard scenes/*.scn)
 OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 include mk/cross.mk
 include mk/board.mk
+include mk/install.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:

@@ -27,6 +27,7 @@
 #include "scene_file.h"
 #include "screen.h"
 #include "cli_option.h"
+#include "za_version.h"
 
 #define ERR_MAX 512
 #define NUM_MAX 1000000L /* --fb-file's numbers; fb_open_file checks the real ranges */
@@ -63,6 +64,7 @@ static void say(const char *msg)
 static void usage(FILE *f)
 {
     fputs("usage: zalpha-fb [options] SCENE\n"
+          "       zalpha-fb --help | --version\n"
           "  --fb DEV              framebuffer device (default /dev/fb0)\n"
           "  --fb-file PATH W H BPP STRIDE\n"
           "                        a file standing in for the device (BPP 16, 24 or 32)\n"
@@ -88,7 +90,7 @@ static int usage_error(const char *msg, const char *arg)
     return 2;
 }
 
-/* 0: run; 1: help printed; 2: usage error printed. */
+/* 0: run; 1: help or the version printed; 2: usage error printed. */
 static int parse_args(int argc, char **argv, fb_args *a)
 {
     char err[ERR_MAX];
@@ -103,6 +105,9 @@ static int parse_args(int argc, char **argv, fb_args *a)
         const char *s = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
             usage(stdout);
+            return 1;
+        } else if (!strcmp(s, "--version")) {
+            printf("zalpha-fb %s\n", ZA_VERSION);
             return 1;
         } else if (!strcmp(s, "--fb") || !strcmp(s, "--tty") || !strcmp(s, "--save-dir") ||
                    !strcmp(s, "--gpio-config") || !strcmp(s, "--gpio") || !strcmp(s, "--shadow")) {

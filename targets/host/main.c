@@ -4,7 +4,7 @@
  *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
  *                 [--preview OUT.png] [--quiet] [--stats]
  *   zalpha wire SCENE -o OUT.exr [...]   (the testbed's wire-frame screen)
- *   zalpha --help
+ *   zalpha --help | --version
  *
  * Exit status: 0 success, 1 scene, render or output error, 2 usage error.
  * The scene is parsed before any output is opened, and every output is
@@ -20,6 +20,7 @@
 #include "scene_file.h"
 #include "cli_option.h"
 #include "wire_cmd.h"
+#include "za_version.h"
 #include "zalpha.h"
 
 typedef struct {
@@ -35,7 +36,7 @@ static void usage(FILE *f)
           "                     [--preview OUT.png] [--quiet] [--stats]\n"
           "       zalpha wire SCENE -o OUT.exr [--screen W H] [--select N] [--orbit STEPS]\n"
           "                   [--eye-sep S] [--preview OUT.png]   (zalpha wire --help)\n"
-          "       zalpha --help\n",
+          "       zalpha --help | --version\n",
           f);
 }
 
@@ -94,7 +95,7 @@ static int usage_error(const char *msg, const char *arg)
     "--shadow takes soft, fossum, hard, reference or reference=K (K = 1.." ZX_STR(         \
         ZA_REFERENCE_MAX) "), not"
 
-/* 0: render; 1: help was printed; 2: usage error (printed). */
+/* 0: render; 1: help or the version was printed; 2: usage error (printed). */
 static int parse_args(int argc, char **argv, args *a)
 {
     int i, only_files = 0;
@@ -105,6 +106,10 @@ static int parse_args(int argc, char **argv, args *a)
         return usage_error("no command", NULL);
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         help();
+        return 1;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("zalpha %s\n", ZA_VERSION);
         return 1;
     }
     if (strcmp(argv[1], "render") != 0)
