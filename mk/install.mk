@@ -74,7 +74,7 @@ uninstall:
 	@d="$(DESTDIR)$(INCLUDEDIR)/zalpha"; [ ! -d "$$d" ] || rmdir "$$d" 2>/dev/null || \
 	  echo "uninstall: $$d kept: it holds files zalpha did not install"
 
-install-test: $(ZALPHA) $(ZALPHA_FB) $(CORE_LIB) $(BOARD_DIR)/screen_check
+install-test: setup $(ZALPHA) $(ZALPHA_FB) $(CORE_LIB) $(BOARD_DIR)/screen_check
 	@MAKE="$(MAKE)" B="$(B)" CC="$(CC)" tools/install_test.sh
 
 .DEFAULT_GOAL := $(za_install_saved_goal)

@@ -17,7 +17,7 @@
 #   6. 1, 4 (pkg-config, build, same PPM) and 5 again with every directory
 #      variable set apart, LIBDIR outside PREFIX;
 #   7. the man pages format without a warning (groff -man -ww; mandoc
-#      -Tlint too when installed).
+#      -Tlint -W style too when installed).
 set -eu
 MAKE=${MAKE:-make}
 B=${B:-build}
@@ -163,6 +163,9 @@ check_empty "$d"
 echo "install_test: BINDIR LIBDIR INCLUDEDIR MANDIR PKGCONFIGDIR apart from PREFIX: the same"
 
 # ---------------------------------------------------------- 7. man pages
+command -v groff >/dev/null || fail "groff is missing: apt-get install groff-base"
+lint=groff
+command -v mandoc >/dev/null && lint="groff, mandoc" || echo "install_test: no mandoc: groff only"
 for m in man/*.[15]; do
     out=$(groff -t -man -Tutf8 -ww -z "$m" 2>&1)
     [ -z "$out" ] || fail "groff: $m: $out"
@@ -170,6 +173,5 @@ for m in man/*.[15]; do
         mandoc -Tlint -W style "$m" || fail "mandoc -Tlint: $m"
     fi
 done
-echo "install_test: man pages format cleanly (groff -ww$(command -v mandoc >/dev/null &&
-    echo ', mandoc -Tlint'))"
+echo "install_test: man pages format with no warning ($lint)"
 echo "install_test: passed"
