@@ -147,6 +147,7 @@ test: setup
 	$(MAKE) --no-print-directory -j$(JOBS) all
 	$(MAKE) --no-print-directory nofpu
 	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory install-test
 	$(MAKE) --no-print-directory cross-test
 	$(MAKE) --no-print-directory freestanding
 	$(MAKE) --no-print-directory board-test

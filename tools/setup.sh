@@ -15,6 +15,7 @@
 #           and riscv64-unknown-elf compilers, qemu-user
 #   board:  qemu-system-arm, kmod (depmod), cpio for the emulated board
 #   fuzz:   clang-15 and libFuzzer (make fuzz)
+#   docs:   groff and mandoc (the man pages are checked by make install-test)
 #
 # Probes run after an install and whenever dpkg's database is newer than
 # the stamp they leave ($STAMP, default build/.setup-probed); a failing
@@ -27,8 +28,9 @@ cross_pkgs="gcc-aarch64-linux-gnu libc6-dev-arm64-cross gcc-arm-linux-gnueabihf
 libc6-dev-armhf-cross gcc-arm-none-eabi gcc-riscv64-unknown-elf libnewlib-arm-none-eabi
 qemu-user libgpiod-dev:arm64 libcmocka-dev:arm64 libgpiod-dev:armhf libcmocka-dev:armhf"
 board_pkgs="qemu-system-arm kmod cpio"
+docs_pkgs="groff-base mandoc"
 fuzz_pkgs="clang-15 libfuzzer-15-dev"
-pkgs="$host_pkgs $cross_pkgs $board_pkgs $fuzz_pkgs"
+pkgs="$host_pkgs $cross_pkgs $board_pkgs $fuzz_pkgs $docs_pkgs"
 stamp=${STAMP:-build/.setup-probed}
 force=
 [ "${1-}" = --probe ] && force=1
