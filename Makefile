@@ -143,16 +143,15 @@ san:
 	$(SAN_MAKE) -j$(JOBS) all
 	$(SAN_MAKE) unit
 
+# make test: what several checks share is built first; then the checks run
+# JOBS at a time, the longest first (each also runs its own jobs), the
+# output of each kept together (--output-sync) and printed when it ends.
+TEST_CHECKS := san cross-test unit board-test install-test freestanding
 test: setup
-	$(MAKE) --no-print-directory -j$(JOBS) all
+	$(MAKE) --no-print-directory -j$(JOBS) all $(BOARD_TOOLS) cross-build
 	$(MAKE) --no-print-directory nofpu
-	$(MAKE) --no-print-directory unit
-	$(MAKE) --no-print-directory install-test
-	$(MAKE) --no-print-directory cross-test
-	$(MAKE) --no-print-directory freestanding
-	$(MAKE) --no-print-directory board-test
-	$(MAKE) --no-print-directory san
-	@echo "make test: all passed"
+	@t0=$$(date +%s); $(MAKE) --no-print-directory -j$(JOBS) --output-sync=recurse $(TEST_CHECKS) && \
+	echo "make test: all passed ($(TEST_CHECKS): $$(($$(date +%s) - t0)) s)"
 
 bench: setup $(ZALPHA)
 	@tools/bench.sh $(ZALPHA)
