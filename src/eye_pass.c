@@ -14,8 +14,12 @@ static uint32_t eye_zf[PIX];
 static uint16_t eye_zb[PIX];
 static za_q1_15 eye_af[PIX], eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
-static za_q1_15 eye_vis[ZA_MAX_LIGHTS][PIX];
+static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the front surface at the pixel centre (formats.h) */
 static int eye_w, eye_h;
+
+/* Back sources: the pixel itself, then its 8 neighbours. */
+static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
+static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
 
 void za_eye_clear(int width, int height)
 {
@@ -24,7 +28,12 @@ void za_eye_clear(int width, int height)
     memset(eye_af, 0, sizeof eye_af);
     memset(eye_ab, 0, sizeof eye_ab);
     memset(eye_rgb, 0, sizeof eye_rgb);
-    memset(eye_vis, 0, sizeof eye_vis);
+}
+
+void za_eye_size(int *width, int *height)
+{
+    *width = eye_w;
+    *height = eye_h;
 }
 
 za_q1_15 za_eye_front_coverage(int x, int y) { return eye_af[y * ZA_MAX_W + x]; }
@@ -78,11 +87,104 @@ static za_q1_15 add_sat(za_q1_15 a, int32_t b)
     return (za_q1_15)(s > 0xFFFF ? 0xFFFF : s);
 }
 
-#define TAG_BITS 0xFFu /* low bits of zf: patch tag and orientation */
+#define TAG_BITS ZA_TAG_BITS /* low bits of zf: patch tag and orientation */
 
-static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv)
+static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv) { return za_tag(e->patch, cv->orient > 0); }
+
+/* Twice the signed area of (a, b, p), Q.14. */
+static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
 {
-    return ((uint32_t)(e->patch & 0x7F) << 1) | (cv->orient > 0);
+    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
+}
+
+/* Screen barycentric weights (Q.14, scaled by twice the area) of point
+ * (px, py) in the piece's triangle of corners a, b, c, oriented so that the
+ * area is >= 0; returns the smallest weight (>= 0: inside). */
+static int64_t tri_weights(const za_leaf *l, int a, int b, int c, int32_t px, int32_t py, int64_t e[3])
+{
+    int64_t area = edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], l->sx[c], l->sy[c]);
+    e[0] = edge_fn(l->sx[b], l->sy[b], l->sx[c], l->sy[c], px, py);
+    e[1] = edge_fn(l->sx[c], l->sy[c], l->sx[a], l->sy[a], px, py);
+    e[2] = edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], px, py);
+    if (area < 0)
+        for (int k = 0; k < 3; k++)
+            e[k] = -e[k];
+    if (area == 0)
+        return INT64_MIN;
+    return za_min64(e[0], za_min64(e[1], e[2]));
+}
+
+/* The piece's depth code (Q0.32) at pixel (x, y)'s centre: 1/w is affine on
+ * screen across a triangle, so w = 1 / sum(weight_i / w_i), in the triangle
+ * of the quad that holds the centre (else the nearer one, its weights
+ * clamped at 0: the triangle's nearest point, roughly).  Returns whether the
+ * centre lies inside the piece. */
+static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code)
+{
+    static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+    int64_t e[2][3], m0 = tri_weights(l, 0, 1, 2, px, py, e[0]), m1 = tri_weights(l, 0, 2, 3, px, py, e[1]);
+    int t = m1 > m0, inside = (t ? m1 : m0) >= 0;
+    int64_t sum = 0, s = 0, wmin = INT32_MAX;
+    for (int k = 0; k < 3; k++)
+        wmin = za_min64(wmin, l->hp->c[2][za_corner_index[tri[t][k]]]);
+    for (int k = 0; k < 3; k++) {
+        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[tri[t][k]]];
+        sum += ek;
+        s += ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30] */
+    }
+    if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
+        int64_t m = 0;
+        for (int k = 0; k < 4; k++)
+            m += l->hp->c[2][za_corner_index[k]];
+        *code = depth_code(v, m / 4);
+        return inside;
+    }
+    /* s / sum = 2^30 wmin / w, the weights' mean of 2^30 wmin / w_i */
+    *code = depth_code(v, (wmin << 30) / (s / sum));
+    return inside;
+}
+
+/* Octahedral code of a unit normal (Q2.30): field = Q1.13 + 8192, in
+ * 1..16383 (0 marks "no normal"). */
+static uint32_t oct_field(int64_t a) { return (uint32_t)(za_clamp32((int32_t)a, 1 - ZA_OCT_ONE, ZA_OCT_ONE - 1) + ZA_OCT_ONE); }
+
+static uint32_t oct_encode(const za_q2_30 n[3])
+{
+    int64_t ax = n[0] < 0 ? -(int64_t)n[0] : n[0], ay = n[1] < 0 ? -(int64_t)n[1] : n[1];
+    int64_t l1 = ax + ay + (n[2] < 0 ? -(int64_t)n[2] : n[2]);
+    int64_t u = za_div_round64((int64_t)n[0] * ZA_OCT_ONE, l1), v = za_div_round64((int64_t)n[1] * ZA_OCT_ONE, l1);
+    if (n[2] < 0) { /* the lower half folds over the diagonals */
+        int64_t fu = ZA_OCT_ONE - (v < 0 ? -v : v), fv = ZA_OCT_ONE - (u < 0 ? -u : u);
+        u = n[0] < 0 ? -fu : fu;
+        v = n[1] < 0 ? -fv : fv;
+    }
+    return oct_field(u) << 18 | oct_field(v) << 4;
+}
+
+static int oct_decode(uint32_t word, za_q2_30 n[3])
+{
+    int64_t u = (int64_t)(word >> 18) - ZA_OCT_ONE, v = (int64_t)((word >> 4) & ((1u << ZA_OCT_BITS) - 1)) - ZA_OCT_ONE;
+    int64_t au = u < 0 ? -u : u, av = v < 0 ? -v : v, m[3];
+    if ((word >> 18) == 0)
+        return 0;
+    m[2] = ZA_OCT_ONE - au - av;
+    m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
+    m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
+    return za_normalize3(m, n);
+}
+
+/* Record the piece's surface at pixel i = (x, y) as the pixel's front
+ * surface: its depth at the centre and its normal (computed once a piece,
+ * *nw: 0 before). */
+static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, uint32_t *nw)
+{
+    if (*nw == 0) {
+        za_q2_30 n[3];
+        *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
+    }
+    eye_sd[i] = code;
+    eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -95,7 +197,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
     za_cover cv;
-    uint32_t code, tol, tag;
+    uint32_t code, tol, tag, nw = 0;
     uint16_t code16, tol16;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
@@ -118,15 +220,24 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
             i = (size_t)y * ZA_MAX_W + (size_t)x;
             zf = eye_zf[i] & ~TAG_BITS;
             if (eye_af[i] == 0) {
+                uint32_t sd;
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, &nw);
             } else if (near32(code, zf, tol)) {
+                uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
+                if (centre_depth(e->eye, l, x, y, &sd)) /* the piece holding the centre */
+                    record(e, l, i, sd, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
+                uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
                 eye_ab[i] = eye_af[i];
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - tol16) {
@@ -139,16 +250,62 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     }
 }
 
+/* The pixel whose front surface's lit values stand for pixel i's back layer. */
+static size_t back_source(size_t i)
+{
+    unsigned k = eye_sn[i] & ZA_BACK_BITS;
+    return (size_t)((int64_t)i + back_dx[k] + (int64_t)back_dy[k] * ZA_MAX_W);
+}
+
+void za_eye_back_sources(void)
+{
+    for (int y = 0; y < eye_h; y++)
+        for (int x = 0; x < eye_w; x++) {
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+            int32_t zb = eye_zb[i], best;
+            unsigned pick = 0;
+            eye_sn[i] &= ~ZA_BACK_BITS;
+            if (eye_ab[i] == 0 || eye_af[i] >= ONE15)
+                continue;
+            best = za_max32((int32_t)(eye_zf[i] >> 16) - zb, zb - (int32_t)(eye_zf[i] >> 16));
+            for (unsigned k = 1; k < 9; k++) {
+                int32_t nx = x + back_dx[k], ny = y + back_dy[k], d;
+                size_t j;
+                if (nx < 0 || ny < 0 || nx >= eye_w || ny >= eye_h)
+                    continue;
+                j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+                if (eye_af[j] == 0)
+                    continue;
+                d = za_max32((int32_t)(eye_zf[j] >> 16) - zb, zb - (int32_t)(eye_zf[j] >> 16));
+                if (d < best)
+                    best = d, pick = k;
+            }
+            eye_sn[i] |= pick;
+        }
+}
+
+int za_eye_surface(const za_view *v, int x, int y, za_surface *s)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    za_q16 e[3];
+    if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
+        return 0;
+    /* the point on the pixel's ray at the recorded depth */
+    e[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)eye_sd[i] * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    e[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * e[2] / v->focal_q16);
+    e[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * e[2] / v->focal_q16);
+    za_view_world_q16(v, e, &s->p);
+    s->patch = (int)((eye_zf[i] & TAG_BITS) >> 1);
+    return 1;
+}
+
 void za_eye_paint_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
     za_cover cv;
     uint32_t code, tol;
     uint16_t code16, tol16;
-    int32_t weight[ZA_COVER_CELLS][ZA_COVER_CELLS];
     int any = 0;
-    za_q16 rgb[3];
-    za_q1_15 vis[ZA_MAX_LIGHTS];
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
@@ -157,43 +314,33 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     tol16 = (uint16_t)((tol >> 16) + 1);
     for (int r = 0; r < cv.ny; r++)
         for (int c = 0; c < cv.nx; c++) {
-            int32_t x = cv.x0 + c, y = cv.y0 + r, cov = cv.c[r][c];
-            size_t i;
+            int32_t x = cv.x0 + c, y = cv.y0 + r, cov = cv.c[r][c], w = 0, col[3];
+            size_t i, src = 0;
             int32_t af, ab;
-            weight[r][c] = 0;
+            za_q1_15 lit[ZA_MAX_LIGHTS];
             if (x < 0 || x >= eye_w || y < 0 || y >= eye_h || cov == 0)
                 continue;
             i = (size_t)y * ZA_MAX_W + (size_t)x;
             af = eye_af[i];
             ab = eye_ab[i];
-            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, tol))
-                weight[r][c] = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
-            else if (ab > 0 && near32(code16, eye_zb[i], tol16))
-                weight[r][c] = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
-            any |= weight[r][c] != 0;
-        }
-    if (!any)
-        return; /* hidden: not worth shading */
-    e->leaves++;
-    za_shade_piece(e->shade, l->hp, e->patch, e->kd, rgb, vis);
-    {
-        int32_t col[3]; /* the piece's colour, Q3.13, saturated at 8 */
-        for (int k = 0; k < 3; k++)
-            col[k] = za_min32((int32_t)za_round_shift64(rgb[k], 3), 0xFFFF);
-        for (int r = 0; r < cv.ny; r++)
-            for (int c = 0; c < cv.nx; c++) {
-                int32_t w = weight[r][c];
-                size_t i;
-                if (w == 0)
-                    continue;
-                i = (size_t)(cv.y0 + r) * ZA_MAX_W + (size_t)(cv.x0 + c);
-                /* weight Q1.15 * value, rounded to nearest */
-                for (int k = 0; k < 3; k++)
-                    eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
-                for (int li = 0; li < e->n_lights; li++)
-                    eye_vis[li][i] = add_sat(eye_vis[li][i], (int32_t)(((int64_t)w * vis[li] + (ONE15 / 2)) >> 15));
+            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, tol)) {
+                w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
+                src = i;
+            } else if (ab > 0 && near32(code16, eye_zb[i], tol16)) {
+                w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
+                src = back_source(i);
             }
-    }
+            if (w == 0)
+                continue;
+            any = 1;
+            for (int li = 0; li < e->n_lights; li++)
+                lit[li] = e->lights[li].lit[src];
+            za_shade_colour(&e->shade, lit, col);
+            /* weight Q1.15 * value, rounded to nearest */
+            for (int k = 0; k < 3; k++)
+                eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
+        }
+    e->leaves += any; /* painted pieces: those not hidden */
 }
 
 static za_q16 depth_q16(const za_view *v, uint64_t code)
@@ -202,7 +349,8 @@ static za_q16 depth_q16(const za_view *v, uint64_t code)
     return za_view_h_to_q16(v, w);
 }
 
-za_status za_eye_resolve(const za_view *eye, int n_lights, za_scanline_sink sink, void *ctx)
+za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
+                         void *ctx)
 {
     static za_q3_13 r[ZA_MAX_W], g[ZA_MAX_W], b[ZA_MAX_W];
     static za_q1_15 a[ZA_MAX_W], vis[ZA_MAX_LIGHTS][ZA_MAX_W];
@@ -221,18 +369,20 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, za_scanline_sink sink
         for (int x = 0; x < eye_w; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
             int32_t af = za_min32(eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
-            int32_t alpha = af + (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15);
+            int32_t bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
+            size_t j = bw ? back_source(i) : i;
             r[x] = eye_rgb[0][i];
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
             a[x] = (za_q1_15)alpha;
             z[x] = eye_af[i] ? depth_q16(eye, eye_zf[i] & ~TAG_BITS)
                              : eye_ab[i] ? depth_q16(eye, (uint64_t)eye_zb[i] << 16) : 0;
-            /* visibility of the surface seen, not premultiplied */
-            for (int l = 0; l < n_lights; l++)
-                vis[l][x] = alpha ? (za_q1_15)za_min32(
-                                        (int32_t)(((int64_t)eye_vis[l][i] * ONE15 + alpha / 2) / alpha), ONE15)
-                                  : 0;
+            /* visibility of the surfaces seen, weighted as their colours, not
+             * premultiplied */
+            for (int l = 0; l < n_lights; l++) {
+                int64_t num = (int64_t)af * lights[l].vis[i] + (int64_t)bw * lights[l].vis[j];
+                vis[l][x] = alpha ? (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15) : 0;
+            }
         }
         line.y = y;
         if (sink(ctx, &line))

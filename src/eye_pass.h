@@ -8,7 +8,21 @@
  *   af  Q1.15   front layer coverage (sum of its pieces' areas, saturating at 2)
  *   ab  Q1.15   back layer coverage
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
- * plus, per light, a Q1.15 visibility accumulator (512 KiB each).
+ * and the front layer's surface at the pixel centre, for the shadow pass
+ * (8 bytes, 2 MiB at 512x512; formats.h):
+ *   sd  uint32  its depth code, Q0.32 of [w_lo, w_hi]
+ *   sn  uint32  its normal (octahedral) and the pixel's back source
+ * The surface is the front layer's piece that holds the pixel centre (its
+ * triangle's plane there), or, when none does (the surface covers only part
+ * of the pixel), the layer's first piece, its nearest point to the centre
+ * taken along the pixel's ray.
+ *
+ * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
+ * front surface of every pixel.  A back layer (at a silhouette) takes them
+ * from its back source: the neighbouring pixel (of 8) whose front layer is
+ * nearest in depth to this back layer, when nearer than this pixel's own
+ * front layer (the surface behind a silhouette is seen in front one pixel
+ * further out), else the pixel itself.  An approximation: one pixel off.
  *
  * Two passes over the same pieces (the same subdivision, bit for bit):
  *  1. visibility: each piece adds its exact area coverage to the layer of
@@ -22,8 +36,9 @@
  *     Known limit: where a hidden face meets a visible one at an edge (the
  *     back face of a box) and is seen edge-on, its pieces fall within the
  *     tolerance and blend into the edge pixels of the visible face.
- *  2. paint: each piece matching a final layer is shaded once and adds
- *     colour * weight, with weight = coverage / max(1, af) in the front and
+ *  2. paint: each piece matching a final layer adds its patch's colour at
+ *     the pixel (from its lights' lit values there, shade.h) * weight, with
+ *     weight = coverage / max(1, af) in the front and
  *     coverage * (1 - min(1, af)) / max(1, ab) in the back.
  * So a pixel resolves to front over back over nothing, with
  * alpha = af' + (1 - af') * ab' (af' = min(1, af)): silhouettes are
@@ -32,18 +47,27 @@
 #ifndef ZA_EYE_PASS_H
 #define ZA_EYE_PASS_H
 
+#include "light.h"
 #include "shade.h"
 #include "subdivide.h"
 
 /* Per-paint state shared with the leaf callbacks. */
 typedef struct {
     const za_view *eye;
-    const za_shade_ctx *shade;
-    const za_vec3 *kd; /* the current patch's reflectance */
-    int patch;         /* the current patch's index */
+    za_shade_patch shade; /* the current patch's constants (paint) */
+    int patch;            /* the current patch's index */
     int n_lights;
+    const za_light_obj *lights; /* n_lights of them (paint) */
     uint32_t leaves;
 } za_eye_ctx;
+
+/* A pixel's front surface: world point (Q16.16), unit normal facing the
+ * eye (Q2.30), patch index modulo 128. */
+typedef struct {
+    za_vec3 p;
+    za_q2_30 n[3];
+    int patch;
+} za_surface;
 
 void za_eye_clear(int width, int height);
 /* Leaf callbacks for za_subdiv_walk (ctx is a za_eye_ctx). */
@@ -53,6 +77,15 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l);
 /* Coverage of the front layer at (x, y), Q1.15 (for the tests). */
 za_q1_15 za_eye_front_coverage(int x, int y);
 
-za_status za_eye_resolve(const za_view *eye, int n_lights, za_scanline_sink sink, void *ctx);
+/* After the visibility pass: each silhouette pixel's back source. */
+void za_eye_back_sources(void);
+/* The image's size. */
+void za_eye_size(int *width, int *height);
+/* The front surface of pixel (x, y); 0 when nothing is seen there or the
+ * surface has no normal. */
+int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);
+
+za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
+                         void *ctx);
 
 #endif

@@ -1,15 +1,18 @@
-/* render.c - one frame: light buffers, then the eye's two passes. */
+/* render.c - one frame: the lights' buffers, the eye's visibility pass,
+ * the shadow pass, the paint; then the resolve. */
 #include <string.h>
 
 #include "eye_pass.h"
-#include "shadow_pass.h"
-#include "soft_shadow.h"
+#include "shadow_pixels.h"
 
 static za_view frame_eye;
 static int frame_lights;
 static za_shadow_mode frame_shadow;
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
+static za_light_obj light_objs[ZA_MAX_LIGHTS]; /* the frame's lights */
+
+const za_light_obj *za_frame_light(int li) { return &light_objs[li]; }
 
 void za_options_default(za_options *o)
 {
@@ -27,8 +30,6 @@ typedef struct {
     int has_axis, has_normal;
     za_vec3 half_u, half_v; /* half edges (rect), half segment (segment, in half_u) */
 } light_frame;
-
-static light_frame frames[ZA_MAX_LIGHTS];
 
 static int64_t dot3(const int64_t a[3], const int64_t b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -191,7 +192,7 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         za_hpatch hp;
         int start = *done;
         za_view_patch(&frame_eye, &s->patches[p], &hp);
-        ec->kd = &s->patches[p].kd;
+        za_shade_patch_setup(&ec->shade, s, &s->patches[p].kd);
         ec->patch = p;
         t.count = 0, t.tick = 0;
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
@@ -243,113 +244,143 @@ static int seen_corners(const za_scene *s, const za_hbox *b, za_vec3 out[8])
     return 8;
 }
 
-za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn progress,
-                    void *pctx, za_stats *stats)
+/* Eye subdivision depths; they also bound what the eye sees, which the
+ * light frusta are fitted to. */
+static void eye_depths(const za_scene *s, za_hbox *box, za_stats *stats)
 {
-    za_stats local;
-    za_status st;
-    za_vec3 centre[ZA_MAX_LIGHTS], seen[8];
-    int area[ZA_MAX_LIGHTS] = {0}; /* each set in the light loop; zeroed as gcc (arm-none-eabi) cannot tell */
-    za_hbox box;
-    za_shade_ctx shade;
-    za_eye_ctx ec;
-    int done = 0, total, n_seen;
-    if (!stats)
-        stats = &local;
-    memset(stats, 0, sizeof *stats);
-    frame_ready = 0;
-    za_soft_counts(&stats->soft_receivers, &stats->soft_texels); /* start the counts afresh */
-    if (s->n_patches <= 0)
-        return ZA_ERR_NO_PATCHES;
-    st = za_view_camera(&frame_eye, s);
-    if (st != ZA_OK)
-        return st;
-    /* eye depths first: they also bound what the eye sees, which the
-     * light frusta are fitted to */
-    za_hbox_clear(&box);
+    za_hbox_clear(box);
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
         int d;
         za_view_patch(&frame_eye, &s->patches[p], &hp);
-        d = za_subdiv_depth(&frame_eye, &hp, &box);
+        d = za_subdiv_depth(&frame_eye, &hp, box);
         patch_depth[p] = (int8_t)d;
         if (d > stats->max_depth)
             stats->max_depth = d;
     }
-    n_seen = seen_corners(s, &box, seen);
-    total = s->n_lights * s->n_patches;
+}
+
+static int reference_samples(const za_options *opt) { return za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX); }
+
+/* The lights: each one's buffers from its centre and its method; returns
+ * through area[] which lights have an area (and, with REFERENCE, samples). */
+static za_status build_lights(const za_scene *s, const za_options *opt, const za_vec3 *seen, int n_seen,
+                              light_frame *frames, int *area, za_stats *stats, za_progress_fn progress, void *pctx)
+{
+    int done = 0, total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
+        za_light_obj *L = &light_objs[l];
+        const za_light *li = &s->lights[l];
         light_frame *f = &frames[l];
+        za_status st;
         int64_t hx, hy;
-        za_vec3 mid = s->lights[l].pos; /* a panel faces the middle of what the eye sees */
+        za_vec3 mid = li->pos; /* a panel faces the middle of what the eye sees */
         if (n_seen) {
             mid.x = (za_q16)(((int64_t)seen[0].x + seen[7].x) / 2);
             mid.y = (za_q16)(((int64_t)seen[0].y + seen[7].y) / 2);
             mid.z = (za_q16)(((int64_t)seen[0].z + seen[7].z) / 2);
         }
-        *f = frame_of(&s->lights[l], &mid);
-        centre[l] = f->centre;
-        st = za_shadow_build(l, s, &f->centre, seen, n_seen, f->has_axis ? f->axis_u : NULL,
+        *f = frame_of(li, &mid);
+        L->centre = f->centre;
+        st = za_shadow_build(&L->buf, s, &f->centre, seen, n_seen, f->has_axis ? f->axis_u : NULL,
                              f->has_normal ? f->normal : NULL, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
-        half_extents(&s->lights[l], f, &za_shadow_light(l)->view, &hx, &hy);
+        half_extents(li, f, &L->buf.view, &hx, &hy);
         area[l] = opt->shadow != ZA_SHADOW_HARD &&
-                  za_soft_setup(l, s->lights[l].kind, hx, hy,
+                  za_soft_setup(&L->buf, &L->soft, li->kind, hx, hy,
                                 opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
-        if (area[l] && opt->six_buffers)
-            za_shadow_coverage(l, s, stats);
-        if (area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
-            za_soft_prepare(l);
+        L->method = !area[l] || opt->shadow == ZA_SHADOW_REFERENCE ? ZA_METHOD_HARD
+                    : opt->shadow == ZA_SHADOW_FOSSUM              ? ZA_METHOD_FOSSUM
+                                                                   : ZA_METHOD_SOFT;
+        if (L->method != ZA_METHOD_HARD && opt->six_buffers)
+            za_shadow_coverage(&L->buf, s, stats);
+        if (L->method == ZA_METHOD_FOSSUM)
+            za_soft_prepare(&L->buf, &L->soft);
     }
-    za_shade_setup(&shade, s, &frame_eye, opt->bias, opt->shadow == ZA_SHADOW_SOFT || opt->shadow == ZA_SHADOW_FOSSUM,
-                   centre);
-    if (opt->shadow == ZA_SHADOW_REFERENCE) /* area lights come in their own passes */
-        for (int l = 0; l < s->n_lights; l++)
-            if (area[l])
-                shade.weight[l] = 0;
+    return ZA_OK;
+}
+
+/* The shadow pass: every light once for every pixel; with REFERENCE each
+ * area light is K points, its one buffer rebuilt from each (a paint
+ * pass's worth of progress each). */
+static za_status shadow_pass(const za_scene *s, const za_options *opt, const light_frame *frames, const int *area,
+                             const za_vec3 *seen, int n_seen, za_stats *stats, za_progress_fn progress, void *pctx,
+                             int *done, int total)
+{
+    for (int l = 0; l < s->n_lights; l++) {
+        za_light_obj *L = &light_objs[l];
+        int k_n = reference_samples(opt);
+        if (opt->shadow != ZA_SHADOW_REFERENCE || !area[l]) {
+            za_shadow_pixels(L, &frame_eye, &L->centre, opt->bias, ZA_Q1_15_ONE, 1);
+            continue;
+        }
+        for (int k = 0; k < k_n; k++) {
+            za_vec3 q = light_sample(&s->lights[l], &frames[l], &L->buf.view, k, k_n);
+            int d2 = 0;
+            za_status st = za_shadow_build(&L->buf, s, &q, seen, n_seen, NULL, NULL, stats, NULL, NULL, &d2, 0);
+            if (st != ZA_OK)
+                return st;
+            /* the weights of the K samples sum to exactly 1 */
+            za_shadow_pixels(L, &frame_eye, &q, opt->bias,
+                             (int32_t)(((int64_t)(k + 1) << 15) / k_n - ((int64_t)k << 15) / k_n), k == 0);
+            *done += s->n_patches * ZA_PROGRESS_PER_PATCH;
+            if (progress && progress(pctx, ZA_PHASE_PAINT, *done, total))
+                return ZA_ERR_STOPPED;
+        }
+    }
+    return ZA_OK;
+}
+
+za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn progress,
+                    void *pctx, za_stats *stats)
+{
+    za_stats local;
+    za_status st;
+    za_vec3 seen[8];
+    light_frame frames[ZA_MAX_LIGHTS];
+    int area[ZA_MAX_LIGHTS] = {0};
+    za_hbox box;
+    za_eye_ctx ec;
+    int done = 0, total, n_seen, passes = 2;
+    if (!stats)
+        stats = &local;
+    memset(stats, 0, sizeof *stats);
+    frame_ready = 0;
+    if (s->n_patches <= 0)
+        return ZA_ERR_NO_PATCHES;
+    st = za_view_camera(&frame_eye, s);
+    if (st != ZA_OK)
+        return st;
+    eye_depths(s, &box, stats);
+    n_seen = seen_corners(s, &box, seen);
+    st = build_lights(s, opt, seen, n_seen, frames, area, stats, progress, pctx);
+    if (st != ZA_OK)
+        return st;
+    for (int l = 0; l < s->n_lights; l++)
+        if (opt->shadow == ZA_SHADOW_REFERENCE && area[l])
+            passes += reference_samples(opt);
+    total = passes * s->n_patches * ZA_PROGRESS_PER_PATCH;
     za_eye_clear(s->width, s->height);
     ec.eye = &frame_eye;
-    ec.shade = &shade;
     ec.n_lights = s->n_lights;
+    ec.lights = light_objs;
     ec.leaves = 0;
-    done = 0;
-    {
-        /* the two passes, then with REFERENCE one more per light sample */
-        int passes = 2;
-        for (int l = 0; l < s->n_lights; l++)
-            if (opt->shadow == ZA_SHADOW_REFERENCE && area[l])
-                passes += za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX);
-        total = passes * s->n_patches * ZA_PROGRESS_PER_PATCH;
-    }
     st = paint_pass(s, &ec, za_eye_visibility_leaf, stats, progress, pctx, &done, total);
+    if (st != ZA_OK)
+        return st;
+    za_eye_back_sources();
+    st = shadow_pass(s, opt, frames, area, seen, n_seen, stats, progress, pctx, &done, total);
     ec.leaves = 0;
     if (st == ZA_OK)
         st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
     if (st != ZA_OK)
         return st;
     stats->leaves_eye = ec.leaves;
-    if (opt->shadow == ZA_SHADOW_REFERENCE) {
-        /* the brute force: each area light as K points, one buffer reused */
-        int k_n = za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX);
-        for (int l = 0; l < s->n_lights; l++) {
-            if (!area[l])
-                continue;
-            for (int k = 0; k < k_n; k++) {
-                za_vec3 q = light_sample(&s->lights[l], &frames[l], &za_shadow_light(l)->view, k, k_n);
-                int d2 = 0, t2 = 0;
-                st = za_shadow_build(l, s, &q, seen, n_seen, NULL, NULL, stats, NULL, NULL, &d2, t2);
-                if (st != ZA_OK)
-                    return st;
-                /* the weights of the K passes sum to exactly 1 */
-                za_shade_only(&shade, l, &q, (int32_t)(((int64_t)(k + 1) << 15) / k_n - ((int64_t)k << 15) / k_n));
-                st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
-                if (st != ZA_OK)
-                    return st;
-            }
-        }
+    for (int l = 0; l < s->n_lights; l++) {
+        stats->soft_receivers += light_objs[l].soft.receivers;
+        stats->soft_texels += light_objs[l].soft.texels;
     }
-    za_soft_counts(&stats->soft_receivers, &stats->soft_texels);
     frame_lights = s->n_lights;
     frame_shadow = opt->shadow;
     frame_ready = 1;
@@ -360,7 +391,7 @@ za_status za_resolve(za_scanline_sink sink, void *ctx)
 {
     if (!frame_ready)
         return ZA_ERR_NO_PATCHES;
-    return za_eye_resolve(&frame_eye, frame_lights, sink, ctx);
+    return za_eye_resolve(&frame_eye, frame_lights, light_objs, sink, ctx);
 }
 
 za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 *alpha,
@@ -371,7 +402,7 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
     if (!frame_ready || light < 0 || light >= frame_lights || layer < 0 || layer > 1 || y < 0 ||
         y >= ZA_LIGHT_SIZE)
         return ZA_ERR_RANGE;
-    b = za_shadow_light(light);
+    b = &light_objs[light].buf;
     row = (layer ? b->lower : b->upper) + y * ZA_LIGHT_SIZE;
     for (int x = 0; x < ZA_LIGHT_SIZE; x++) {
         int32_t c = za_layer_code(row[x]);
@@ -380,7 +411,7 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
         /* fossum: the layer's visibility (8 bits to Q1.15); otherwise the
          * point-sampled coverage: 1 where the layer holds a surface */
         if (alpha)
-            alpha[x] = !c ? 0 : frame_shadow == ZA_SHADOW_FOSSUM ? (za_q1_15)(((row[x] & 0xFF) * ZA_Q1_15_ONE + 127) / 255)
+            alpha[x] = !c ? 0 : frame_shadow == ZA_SHADOW_FOSSUM ? (za_q1_15)(((row[x] & ZA_TAG_BITS) * ZA_Q1_15_ONE + 127) / 255)
                                                                : ZA_Q1_15_ONE;
     }
     if (info) {

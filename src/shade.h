@@ -1,39 +1,42 @@
-/* shade.h - a piece's position, normal and diffuse colour.
+/* shade.h - a piece's normal and diffuse shading.
  *
- *   colour = ambient*kd + sum over lights of kd*colour*intensity*max(0, N.L)*vis
+ *   colour = ambient*kd + sum over lights of kd*colour*intensity*lit
+ *   lit    = max(0, N.L) * vis  (the shadow pass, per pixel and light)
  *
- * with no distance falloff.  The piece's point is the mean of its four
- * corners; its normal the cross product of its two mid-edge tangents
- * ((P03 + P33) - (P00 + P30) and (P30 + P33) - (P00 + P03)), which stays
- * defined at a corner where a patch edge collapses to a point.  Patches are
- * two-sided: the normal is turned towards the eye.
+ * with no distance falloff.  A piece's normal is the cross product of its
+ * two mid-edge tangents ((P03 + P33) - (P00 + P30) and (P30 + P33) -
+ * (P00 + P03)), which stays defined at a corner where a patch edge
+ * collapses to a point.  Patches are two-sided: the normal is turned
+ * towards the eye.  Nothing here knows how a visibility was found.
  */
 #ifndef ZA_SHADE_H
 #define ZA_SHADE_H
 
 #include "view.h"
 
+/* A patch's shading constants: ambient * kd and kd * colour * intensity
+ * of each light, Q16.16 (64-bit, saturated at 2^31). */
 typedef struct {
-    const za_scene *scene;
-    const za_view *eye;
-    za_bias_mode bias;
-    int soft;                            /* area lights through za_soft_test */
-    int ambient;                         /* add ambient * kd */
-    za_vec3 light_pos[ZA_MAX_LIGHTS];    /* where each light shades from, Q16.16 world */
-    int64_t light_rgb[ZA_MAX_LIGHTS][3]; /* colour * intensity * weight, Q16.16 in 64 bits */
-    int32_t weight[ZA_MAX_LIGHTS];       /* share of the light in this pass, Q1.15 (0 = off) */
-} za_shade_ctx;
+    int n_lights;
+    int64_t ambient[3];
+    int64_t light[ZA_MAX_LIGHTS][3];
+} za_shade_patch;
 
-/* Every light at full weight, ambient on. */
-void za_shade_setup(za_shade_ctx *c, const za_scene *s, const za_view *eye, za_bias_mode bias,
-                    int soft, const za_vec3 *light_pos);
-/* Only light l, from pos, at weight (Q1.15), no ambient: one sample of a
- * light spread over its area. */
-void za_shade_only(za_shade_ctx *c, int l, const za_vec3 *pos, int32_t weight);
+void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *kd);
 
-/* Colour (Q16.16 linear, >= 0) and per-light visibility of a leaf, both
- * scaled by the lights' weights. */
-void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, const za_vec3 *kd,
-                    za_q16 rgb[3], za_q1_15 vis[ZA_MAX_LIGHTS]);
+/* Colour (Q3.13, saturated at 8) of a point whose lights' lit values
+ * (Q1.15) are lit[0..n_lights-1]. */
+void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3]);
+
+/* The unit normal (world, Q2.30) of a piece seen by the eye, turned
+ * towards it; returns 0 (and n zero) when the piece has none. */
+int za_shade_normal(const za_view *eye, const za_hpatch *piece, za_q2_30 n[3]);
+
+/* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
+ * point faces away. */
+za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis);
+
+/* n . m, Q2.30, rounded. */
+za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3]);
 
 #endif

@@ -2,13 +2,8 @@
 #include "coverage.h"
 #include "shadow_pass.h"
 
-#define TEXELS (ZA_LIGHT_SIZE * ZA_LIGHT_SIZE)
+#define TEXELS ZA_LIGHT_TEXELS
 #define SAME_SURFACE_TEXELS 2 /* depth slope over this many texels is one surface */
-
-static za_light_buf light_buf[ZA_MAX_LIGHTS];
-static uint32_t light_upper[ZA_MAX_LIGHTS][TEXELS]; /* code << 8 | alpha */
-static uint32_t light_lower[ZA_MAX_LIGHTS][TEXELS];
-static uint8_t light_cover[ZA_MAX_LIGHTS][2][TEXELS]; /* six-buffer variant, 255 = 1 */
 
 typedef struct {
     za_light_buf *b;
@@ -57,7 +52,7 @@ static int owns_edge(int32_t ax, int32_t ay, int32_t bx, int32_t by)
 static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint32_t tag)
 {
     int32_t u = za_layer_code(*up);
-    uint32_t t = (uint32_t)code << 8 | tag;
+    uint32_t t = za_texel(code, tag);
     if (u == 0) {
         *up = t;
     } else if (code > u + tol) { /* a nearer surface: the upper moves down */
@@ -131,19 +126,17 @@ static void build_leaf(void *ctx, const za_leaf *l)
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     tol = leaf_codes(c->b, l, z);
-    tag = (uint32_t)(c->patch & 0x7F) << 1 |
-          (uint32_t)(edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
+    tag = za_tag(c->patch, edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
     c->leaves++;
 }
 
-za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                           const int64_t *axis_u, const int64_t *normal, za_stats *stats,
                           za_progress_fn progress, void *pctx, int *done, int total)
 {
     build_ctx c;
-    za_light_buf *b = &light_buf[li];
     za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
     int64_t near, far;
     if (st != ZA_OK)
@@ -155,12 +148,10 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
     far = za_max64(far + far / 64, near + ZA_Q16_ONE / 64);
     b->inv_near = ((int64_t)1 << 48) / near;
     b->inv_far = ((int64_t)1 << 48) / far;
-    b->upper = light_upper[li];
-    b->lower = light_lower[li];
-    b->cover[0] = b->cover[1] = NULL;
+    b->has_cover = 0;
     c.b = b;
-    c.upper = light_upper[li];
-    c.lower = light_lower[li];
+    c.upper = b->upper;
+    c.lower = b->lower;
     c.leaves = 0;
     c.max_depth = 0;
     for (int i = 0; i < TEXELS; i++)
@@ -178,8 +169,6 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
         stats->max_depth = c.max_depth;
     return ZA_OK;
 }
-
-const za_light_buf *za_shadow_light(int li) { return &light_buf[li]; }
 
 typedef struct {
     const za_light_buf *b;
@@ -213,13 +202,12 @@ static void cover_leaf(void *ctx, const za_leaf *l)
         }
 }
 
-void za_shadow_coverage(int li, const za_scene *s, za_stats *stats)
+void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats)
 {
-    za_light_buf *b = &light_buf[li];
     cover_ctx c;
     c.b = b;
-    c.cover[0] = light_cover[li][0];
-    c.cover[1] = light_cover[li][1];
+    c.cover[0] = b->cover[0];
+    c.cover[1] = b->cover[1];
     for (int i = 0; i < TEXELS; i++)
         c.cover[0][i] = c.cover[1][i] = 0;
     for (int p = 0; p < s->n_patches; p++) {
@@ -227,8 +215,7 @@ void za_shadow_coverage(int li, const za_scene *s, za_stats *stats)
         za_view_patch(&b->view, &s->patches[p], &hp);
         za_subdiv_walk_adaptive(&b->view, &hp, cover_leaf, &c, &stats->dropped);
     }
-    b->cover[0] = c.cover[0];
-    b->cover[1] = c.cover[1];
+    b->has_cover = 1;
 }
 
 /* tan(theta) from cos(theta) (Q2.30, > 0), Q16.16, capped. */
@@ -264,9 +251,8 @@ static int texel_lit(const uint32_t *up, int64_t tx, int64_t ty, int32_t code_bi
     return code_biased >= za_layer_code(up[ty * ZA_LIGHT_SIZE + tx]);
 }
 
-za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode)
+za_q1_15 za_shadow_test(const za_light_buf *b, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode)
 {
-    const za_light_buf *b = &light_buf[li];
     const za_view *v = &b->view;
     za_q16 e[3];
     int64_t px, py, tx, ty, fx, fy;

@@ -41,42 +41,41 @@
 #define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
 #define ZA_BIAS_TAN_MAX_Q16 (16 * ZA_Q16_ONE)         /* tan cut-off: theta ~ 86.4 degrees */
 #define ZA_BIAS_CONST_TEXELS_Q16 (3 * ZA_Q16_ONE / 2) /* 1.5 texels */
-#define ZA_CODE_MAX ((1 << 24) - 1)
+
+#define ZA_LIGHT_TEXELS (ZA_LIGHT_SIZE * ZA_LIGHT_SIZE)
 
 /* One light's buffers and the constants to read them. */
 typedef struct {
     za_view view;
     int64_t inv_far, inv_near; /* 2^48 / depth (Q16.16): 1/z in units of 2^-32 */
-    const uint32_t *upper, *lower;
-    const uint8_t *cover[2]; /* six-buffer variant: the layers' area coverage (255 = 1), or NULL */
+    uint32_t upper[ZA_LIGHT_TEXELS], lower[ZA_LIGHT_TEXELS]; /* texels (formats.h) */
+    uint8_t cover[2][ZA_LIGHT_TEXELS]; /* six-buffer variant: the layers' area coverage (255 = 1) */
+    int has_cover;                     /* cover holds this frame's coverage */
 } za_light_buf;
 
-/* Render light li's buffers from `pos`, its frustum fitted to the n points
+/* Render light b's buffers from `pos`, its frustum fitted to the n points
  * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
  * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
  * (a rectangle's normal, towards the scene). */
-za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                           const int64_t *axis_u, const int64_t *normal, za_stats *stats,
                           za_progress_fn progress, void *pctx, int *done, int total);
-
-const za_light_buf *za_shadow_light(int li);
 
 /* The six-buffer variant (section 2.3): a second walk of light li's pieces
  * sums each one's exact area coverage of its texels into the layer its
  * depth matches, so that a blocker covering part of its texel can block
  * only that part. */
-void za_shadow_coverage(int li, const za_scene *s, za_stats *stats);
+void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats);
 
 /* Depth code of a depth along the light's axis (Q16.16), and back. */
 int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16);
 za_q16 za_shadow_depth(const za_light_buf *b, int32_t code);
-static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 8); }
 
 /* The bias (Q16.16 scene units) at light depth z for cos(theta) = cos_nl. */
 int64_t za_shadow_bias(const za_light_buf *b, int64_t z_q16, za_q2_30 cos_nl, za_bias_mode mode);
 
 /* Hard visibility (0..1 in Q1.15, filtered) of world point p whose unit
- * normal gives cos_nl = N.L (Q2.30, > 0) towards light li. */
-za_q1_15 za_shadow_test(int li, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode);
+ * normal gives cos_nl = N.L (Q2.30, > 0) towards the light of b. */
+za_q1_15 za_shadow_test(const za_light_buf *b, const za_vec3 *p, za_q2_30 cos_nl, za_bias_mode mode);
 
 #endif

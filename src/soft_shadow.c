@@ -1,37 +1,12 @@
 /* soft_shadow.c - soft shadows from the two-layer light buffers (see soft_shadow.h). */
 #include "soft_shadow.h"
 
-#define N 16            /* light samples per axis (256 along a segment) */
-#define HALF_TEXEL 128  /* Q.8 */
-#define TEXEL 256       /* Q.8 */
+#define N ZA_SOFT_N     /* light samples per axis (256 along a segment) */
+#define HALF_TEXEL ZA_TEXEL_HALF
+#define TEXEL ZA_TEXEL_ONE
 #define SEG_N 64        /* a segment's samples along it ... */
 #define SEG_ROWS 4      /* ... times rows across it */
 #define SEG_BAND 128    /* half-width of those rows, Q.8 texels */
-
-typedef struct {
-    int active;
-    za_shadow_mode mode;
-    za_light_kind kind;
-    int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
-    int64_t fx_q8, fy_q8; /* focal (texels per unit of x/w) times half extent, Q.8 */
-    int64_t da_q16;       /* 1/z (units of 2^-32) per depth code, Q.16 */
-    int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
-    int32_t max_code;     /* the nearest code of all */
-    uint16_t shape[N];    /* which samples belong to the light */
-    int n_shape;
-} soft_light;
-
-static soft_light soft[ZA_MAX_LIGHTS];
-static uint32_t count_receivers; /* for za_soft_counts */
-static uint64_t count_texels;
-
-void za_soft_counts(uint32_t *receivers, uint64_t *texels)
-{
-    *receivers = count_receivers;
-    *texels = count_texels;
-    count_receivers = 0;
-    count_texels = 0;
-}
 
 /* a * b >> n for a, b >= 0, dropping low bits first where the product
  * would not fit; saturates. */
@@ -58,10 +33,9 @@ static int popcount16(uint32_t x)
     return (int)((x + (x >> 8)) & 0x1Fu);
 }
 
-int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za_shadow_mode mode)
+int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
+                  za_shadow_mode mode)
 {
-    soft_light *sl = &soft[li];
-    const za_light_buf *b = za_shadow_light(li);
     int64_t f8 = b->view.focal_q16 >> 8;
     sl->active = kind != ZA_LIGHT_POINT && (hx_q16 > 0 || hy_q16 > 0) &&
                  (mode == ZA_SHADOW_SOFT || mode == ZA_SHADOW_FOSSUM);
@@ -69,6 +43,8 @@ int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za
         return 0;
     sl->mode = mode;
     sl->kind = kind;
+    sl->receivers = 0;
+    sl->texels = 0;
     sl->hx_q16 = hx_q16;
     sl->hy_q16 = kind == ZA_LIGHT_SEGMENT ? 0 : hy_q16;
     sl->fx_q8 = mul_shr(f8, hx_q16, 16);
@@ -100,8 +76,8 @@ int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za
 }
 
 /* The light's half-size in texels (Q.8) at a blocker dc codes nearer than the receiver. */
-static int64_t scale_x(const soft_light *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32); }
-static int64_t scale_y(const soft_light *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
+static int64_t scale_x(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32); }
+static int64_t scale_y(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
 
 /* A boundary e (Q.8 texels from the receiver) on the light, as a fraction
  * of its half extent, Q16.16; s > 0. */
@@ -121,7 +97,7 @@ static void sample_range(int64_t a0, int64_t a1, int n, int64_t j, int *lo, int 
 
 typedef struct {
     const za_light_buf *b;
-    const soft_light *sl;
+    za_soft_state *sl; /* its counts grow */
     int64_t pos_x, pos_y; /* receiver, Q.8 texels */
     int32_t cr, c0, c1;   /* receiver code; blocker threshold c0 (+ c1 * distance on its own patch) */
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
@@ -138,7 +114,7 @@ typedef struct {
 static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
-    if ((t & 0xFEu) != rc->patch_tag)
+    if ((t & ZA_TAG_PATCH) != rc->patch_tag)
         return c > rc->c0;
     if (!rc->has_plane)
         return c > rc->c0 + rc->c1 * d;
@@ -156,7 +132,7 @@ static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t ta
         return 0;
     for (int k = 0; k < 2; k++) {
         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-        if ((t & 0xFFu) == tag &&
+        if ((t & ZA_TAG_BITS) == tag &&
             is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
             return za_layer_code(t);
     }
@@ -168,7 +144,7 @@ static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t ta
  * one surface spans the texels between, whose image lies between the two
  * centres' images (nearer texels have larger images, so on a surface seen
  * edge-on the order of the images can even flip). */
-static void bridge(const soft_light *sl, const receiver *rc, int32_t nb, int64_t e, int axis, int64_t *lo,
+static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int64_t e, int axis, int64_t *lo,
                    int64_t *hi)
 {
     int64_t sn, a;
@@ -199,9 +175,9 @@ static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)co
 
 static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, int cover, uint16_t *mask)
 {
-    const soft_light *sl = rc->sl;
+    const za_soft_state *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
-    uint32_t tag = texel & 0xFFu;
+    uint32_t tag = texel & ZA_TAG_BITS;
     int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
     int64_t ex1 = ex0 + TEXEL, ey1 = ey0 + TEXEL;
@@ -272,7 +248,7 @@ typedef struct {
  * light's image. */
 static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int cover, fossum_sum *f)
 {
-    const soft_light *sl = rc->sl;
+    const za_soft_state *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
     int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y, ox, oy, w;
@@ -291,12 +267,12 @@ static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int c
 /* Visit every blocker texel of both layers that can reach the light. */
 static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
 {
-    const soft_light *sl = rc->sl;
+    const za_soft_state *sl = rc->sl;
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     int32_t cmax = sl->max_code;
     int64_t rx, ry;
     int x0, x1, y0, y1;
-    count_receivers++;
+    rc->sl->receivers++;
     if (cmax <= rc->c0)
         return;
     rx = scale_x(sl, cmax - rc->cr) + TEXEL;
@@ -324,13 +300,13 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
                      x++) {
                     int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
                                      za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
-                    count_texels += 2;
+                    rc->sl->texels += 2;
                     for (int k = 0; k < 2; k++) {
                         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
                         if (!is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
                                         (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
                             continue;
-                        int cover = rc->b->cover[k] ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
+                        int cover = rc->b->has_cover ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
                         if (mask)
                             block_soft(rc, x, y, d, t, cover, mask);
                         else
@@ -342,12 +318,12 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
 
 /* Receiver set-up: position, code, and the blocker threshold (the hard
  * bias, growing with the distance in texels along the receiver's slope). */
-static void receiver_at(receiver *rc, int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z_q16,
+static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, int64_t z_q16,
                         int64_t bias, int64_t slope)
 {
-    rc->patch_tag = (uint32_t)(patch & 0x7F) << 1;
-    rc->b = za_shadow_light(li);
-    rc->sl = &soft[li];
+    rc->patch_tag = za_tag(patch, 0);
+    rc->b = b;
+    rc->sl = sl;
     rc->pos_x = pos_x;
     rc->pos_y = pos_y;
     rc->cr = za_shadow_code(rc->b, z_q16);
@@ -387,7 +363,7 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
  * k0 + k1 a + k2 b > 0 keeps sample (a, b) of the light; Q16.16. */
 static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2, uint16_t *mask)
 {
-    const soft_light *sl = rc->sl;
+    const za_soft_state *sl = rc->sl;
     if (k0 > (k1 < 0 ? -k1 : k1) + (k2 < 0 ? -k2 : k2))
         return; /* the whole light is in front */
     if (sl->kind == ZA_LIGHT_SEGMENT) {
@@ -404,13 +380,13 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
                 mask[m] |= (uint16_t)(1u << c);
 }
 
-static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
+static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
                             int64_t slope, const int64_t nl[3], const int64_t plane[3], int64_t aim[2])
 {
     receiver rc;
     uint16_t mask[N] = {0};
     int blocked = 0;
-    receiver_at(&rc, li, patch, pos_x, pos_y, e[2], bias, slope);
+    receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
     scan(&rc, mask, NULL);
@@ -446,12 +422,12 @@ static za_q1_15 soft_direct(int li, int patch, int64_t pos_x, int64_t pos_y, con
 }
 
 /* The report's n / m for a receiver. */
-static int fossum_vis255(int li, int patch, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
+static int fossum_vis255(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
 {
     receiver rc;
     fossum_sum f = {0, 0};
     int64_t dc, sx, sy, m_q16;
-    receiver_at(&rc, li, patch, pos_x, pos_y, z, bias, bias);
+    receiver_at(&rc, b, sl, patch, pos_x, pos_y, z, bias, bias);
     scan(&rc, NULL, &f);
     if (f.n_q16 <= 0)
         return 255;
@@ -470,10 +446,9 @@ static int fossum_vis255(int li, int patch, int64_t pos_x, int64_t pos_y, int64_
 }
 
 /* Replace each layer's alpha by its n / m visibility (the fossum method). */
-static void fossum_precompute(int li)
+static void fossum_precompute(za_light_buf *b, za_soft_state *sl)
 {
-    const za_light_buf *b = za_shadow_light(li);
-    uint32_t *layers[2] = {(uint32_t *)b->upper, (uint32_t *)b->lower};
+    uint32_t *layers[2] = {b->upper, b->lower};
     for (int y = 0; y < ZA_LIGHT_SIZE; y++)
         for (int x = 0; x < ZA_LIGHT_SIZE; x++)
             for (int k = 0; k < 2; k++) {
@@ -485,16 +460,15 @@ static void fossum_precompute(int li)
                 z = za_shadow_depth(b, c);
                 texel = (z << 16) / b->view.focal_q16; /* one texel at this depth */
                 *t = (uint32_t)c << 8 |
-                     (uint32_t)fossum_vis255(li, (int)(*t & 0xFF) >> 1, (int64_t)x * TEXEL + HALF_TEXEL,
+                     (uint32_t)fossum_vis255(b, sl, (int)(*t & ZA_TAG_BITS) >> 1, (int64_t)x * TEXEL + HALF_TEXEL,
                                              (int64_t)y * TEXEL + HALF_TEXEL, z, texel);
             }
 }
 
 /* fossum lookup: the alpha of the layer the receiver's depth matches in
  * each of the four nearest texels, interpolated bilinearly. */
-static za_q1_15 fossum_lookup(int li, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
+static za_q1_15 fossum_lookup(const za_light_buf *b, int64_t pos_x, int64_t pos_y, int64_t z, int64_t bias)
 {
-    const za_light_buf *b = za_shadow_light(li);
     int32_t cb = za_shadow_code(b, z - bias);
     int64_t px = pos_x - HALF_TEXEL, py = pos_y - HALF_TEXEL, tx = za_asr64(px, 8), ty = za_asr64(py, 8);
     int64_t fx = px - tx * TEXEL, fy = py - ty * TEXEL, acc = 0;
@@ -506,9 +480,9 @@ static za_q1_15 fossum_lookup(int li, int64_t pos_x, int64_t pos_y, int64_t z, i
         } else {
             uint32_t up = b->upper[y * ZA_LIGHT_SIZE + x], lo = b->lower[y * ZA_LIGHT_SIZE + x];
             if (cb >= za_layer_code(up))
-                v = za_layer_code(up) ? (up & 0xFF) : 255;
+                v = za_layer_code(up) ? (up & ZA_TAG_BITS) : 255;
             else if (cb >= za_layer_code(lo))
-                v = za_layer_code(lo) ? (lo & 0xFF) : 255;
+                v = za_layer_code(lo) ? (lo & ZA_TAG_BITS) : 255;
             else
                 v = 0;
         }
@@ -518,26 +492,20 @@ static za_q1_15 fossum_lookup(int li, int64_t pos_x, int64_t pos_y, int64_t z, i
     return (za_q1_15)za_min64((acc + 255) / 510, ZA_Q1_15_ONE);
 }
 
-int za_soft_direct(int li) { return soft[li].active && soft[li].mode == ZA_SHADOW_SOFT; }
-
-za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal[3], za_q2_30 cos_nl,
-                      za_bias_mode bias_mode, za_vec3 *aim)
+za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const za_vec3 *p,
+                      const za_q2_30 normal[3], za_q2_30 cos_nl, za_bias_mode bias_mode, za_vec3 *aim)
 {
-    const za_light_buf *b = za_shadow_light(li);
     const za_view *v = &b->view;
-    const soft_light *sl = &soft[li];
     za_q16 e[3];
     int64_t pos_x, pos_y, bias, nl[3], plane[3];
-    if (!soft[li].active)
-        return za_shadow_test(li, p, cos_nl, bias_mode);
     za_view_eye_q16(v, p, e);
     if (e[2] <= 0)
         return ZA_Q1_15_ONE;
     pos_x = (v->cx_q16 + v->focal_q16 * e[0] / e[2]) >> 8;
     pos_y = (v->cy_q16 - v->focal_q16 * e[1] / e[2]) >> 8;
     bias = za_shadow_bias(b, e[2], cos_nl, bias_mode);
-    if (soft[li].mode == ZA_SHADOW_FOSSUM)
-        return fossum_lookup(li, pos_x, pos_y, e[2], bias);
+    if (sl->mode == ZA_SHADOW_FOSSUM)
+        return fossum_lookup(b, pos_x, pos_y, e[2], bias);
     /* the tangent plane in the light's frame: n . (sample - p), with the
      * samples at (a hx, b hy, 0) */
     for (int i = 0; i < 3; i++)
@@ -548,7 +516,7 @@ za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal
     plane[2] = za_asr64(nl[1] * sl->hy_q16, 30);
     {
         int64_t off[2];
-        za_q1_15 vis = soft_direct(li, patch, pos_x, pos_y, e, bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN),
+        za_q1_15 vis = soft_direct(b, sl, patch, pos_x, pos_y, e, bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN),
                                    nl, plane, off);
         if (aim) { /* centre + a hx right + b hy up, world */
             int64_t ax = off[0] * sl->hx_q16 >> 16, by = off[1] * sl->hy_q16 >> 16;
@@ -560,8 +528,8 @@ za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal
     }
 }
 
-void za_soft_prepare(int li)
+void za_soft_prepare(za_light_buf *b, za_soft_state *sl)
 {
-    if (soft[li].active && soft[li].mode == ZA_SHADOW_FOSSUM)
-        fossum_precompute(li);
+    if (sl->active && sl->mode == ZA_SHADOW_FOSSUM)
+        fossum_precompute(b, sl);
 }

@@ -31,26 +31,44 @@
 
 #define ZA_SOFT_TILE 16 /* texels per side of a tile of the depth bound */
 #define ZA_SOFT_TILES (ZA_LIGHT_SIZE / ZA_SOFT_TILE)
+#define ZA_SOFT_N 16    /* light samples per axis of the mask (256 along a segment) */
+#if ZA_LIGHT_SIZE % ZA_SOFT_TILE != 0
+#error "ZA_LIGHT_MAP_SIZE must be a multiple of ZA_SOFT_TILE (16)"
+#endif
 
-/* Prepare light li (after za_shadow_build) for soft shadows; hx, hy are the
- * light's half extents along the buffer's axes (Q16.16 scene units).
- * Returns 0 for a light of zero size, which then casts hard shadows. */
-int za_soft_setup(int li, za_light_kind kind, int64_t hx_q16, int64_t hy_q16, za_shadow_mode mode);
+/* One light's soft-shadow state (after its buffers are built). */
+typedef struct {
+    int active;
+    za_shadow_mode mode;
+    za_light_kind kind;
+    int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
+    int64_t fx_q8, fy_q8;   /* focal (texels per unit of x/w) times half extent, Q.8 */
+    int64_t da_q16;         /* 1/z (units of 2^-32) per depth code, Q.16 */
+    int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
+    int32_t max_code;       /* the nearest code of all */
+    uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
+    int n_shape;
+    uint32_t receivers; /* points evaluated this frame */
+    uint64_t texels;    /* layer texels examined for them */
+} za_soft_state;
 
-/* Receivers evaluated and layer texels examined since the last call. */
-void za_soft_counts(uint32_t *receivers, uint64_t *texels);
+/* Prepare the soft state of the light of b (after za_shadow_build); hx, hy
+ * are the light's half extents along the buffer's axes (Q16.16 scene
+ * units).  Returns 0 for a light of zero size, which then casts hard
+ * shadows. */
+int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
+                  za_shadow_mode mode);
 
-/* After za_soft_setup: the fossum method's per-texel visibilities. */
-void za_soft_prepare(int li);
+/* After za_soft_setup: the fossum method's per-texel visibilities, written
+ * into the layers' tags. */
+void za_soft_prepare(za_light_buf *b, za_soft_state *sl);
 
 /* Visibility (Q1.15) of the light from world point p of patch `patch` with
- * unit normal `normal` (world, Q2.30; cos_nl as for za_shadow_test).  The
- * part of the light behind the point's tangent plane counts as hidden. */
-za_q1_15 za_soft_test(int li, int patch, const za_vec3 *p, const za_q2_30 normal[3], za_q2_30 cos_nl,
-                      za_bias_mode bias, za_vec3 *aim);
-/* Whether light li is evaluated by the soft method (then za_soft_test also
- * stores in *aim the centre of the part of the light the point sees, and a
- * point facing away from the light's centre may still see part of it). */
-int za_soft_direct(int li);
+ * unit normal `normal` (world, Q2.30; cos_nl = N.L to the light's centre,
+ * clamped > 0 for the bias).  soft: the part of the light behind the
+ * point's tangent plane counts as hidden, and *aim (when not NULL) gets the
+ * centre of the part of the light the point sees; fossum: the lookup. */
+za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const za_vec3 *p,
+                      const za_q2_30 normal[3], za_q2_30 cos_nl, za_bias_mode bias, za_vec3 *aim);
 
 #endif

@@ -19,11 +19,10 @@
 #ifndef ZA_SUBDIVIDE_H
 #define ZA_SUBDIVIDE_H
 
+#include "formats.h"
 #include "view.h"
 
 #define ZA_SUBDIV_MAX_DEPTH 12
-#define ZA_SUBPX_BITS 7                 /* piece corners: Q24.7 pixels */
-#define ZA_SUBPX_ONE (1 << ZA_SUBPX_BITS)
 #define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */
 
 /* Split each row of a 4x4 array (index r*4 + c) at u = 1/2. */

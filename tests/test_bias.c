@@ -89,7 +89,7 @@
 
 #include <cmocka.h>
 
-#include "shadow_pass.h"
+#include "light.h"
 #include "zalpha.h"
 
 #define W 512
@@ -464,7 +464,7 @@ static double lfocal;
 
 static void light_setup(void)
 {
-    const za_view *v = (&za_shadow_light(0)->view);
+    const za_view *v = &za_frame_light(0)->buf.view;
     for (int i = 0; i < 3; i++)
         lax[i] = dv(v->axis[i][0] / 1073741824.0, v->axis[i][1] / 1073741824.0, v->axis[i][2] / 1073741824.0);
     lfocal = (double)v->focal_q16 / 65536.0;
@@ -714,7 +714,7 @@ static double probe_gap(dvec b, za_bias_mode mode, double *tex)
         double c = unit(sub(light, q)).y;
         int blocker;
         gap = d - 0.001;
-        if (lit_at(0, q, &blocker) || za_shadow_test(0, &p, (za_q2_30)(c * 1073741824.0), mode) < VIS_HALF)
+        if (lit_at(0, q, &blocker) || za_shadow_test(&za_frame_light(0)->buf, &p, (za_q2_30)(c * 1073741824.0), mode) < VIS_HALF)
             break;
     }
     {

@@ -1,0 +1,54 @@
+/* formats.h - the core's packed integer formats, named once (private).
+ *
+ * Screen and buffer positions
+ *   Q24.7 piece corners      pixels (or light texels) * 2^ZA_SUBPX_BITS
+ *   Q.8 texel offsets        light texels * 2^ZA_TEXEL_BITS (soft shadows)
+ *
+ * A light layer texel, uint32:  code << 8 | tag
+ *   code  24 bits, 1/z affine over [1/far, 1/near] of the light's depth
+ *         range: 0 empty, 1 farthest .. ZA_CODE_MAX nearest
+ *   tag   8 bits: the patch (7 bits) << 1 | the piece's orientation on the
+ *         light's screen (1 bit); the fossum method overwrites it with the
+ *         layer's visibility (0..255)
+ *
+ * Eye depth codes, of [w_lo, w_hi] (the eye view's depth range, homogeneous)
+ *   Q0.32 depth code         uint32, the full code (eye_pass.c depth_code)
+ *   front layer word  zf     uint32: code's top 24 bits << 8 | tag (as a
+ *                            light texel's tag, orientation on the eye's screen)
+ *   back layer        zb     uint16: the code's top 16 bits
+ *
+ * A pixel's surface (the front layer's point nearest the pixel centre, for
+ * the shadow pass)
+ *   depth                    uint32, Q0.32 depth code at the pixel centre
+ *   normal word              uint32: octahedral x (14 bits) << 18 |
+ *                            octahedral y (14 bits) << 4 | back source (4 bits)
+ *       octahedral: Q1.13 + 8192 (offset binary) of the unit normal's
+ *       octahedral map, the normal turned towards the eye;
+ *       back source: which pixel's surface stands for this pixel's back
+ *       layer: 0 itself, 1..8 a neighbour (eye_pass.c za_back_offset).
+ */
+#ifndef ZA_FORMATS_H
+#define ZA_FORMATS_H
+
+#include <stdint.h>
+
+#define ZA_SUBPX_BITS 7 /* piece corners: Q24.7 */
+#define ZA_SUBPX_ONE (1 << ZA_SUBPX_BITS)
+
+#define ZA_TEXEL_BITS 8 /* texel offsets: Q.8 */
+#define ZA_TEXEL_ONE (1 << ZA_TEXEL_BITS)
+#define ZA_TEXEL_HALF (ZA_TEXEL_ONE / 2)
+
+#define ZA_CODE_MAX ((1 << 24) - 1) /* nearest light layer code */
+#define ZA_TAG_BITS 0xFFu           /* a texel's (or zf's) tag */
+#define ZA_TAG_PATCH 0xFEu          /* the tag's patch bits */
+
+static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 8); }
+static inline uint32_t za_texel(int32_t code, uint32_t tag) { return (uint32_t)code << 8 | tag; }
+static inline uint32_t za_tag(int patch, int orient) { return (uint32_t)(patch & 0x7F) << 1 | (orient != 0); }
+
+#define ZA_OCT_BITS 14
+#define ZA_OCT_ONE (1 << (ZA_OCT_BITS - 1)) /* 1.0 in the octahedral Q1.13 */
+#define ZA_BACK_BITS 0xFu
+
+#endif

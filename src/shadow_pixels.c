@@ -1,0 +1,56 @@
+/* shadow_pixels.c - the shadow pass (see shadow_pixels.h). */
+#include <string.h>
+
+#include "shadow_pixels.h"
+
+#define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
+
+/* Visibility and lit value of L from surface sf, its light at `from`. */
+static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, za_q1_15 *vis,
+                     za_q1_15 *lit)
+{
+    int64_t d[3] = {(int64_t)from->x - sf->p.x, (int64_t)from->y - sf->p.y, (int64_t)from->z - sf->p.z};
+    za_q2_30 ln[3], cs;
+    *vis = *lit = 0;
+    if (!za_normalize3(d, ln))
+        return;
+    cs = za_dot30(sf->n, ln);
+    if (L->method == ZA_METHOD_SOFT) {
+        /* an area light: part of it may be in front of the surface even
+         * when its centre is not; shade towards the centre of the part
+         * that is seen */
+        za_vec3 aim = *from;
+        *vis = za_soft_test(&L->buf, &L->soft, sf->patch, &sf->p, sf->n, cs > MIN_COS ? cs : MIN_COS, bias, &aim);
+        *lit = za_shade_lit(&sf->p, sf->n, &aim, *vis);
+        return;
+    }
+    if (cs <= 0)
+        return; /* facing away: the surface itself hides the light */
+    *vis = L->method == ZA_METHOD_FOSSUM ? za_soft_test(&L->buf, &L->soft, sf->patch, &sf->p, sf->n, cs, bias, NULL)
+                                         : za_shadow_test(&L->buf, &sf->p, cs, bias);
+    *lit = (za_q1_15)(((int64_t)cs * *vis + (1 << 29)) >> 30); /* Q2.30 * Q1.15, rounded */
+}
+
+static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32_t)v * weight + (1 << 14)) >> 15); }
+
+void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
+                      int first)
+{
+    int w, h;
+    za_eye_size(&w, &h);
+    if (first) {
+        memset(L->vis, 0, sizeof L->vis);
+        memset(L->lit, 0, sizeof L->lit);
+    }
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+            za_surface sf;
+            za_q1_15 vis, lit;
+            if (!za_eye_surface(eye, x, y, &sf))
+                continue;
+            evaluate(L, &sf, from, bias, &vis, &lit);
+            L->vis[i] = (za_q1_15)(L->vis[i] + weighted(vis, weight));
+            L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
+        }
+}

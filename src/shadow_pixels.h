@@ -1,0 +1,18 @@
+/* shadow_pixels.h - the shadow pass: after the eye's visibility pass, the
+ * front surface of every pixel (eye_pass.h) gets its visibility of a light
+ * once, by the light's method (hard, soft or fossum), and its lit value
+ * (shade.h), both kept in the light object for the paint and the resolve.
+ */
+#ifndef ZA_SHADOW_PIXELS_H
+#define ZA_SHADOW_PIXELS_H
+
+#include "eye_pass.h"
+
+/* Evaluate light L for every pixel, shading from `from` (the light's
+ * centre, or one of the reference's sample points), with weight `weight`
+ * (Q1.15): replaces vis and lit when `first`, else adds to them (the
+ * reference's samples, whose weights sum to 1). */
+void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
+                      int first);
+
+#endif
