@@ -33,6 +33,17 @@ static int popcount16(uint32_t x)
     return (int)((x + (x >> 8)) & 0x1Fu);
 }
 
+/* Grow bound d by bound t (formats of za_soft_bound). */
+static void merge_bound(za_soft_bound *d, const za_soft_bound *t)
+{
+    int32_t cd = za_layer_code(d->up), ct = za_layer_code(t->up);
+    uint32_t tag = d->up & ZA_TAG_BITS;
+    if (ct != 0)
+        tag = cd == 0 ? (t->up & ZA_TAG_BITS) : tag == (t->up & ZA_TAG_BITS) ? tag : 1u;
+    d->up = za_texel(za_max32(cd, ct), tag);
+    d->lo = za_max32(d->lo, t->lo);
+}
+
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
 {
@@ -63,14 +74,29 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         }
     }
     sl->max_code = 0;
+    for (int c = 0; c < ZA_SOFT_CELLS * ZA_SOFT_CELLS; c++) {
+        int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
+        za_soft_bound *d = &sl->cell[c];
+        d->up = 0;
+        d->lo = 0;
+        for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
+            for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
+                za_soft_bound t;
+                t.up = b->upper[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1; /* the patch bits only */
+                t.lo = za_layer_code(b->lower[y * ZA_LIGHT_SIZE + x]);
+                merge_bound(d, &t);
+            }
+    }
     for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
-        int tx0 = (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, ty0 = (t / ZA_SOFT_TILES) * ZA_SOFT_TILE;
-        int32_t m = 0;
-        for (int y = ty0; y < ty0 + ZA_SOFT_TILE; y++)
-            for (int x = tx0; x < tx0 + ZA_SOFT_TILE; x++)
-                m = za_max32(m, za_layer_code(b->upper[y * ZA_LIGHT_SIZE + x]));
-        sl->tile_max[t] = m; /* the lower layer is never nearer than the upper */
-        sl->max_code = za_max32(sl->max_code, m);
+        const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
+        int cx0 = (t % ZA_SOFT_TILES) * per, cy0 = (t / ZA_SOFT_TILES) * per;
+        za_soft_bound *d = &sl->tile[t];
+        d->up = 0;
+        d->lo = 0;
+        for (int y = cy0; y < cy0 + per; y++)
+            for (int x = cx0; x < cx0 + per; x++)
+                merge_bound(d, &sl->cell[y * ZA_SOFT_CELLS + x]);
+        sl->max_code = za_max32(sl->max_code, za_layer_code(d->up));
     }
     return 1;
 }
@@ -264,16 +290,86 @@ static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int c
     f->cw_q16 += w * (cb - rc->cr) >> 8;
 }
 
-/* Visit every blocker texel of both layers that can reach the light. */
+/* Whether every sample of the light is hidden already. */
+static int mask_full(const za_soft_state *sl, const uint16_t *mask)
+{
+    for (int r = 0; r < N; r++)
+        if ((mask[r] & (sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[r])) !=
+            (sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[r]))
+            return 0;
+    return 1;
+}
+
+/* Whether the square of `size` texels at texel (x0, y0), bounded by bd, may
+ * hold a blocker of the receiver: one nearer than the threshold (for the
+ * receiver's own patch: than its tangent plane, at the square's corners,
+ * where the plane's bound is least), whose light image reaches the
+ * receiver.  Exact: a square it rejects holds no texel is_blocker accepts. */
+static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
+{
+    const za_soft_state *sl = rc->sl;
+    int32_t cu = za_layer_code(bd->up);
+    int64_t gx0 = (int64_t)x0 * TEXEL, gy0 = (int64_t)y0 * TEXEL, rx, ry, dx, dy;
+    if (cu <= rc->c0)
+        return 0; /* the lower layer is never nearer than the upper */
+    if (bd->lo <= rc->c0 && (bd->up & ZA_TAG_BITS) == rc->patch_tag && rc->has_plane) {
+        /* only texels of the receiver's own patch: against its plane */
+        int64_t m = ZA_CODE_MAX;
+        if (rc->pq == 0)
+            return 0;
+        for (int k = 0; k < 4; k++) {
+            int64_t ox = gx0 + (k & 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_x;
+            int64_t oy = gy0 + (k >> 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_y;
+            m = za_min64(m, za_max64(za_min64((rc->pnx * ox - rc->pny * oy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX));
+        }
+        if (cu <= rc->c0 + m)
+            return 0;
+    }
+    /* the square's nearest blocker's light image */
+    rx = scale_x(sl, cu - rc->cr) + TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL;
+    dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + size * TEXEL)), 0);
+    dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + size * TEXEL)), 0);
+    return dx <= rx && dy <= ry;
+}
+
+/* The texels of [x0, x1] x [y0, y1]; returns whether one blocked. */
+static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
+{
+    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    int hit = 0;
+    for (int y = y0; y <= y1; y++)
+        for (int x = x0; x <= x1; x++) {
+            int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
+                             za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
+            rc->sl->texels += 2;
+            for (int k = 0; k < 2; k++) {
+                uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
+                if (!is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+                    continue;
+                int cover = rc->b->has_cover ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
+                hit = 1;
+                if (mask)
+                    block_soft(rc, x, y, d, t, cover, mask);
+                else
+                    block_fossum(rc, x, y, t, cover, f);
+            }
+        }
+    return hit;
+}
+
+/* Visit every blocker texel of both layers that can reach the light,
+ * through the two levels of depth bounds (tiles, then cells); stop when
+ * the mask is full. */
 static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
 {
     const za_soft_state *sl = rc->sl;
-    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     int32_t cmax = sl->max_code;
     int64_t rx, ry;
     int x0, x1, y0, y1;
     rc->sl->receivers++;
-    if (cmax <= rc->c0)
+    if (cmax <= rc->c0 || (mask && mask_full(sl, mask)))
         return;
     rx = scale_x(sl, cmax - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cmax - rc->cr)) + TEXEL;
@@ -281,37 +377,23 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
     x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1);
     y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0);
     y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1);
+    if (x0 > x1 || y0 > y1)
+        return;
     for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
         for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
-            int32_t tm = sl->tile_max[ty * ZA_SOFT_TILES + tx];
-            int64_t trx, try_, gx0 = (int64_t)tx * ZA_SOFT_TILE * TEXEL, gy0 = (int64_t)ty * ZA_SOFT_TILE * TEXEL;
-            int64_t dx, dy;
-            if (tm <= rc->c0)
+            const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
+            if (!may_block(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE, ZA_SOFT_TILE))
                 continue;
-            /* the tile's own bound: its nearest blocker's light image */
-            trx = scale_x(sl, tm - rc->cr) + TEXEL;
-            try_ = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, tm - rc->cr)) + TEXEL;
-            dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + ZA_SOFT_TILE * TEXEL)), 0);
-            dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + ZA_SOFT_TILE * TEXEL)), 0);
-            if (dx > trx || dy > try_)
-                continue;
-            for (int y = za_max32(y0, ty * ZA_SOFT_TILE); y <= za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1); y++)
-                for (int x = za_max32(x0, tx * ZA_SOFT_TILE); x <= za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1);
-                     x++) {
-                    int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
-                                     za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
-                    rc->sl->texels += 2;
-                    for (int k = 0; k < 2; k++) {
-                        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-                        if (!is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
-                                        (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
-                            continue;
-                        int cover = rc->b->has_cover ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
-                        if (mask)
-                            block_soft(rc, x, y, d, t, cover, mask);
-                        else
-                            block_fossum(rc, x, y, t, cover, f);
-                    }
+            for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
+                for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL);
+                     cx++) {
+                    int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
+                    if (!may_block(rc, &sl->cell[cy * ZA_SOFT_CELLS + cx], gx, gy, ZA_SOFT_CELL))
+                        continue;
+                    if (scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
+                                    za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f) &&
+                        mask && mask_full(sl, mask))
+                        return;
                 }
         }
 }

@@ -36,6 +36,18 @@
 #error "ZA_LIGHT_MAP_SIZE must be a multiple of ZA_SOFT_TILE (16)"
 #endif
 
+#define ZA_SOFT_CELL 4   /* texels per side of a cell of the finer depth bound */
+#define ZA_SOFT_CELLS (ZA_LIGHT_SIZE / ZA_SOFT_CELL)
+
+/* What a square of texels may hold: the nearest code of the upper layer
+ * with, in the tag bits, the patch of every non-empty upper texel when one
+ * patch holds them all (else 1), as a texel (formats.h); and the nearest
+ * code of the lower layer. */
+typedef struct {
+    uint32_t up;
+    int32_t lo;
+} za_soft_bound;
+
 /* One light's soft-shadow state (after its buffers are built). */
 typedef struct {
     int active;
@@ -44,7 +56,8 @@ typedef struct {
     int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
     int64_t fx_q8, fy_q8;   /* focal (texels per unit of x/w) times half extent, Q.8 */
     int64_t da_q16;         /* 1/z (units of 2^-32) per depth code, Q.16 */
-    int32_t tile_max[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* nearest code of each tile, both layers */
+    za_soft_bound tile[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* per tile, 8 KiB */
+    za_soft_bound cell[ZA_SOFT_CELLS * ZA_SOFT_CELLS]; /* per cell, 128 KiB */
     int32_t max_code;       /* the nearest code of all */
     uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
     int n_shape;
