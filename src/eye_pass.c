@@ -284,6 +284,12 @@ void za_eye_back_sources(void)
         }
 }
 
+uint32_t za_eye_patch_tag(int x, int y)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return eye_af[i] ? eye_zf[i] & ZA_TAG_PATCH : UINT32_MAX;
+}
+
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;

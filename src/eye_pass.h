@@ -81,6 +81,9 @@ za_q1_15 za_eye_front_coverage(int x, int y);
 void za_eye_back_sources(void);
 /* The image's size. */
 void za_eye_size(int *width, int *height);
+/* The patch bits of pixel (x, y)'s front layer tag (formats.h), or
+ * UINT32_MAX where nothing is seen. */
+uint32_t za_eye_patch_tag(int x, int y);
 /* The front surface of pixel (x, y); 0 when nothing is seen there or the
  * surface has no normal. */
 int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);

@@ -33,6 +33,46 @@ static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from,
 
 static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32_t)v * weight + (1 << 14)) >> 15); }
 
+/* The soft method's visibility is a count of light samples on a grid
+ * shifted per receiver (soft_shadow.c): in a penumbra neighbouring pixels
+ * carry independent rounding noise of about 1/16 of the light's extent
+ * across the edge.  A 3x3 tent (1 2 1) over the neighbours that show the
+ * same patch takes most of it out; only penumbra pixels (0 < vis < 1) are
+ * filtered, so umbrae, lit surfaces and every hard shadow stay exact. */
+static void smooth_penumbra(za_light_obj *L, int w, int h)
+{
+    static za_q1_15 row_vis[2][ZA_MAX_W], row_lit[2][ZA_MAX_W]; /* the unfiltered rows y - 1 and y */
+    for (int y = 0; y < h; y++) {
+        za_q1_15 *pv = row_vis[(y + 1) & 1], *pl = row_lit[(y + 1) & 1];
+        za_q1_15 *cv = row_vis[y & 1], *cl = row_lit[y & 1];
+        memcpy(cv, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cv);
+        memcpy(cl, &L->lit[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cl);
+        for (int x = 0; x < w; x++) {
+            uint32_t tag = za_eye_patch_tag(x, y);
+            int64_t sv = 0, sl = 0, sw = 0;
+            if (cv[x] == 0 || cv[x] >= ZA_Q1_15_ONE || tag == UINT32_MAX)
+                continue;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int nx = x + dx, ny = y + dy, wt = (2 - (dx < 0 ? -dx : dx)) * (2 - (dy < 0 ? -dy : dy));
+                    za_q1_15 v, l;
+                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag)
+                        continue;
+                    if (dy < 0)
+                        v = pv[nx], l = pl[nx];
+                    else if (dy == 0)
+                        v = cv[nx], l = cl[nx];
+                    else
+                        v = L->vis[(size_t)ny * ZA_MAX_W + (size_t)nx], l = L->lit[(size_t)ny * ZA_MAX_W + (size_t)nx];
+                    sv += wt * v, sl += wt * l, sw += wt;
+                }
+            /* sw >= 4 (the pixel itself); rounded to nearest */
+            L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + sw / 2) / sw);
+            L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + sw / 2) / sw);
+        }
+    }
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
@@ -53,4 +93,6 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
             L->vis[i] = (za_q1_15)(L->vis[i] + weighted(vis, weight));
             L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
         }
+    if (L->method == ZA_METHOD_SOFT)
+        smooth_penumbra(L, w, h);
 }
