@@ -41,6 +41,7 @@ static void merge_bound(za_soft_bound *d, const za_soft_bound *t)
     if (ct != 0)
         tag = cd == 0 ? (t->up & ZA_TAG_BITS) : tag == (t->up & ZA_TAG_BITS) ? tag : 1u;
     d->up = za_texel(za_max32(cd, ct), tag);
+    d->far = za_min32(d->far, t->far);
     d->lo = za_max32(d->lo, t->lo);
 }
 
@@ -78,11 +79,13 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
         d->up = 0;
+        d->far = ZA_CODE_MAX;
         d->lo = 0;
         for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
             for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
                 za_soft_bound t;
                 t.up = b->upper[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1; /* the patch bits only */
+                t.far = za_layer_code(t.up);
                 t.lo = za_layer_code(b->lower[y * ZA_LIGHT_SIZE + x]);
                 merge_bound(d, &t);
             }
@@ -92,6 +95,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         int cx0 = (t % ZA_SOFT_TILES) * per, cy0 = (t / ZA_SOFT_TILES) * per;
         za_soft_bound *d = &sl->tile[t];
         d->up = 0;
+        d->far = ZA_CODE_MAX;
         d->lo = 0;
         for (int y = cy0; y < cy0 + per; y++)
             for (int x = cx0; x < cx0 + per; x++)
@@ -333,6 +337,60 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     return dx <= rx && dy <= ry;
 }
 
+#define COARSE_SPREAD (2 * 65536 / N) /* a mask cell, in the light's half extents (Q16.16) */
+
+/* A cell whose upper texels all block (another patch's, nearer than the
+ * threshold) and whose lower layer holds no blocker is one square blocker:
+ * the union of its texels' images, bounded by the images of its edges at
+ * its nearest and farthest depth, when those differ by less than a mask
+ * cell (Guennebaud et al.'s coarser blockers where their images are small;
+ * the bound adds at most that much at the edges).  Returns 1 when the cell
+ * was taken so, 0 when its texels must be visited. */
+static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    int64_t sn_x, sf_x, sn_y = 0, sf_y = 0, ex0, ex1, ey0, ey1, a0, a1, b0, b1, lo, hi;
+    int c_lo, c_hi, r_lo, r_hi;
+    if (bd->far <= rc->c0 || bd->lo > rc->c0 || (bd->up & ZA_TAG_BITS) == rc->patch_tag ||
+        (bd->up & ZA_TAG_BITS) == 1u || rc->b->has_cover)
+        return 0;
+    sn_x = scale_x(sl, za_layer_code(bd->up) - rc->cr);
+    sf_x = scale_x(sl, bd->far - rc->cr);
+    if (sf_x <= 0)
+        return 0;
+    ex0 = (int64_t)gx * TEXEL - rc->pos_x, ex1 = ex0 + ZA_SOFT_CELL * TEXEL;
+    ey0 = (int64_t)gy * TEXEL - rc->pos_y, ey1 = ey0 + ZA_SOFT_CELL * TEXEL;
+    a0 = on_light(ex0, sn_x), a1 = on_light(ex0, sf_x), b0 = on_light(ex1, sn_x), b1 = on_light(ex1, sf_x);
+    if (za_max64(a0 > a1 ? a0 - a1 : a1 - a0, b0 > b1 ? b0 - b1 : b1 - b0) > COARSE_SPREAD)
+        return 0;
+    lo = za_min64(a0, a1), hi = za_max64(b0, b1);
+    rc->sl->texels += 2;
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        if (lo > 65536 || hi < -65536 || ey0 > SEG_BAND || ey1 < -SEG_BAND)
+            return 1;
+        sample_range(lo, hi, SEG_N, rc->jx, &c_lo, &c_hi);
+        for (int r = 0; r < SEG_ROWS; r++) {
+            int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
+            if (o < ey0 || o > ey1)
+                continue;
+            for (int i = c_lo; i <= c_hi; i++)
+                mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
+        }
+        return 1;
+    }
+    sn_y = scale_y(sl, za_layer_code(bd->up) - rc->cr);
+    sf_y = scale_y(sl, bd->far - rc->cr);
+    if (sf_y <= 0)
+        return 0;
+    a0 = on_light(ey0, sn_y), a1 = on_light(ey0, sf_y), b0 = on_light(ey1, sn_y), b1 = on_light(ey1, sf_y);
+    if (za_max64(a0 > a1 ? a0 - a1 : a1 - a0, b0 > b1 ? b0 - b1 : b1 - b0) > COARSE_SPREAD)
+        return 0;
+    sample_range(lo, hi, N, rc->jx, &c_lo, &c_hi);
+    sample_range(za_min64(a0, a1), za_max64(b0, b1), N, rc->jy, &r_lo, &r_hi);
+    or_rect(mask, c_lo, c_hi, r_lo, r_hi);
+    return 1;
+}
+
 /* The texels of [x0, x1] x [y0, y1]; returns whether one blocked. */
 static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
 {
@@ -390,6 +448,11 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
                     int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
                     if (!may_block(rc, &sl->cell[cy * ZA_SOFT_CELLS + cx], gx, gy, ZA_SOFT_CELL))
                         continue;
+                    if (mask && block_cell(rc, &sl->cell[cy * ZA_SOFT_CELLS + cx], gx, gy, mask)) {
+                        if (mask_full(sl, mask))
+                            return;
+                        continue;
+                    }
                     if (scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
                                     za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f) &&
                         mask && mask_full(sl, mask))

@@ -41,11 +41,12 @@
 
 /* What a square of texels may hold: the nearest code of the upper layer
  * with, in the tag bits, the patch of every non-empty upper texel when one
- * patch holds them all (else 1), as a texel (formats.h); and the nearest
- * code of the lower layer. */
+ * patch holds them all (else 1), as a texel (formats.h); the farthest code
+ * of the upper layer (0 when a texel is empty); the nearest code of the
+ * lower layer. */
 typedef struct {
     uint32_t up;
-    int32_t lo;
+    int32_t far, lo;
 } za_soft_bound;
 
 /* One light's soft-shadow state (after its buffers are built). */
@@ -56,8 +57,8 @@ typedef struct {
     int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
     int64_t fx_q8, fy_q8;   /* focal (texels per unit of x/w) times half extent, Q.8 */
     int64_t da_q16;         /* 1/z (units of 2^-32) per depth code, Q.16 */
-    za_soft_bound tile[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* per tile, 8 KiB */
-    za_soft_bound cell[ZA_SOFT_CELLS * ZA_SOFT_CELLS]; /* per cell, 128 KiB */
+    za_soft_bound tile[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* per tile, 12 KiB */
+    za_soft_bound cell[ZA_SOFT_CELLS * ZA_SOFT_CELLS]; /* per cell, 192 KiB */
     int32_t max_code;       /* the nearest code of all */
     uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
     int n_shape;
