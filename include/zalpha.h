@@ -10,9 +10,15 @@
  *    results come back as za_status codes with a scene line number; images
  *    leave through a scanline sink.
  *
- * Configuration (define before including, or on the command line):
- *   ZA_MAX_PATCHES  static patch limit            (default 512)
- *   ZA_MAX_LIGHTS   static light limit, 1..8      (default 4)
+ * Configuration (define before including, or on the command line; the
+ * core and its users must agree):
+ *   ZA_MAX_PATCHES     static patch limit                        (default 512)
+ *   ZA_MAX_LIGHTS      static light limit, 1..8                  (default 4)
+ *   ZA_MAX_W, ZA_MAX_H largest image, 16..4096 each              (default 512 512)
+ *   ZA_LIGHT_MAP_SIZE  texels per side of each light's buffers,
+ *                      a multiple of 16 in 64..4096              (default 512)
+ * A small microcontroller may want -DZA_MAX_W=256 -DZA_MAX_H=256
+ * -DZA_LIGHT_MAP_SIZE=256 (a quarter of the buffers).
  */
 #ifndef ZALPHA_H
 #define ZALPHA_H
@@ -22,8 +28,21 @@
 
 #include "za_fixed.h"
 
+#ifndef ZA_MAX_W
 #define ZA_MAX_W 512
+#endif
+#ifndef ZA_MAX_H
 #define ZA_MAX_H 512
+#endif
+#if ZA_MAX_W < 16 || ZA_MAX_W > 4096 || ZA_MAX_H < 16 || ZA_MAX_H > 4096
+#error "ZA_MAX_W and ZA_MAX_H must be 16..4096"
+#endif
+#ifndef ZA_LIGHT_MAP_SIZE
+#define ZA_LIGHT_MAP_SIZE 512
+#endif
+#if ZA_LIGHT_MAP_SIZE < 64 || ZA_LIGHT_MAP_SIZE > 4096 || ZA_LIGHT_MAP_SIZE % 16 != 0
+#error "ZA_LIGHT_MAP_SIZE must be a multiple of 16 in 64..4096"
+#endif
 #ifndef ZA_MAX_PATCHES
 #define ZA_MAX_PATCHES 512
 #endif
@@ -70,7 +89,7 @@ typedef struct {
 } za_patch;
 
 typedef struct {
-    int width, height;         /* 1..512, default 512 512 */
+    int width, height;         /* 1..ZA_MAX_W, 1..ZA_MAX_H, default ZA_MAX_W ZA_MAX_H */
     int has_camera;
     za_vec3 eye, look, up;     /* camera: position, point looked at, up hint */
     za_q16 fov_deg;            /* vertical field of view, degrees, (0, 180) */
@@ -190,7 +209,6 @@ za_status za_resolve(za_scanline_sink sink, void *ctx);
  * where empty) and an alpha (Q1.15): with ZA_SHADOW_FOSSUM the layer's
  * visibility of the light, otherwise its (point-sampled) coverage, 1 where
  * the layer holds a surface. */
-#define ZA_LIGHT_MAP_SIZE 512
 typedef struct {
     int width, height;
 } za_light_map_info;

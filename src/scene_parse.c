@@ -267,7 +267,7 @@ static za_status parse_size(za_parser *ps)
             st = number(ps, t, &v[i], &whole);
         if (st != ZA_OK)
             return st;
-        if (!whole || v[i] < ZA_Q16_ONE || v[i] > 512 * ZA_Q16_ONE)
+        if (!whole || v[i] < ZA_Q16_ONE || v[i] > (i ? ZA_MAX_H : ZA_MAX_W) * ZA_Q16_ONE)
             return fail(ps, ZA_ERR_RANGE, t.line);
     }
     ps->sc->width = (int)(v[0] >> 16);
