@@ -1,0 +1,515 @@
+/* test_analytic.c - whole renders against answers computed here in double,
+ * independently of the core: shading, curved geometry, coverage, depth
+ * order, penumbrae.  Each case is small (at most 256 x 256) so that
+ * tools/mutants.sh can run them after every deliberate bug.
+ *
+ *  a. Shading: a tilted plane (its du x dv facing away from the eye: the
+ *     shading is two-sided) under two coloured point lights; every pixel's
+ *     linear R G B against ambient kd + sum kd colour intensity cos(theta)
+ *     at the point the pixel's centre sees, and vis = 1 (nothing casts a
+ *     shadow).  The core shades a piece (<= 2 x 2 pixels) at its centre:
+ *     the tolerance is that centre's offset times the gradient of cos.
+ *  b. A B-spline patch with a warped control grid: per pixel, the surface
+ *     point seen (Newton on the projected B-spline surface in double) gives
+ *     the expected Z; the silhouette's exact area (the projected boundary
+ *     curves, 4096 points each) against the sum of A.
+ *  c. Coverage: a flat quadrilateral with slanted edges; per pixel A
+ *     against the exact overlap of its projected outline with the pixel.
+ *  d. Depth order: two flat patches over a floor, in both patch orders;
+ *     inside, the nearest colour and depth; along the upper patch's edge,
+ *     colour = c kd_upper + (1 - c) kd_lower with c its exact coverage.
+ *  e. Penumbra of a rectangular light (1.5 x 0.9) at H = 5 over a floor,
+ *     a blocker edge at h = 2 across either of the light's axes: the exact
+ *     visible fraction of the rectangle from each floor point; mean error,
+ *     RMS, and the penumbra's absolute width (from a straight-line fit of
+ *     vis across it) against L h / (H - h).
+ *
+ * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "scene_kit.h"
+
+static za_scene sc;
+static const double RIGHT_X[3] = {1, 0, 0}, RIGHT_Z[3] = {0, 0, 1};
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void unit3(double a[3])
+{
+    double n = sqrt(dot3(a, a));
+    for (int k = 0; k < 3; k++)
+        a[k] /= n;
+}
+
+/* Q16.16 as the scene holds it, back to double. */
+static double qd(za_q16 v) { return v / 65536.0; }
+
+/* ------------------------------------------------------------ a. shading */
+
+#define A_W 128
+#define A_TAN 0.36 /* the plane y = A_TAN x */
+
+static void test_shading(void **state)
+{
+    const double kd[3] = {0.7, 0.5, 0.3};
+    const double a[3] = {-2, -2 * A_TAN, -2}, b[3] = {2, 2 * A_TAN, -2}, c[3] = {-2, -2 * A_TAN, 2},
+                 d[3] = {2, 2 * A_TAN, 2}; /* du = +x, dv = +z: du x dv points down, away from the eye */
+    za_light *l;
+    kit_image im = {0};
+    kit_camera cam;
+    double n[3] = {-A_TAN, 1, 0}, se = 0, mx = 0, cmin = 1, cmax = 0, vmin = 1;
+    int cnt = 0;
+    (void)state;
+    kit_begin_down(&sc, A_W, A_W, 0.1, -0.1, 6, 1.0, RIGHT_X);
+    sc.ambient = kit_v3(0.08, 0.12, 0.05);
+    l = kit_light(&sc, "key", ZA_LIGHT_POINT, 1.5, 2.5, -0.8);
+    l->color = kit_v3(1, 0.8, 0.6);
+    l->intensity = kit_q(1.2);
+    l = kit_light(&sc, "fill", ZA_LIGHT_POINT, -2.0, 1.5, 1.0);
+    l->color = kit_v3(0.3, 0.5, 1.0);
+    l->intensity = kit_q(0.7);
+    kit_quad(&sc, a, b, c, d, kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    unit3(n);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double dir[3], p[3], t;
+            double want[3];
+            kit_ray(&cam, x + 0.5, y + 0.5, dir);
+            /* the ray meets y = A_TAN x */
+            t = (A_TAN * cam.o[0] - cam.o[1]) / (dir[1] - A_TAN * dir[0]);
+            for (int k = 0; k < 3; k++)
+                p[k] = cam.o[k] + t * dir[k];
+            want[0] = qd(sc.ambient.x) * kd[0], want[1] = qd(sc.ambient.y) * kd[1], want[2] = qd(sc.ambient.z) * kd[2];
+            for (int li = 0; li < sc.n_lights; li++) {
+                const za_light *L = &sc.lights[li];
+                double to[3] = {qd(L->pos.x) - p[0], qd(L->pos.y) - p[1], qd(L->pos.z) - p[2]};
+                double col[3] = {qd(L->color.x), qd(L->color.y), qd(L->color.z)}, cs;
+                unit3(to);
+                cs = fmax(dot3(n, to), 0);
+                cmin = fmin(cmin, cs), cmax = fmax(cmax, cs);
+                for (int k = 0; k < 3; k++)
+                    want[k] += kd[k] * col[k] * qd(L->intensity) * cs;
+                vmin = fmin(vmin, kit_vis(&im, li, x, y));
+            }
+            assert_true(kit_a(&im, x, y) == 1.0);
+            assert_true(fabs(kit_z(&im, x, y) - t) < 1e-3 * t);
+            for (int k = 0; k < 3; k++) {
+                double e = kit_rgb(&im, x, y, k) - want[k];
+                se += e * e;
+                cnt++;
+                if (fabs(e) > mx)
+                    mx = fabs(e);
+            }
+        }
+    printf("shading: %d pixels x 3, cos in [%.3f, %.3f]: RGB error RMS %.5f max %.5f; vis >= %.5f\n", cnt / 3,
+           cmin, cmax, sqrt(se / cnt), mx, vmin);
+    kit_free(&im);
+    assert_true(cmax - cmin > 0.3); /* the angle really varies */
+    assert_true(sqrt(se / cnt) <= 0.001);
+    assert_true(mx <= 0.003);
+    assert_true(vmin == 1.0);
+}
+
+/* ------------------------------------------------------------ b. B-spline */
+
+#define B_W 256
+
+static double bspline_grid[16][3];
+
+static void bspline_basis(double t, double b[4], double db[4])
+{
+    double s = 1 - t;
+    b[0] = s * s * s / 6;
+    b[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+    b[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
+    b[3] = t * t * t / 6;
+    db[0] = -s * s / 2;
+    db[1] = (9 * t * t - 12 * t) / 6;
+    db[2] = (-9 * t * t + 6 * t + 3) / 6;
+    db[3] = t * t / 2;
+}
+
+/* The uniform cubic B-spline surface of the (quantised) grid at (u, v). */
+static void bspline_eval(double u, double v, double p[3])
+{
+    double bu[4], bv[4], du[4], dv[4];
+    bspline_basis(u, bu, du);
+    bspline_basis(v, bv, dv);
+    p[0] = p[1] = p[2] = 0;
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++)
+            for (int k = 0; k < 3; k++)
+                p[k] += bv[r] * bu[c] * bspline_grid[r * 4 + c][k];
+}
+
+static void bspline_image(const kit_camera *cam, double u, double v, double q[3])
+{
+    double p[3];
+    bspline_eval(u, v, p);
+    kit_project(cam, p, &q[0], &q[1], &q[2]);
+}
+
+/* The (u, v) whose point projects to (px, py), by Newton from the nearest
+ * of a 65 x 65 grid; 0 when it does not converge inside the patch. */
+#define SEED_N 64
+static double seed[SEED_N + 1][SEED_N + 1][2]; /* the grid's image points */
+
+static void bspline_seeds(const kit_camera *cam)
+{
+    for (int i = 0; i <= SEED_N; i++)
+        for (int j = 0; j <= SEED_N; j++) {
+            double q[3];
+            bspline_image(cam, (double)i / SEED_N, (double)j / SEED_N, q);
+            seed[i][j][0] = q[0], seed[i][j][1] = q[1];
+        }
+}
+
+static int bspline_seen(const kit_camera *cam, double px, double py, double *uu, double *vv)
+{
+    double best = 1e30, u = 0, v = 0, h = 1e-7;
+    for (int i = 0; i <= SEED_N; i++)
+        for (int j = 0; j <= SEED_N; j++) {
+            double d = (seed[i][j][0] - px) * (seed[i][j][0] - px) + (seed[i][j][1] - py) * (seed[i][j][1] - py);
+            if (d < best)
+                best = d, u = (double)i / SEED_N, v = (double)j / SEED_N;
+        }
+    for (int it = 0; it < 30; it++) {
+        double q[3], qu[3], qv[3], ex, ey, a, b, c, d, det;
+        bspline_image(cam, u, v, q);
+        bspline_image(cam, u + h, v, qu);
+        bspline_image(cam, u, v + h, qv);
+        a = (qu[0] - q[0]) / h, b = (qv[0] - q[0]) / h, c = (qu[1] - q[1]) / h, d = (qv[1] - q[1]) / h;
+        ex = px - q[0], ey = py - q[1];
+        det = a * d - b * c;
+        if (det == 0)
+            return 0;
+        u += (d * ex - b * ey) / det;
+        v += (a * ey - c * ex) / det;
+        if (fabs(ex) + fabs(ey) < 1e-9)
+            break;
+    }
+    *uu = u, *vv = v;
+    return u >= 0 && u <= 1 && v >= 0 && v <= 1;
+}
+
+static void test_bspline(void **state)
+{
+    static const double height[4][4] = {
+        {0.0, 0.9, 0.2, 0.7}, {0.5, -0.2, 1.1, 0.1}, {0.1, 1.0, -0.1, 0.8}, {0.7, 0.0, 0.6, 0.2}};
+    const double kd[3] = {0.8, 0.8, 0.8};
+    kit_image im = {0};
+    kit_camera cam;
+    double se = 0, mx = 0, sum_a = 0, bx[4 * 4096], by[4 * 4096], area;
+    int n = 0, newton_fail = 0;
+    (void)state;
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++) {
+            double *p = bspline_grid[r * 4 + c];
+            p[0] = -1.5 + c + 0.25 * sin(1.3 * r + 0.7 * c);
+            p[1] = height[r][c];
+            p[2] = -1.5 + r + 0.2 * cos(0.9 * c - 0.4 * r);
+        }
+    kit_begin_down(&sc, B_W, B_W, 0, 0, 5, 0.75, RIGHT_X);
+    sc.ambient = kit_v3(1, 1, 1);
+    kit_patch(&sc, ZA_BASIS_BSPLINE, (const double(*)[3])bspline_grid, kd);
+    /* the reference uses the control points as the scene holds them */
+    for (int i = 0; i < 16; i++) {
+        bspline_grid[i][0] = qd(sc.patches[0].cp[i].x);
+        bspline_grid[i][1] = qd(sc.patches[0].cp[i].y);
+        bspline_grid[i][2] = qd(sc.patches[0].cp[i].z);
+    }
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    bspline_seeds(&cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double u, v, q[3], e;
+            sum_a += kit_a(&im, x, y);
+            if (kit_a(&im, x, y) != 1.0)
+                continue;
+            if (!bspline_seen(&cam, x + 0.5, y + 0.5, &u, &v)) {
+                newton_fail++;
+                continue;
+            }
+            bspline_image(&cam, u, v, q);
+            e = kit_z(&im, x, y) - q[2];
+            se += e * e;
+            n++;
+            mx = fmax(mx, fabs(e));
+        }
+    /* the outline: u = 0..1 at v = 0, v = 0..1 at u = 1, back at v = 1 and u = 0 */
+    for (int i = 0; i < 4096; i++) {
+        double t = i / 4096.0, q[3];
+        const double uv[4][2] = {{t, 0}, {1, t}, {1 - t, 1}, {0, 1 - t}};
+        for (int s = 0; s < 4; s++) {
+            bspline_image(&cam, uv[s][0], uv[s][1], q);
+            bx[s * 4096 + i] = q[0], by[s * 4096 + i] = q[1];
+        }
+    }
+    {
+        /* reorder: the four sides one after the other */
+        static double ox[4 * 4096], oy[4 * 4096];
+        for (int s = 0; s < 4; s++)
+            for (int i = 0; i < 4096; i++)
+                ox[s * 4096 + i] = bx[s * 4096 + i], oy[s * 4096 + i] = by[s * 4096 + i];
+        area = fabs(kit_polygon_area(ox, oy, 4 * 4096));
+    }
+    printf("bspline: %d fully covered pixels (%d not found by Newton): Z error RMS %.5f max %.5f; "
+           "sum of A %.2f, exact silhouette area %.2f pixels (%+.4f%%)\n",
+           n, newton_fail, sqrt(se / n), mx, sum_a, area, 100 * (sum_a / area - 1));
+    kit_free(&im);
+    assert_true(n > B_W * B_W / 4);
+    assert_int_equal(newton_fail, 0);
+    assert_true(sqrt(se / n) <= 0.002);
+    assert_true(mx <= 0.01);
+    assert_true(fabs(sum_a / area - 1) <= 0.0005);
+}
+
+/* ------------------------------------------------------------ c. coverage */
+
+#define C_W 96
+
+/* the outline a b d c of a kit_quad at y = 0, projected */
+static void outline(const kit_camera *cam, const double q[4][3], double *px, double *py)
+{
+    static const int order[4] = {0, 1, 3, 2};
+    for (int i = 0; i < 4; i++) {
+        double d;
+        kit_project(cam, q[order[i]], &px[i], &py[i], &d);
+    }
+}
+
+static void quantise(double p[3])
+{
+    for (int k = 0; k < 3; k++)
+        p[k] = qd(kit_q(p[k]));
+}
+
+static void test_coverage(void **state)
+{
+    double q[4][3] = {{-0.71, 0, -0.33}, {0.62, 0, -0.58}, {-0.45, 0, 0.69}, {0.53, 0, 0.41}};
+    const double kd[3] = {0.5, 0.5, 0.5};
+    double px[4], py[4], sum_a = 0, se = 0, mx = 0, area;
+    int partial = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    (void)state;
+    for (int i = 0; i < 4; i++)
+        quantise(q[i]);
+    kit_begin_down(&sc, C_W, C_W, 0.013, -0.021, 3, 0.8, RIGHT_X);
+    kit_quad(&sc, q[0], q[1], q[2], q[3], kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    outline(&cam, (const double(*)[3])q, px, py);
+    area = fabs(kit_polygon_area(px, py, 4));
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double want = kit_pixel_overlap(px, py, 4, x, y), e = kit_a(&im, x, y) - want;
+            sum_a += kit_a(&im, x, y);
+            partial += want > 0 && want < 1;
+            se += e * e;
+            mx = fmax(mx, fabs(e));
+        }
+    printf("coverage: %d partly covered pixels; per-pixel A error RMS %.5f max %.5f; sum of A %.3f, exact area "
+           "%.3f pixels\n",
+           partial, sqrt(se / (im.w * im.h)), mx, sum_a, area);
+    kit_free(&im);
+    assert_true(partial > 200);
+    assert_true(mx <= 0.01);
+    assert_true(fabs(sum_a - area) <= 0.5);
+}
+
+/* ------------------------------------------------------------ d. depth order */
+
+#define D_W 128
+
+typedef struct {
+    double x0, x1, z0, z1, y, kd[3];
+} flat;
+
+static const flat d_floor = {-3, 3, -3, 3, 0, {0.2, 0.25, 0.9}};
+static const flat d_lower = {-0.7, 0.31, -0.62, 0.43, 0.4, {0.9, 0.1, 0.15}};
+static const flat d_upper = {-0.23, 0.69, -0.28, 0.71, 1.0, {0.1, 0.85, 0.2}};
+
+static void add_flat(const flat *f) { kit_flat(&sc, f->x0, f->x1, f->z0, f->z1, f->y, f->kd); }
+
+/* the exact coverage of pixel (x, y) by flat f */
+static double flat_cover(const kit_camera *cam, const flat *f, int x, int y)
+{
+    double q[4][3] = {{f->x0, f->y, f->z1}, {f->x1, f->y, f->z1}, {f->x0, f->y, f->z0}, {f->x1, f->y, f->z0}};
+    double px[4], py[4];
+    for (int i = 0; i < 4; i++)
+        quantise(q[i]);
+    outline(cam, (const double(*)[3])q, px, py);
+    return kit_pixel_overlap(px, py, 4, x, y);
+}
+
+static void depth_order(int reversed)
+{
+    kit_image im = {0};
+    kit_camera cam;
+    double mx_full = 0, mx_edge = 0, mx_z = 0;
+    int n_full = 0, n_edge = 0;
+    const flat *order[3] = {&d_floor, &d_lower, &d_upper};
+    kit_begin_down(&sc, D_W, D_W, 0, 0, 4, 1.0, RIGHT_X);
+    sc.ambient = kit_v3(1, 1, 1); /* no lights: colour = kd */
+    for (int i = 0; i < 3; i++)
+        add_flat(order[reversed ? 2 - i : i]);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double cu = flat_cover(&cam, &d_upper, x, y), cl = flat_cover(&cam, &d_lower, x, y);
+            const flat *front, *back;
+            double c, p[3];
+            if (cu > 0 && cl < 1)
+                continue; /* three surfaces in one pixel: the eye pass keeps two */
+            front = cu > 0 ? &d_upper : cl > 0 ? &d_lower : &d_floor;
+            back = cu > 0 ? &d_lower : &d_floor;
+            c = cu > 0 ? cu : cl > 0 ? cl : 1;
+            assert_true(kit_a(&im, x, y) == 1.0);
+            for (int k = 0; k < 3; k++) {
+                double e = fabs(kit_rgb(&im, x, y, k) - (c * front->kd[k] + (1 - c) * back->kd[k]));
+                if (c == 1)
+                    mx_full = fmax(mx_full, e);
+                else
+                    mx_edge = fmax(mx_edge, e);
+            }
+            if (c == 1) {
+                double t = kit_hit_y(&cam, x + 0.5, y + 0.5, front->y, p);
+                mx_z = fmax(mx_z, fabs(kit_z(&im, x, y) - t));
+                n_full++;
+            } else {
+                n_edge++;
+            }
+        }
+    printf("depth order (%s): %d whole pixels: RGB error max %.5f, Z error max %.5f; %d edge pixels: RGB error "
+           "max %.5f\n",
+           reversed ? "upper first" : "floor first", n_full, mx_full, mx_z, n_edge, mx_edge);
+    kit_free(&im);
+    assert_true(n_edge > 300);
+    assert_true(mx_full <= 0.001);
+    assert_true(mx_z <= 0.002);
+    assert_true(mx_edge <= 0.01);
+}
+
+static void test_depth_order(void **state)
+{
+    (void)state;
+    depth_order(0);
+    depth_order(1);
+}
+
+/* ------------------------------------------------------------ e. penumbra */
+
+#define E_H 5.0   /* the light's height */
+#define E_LX 1.5  /* its edge along x */
+#define E_LZ 0.9  /* along z */
+#define E_HB 2.0  /* the blocker's height */
+#define E_W 200
+#define E_HT 40
+
+/* The fraction of the light [-LX/2, LX/2] x [-LZ/2, LZ/2] at height H seen
+ * from floor point (X, 0, Z) past the rectangle b at height E_HB: the
+ * blocker's shadow on the light's plane, seen from the point, is the
+ * rectangle scaled by H / E_HB about it. */
+static double rect_vis(const flat *b, double X, double Z)
+{
+    double k = E_H / E_HB;
+    double x0 = X + (b->x0 - X) * k, x1 = X + (b->x1 - X) * k, z0 = Z + (b->z0 - Z) * k, z1 = Z + (b->z1 - Z) * k;
+    double ox = fmax(0, fmin(x1, E_LX / 2) - fmax(x0, -E_LX / 2));
+    double oz = fmax(0, fmin(z1, E_LZ / 2) - fmax(z0, -E_LZ / 2));
+    return 1 - ox * oz / (E_LX * E_LZ);
+}
+
+/* axis 0: the blocker's edge at x = 1 (penumbra across x, the light's
+ * edge_u), axis 1: at z = 0.6 (across z, edge_v) */
+static void penumbra(int axis)
+{
+    const flat bx = {-3, 1, -2.5, 2.5, E_HB, {0.5, 0.5, 0.5}}, bz = {-2.5, 2.5, -3, 0.6, E_HB, {0.5, 0.5, 0.5}};
+    const flat *b = axis ? &bz : &bx;
+    const double gray[3] = {0.8, 0.8, 0.8};
+    double edge = axis ? bz.z1 : bx.x1, L = axis ? E_LZ : E_LX, w = L * E_HB / (E_H - E_HB);
+    double x50 = edge * E_H / (E_H - E_HB); /* the edge's shadow from the light's centre */
+    double se = 0, sd = 0, mx = 0, s1 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    /* the image spans the penumbra across its width, 0.4 units along the edge */
+    kit_begin_down(&sc, E_W, E_HT, axis ? 0 : x50, axis ? x50 : 0, 7, 0.2, axis ? RIGHT_Z : RIGHT_X);
+    l = kit_light(&sc, "panel", ZA_LIGHT_RECT, 0, E_H, 0);
+    l->edge_u = kit_v3(E_LX, 0, 0);
+    l->edge_v = kit_v3(0, 0, E_LZ);
+    kit_flat(&sc, -4, 4, -4, 4, 0, gray);
+    add_flat(b);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double p[3], t = kit_hit_y(&cam, x + 0.5, y + 0.5, 0, p), want, got, s;
+            if (kit_a(&im, x, y) != 1.0 || fabs(kit_z(&im, x, y) - t) > 1e-3 * t)
+                continue; /* not the floor */
+            want = rect_vis(b, p[0], p[2]);
+            got = kit_vis(&im, 0, x, y);
+            if (want <= 0.02 || want >= 0.98)
+                continue;
+            n++;
+            se += (got - want) * (got - want);
+            sd += got - want;
+            mx = fmax(mx, fabs(got - want));
+            if (want > 0.1 && want < 0.9) { /* the straight part: vis against position */
+                s = axis ? p[2] : p[0];
+                s1++, sx += s, sy += got, sxx += s * s, sxy += s * got;
+            }
+        }
+    kit_free(&im);
+    {
+        double slope = (s1 * sxy - sx * sy) / (s1 * sxx - sx * sx), icpt = (sy - slope * sx) / s1;
+        double width = 1 / slope, mid = (0.5 - icpt) / slope;
+        printf("penumbra across %s: %d pixels, error mean %+.4f RMS %.4f max %.4f; width %.4f (exact %.4f, "
+               "%+.1f%%), 50%% at %.4f (exact %.4f)\n",
+               axis ? "z" : "x", n, sd / n, sqrt(se / n), mx, width, w, 100 * (width / w - 1), mid, x50);
+        assert_true(n > E_W * E_HT / 4);
+        assert_true(fabs(sd / n) <= 0.02);
+        assert_true(sqrt(se / n) <= 0.03);
+        assert_true(mx <= 0.12);
+        assert_true(fabs(width / w - 1) <= 0.04);
+        assert_true(fabs(mid - x50) <= 0.02 * w);
+    }
+}
+
+static void test_penumbra_x(void **state)
+{
+    (void)state;
+    penumbra(0);
+}
+
+static void test_penumbra_z(void **state)
+{
+    (void)state;
+    penumbra(1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
+        cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
+    };
+    if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
+        cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
