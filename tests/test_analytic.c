@@ -23,6 +23,9 @@
  *     visible fraction of the rectangle from each floor point; mean error,
  *     RMS, and the penumbra's absolute width (from a straight-line fit of
  *     vis across it) against L h / (H - h).
+ *  f. Two blockers stacked under a panel so that the upper hides the lower
+ *     from the light's centre: where the lower decides, vis against the
+ *     union of their exact shadows on the light (the lower layer matters).
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -503,11 +506,89 @@ static void test_penumbra_z(void **state)
     penumbra(1);
 }
 
+/* Two blockers stacked under a 1.0 x 1.0 panel at H: the upper U at 3,
+ * x in [-0.5, 0.5], the lower B at 1, x in [-0.97, 0.97] (both z in
+ * [-1, 1]).  From the light's centre U hides B entirely (U's edge covers
+ * height 1 out to 0.5 (5 - 1) / (5 - 3) = 1.0), so B lies only in the
+ * lower layer of the light's buffers; from the panel's other points B's
+ * edge hides more than U's for floor points short of 1.205.  The truth
+ * there: the union of the two blockers' shadows on the light's plane
+ * (rectangles: |U n L| + |B n L| - |U n B n L|). */
+#define S_L 1.0
+
+static double overlap1(double a0, double a1, double b0, double b1) { return fmax(0, fmin(a1, b1) - fmax(a0, b0)); }
+
+/* a blocker's shadow on the light's plane seen from (X, 0, Z), as [x0, x1] x [z0, z1] */
+static void shadow_rect(const flat *b, double X, double Z, double r[4])
+{
+    double k = E_H / b->y;
+    r[0] = X + (b->x0 - X) * k, r[1] = X + (b->x1 - X) * k, r[2] = Z + (b->z0 - Z) * k, r[3] = Z + (b->z1 - Z) * k;
+}
+
+static double blocked(const double a[4], const double *b)
+{
+    double x0 = a[0], x1 = a[1], z0 = a[2], z1 = a[3];
+    if (b) {
+        x0 = fmax(x0, b[0]), x1 = fmin(x1, b[1]), z0 = fmax(z0, b[2]), z1 = fmin(z1, b[3]);
+        if (x1 <= x0 || z1 <= z0)
+            return 0;
+    }
+    return overlap1(x0, x1, -S_L / 2, S_L / 2) * overlap1(z0, z1, -S_L / 2, S_L / 2) / (S_L * S_L);
+}
+
+static void test_penumbra_stacked(void **state)
+{
+    const flat u = {-0.5, 0.5, -1, 1, 3.0, {0.5, 0.5, 0.5}}, b = {-0.97, 0.97, -1, 1, 1.0, {0.5, 0.5, 0.5}};
+    const double gray[3] = {0.8, 0.8, 0.8};
+    double se = 0, sd = 0, mx = 0, lead = 0;
+    int n = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    kit_begin_down(&sc, E_W, E_HT, 1.15, 0, 9, 0.2, RIGHT_X);
+    l = kit_light(&sc, "panel", ZA_LIGHT_RECT, 0, E_H, 0);
+    l->edge_u = kit_v3(S_L, 0, 0);
+    l->edge_v = kit_v3(0, 0, S_L);
+    kit_flat(&sc, -1.5, 2.5, -1, 1, 0, gray);
+    add_flat(&u);
+    add_flat(&b);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double p[3], t = kit_hit_y(&cam, x + 0.5, y + 0.5, 0, p), ru[4], rb[4], want, upper_only, got;
+            if (kit_a(&im, x, y) != 1.0 || fabs(kit_z(&im, x, y) - t) > 1e-3 * t)
+                continue;
+            shadow_rect(&u, p[0], p[2], ru);
+            shadow_rect(&b, p[0], p[2], rb);
+            upper_only = 1 - blocked(ru, NULL);
+            want = upper_only - blocked(rb, NULL) + blocked(rb, ru);
+            if (upper_only - want < 0.05)
+                continue; /* where B hides at least 5% of the light more than U */
+            got = kit_vis(&im, 0, x, y);
+            n++;
+            se += (got - want) * (got - want);
+            sd += got - want;
+            mx = fmax(mx, fabs(got - want));
+            lead += upper_only - want;
+        }
+    kit_free(&im);
+    printf("stacked: %d floor pixels where the lower blocker decides (U alone would be brighter by %.4f): "
+           "error mean %+.4f RMS %.4f max %.4f\n",
+           n, lead / n, sd / n, sqrt(se / n), mx);
+    assert_true(n > 500);
+    assert_true(lead / n > 0.1);
+    assert_true(fabs(sd / n) <= 0.02);
+    assert_true(sqrt(se / n) <= 0.04);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
+        cmocka_unit_test(test_penumbra_stacked),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));

@@ -33,7 +33,9 @@
  *    floor units through the camera, against w = L h / (H - h): the ratio
  *    w(2.0) / w(0.75) within 20% of the predicted 3.78.
  * c. A sphere light of radius 0 with SOFT gives byte for byte the image
- *    (every channel) of a point light at its centre (which HARD gives too).
+ *    (every channel) of a point light at its centre (which HARD gives too);
+ *    one of radius 0.002 takes the soft path and gives the point light's
+ *    shadow but along its one-pixel edge.
  * d. Pixels just inside the hard shadow's edge (HARD vis 0 there, a lit
  *    pixel within 3 pixels): hidden from the light's centre, they see part
  *    of the light, and SOFT gives 0 < vis < 1.
@@ -267,6 +269,8 @@ static int sink(void *ctx, const za_scanline *l)
     return 0;
 }
 
+static za_stats last_stats; /* of the last render() */
+
 /* Render sc with the given shadow mode; vis is light 0's. */
 static void render(za_shadow_mode mode, image *im)
 {
@@ -288,7 +292,7 @@ static void render(za_shadow_mode mode, image *im)
     assert_non_null(im->z);
     assert_non_null(im->rgb);
     t0 = clock();
-    assert_int_equal(za_render(&sc, &o, NULL, NULL, NULL), ZA_OK);
+    assert_int_equal(za_render(&sc, &o, NULL, NULL, &last_stats), ZA_OK);
     assert_int_equal(za_resolve(sink, im), ZA_OK);
     if (getenv("ZA_SOFT_TIME"))
         printf("  render %dx%d mode %d: %.2f s\n", sc.width, sc.height, (int)mode,
@@ -637,6 +641,33 @@ static void test_zero_size(void **state)
                dark, part);
         assert_true(dark > 500);
     }
+    {
+        /* The soft path itself on a light too small to show: a sphere of
+         * radius 0.002 casts a penumbra 2 r h / (H - h) ~ 0.001 wide on
+         * the floor, a tenth of a pixel, so SOFT must give the point
+         * light's hard shadow but at its edge (where the hard test filters
+         * over the texels and SOFT sees the light's disc), and nowhere
+         * light where it is dark or dark where it is lit. */
+        size_t off = 0, flipped = 0, edge = 0;
+        double sum = 0;
+        build_sphere_scene(0.002, 0);
+        render(ZA_SHADOW_SOFT, &s);
+        assert_true(last_stats.soft_receivers > 10000); /* the soft path was taken */
+        for (size_t i = 0; i < n; i++) {
+            double d = fabs((double)s.vis[i] - p.vis[i]) / ONE;
+            sum += d;
+            off += d > 0.02;
+            edge += p.vis[i] > 0 && p.vis[i] < ZA_Q1_15_ONE;
+            flipped += (p.vis[i] == 0 && s.vis[i] > ZA_Q1_15_ONE / 2) ||
+                       (p.vis[i] == ZA_Q1_15_ONE && s.vis[i] < ZA_Q1_15_ONE / 2);
+        }
+        printf("zero size: a sphere of radius 0.002 with SOFT (%u receivers) against the point light: mean |dvis| "
+               "%.5f, %zu pixels off by > 0.02 (the point light's filtered edge: %zu), %zu lit <-> dark\n",
+               last_stats.soft_receivers, sum / n, off, edge, flipped);
+        assert_true(off <= edge);
+        assert_true(flipped <= edge / 20);
+        assert_true(sum / n <= 0.005);
+    }
     image_free(&s);
     image_free(&p);
     image_free(&hp);
@@ -812,6 +843,10 @@ static void test_lower_layer(void **state)
     assert_true(n >= 2 * B_ROWS * 10);
     assert_true(su / n > 0.1);
     assert_true(sqrt(se / n) <= RMS_PEN_MAX);
+    /* the reference against the independent disc model (measured 0.040: the
+     * reference samples the sphere's disc facing each floor point, the
+     * model a disc in the plane y = H) */
+    assert_true(sqrt(sa / n) <= RMS_PEN_MAX);
 }
 
 int main(void)
