@@ -489,7 +489,7 @@ static void penumbra(int axis)
         assert_true(fabs(sd / n) <= 0.02);
         assert_true(sqrt(se / n) <= 0.03);
         assert_true(mx <= 0.12);
-        assert_true(fabs(width / w - 1) <= 0.04);
+        assert_true(fabs(width / w - 1) <= 0.03);
         assert_true(fabs(mid - x50) <= 0.02 * w);
     }
 }

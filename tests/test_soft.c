@@ -31,7 +31,8 @@
  *    falls beyond the blocker's foot and a camera straight above it sees
  *    it).  The 10%-90% width along image rows across the edge, mapped to
  *    floor units through the camera, against w = L h / (H - h): the ratio
- *    w(2.0) / w(0.75) within 20% of the predicted 3.78.
+ *    w(2.0) / w(0.75) within 20% of the predicted 3.78, and each width
+ *    within 3% (panel) or 8% (sphere) of the prediction itself.
  * c. A sphere light of radius 0 with SOFT gives byte for byte the image
  *    (every channel) of a point light at its centre (which HARD gives too);
  *    one of radius 0.002 takes the soft path and gives the point light's
@@ -60,6 +61,7 @@
 
 #include <cmocka.h>
 
+#include "scene_kit.h"
 #include "zalpha.h"
 
 #define Q(x) ((za_q16)floor((x) * 65536.0 + 0.5))
@@ -98,14 +100,7 @@ static void scene_begin(int w, int h, const double eye[3], const double look[3],
 
 static za_light *add_light(const char *name, za_light_kind kind, double x, double y, double z)
 {
-    za_light *l = &sc.lights[sc.n_lights++];
-    memset(l, 0, sizeof *l);
-    snprintf(l->name, sizeof l->name, "%s", name);
-    l->kind = kind;
-    l->pos = v3(x, y, z);
-    l->color = v3(1, 1, 1);
-    l->intensity = Q(1);
-    return l;
+    return kit_light(&sc, name, kind, x, y, z);
 }
 
 static void add_sphere(double x, double y, double z, double r)
@@ -116,27 +111,15 @@ static void add_sphere(double x, double y, double z, double r)
 /* A patch from 16 control points (row-major, r along v, c along u). */
 static void add_patch(double (*cp)[3], double kr, double kg, double kb)
 {
-    za_patch *p = &sc.patches[sc.n_patches++];
-    p->basis = ZA_BASIS_BEZIER;
-    p->kd = v3(kr, kg, kb);
-    for (int i = 0; i < 16; i++)
-        p->cp[i] = v3(cp[i][0], cp[i][1], cp[i][2]);
+    const double kd[3] = {kr, kg, kb};
+    kit_patch(&sc, ZA_BASIS_BEZIER, (const double(*)[3])cp, kd);
 }
 
-/* A flat patch: the bilinear map of four corners as a bicubic Bezier
- * (control points at thirds): a at (u, v) = (0, 0), b (1, 0), c (0, 1),
- * d (1, 1). */
+/* A flat patch of four corners (see kit_quad), kd 0.8. */
 static void add_quad(const double a[3], const double b[3], const double c[3], const double d[3])
 {
-    double cp[16][3];
-    for (int r = 0; r < 4; r++)
-        for (int col = 0; col < 4; col++) {
-            double u = col / 3.0, v = r / 3.0;
-            for (int k = 0; k < 3; k++)
-                cp[r * 4 + col][k] =
-                    (1 - u) * (1 - v) * a[k] + u * (1 - v) * b[k] + (1 - u) * v * c[k] + u * v * d[k];
-        }
-    add_patch(cp, 0.8, 0.8, 0.8);
+    const double kd[3] = {0.8, 0.8, 0.8};
+    kit_quad(&sc, a, b, c, d, kd);
 }
 
 /* A horizontal rectangle x in [x0, x1], z in [z0, z1] at height y, du x dv
@@ -591,6 +574,9 @@ static void width_ratio(int sphere)
                "50%% at x %.4f (edge's shadow from the centre %.4f)\n",
                name, hs[i], wd[i].w1090, part * predicted(hs[i]), part, predicted(hs[i]), wd[i].x50, edge50);
         assert_true(fabs(wd[i].x50 - edge50) < 0.25 * predicted(hs[i]));
+        /* and the width itself (measured: panel within 0.5%, sphere 4.6%
+         * and 5.3% wider than the flat disc's chord model) */
+        assert_true(fabs(wd[i].w1090 / (part * predicted(hs[i])) - 1) <= (sphere ? 0.08 : 0.03));
     }
     image_free(&im);
     {

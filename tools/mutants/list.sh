@@ -62,6 +62,10 @@ mutant soft-scale-y src/soft_shadow.c \
   's/mul_shr(dc \* sl->da_q16 >> 16, sl->fy_q8, 32)/mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32)/' \
   'test_analytic:test_penumbra_z' \
   "a blocker's image on the light is scaled by the light's x extent along y too"
+mutant soft-disc-small src/soft_shadow.c \
+  's/a \* a + bb \* bb <= N \* N)/a * a + bb * bb <= N * N \/ 2)/' \
+  'test_soft:test_width_sphere' \
+  "a sphere light's disc of samples shrunk to 1/sqrt(2) of its radius"
 mutant soft-upper-layer-only src/soft_shadow.c \
   '/count_texels += 2;/,/for (int k = 0; k < 2; k++)/s/k < 2;/k < 1;/' \
   'test_analytic:test_penumbra_stacked' \
