@@ -10,6 +10,7 @@
 #   tools/mutants.sh [-k] [NAME...]     (make mutants)
 #     -k     keep the scratch copy (its path is printed)
 #     NAME   only these mutants
+#   MUTANTS_LIST=FILE another list; MUTANT_TIMEOUT=S per test run (300)
 # Exit status: 0 when every mutant is caught, 1 when one is missed, 2 when
 # the set-up fails (a mutant that changes nothing, a build that breaks, a
 # test failing without any mutant).
@@ -33,12 +34,14 @@ die() {
 names=
 n=0
 mutant() {
-    [ $# -eq 5 ] || die "tools/mutants/list.sh: mutant $1: want NAME FILE SED TESTS DESCRIPTION"
+    [ $# -eq 5 ] || die "$list: mutant $1: want NAME FILE SED TESTS DESCRIPTION"
     n=$((n + 1))
     eval "m_name_$n=\$1 m_file_$n=\$2 m_sed_$n=\$3 m_tests_$n=\$4 m_desc_$n=\$5"
     names="$names $1"
 }
-. "$root/tools/mutants/list.sh"
+list=${MUTANTS_LIST:-$root/tools/mutants/list.sh}
+case $list in /*) ;; *) list=./$list ;; esac # `.` would search PATH
+. "$list"
 
 selected() { # is mutant $1 to run?
     [ -z "$want" ] && return 0
