@@ -56,6 +56,7 @@ OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 include mk/cross.mk
 include mk/board.mk
 include mk/install.mk
+include mk/mutants.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:
