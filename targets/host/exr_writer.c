@@ -18,7 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#define EXRW_MAX_CH (5 + ZA_MAX_LIGHTS)
+#define EXRW_MAX_CH (5 + 2 * ZA_MAX_LIGHTS) /* the oracle's files add ndl.NAME */
 #define EXRW_NAME_MAX (4 + ZA_NAME_MAX) /* "vis." + light name + NUL */
 #define EXRW_COMPRESSION EXR_COMPRESSION_ZIP
 /* Channel order of an image file as the sink fills it. */
@@ -45,6 +45,7 @@ struct exrw {
     exr_result_t (*compress_fn)(exr_encode_pipeline_t *);
     int failed; /* something went wrong: the file will not be committed */
     int closed; /* the temporary file is complete */
+    int float_only; /* opened by exrw_open_float: takes exrw_float_line only */
 };
 
 /* ------------------------------------------------------------ messages */
@@ -353,7 +354,7 @@ int exrw_sink(void *ctx, const za_scanline *line)
     if (w->failed || w->closed)
         return 1;
     if (line->y != w->next_y || line->width != w->width || line->n_vis != w->n_vis ||
-        w->nch != CH_VIS0 + w->n_vis) {
+        w->nch != CH_VIS0 + w->n_vis || w->float_only) {
         fprintf(stderr, "zalpha: %s: unexpected scanline %d (width %d, %d lights)\n", w->path,
                 line->y, line->width, line->n_vis);
         w->failed = 1;
@@ -460,6 +461,40 @@ void exrw_discard(exrw *w)
     if (unlink(w->tmp) != 0 && errno != ENOENT)
         fprintf(stderr, "zalpha: %s: cannot remove %s: %s\n", w->path, w->tmp, strerror(errno));
     exrw_free(w);
+}
+
+/* ---------------------------------------------------- float-only files */
+
+exrw *exrw_open_float(const char *path, int width, int height, int nch, const char *const names[])
+{
+    exr_pixel_type_t types[EXRW_MAX_CH];
+    exrw *w;
+    int c;
+    if (nch < 1 || nch > EXRW_MAX_CH) {
+        fprintf(stderr, "zalpha: %s: %d channels (at most %d)\n", path, nch, EXRW_MAX_CH);
+        return NULL;
+    }
+    for (c = 0; c < nch; c++)
+        types[c] = EXR_PIXEL_FLOAT;
+    w = exrw_create(path, width, height, nch, names, types);
+    if (w)
+        w->float_only = 1;
+    return w;
+}
+
+int exrw_float_line(exrw *w, int y, const float *const rows[])
+{
+    int c;
+    if (w->failed || w->closed)
+        return 1;
+    if (y != w->next_y || !w->float_only) {
+        fprintf(stderr, "zalpha: %s: unexpected float line %d\n", w->path, y);
+        w->failed = 1;
+        return 1;
+    }
+    for (c = 0; c < w->nch; c++)
+        memcpy(exrw_row(w, c, y), rows[c], sizeof(float) * (size_t)w->width);
+    return exrw_line_done(w) != 0;
 }
 
 /* ------------------------------------------------------------ light maps */

@@ -67,6 +67,13 @@ void exrw_discard(exrw *w);
  * or NULL on failure (message printed, nothing left on disk). */
 exrw *exrw_light_map(const char *path, int light);
 
+/* A file of nch FLOAT channels named `names` (at most 5 + 2 ZA_MAX_LIGHTS),
+ * filled a line at a time by exrw_float_line (y in order, rows[c] holding
+ * width floats of channel c), then exrw_close / exrw_commit as above.  Used
+ * by zalpha-oracle.  NULL on failure (message printed). */
+exrw *exrw_open_float(const char *path, int width, int height, int nch, const char *const names[]);
+int exrw_float_line(exrw *w, int y, const float *const rows[]);
+
 /* The conversions used above, exposed for tests.  Round to nearest even;
  * overflow gives infinity, NaN stays NaN. */
 uint16_t exrw_float_to_half(float f);
