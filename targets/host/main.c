@@ -4,6 +4,7 @@
  *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
  *                 [--preview OUT.png] [--quiet] [--stats]
  *   zalpha wire SCENE -o OUT.exr [...]   (the testbed's wire-frame screen)
+ *   zalpha compare TRUTH.exr IMAGE.exr [...]   (an image against a truth)
  *   zalpha --help
  *
  * Exit status: 0 success, 1 scene, render or output error, 2 usage error.
@@ -19,6 +20,7 @@
 #include "progress.h"
 #include "scene_file.h"
 #include "cli_option.h"
+#include "compare.h"
 #include "wire_cmd.h"
 #include "zalpha.h"
 
@@ -35,6 +37,8 @@ static void usage(FILE *f)
           "                     [--preview OUT.png] [--quiet] [--stats]\n"
           "       zalpha wire SCENE -o OUT.exr [--screen W H] [--select N] [--orbit STEPS]\n"
           "                   [--eye-sep S] [--preview OUT.png]   (zalpha wire --help)\n"
+          "       zalpha compare TRUTH.exr IMAGE.exr [--map OUT.png] [--max KEY=VALUE]...\n"
+          "                   (zalpha compare --help)\n"
           "       zalpha --help\n",
           f);
 }
@@ -296,6 +300,8 @@ int main(int argc, char **argv)
     int rc;
     if (argc >= 2 && !strcmp(argv[1], "wire"))
         return wire_main(argc - 1, argv + 1);
+    if (argc >= 2 && !strcmp(argv[1], "compare"))
+        return compare_main(argc - 1, argv + 1);
     rc = parse_args(argc, argv, &a);
     if (rc == 1)
         return 0;
