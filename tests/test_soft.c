@@ -39,6 +39,9 @@
  *    of the light, and SOFT gives 0 < vis < 1.
  * e. Both layers matter: see test_lower_layer.
  *
+ * ZA_SOFT_SCENES=DIR writes each accuracy scene as DIR/soft_NAME.scn (the
+ * scene writer's exact text), for zalpha-oracle: tests/oracle_scenes/soft_*.scn
+ * are those files, measured by make oracle-check (docs/truth.md).
  * ZA_SOFT_ONLY=PATTERN runs only the tests whose names match; ZA_SOFT_TIME=1
  * prints each render's time.
  * ZA_SOFT_DUMP=DIR writes DIR/soft_NAME_{ref,soft,fossum}.ppm (vis in grey)
@@ -360,6 +363,21 @@ static void dump_vis(const char *name, const char *what, const image *im)
     fclose(f);
 }
 
+static int write_text(void *ctx, const char *text, size_t len) { return fwrite(text, 1, len, ctx) != len; }
+
+static void dump_scene(const char *name)
+{
+    const char *dir = getenv("ZA_SOFT_SCENES");
+    char path[512];
+    FILE *f;
+    if (!dir)
+        return;
+    snprintf(path, sizeof path, "%s/soft_%s.scn", dir, name);
+    assert_non_null(f = fopen(path, "wb"));
+    assert_int_equal(za_scene_write(&sc, write_text, f), ZA_OK);
+    assert_int_equal(fclose(f), 0);
+}
+
 static void dump_err(const char *name, const image *ref, const image *s, const unsigned char *pen)
 {
     const char *dir = getenv("ZA_SOFT_DUMP");
@@ -453,6 +471,7 @@ static void accuracy(const char *name, void (*build)(void))
     unsigned char *counted;
     errors es, ef;
     build();
+    dump_scene(name);
     render(ZA_SHADOW_REFERENCE, &ref);
     render(ZA_SHADOW_SOFT, &s);
     render(ZA_SHADOW_FOSSUM, &fo);

@@ -38,10 +38,9 @@ for scn in "$@"; do
     if [ ! -f "$truth" ]; then
         # shellcheck disable=SC2086
         "$ORACLE" "$scn" -o "$truth" --quiet $ORACLE_OPTS
-        ot=$(echo "$(now) $t0" | awk '{printf "%.1f", $1 - $2}')
-    else
-        ot=cached
+        echo "$(now) $t0" | awk '{printf "%.1f\n", $1 - $2}' >"$truth.s"
     fi
+    ot=$(cat "$truth.s" 2>/dev/null || echo "?")
     t1=$(now)
     "$ZALPHA" render "$scn" -o "$WORK/$name.exr" --quiet
     zt=$(echo "$(now) $t1" | awk '{printf "%.1f", $1 - $2}')
@@ -88,7 +87,7 @@ END {
     echo "Written by \`make oracle-check\` (tools/oracle_check.sh); see README \"How true is it\"."
     echo "Facing = truth A = 1 and N.L > 0.25; penumbra = truth A = 1 and truth vis in (0.02, 0.98);"
     echo "off = truth A = 1, N.L > 0, |vis error| > 0.25; Z p99 in scene units where both A = 1."
-    echo "Oracle: ${ORACLE_OPTS:-default options (16 eye rays, 256 light samples a pixel)}; \"cached\": taken from .cache/oracle."
+    echo "Oracle: ${ORACLE_OPTS:-default options (16 eye rays, 256 light samples a pixel)}; its time is that of the run that filled .cache/oracle."
     echo
     cat "$WORK/table.md"
 } >docs/truth.md
