@@ -6,7 +6,7 @@
 #   ZALPHA=build/zalpha ORACLE=build/zalpha-oracle tools/oracle_check.sh [--write-limits] [SCENE...]
 #
 # The oracle's images are cached in .cache/oracle/ under a hash of the
-# scene file, the oracle's sources and its options (ORACLE_OPTS), so a
+# scene file, the oracle's sources (not its tests) and its options (ORACLE_OPTS), so a
 # rerun costs only zalpha's renders.  Writes docs/truth.md (the table) and
 # docs/truth/NAME.png (vis error maps of each scene's first light: truth |
 # zalpha | error x 4, red where zalpha is too bright).  Fails when a figure
@@ -24,7 +24,7 @@ write=0
 if [ "${1:-}" = --write-limits ]; then write=1; shift; fi
 if [ $# -eq 0 ]; then set -- scenes/*.scn tests/oracle_scenes/*.scn; fi
 mkdir -p "$CACHE" "$WORK" docs/truth
-src_hash=$(cat tools/oracle/*.c tools/oracle/*.h targets/host/exr_writer.c | sha256sum | cut -c1-16)
+src_hash=$(cat $(ls tools/oracle/*.c | grep -v /test_) tools/oracle/*.h targets/host/exr_writer.c | sha256sum | cut -c1-16)
 results=$WORK/results.txt
 : >"$results"
 failed=0

@@ -45,6 +45,18 @@ static void flat_patch(char *out, size_t n, double y, double x0, double x1, doub
             k += (size_t)snprintf(out + k, n - k, "%g %g %g\n", x0 + (x1 - x0) * c / 3, y, z0 + (z1 - z0) * r / 3);
 }
 
+/* HEAD (size, camera, light), the floor [-8, 8]^2 at y = 0 and a blocker
+ * [x0, x1] x [z0, z1] at height y, parsed into `scene`. */
+static void floor_scene(const char *head, double y, double x0, double x1, double z0, double z1)
+{
+    static char text[8192];
+    size_t k = (size_t)snprintf(text, sizeof text, "%s", head);
+    flat_patch(text + k, sizeof text - k, 0, -8, 8, -8, 8);
+    k = strlen(text);
+    flat_patch(text + k, sizeof text - k, y, x0, x1, z0, z1);
+    parse(text);
+}
+
 static void test_bspline_plane(void **state)
 {
     za_patch p;
@@ -125,11 +137,9 @@ static double overlap(double x0, double x1, double z0, double z1, double a0, dou
 
 static void test_point_light_square(void **state)
 {
-    static char text[8192];
     zo_options o;
     zo_image img;
     zo_camera cam;
-    size_t k;
     int inside = 0, outside = 0, edge = 0;
     double se = 0, worst = 0;
     (void)state;
@@ -137,12 +147,8 @@ static void test_point_light_square(void **state)
      * y = 1, light at (3, 4, 0): the shadow is x in [3 - 3.5 * 4/3,
      * 3 - 2.5 * 4/3], z in [-2/3, 2/3] (from the light, the floor is 4/3
      * as far as the plate) */
-    k = (size_t)snprintf(text, sizeof text, "size 96 96\ncamera eye 0 10 0 look 0 0 0 up 0 0 -1 fov 30\n"
-                                            "light key point 3 4 0\n");
-    flat_patch(text + k, sizeof text - k, 0, -8, 8, -8, 8);
-    k = strlen(text);
-    flat_patch(text + k, sizeof text - k, 1, -0.5, 0.5, -0.5, 0.5);
-    parse(text);
+    floor_scene("size 96 96\ncamera eye 0 10 0 look 0 0 0 up 0 0 -1 fov 30\nlight key point 3 4 0\n", 1, -0.5, 0.5,
+                -0.5, 0.5);
     zo_options_default(&o);
     o.spp = 64;
     o.light_samples = 64;
@@ -192,24 +198,18 @@ static double disc_side(double t)
 
 static void test_disc_half_plane(void **state)
 {
-    static char text[8192];
     const zo_vec c = zo_v(0, 3, 0), e0 = zo_v(0, 1, 0), ed = zo_v(0, 0, 1);
     const double rad = 1;
     zo_options o;
     zo_image img;
     zo_camera cam;
-    size_t k;
     int n = 0;
     double se = 0, worst = 0;
     (void)state;
     /* the blocker covers x <= 0 at y = 1; the camera, at x = 3, sees the
      * floor under the edge past it: the penumbra is x in [-0.5, 0.5] */
-    k = (size_t)snprintf(text, sizeof text, "size 96 96\ncamera eye 3 4 0 look 0 0 0 up 0 1 0 fov 30\n"
-                                            "light key sphere 0 3 0 radius 1\n");
-    flat_patch(text + k, sizeof text - k, 0, -8, 8, -8, 8);
-    k = strlen(text);
-    flat_patch(text + k, sizeof text - k, 1, -8, 0, -8, 8);
-    parse(text);
+    floor_scene("size 96 96\ncamera eye 3 4 0 look 0 0 0 up 0 1 0 fov 30\nlight key sphere 0 3 0 radius 1\n", 1, -8, 0,
+                -8, 8);
     zo_options_default(&o);
     assert_int_equal(zo_render(&scene, &o, &img), 0);
     zo_camera_set(&scene, &cam);
