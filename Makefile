@@ -57,6 +57,7 @@ include mk/cross.mk
 include mk/board.mk
 include mk/install.mk
 include mk/mutants.mk
+include mk/oracle.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:
