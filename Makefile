@@ -148,7 +148,7 @@ san:
 # make test: what several checks share is built first; then the checks run
 # JOBS at a time, the longest first (each also runs its own jobs), the
 # output of each kept together (--output-sync) and printed when it ends.
-TEST_CHECKS := san cross-test unit board-test install-test freestanding
+TEST_CHECKS := san cross-test oracle-check unit board-test install-test freestanding
 test: setup
 	$(MAKE) --no-print-directory -j$(JOBS) all $(BOARD_TOOLS) cross-build
 	$(MAKE) --no-print-directory nofpu
