@@ -36,15 +36,16 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
 /* The soft method's visibility is a count of light samples on a grid
  * shifted per receiver (soft_shadow.c): in a penumbra neighbouring pixels
  * carry independent rounding noise of about 1/16 of the light's extent
- * across the edge.  A 3x3 tent (1 2 1) over the neighbours that show the
- * same patch takes most of it out; only penumbra pixels (0 < vis < 1) are
- * filtered, so umbrae, lit surfaces and every hard shadow stay exact. */
+ * across the edge.  A 5x5 tent (1 2 3 2 1) over the neighbours that show
+ * the same patch takes most of it out; only penumbra pixels (0 < vis < 1)
+ * are filtered, so umbrae, lit surfaces and every hard shadow stay exact. */
+#define SMOOTH_R 2
 static void smooth_penumbra(za_light_obj *L, int w, int h)
 {
-    static za_q1_15 row_vis[2][ZA_MAX_W], row_lit[2][ZA_MAX_W]; /* the unfiltered rows y - 1 and y */
+    /* the unfiltered rows y - SMOOTH_R .. y, row r in [r % (SMOOTH_R + 1)] */
+    static za_q1_15 row_vis[SMOOTH_R + 1][ZA_MAX_W], row_lit[SMOOTH_R + 1][ZA_MAX_W];
     for (int y = 0; y < h; y++) {
-        za_q1_15 *pv = row_vis[(y + 1) & 1], *pl = row_lit[(y + 1) & 1];
-        za_q1_15 *cv = row_vis[y & 1], *cl = row_lit[y & 1];
+        za_q1_15 *cv = row_vis[y % (SMOOTH_R + 1)], *cl = row_lit[y % (SMOOTH_R + 1)];
         memcpy(cv, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cv);
         memcpy(cl, &L->lit[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cl);
         for (int x = 0; x < w; x++) {
@@ -52,21 +53,20 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
             int64_t sv = 0, sl = 0, sw = 0;
             if (cv[x] == 0 || cv[x] >= ZA_Q1_15_ONE || tag == UINT32_MAX)
                 continue;
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dx = -1; dx <= 1; dx++) {
-                    int nx = x + dx, ny = y + dy, wt = (2 - (dx < 0 ? -dx : dx)) * (2 - (dy < 0 ? -dy : dy));
+            for (int dy = -SMOOTH_R; dy <= SMOOTH_R; dy++)
+                for (int dx = -SMOOTH_R; dx <= SMOOTH_R; dx++) {
+                    int nx = x + dx, ny = y + dy;
+                    int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
                     za_q1_15 v, l;
                     if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag)
                         continue;
-                    if (dy < 0)
-                        v = pv[nx], l = pl[nx];
-                    else if (dy == 0)
-                        v = cv[nx], l = cl[nx];
+                    if (dy <= 0)
+                        v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
                     else
                         v = L->vis[(size_t)ny * ZA_MAX_W + (size_t)nx], l = L->lit[(size_t)ny * ZA_MAX_W + (size_t)nx];
                     sv += wt * v, sl += wt * l, sw += wt;
                 }
-            /* sw >= 4 (the pixel itself); rounded to nearest */
+            /* sw >= 9 (the pixel itself); rounded to nearest */
             L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + sw / 2) / sw);
             L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + sw / 2) / sw);
         }
