@@ -13,6 +13,9 @@
  * Configuration (define before including, or on the command line):
  *   ZA_MAX_PATCHES  static patch limit            (default 512)
  *   ZA_MAX_LIGHTS   static light limit, 1..8      (default 4)
+ *   ZA_MAX_LEAVES   leaf pieces a frame may cut, over every light buffer
+ *                   and every eye pass (default 2^24; 64 * ZA_MAX_PATCHES
+ *                   .. 2^31): the bound on a frame's work, see za_render
  */
 #ifndef ZALPHA_H
 #define ZALPHA_H
@@ -32,6 +35,14 @@
 #endif
 #if ZA_MAX_LIGHTS < 1 || ZA_MAX_LIGHTS > 8
 #error "ZA_MAX_LIGHTS must be 1..8"
+#endif
+#ifndef ZA_MAX_LEAVES
+#define ZA_MAX_LEAVES (1L << 24)
+#endif
+/* at least one leaf a patch for every pass of the default options, and
+ * counts that fit 32 bits */
+#if ZA_MAX_LEAVES < 64 * ZA_MAX_PATCHES || ZA_MAX_LEAVES > 2147483648
+#error "ZA_MAX_LEAVES must be 64 * ZA_MAX_PATCHES .. 2^31"
 #endif
 #define ZA_NAME_MAX 32 /* light name, including the terminating NUL */
 
@@ -99,7 +110,8 @@ typedef enum {
     ZA_ERR_NO_PATCHES,       /* nothing to render */
     ZA_ERR_SCENE_RANGE,      /* the scene's extent overflows the renderer's formats */
     ZA_ERR_SINK,             /* the scanline sink reported a failure */
-    ZA_ERR_STOPPED           /* the progress callback asked to stop */
+    ZA_ERR_STOPPED,          /* the progress callback asked to stop */
+    ZA_ERR_BUDGET            /* the leaf budget is below one leaf a patch a pass */
 } za_status;
 
 /* A short English message for a status (static storage). */
@@ -139,6 +151,7 @@ typedef struct {
     int reference_samples;  /* REFERENCE: 1..ZA_REFERENCE_MAX, default 64 */
     int six_buffers;        /* SOFT, FOSSUM: also the layers' area coverage (the report's
                                six-buffer variant, section 2.3); default 0 */
+    uint32_t max_leaves;    /* the frame's leaf budget, 1..2^31; default ZA_MAX_LEAVES */
 } za_options;
 
 void za_options_default(za_options *o);
@@ -160,10 +173,30 @@ typedef struct {
     int max_depth;         /* deepest subdivision level used */
     uint32_t soft_receivers;  /* soft / fossum: points whose visibility was evaluated */
     uint64_t soft_texels;     /* soft / fossum: layer texels examined for them */
+    uint32_t leaves_walked;   /* every leaf the frame cut: all light builds and eye passes,
+                                 dropped and off-screen ones included; <= leaves_planned */
+    uint32_t leaves_planned;  /* the a-priori bound the depths were chosen for; <= budget */
+    uint32_t budget;          /* the frame's leaf budget (za_options.max_leaves) */
+    uint32_t coarser;         /* patch views split less deep than they asked, to fit the budget */
+    int coarser_patch;        /* the first of them (patch index), -1 when none */
+    int coarser_depth;        /* the depth it was given */
+    int coarser_light;        /* its view: a light's index, -1 for the eye */
 } za_stats;
 
 /* Build every light's depth buffer and paint the scene into the eye buffers.
- * The scene must stay alive until the last za_resolve call. */
+ * The scene must stay alive until the last za_resolve call.
+ *
+ * Bounded work: before cutting any leaf, the subdivision depths are chosen
+ * so that the frame cuts at most opt->max_leaves leaves.  An eye pass cuts
+ * at most 4^depth leaves of a patch (the walk is uniform); a light build
+ * cuts exactly the leaves its sizing walk counted (the walk is adaptive).
+ * The eye passes may take 3/4 of the budget, the light builds share the
+ * rest.  Within a view the patches are sized one level at a time (from the
+ * deepest level every patch can afford); when the next level would not fit,
+ * every patch still wanting more stops at the current level: a coarser
+ * image (eye pieces over 8x8 pixels are not drawn, coarse light pieces are
+ * flat), reported in stats->coarser*, never longer work.  ZA_ERR_BUDGET when
+ * even one leaf a patch a pass does not fit. */
 za_status za_render(const za_scene *scene, const za_options *opt,
                     za_progress_fn progress, void *progress_ctx, za_stats *stats);
 

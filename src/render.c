@@ -17,6 +17,7 @@ void za_options_default(za_options *o)
     o->shadow = ZA_SHADOW_SOFT;
     o->reference_samples = ZA_REFERENCE_DEFAULT;
     o->six_buffers = 0;
+    o->max_leaves = ZA_MAX_LEAVES;
 }
 
 /* A light's frame: where its buffer is rendered from, how the buffer is
@@ -156,7 +157,7 @@ typedef struct {
     za_progress_fn progress;
     void *pctx;
     int *done, total;
-    uint32_t count, every;
+    uint32_t count, every, walked;
     int tick, stopped;
 } ticker;
 
@@ -173,6 +174,7 @@ static void ticked_leaf(void *ctx, const za_leaf *leaf)
     ticker *t = ctx;
     if (t->stopped)
         return;
+    t->walked++;
     t->fn(t->ctx, leaf);
     if (++t->count == t->every && t->tick < ZA_PROGRESS_PER_PATCH - 1) {
         t->count = 0;
@@ -186,7 +188,7 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
 {
     ticker t;
     t.fn = fn, t.ctx = ec, t.progress = progress, t.pctx = pctx;
-    t.done = done, t.total = total, t.stopped = 0;
+    t.done = done, t.total = total, t.stopped = 0, t.walked = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
         int start = *done;
@@ -197,10 +199,64 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
                       za_max32(1, (int32_t)(((uint32_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH));
         za_subdiv_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
+        st->leaves_walked += t.walked;
+        t.walked = 0;
         if (report(&t, start + ZA_PROGRESS_PER_PATCH))
             return ZA_ERR_STOPPED;
     }
     return ZA_OK;
+}
+
+/* The frame's budget: its passes, and what each gets. */
+typedef struct {
+    uint64_t eye_passes, builds; /* bounds: area lights counted before they are known */
+    uint64_t light_left;         /* leaves left for the light builds */
+} budget;
+
+static budget budget_of(const za_scene *s, const za_options *opt)
+{
+    budget b;
+    uint64_t k = (uint64_t)za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX), areas = 0;
+    for (int l = 0; l < s->n_lights; l++)
+        areas += s->lights[l].kind != ZA_LIGHT_POINT;
+    b.eye_passes = 2;
+    b.builds = (uint64_t)s->n_lights;
+    if (opt->shadow == ZA_SHADOW_REFERENCE) { /* K more passes and builds per area light */
+        b.eye_passes += areas * k;
+        b.builds += areas * k;
+    } else if (opt->shadow != ZA_SHADOW_HARD && opt->six_buffers) { /* the coverage walk */
+        b.builds += areas;
+    }
+    b.light_left = 0;
+    return b;
+}
+
+/* A view's plan, for `passes` passes, into the frame's statistics. */
+static void note_plan(za_stats *st, const za_plan *pl, int view, uint64_t passes)
+{
+    st->leaves_planned += (uint32_t)(pl->leaves * passes);
+    if (!pl->coarser)
+        return;
+    if (!st->coarser) {
+        st->coarser_patch = pl->first;
+        st->coarser_depth = pl->depth;
+        st->coarser_light = view;
+    }
+    st->coarser += pl->coarser;
+}
+
+/* Build light l's buffers from pos within its share of what the eye left. */
+static za_status light_build(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
+                             const light_frame *f, const budget *b, za_stats *stats, za_progress_fn progress,
+                             void *pctx, int *done, int total)
+{
+    za_plan pl;
+    za_status st = za_shadow_build(l, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
+                                   f && f->has_normal ? f->normal : NULL, b->light_left / b->builds, &pl,
+                                   stats, progress, pctx, done, total);
+    if (st == ZA_OK)
+        note_plan(stats, &pl, l, 1);
+    return st;
 }
 
 /* Corners of a world box that holds everything the eye sees: the world
@@ -251,6 +307,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     za_vec3 centre[ZA_MAX_LIGHTS], seen[8];
     int area[ZA_MAX_LIGHTS] = {0}; /* each set in the light loop; zeroed as gcc (arm-none-eabi) cannot tell */
     za_hbox box;
+    budget bud;
     za_shade_ctx shade;
     za_eye_ctx ec;
     int done = 0, total, n_seen;
@@ -265,17 +322,28 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     if (st != ZA_OK)
         return st;
     /* eye depths first: they also bound what the eye sees, which the
-     * light frusta are fitted to */
+     * light frusta are fitted to; the eye passes may take 3/4 of the
+     * budget, less what the light builds need at the least */
+    stats->budget = opt->max_leaves ? opt->max_leaves : (uint32_t)ZA_MAX_LEAVES;
+    stats->coarser_patch = -1;
+    stats->coarser_light = -1;
+    bud = budget_of(s, opt);
     za_hbox_clear(&box);
-    for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        int d;
-        za_view_patch(&frame_eye, &s->patches[p], &hp);
-        d = za_subdiv_depth(&frame_eye, &hp, &box);
-        patch_depth[p] = (int8_t)d;
-        if (d > stats->max_depth)
-            stats->max_depth = d;
+    {
+        za_plan pl;
+        uint64_t least = bud.builds * (uint64_t)s->n_patches;
+        if (least >= stats->budget)
+            return ZA_ERR_BUDGET;
+        st = za_plan_depths(&frame_eye, s, 1,
+                            za_min64(stats->budget - stats->budget / 4, stats->budget - least) / bud.eye_passes,
+                            patch_depth, &box, &pl);
+        if (st != ZA_OK)
+            return st;
+        note_plan(stats, &pl, -1, bud.eye_passes);
+        bud.light_left = stats->budget - stats->leaves_planned;
     }
+    for (int p = 0; p < s->n_patches; p++)
+        stats->max_depth = za_max32(stats->max_depth, patch_depth[p]);
     n_seen = seen_corners(s, &box, seen);
     total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
@@ -287,18 +355,20 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
             mid.y = (za_q16)(((int64_t)seen[0].y + seen[7].y) / 2);
             mid.z = (za_q16)(((int64_t)seen[0].z + seen[7].z) / 2);
         }
+        uint32_t planned_before = stats->leaves_planned;
         *f = frame_of(&s->lights[l], &mid);
         centre[l] = f->centre;
-        st = za_shadow_build(l, s, &f->centre, seen, n_seen, f->has_axis ? f->axis_u : NULL,
-                             f->has_normal ? f->normal : NULL, stats, progress, pctx, &done, total);
+        st = light_build(l, s, &f->centre, seen, n_seen, f, &bud, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
         half_extents(&s->lights[l], f, &za_shadow_light(l)->view, &hx, &hy);
         area[l] = opt->shadow != ZA_SHADOW_HARD &&
                   za_soft_setup(l, s->lights[l].kind, hx, hy,
                                 opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
-        if (area[l] && opt->six_buffers)
+        if (area[l] && opt->six_buffers) { /* the build's walk again */
             za_shadow_coverage(l, s, stats);
+            stats->leaves_planned += stats->leaves_planned - planned_before;
+        }
         if (area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
             za_soft_prepare(l);
     }
@@ -338,7 +408,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
             for (int k = 0; k < k_n; k++) {
                 za_vec3 q = light_sample(&s->lights[l], &frames[l], &za_shadow_light(l)->view, k, k_n);
                 int d2 = 0, t2 = 0;
-                st = za_shadow_build(l, s, &q, seen, n_seen, NULL, NULL, stats, NULL, NULL, &d2, t2);
+                st = light_build(l, s, &q, seen, n_seen, NULL, &bud, stats, NULL, NULL, &d2, t2);
                 if (st != ZA_OK)
                     return st;
                 /* the weights of the K passes sum to exactly 1 */

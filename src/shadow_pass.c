@@ -1,4 +1,5 @@
 /* shadow_pass.c - light buffers (two layers) and the biased hard test. */
+#include "budget.h"
 #include "coverage.h"
 #include "shadow_pass.h"
 
@@ -9,6 +10,7 @@ static za_light_buf light_buf[ZA_MAX_LIGHTS];
 static uint32_t light_upper[ZA_MAX_LIGHTS][TEXELS]; /* code << 8 | alpha */
 static uint32_t light_lower[ZA_MAX_LIGHTS][TEXELS];
 static uint8_t light_cover[ZA_MAX_LIGHTS][2][TEXELS]; /* six-buffer variant, 255 = 1 */
+static int8_t light_cap[ZA_MAX_LIGHTS][ZA_MAX_PATCHES]; /* each patch's depth cap in the last build */
 
 typedef struct {
     za_light_buf *b;
@@ -139,13 +141,15 @@ static void build_leaf(void *ctx, const za_leaf *l)
 }
 
 za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total)
+                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
 {
     build_ctx c;
     za_light_buf *b = &light_buf[li];
     za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
     int64_t near, far;
+    if (st == ZA_OK)
+        st = za_plan_depths(&b->view, s, 0, allowance, light_cap[li], NULL, plan);
     if (st != ZA_OK)
         return st;
     /* depth codes span the scene's depth range from the light, a little
@@ -169,11 +173,12 @@ za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const z
         za_hpatch hp;
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p;
-        za_subdiv_walk_adaptive(&b->view, &hp, build_leaf, &c, &stats->dropped);
+        za_subdiv_walk_adaptive(&b->view, &hp, light_cap[li][p], build_leaf, &c, &stats->dropped);
         if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
             return ZA_ERR_STOPPED;
     }
     stats->leaves_light += c.leaves;
+    stats->leaves_walked += c.leaves;
     if (c.max_depth > stats->max_depth)
         stats->max_depth = c.max_depth;
     return ZA_OK;
@@ -184,6 +189,7 @@ const za_light_buf *za_shadow_light(int li) { return &light_buf[li]; }
 typedef struct {
     const za_light_buf *b;
     uint8_t *cover[2];
+    uint32_t leaves;
 } cover_ctx;
 
 static void cover_leaf(void *ctx, const za_leaf *l)
@@ -192,6 +198,7 @@ static void cover_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     int32_t z[4], tol = leaf_codes(c->b, l, z);
     int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
+    c->leaves++;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
     for (int r = 0; r < cv.ny; r++)
@@ -220,13 +227,15 @@ void za_shadow_coverage(int li, const za_scene *s, za_stats *stats)
     c.b = b;
     c.cover[0] = light_cover[li][0];
     c.cover[1] = light_cover[li][1];
+    c.leaves = 0;
     for (int i = 0; i < TEXELS; i++)
         c.cover[0][i] = c.cover[1][i] = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
         za_view_patch(&b->view, &s->patches[p], &hp);
-        za_subdiv_walk_adaptive(&b->view, &hp, cover_leaf, &c, &stats->dropped);
+        za_subdiv_walk_adaptive(&b->view, &hp, light_cap[li][p], cover_leaf, &c, &stats->dropped);
     }
+    stats->leaves_walked += c.leaves;
     b->cover[0] = c.cover[0];
     b->cover[1] = c.cover[1];
 }

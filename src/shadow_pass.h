@@ -35,7 +35,7 @@
 #ifndef ZA_SHADOW_PASS_H
 #define ZA_SHADOW_PASS_H
 
-#include "subdivide.h"
+#include "budget.h"
 
 #define ZA_LIGHT_SIZE ZA_LIGHT_MAP_SIZE
 #define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
@@ -54,14 +54,16 @@ typedef struct {
 /* Render light li's buffers from `pos`, its frustum fitted to the n points
  * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
  * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
- * (a rectangle's normal, towards the scene). */
+ * (a rectangle's normal, towards the scene).  The patches' depths are
+ * planned first to cut at most `allowance` leaves (*plan says how). */
 za_status za_shadow_build(int li, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total);
+                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
 
 const za_light_buf *za_shadow_light(int li);
 
 /* The six-buffer variant (section 2.3): a second walk of light li's pieces
+ * (the same as its last build's)
  * sums each one's exact area coverage of its texels into the layer its
  * depth matches, so that a blocker covering part of its texel can block
  * only that part. */

@@ -39,6 +39,8 @@ const char *za_status_message(za_status s)
         return "scanline sink failed";
     case ZA_ERR_STOPPED:
         return "stopped";
+    case ZA_ERR_BUDGET:
+        return "leaf budget below one leaf a patch a pass";
     }
     return "unknown status";
 }

@@ -91,6 +91,17 @@ void za_hbox_clear(za_hbox *b)
     b->empty = 1;
 }
 
+void za_hbox_merge(za_hbox *b, const za_hbox *o)
+{
+    if (!b || o->empty)
+        return;
+    for (int k = 0; k < 3; k++) {
+        b->lo[k] = za_min32(b->lo[k], o->lo[k]);
+        b->hi[k] = za_max32(b->hi[k], o->hi[k]);
+    }
+    b->empty = 0;
+}
+
 static void hbox_add(za_hbox *b, const za_hpatch *p)
 {
     if (!b)
@@ -103,30 +114,36 @@ static void hbox_add(za_hbox *b, const za_hpatch *p)
     b->empty = 0;
 }
 
-static int depth_rec(const za_view *v, const za_hpatch *p, int d, za_hbox *box)
+/* The sizing walk down to `limit`: terminal nodes are those that fit and
+ * those at the limit (see za_sizing). */
+static void size_rec(const za_view *v, const za_hpatch *p, int d, int limit, za_hbox *box, za_sizing *out)
 {
     za_hpatch q[4];
-    int best = -1, k = classify(v, p);
+    int k = classify(v, p);
     if (k == NODE_CULL)
-        return -1;
-    if (k == NODE_FITS || (k == NODE_BIG && d == ZA_SUBDIV_MAX_DEPTH)) {
+        return;
+    if (k == NODE_FITS || d == limit) {
+        out->leaves++;
+        if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
+            out->open += d < ZA_SUBDIV_MAX_DEPTH;
+            return;
+        }
+        out->open += k == NODE_BIG && d < ZA_SUBDIV_MAX_DEPTH;
         hbox_add(box, p);
-        return d;
+        out->depth = za_max32(out->depth, d);
+        return;
     }
-    if (d == ZA_SUBDIV_MAX_DEPTH) /* straddling the near plane: clipped */
-        return -1;
     za_split4(p, q);
-    for (int i = 0; i < 4; i++) {
-        int c = depth_rec(v, &q[i], d + 1, box);
-        if (c > best)
-            best = c;
-    }
-    return best;
+    for (int i = 0; i < 4; i++)
+        size_rec(v, &q[i], d + 1, limit, box, out);
 }
 
-int za_subdiv_depth(const za_view *v, const za_hpatch *p, za_hbox *box)
+void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)
 {
-    return depth_rec(v, p, 0, box);
+    out->depth = -1;
+    out->leaves = 0;
+    out->open = 0;
+    size_rec(v, p, 0, limit, box, out);
 }
 
 /* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
@@ -192,26 +209,27 @@ void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn 
         walk_rec(v, p, 0, depth, fn, ctx, dropped);
 }
 
-static void adaptive_rec(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
+static void adaptive_rec(const za_view *v, const za_hpatch *p, int d, int cap, za_leaf_fn fn, void *ctx,
                          uint32_t *dropped)
 {
     za_hpatch q[4];
     int k = classify(v, p);
     if (k == NODE_CULL)
         return;
-    if (k == NODE_FITS || d == ZA_SUBDIV_MAX_DEPTH) {
+    if (k == NODE_FITS || d == cap) {
         leaf(v, p, d, fn, ctx, dropped);
         return;
     }
     za_split4(p, q);
     for (int i = 0; i < 4; i++)
-        adaptive_rec(v, &q[i], d + 1, fn, ctx, dropped);
+        adaptive_rec(v, &q[i], d + 1, cap, fn, ctx, dropped);
 }
 
-void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, za_leaf_fn fn, void *ctx,
+void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped)
 {
-    adaptive_rec(v, p, 0, fn, ctx, dropped);
+    if (cap >= 0)
+        adaptive_rec(v, p, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), fn, ctx, dropped);
 }
 
 static int64_t plane_slope(const za_leaf *l, const int32_t *z, int i, int j, int k)

@@ -58,12 +58,21 @@ typedef struct {
 } za_hbox;
 
 void za_hbox_clear(za_hbox *b);
+/* b grows to contain o (nothing when b is NULL). */
+void za_hbox_merge(za_hbox *b, const za_hbox *o);
 
-/* The depth at which every visible piece of the patch falls within
- * ZA_LEAF_PX pixels in view v (capped), or -1 when nothing is visible.
- * When box is not NULL it grows to contain the control points of every
- * visible piece: a bound on what the view sees. */
-int za_subdiv_depth(const za_view *v, const za_hpatch *p, za_hbox *box);
+/* The sizing walk of a patch in view v, down to level `limit` at most
+ * (<= ZA_SUBDIV_MAX_DEPTH): each branch stops where its piece falls within
+ * ZA_LEAF_PX pixels or at the limit.  With limit = ZA_SUBDIV_MAX_DEPTH,
+ * depth is the depth at which every visible piece fits (capped).  When box
+ * is not NULL it grows to contain the control points of every visible piece
+ * it stopped at: a bound on what the view sees. */
+typedef struct {
+    int depth;       /* deepest level of a visible piece, -1 when nothing is visible */
+    uint32_t leaves; /* pieces it stopped at: the adaptive walk's leaves with cap `limit` */
+    uint32_t open;   /* of them, pieces at the limit that would split further */
+} za_sizing;
+void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out);
 
 /* Split to `depth` everywhere and call fn for each leaf in front of the near
  * plane that touches the view; *dropped counts leaves crossing the near plane. */
@@ -71,10 +80,10 @@ void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn 
                     uint32_t *dropped);
 
 /* Split adaptively: each branch stops as soon as it falls within
- * ZA_LEAF_PX pixels (or at the depth cap).  Neighbouring leaves may then
- * meet at T-junctions, leaving slivers far thinner than a pixel: harmless
- * for point-sampled depth buffers, not for exact coverage. */
-void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, za_leaf_fn fn, void *ctx,
+ * ZA_LEAF_PX pixels or at depth `cap` (nothing when cap < 0).  Neighbouring
+ * leaves may then meet at T-junctions, leaving slivers far thinner than a
+ * pixel: harmless for point-sampled depth buffers, not for exact coverage. */
+void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped);
 
 #endif

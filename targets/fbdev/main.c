@@ -24,6 +24,7 @@
 #include "fb_device.h"
 #include "input.h"
 #include "paint.h"
+#include "budget_note.h"
 #include "scene_file.h"
 #include "screen.h"
 #include "cli_option.h"
@@ -192,6 +193,7 @@ static int paint(fb_app *app)
         say(err);
         return -1;
     }
+    budget_note(app->args->scene, &scene, &r.stats);
     snprintf(msg, sizeof msg, "paint %s progress=%d rows=%d ms=%ld", r.stopped ? "stopped" : "done",
              r.progress_draws, r.rows, r.ms);
     say(msg);

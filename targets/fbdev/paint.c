@@ -125,6 +125,7 @@ int fb_paint(fb_screen *s, const za_scene *scene, const za_options *opt, const c
         zs = za_resolve(on_scanline, &st);
     }
     fb_flush(s->fb);
+    r->stats = stats;
     r->progress_draws = s->progress_draws;
     r->rows = st.rows;
     r->ms = now_ms() - t0;

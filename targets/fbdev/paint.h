@@ -15,6 +15,7 @@ typedef struct {
     long ms;            /* wall time of the whole paint */
     int stopped;        /* a stop request ended it early (nothing saved) */
     char scene_path[512], image_path[512]; /* what was saved ("" when not) */
+    za_stats stats;     /* the render's (leaf budget included) */
 } fb_paint_result;
 
 /* save_dir NULL: save nothing.  *stop set by a signal ends the render or

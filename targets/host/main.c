@@ -17,6 +17,7 @@
 #include "exr_writer.h"
 #include "png_preview.h"
 #include "progress.h"
+#include "budget_note.h"
 #include "scene_file.h"
 #include "cli_option.h"
 #include "wire_cmd.h"
@@ -236,6 +237,7 @@ static int render(const args *a)
         fprintf(stderr, "%s: %s\n", a->scene, za_status_message(s));
         return 1;
     }
+    budget_note(a->scene, &scene, &st);
 
     /* Light maps first: the core states them valid after za_render. */
     ok = 1;

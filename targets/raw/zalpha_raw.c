@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "budget_note.h"
 #include "scene_file.h"
 #include "cli_option.h"
 #include "zalpha.h"
@@ -151,6 +152,7 @@ int main(int argc, char **argv)
     char *tmp;
     za_status s;
     za_options opt;
+    za_stats stats;
     sink_ctx c;
 
     if (parse_args(argc, argv, &opt, &in, &out) != 0)
@@ -159,11 +161,12 @@ int main(int argc, char **argv)
     if (scene_file_load(in, &scene) != 0)
         return 1;
 
-    s = za_render(&scene, &opt, NULL, NULL, NULL);
+    s = za_render(&scene, &opt, NULL, NULL, &stats);
     if (s != ZA_OK) {
         status_error(in, s);
         return 1;
     }
+    budget_note(in, &scene, &stats);
 
     tmp = malloc(strlen(out) + 5);
     if (!tmp) {
