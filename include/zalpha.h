@@ -173,9 +173,10 @@ typedef struct {
     int max_depth;         /* deepest subdivision level used */
     uint32_t soft_receivers;  /* soft / fossum: points whose visibility was evaluated */
     uint64_t soft_texels;     /* soft / fossum: layer texels examined for them */
-    uint32_t leaves_walked;   /* every leaf the frame cut: all light builds and eye passes,
-                                 dropped and off-screen ones included; <= leaves_planned */
-    uint32_t leaves_planned;  /* the a-priori bound the depths were chosen for; <= budget */
+    uint64_t leaves_walked;   /* leaves the frame's walks gave their passes (all light builds and
+                                 eye passes, dropped ones included): <= leaves_planned */
+    uint64_t leaves_planned;  /* the a-priori bound its depths were chosen for: <= budget, except
+                                 with REFERENCE: + one build and one pass per light sample */
     uint32_t budget;          /* the frame's leaf budget (za_options.max_leaves) */
     uint32_t coarser;         /* patch views split less deep than they asked, to fit the budget */
     int coarser_patch;        /* the first of them (patch index), -1 when none */
@@ -190,13 +191,15 @@ typedef struct {
  * so that the frame cuts at most opt->max_leaves leaves.  An eye pass cuts
  * at most 4^depth leaves of a patch (the walk is uniform); a light build
  * cuts exactly the leaves its sizing walk counted (the walk is adaptive).
- * The eye passes may take 3/4 of the budget, the light builds share the
- * rest.  Within a view the patches are sized one level at a time (from the
- * deepest level every patch can afford); when the next level would not fit,
- * every patch still wanting more stops at the current level: a coarser
- * image (eye pieces over 8x8 pixels are not drawn, coarse light pieces are
- * flat), reported in stats->coarser*, never longer work.  ZA_ERR_BUDGET when
- * even one leaf a patch a pass does not fit. */
+ * The two eye passes may take 3/4 of the budget, the light builds share
+ * the rest (REFERENCE: each light sample's build and paint pass repeat one
+ * build's share and one pass, so that the eye's depths are the same in
+ * every mode).  Within a view the patches are sized one level at a time
+ * (from the deepest level every patch can afford); when the next level
+ * would not fit, every patch still wanting more stops at the current
+ * level: a coarser image (eye pieces over 8x8 pixels are not drawn, coarse
+ * light pieces are flat), reported in stats->coarser*, never longer work.
+ * ZA_ERR_BUDGET when even one leaf a patch a pass does not fit. */
 za_status za_render(const za_scene *scene, const za_options *opt,
                     za_progress_fn progress, void *progress_ctx, za_stats *stats);
 

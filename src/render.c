@@ -10,6 +10,7 @@ static int frame_lights;
 static za_shadow_mode frame_shadow;
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
+#define EYE_PASSES 2 /* visibility, paint */
 
 void za_options_default(za_options *o)
 {
@@ -207,26 +208,22 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
     return ZA_OK;
 }
 
-/* The frame's budget: its passes, and what each gets. */
+/* The frame's budget: two eye passes and one build per light (and the
+ * six-buffer coverage walk), whatever the shadow mode, so that the eye's
+ * depths never depend on it; REFERENCE's sample builds and passes each
+ * repeat one build's and one pass's allowance. */
 typedef struct {
-    uint64_t eye_passes, builds; /* bounds: area lights counted before they are known */
-    uint64_t light_left;         /* leaves left for the light builds */
+    uint64_t builds;     /* light walks; area lights counted before they are known */
+    uint64_t light_left; /* leaves left for them */
 } budget;
 
 static budget budget_of(const za_scene *s, const za_options *opt)
 {
     budget b;
-    uint64_t k = (uint64_t)za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX), areas = 0;
-    for (int l = 0; l < s->n_lights; l++)
-        areas += s->lights[l].kind != ZA_LIGHT_POINT;
-    b.eye_passes = 2;
     b.builds = (uint64_t)s->n_lights;
-    if (opt->shadow == ZA_SHADOW_REFERENCE) { /* K more passes and builds per area light */
-        b.eye_passes += areas * k;
-        b.builds += areas * k;
-    } else if (opt->shadow != ZA_SHADOW_HARD && opt->six_buffers) { /* the coverage walk */
-        b.builds += areas;
-    }
+    if (opt->shadow != ZA_SHADOW_HARD && opt->shadow != ZA_SHADOW_REFERENCE && opt->six_buffers)
+        for (int l = 0; l < s->n_lights; l++)
+            b.builds += s->lights[l].kind != ZA_LIGHT_POINT;
     b.light_left = 0;
     return b;
 }
@@ -234,7 +231,7 @@ static budget budget_of(const za_scene *s, const za_options *opt)
 /* A view's plan, for `passes` passes, into the frame's statistics. */
 static void note_plan(za_stats *st, const za_plan *pl, int view, uint64_t passes)
 {
-    st->leaves_planned += (uint32_t)(pl->leaves * passes);
+    st->leaves_planned += pl->leaves * passes;
     if (!pl->coarser)
         return;
     if (!st->coarser) {
@@ -308,6 +305,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     int area[ZA_MAX_LIGHTS] = {0}; /* each set in the light loop; zeroed as gcc (arm-none-eabi) cannot tell */
     za_hbox box;
     budget bud;
+    uint64_t eye_pass = 0; /* planned leaves of one eye pass */
     za_shade_ctx shade;
     za_eye_ctx ec;
     int done = 0, total, n_seen;
@@ -323,7 +321,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         return st;
     /* eye depths first: they also bound what the eye sees, which the
      * light frusta are fitted to; the eye passes may take 3/4 of the
-     * budget, less what the light builds need at the least */
+     * budget, less what any mode's light builds need at the least */
     stats->budget = opt->max_leaves ? opt->max_leaves : (uint32_t)ZA_MAX_LEAVES;
     stats->coarser_patch = -1;
     stats->coarser_light = -1;
@@ -331,15 +329,16 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     za_hbox_clear(&box);
     {
         za_plan pl;
-        uint64_t least = bud.builds * (uint64_t)s->n_patches;
+        uint64_t least = 2 * (uint64_t)s->n_lights * (uint64_t)s->n_patches;
         if (least >= stats->budget)
             return ZA_ERR_BUDGET;
         st = za_plan_depths(&frame_eye, s, 1,
-                            za_min64(stats->budget - stats->budget / 4, stats->budget - least) / bud.eye_passes,
+                            za_min64(stats->budget - stats->budget / 4, stats->budget - least) / EYE_PASSES,
                             patch_depth, &box, &pl);
         if (st != ZA_OK)
             return st;
-        note_plan(stats, &pl, -1, bud.eye_passes);
+        note_plan(stats, &pl, -1, EYE_PASSES);
+        eye_pass = pl.leaves;
         bud.light_left = stats->budget - stats->leaves_planned;
     }
     for (int p = 0; p < s->n_patches; p++)
@@ -355,7 +354,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
             mid.y = (za_q16)(((int64_t)seen[0].y + seen[7].y) / 2);
             mid.z = (za_q16)(((int64_t)seen[0].z + seen[7].z) / 2);
         }
-        uint32_t planned_before = stats->leaves_planned;
+        uint64_t planned_before = stats->leaves_planned;
         *f = frame_of(&s->lights[l], &mid);
         centre[l] = f->centre;
         st = light_build(l, s, &f->centre, seen, n_seen, f, &bud, stats, progress, pctx, &done, total);
@@ -413,6 +412,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
                     return st;
                 /* the weights of the K passes sum to exactly 1 */
                 za_shade_only(&shade, l, &q, (int32_t)(((int64_t)(k + 1) << 15) / k_n - ((int64_t)k << 15) / k_n));
+                stats->leaves_planned += eye_pass;
                 st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
                 if (st != ZA_OK)
                     return st;

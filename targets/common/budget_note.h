@@ -2,7 +2,7 @@
  * coarser to fit the frame's leaf budget (za_stats.coarser*), in the style
  * of the scene errors:
  *   FILE:LINE: warning: leaf budget (N a frame): patch P split to depth D
- *   in the eye (M patch views coarser)
+ *   in the eye (coarser patch views: M)
  * LINE is the patch's line in the scene file. */
 #ifndef ZX_BUDGET_NOTE_H
 #define ZX_BUDGET_NOTE_H

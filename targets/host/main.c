@@ -73,6 +73,9 @@ static void help(void)
            "                        write_ms= total_ms= leaves_light= leaves_eye= dropped=\n"
            "                        max_depth= shadow=MODE soft_receivers=\n"
            "                        soft_texels_per_receiver= (layer texels examined)\n"
+           "                        leaves_walked= leaves_planned= budget= coarser=\n"
+           "                        (the leaf budget: every leaf cut, the a-priori bound,\n"
+           "                        the budget, patch views made coarser to fit it)\n"
            "                        (lights_ms + paint_ms = render_ms, split at za_render's\n"
            "                        last light-buffer progress report, else its first\n"
            "                        paint report; -1 if it reported nothing; MODE is\n"
@@ -281,13 +284,16 @@ static int render(const args *a)
         fprintf(stderr,
                 "stats: parse_ms=%.3f lights_ms=%.3f paint_ms=%.3f render_ms=%.3f "
                 "write_ms=%.3f total_ms=%.3f leaves_light=%lu leaves_eye=%lu dropped=%lu "
-                "max_depth=%d shadow=%s soft_receivers=%lu soft_texels_per_receiver=%.1f\n",
+                "max_depth=%d shadow=%s soft_receivers=%lu soft_texels_per_receiver=%.1f "
+                "leaves_walked=%llu leaves_planned=%llu budget=%lu coarser=%lu\n",
                 t_parsed - t0, split < 0 ? -1.0 : split - t_parsed,
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
                 (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth,
                 cli_shadow_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
-                st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0);
+                st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0,
+                (unsigned long long)st.leaves_walked, (unsigned long long)st.leaves_planned,
+                (unsigned long)st.budget, (unsigned long)st.coarser);
     }
     return ok ? 0 : 1;
 }
