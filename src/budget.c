@@ -5,6 +5,22 @@
 
 static uint64_t pow4(int c) { return (uint64_t)1 << (2 * c); }
 
+/* Leaves an eye pass cuts walking a patch to depth d (za_subdiv_walk:
+ * 4 leaves for each piece not culled at level d - 1, 1 at depth 0): at
+ * level j those are the sizing's pieces there and, at most, every
+ * descendant of the pieces it stopped at above.  The largest over the
+ * depths up to d, so that it never decreases with d.  d <= limit + 1. */
+static uint64_t walk_leaves(const za_sizing *z, int d)
+{
+    uint64_t worst = d < 0 ? 0 : 1, above = 0; /* above: descendants at level j of pieces stopped above */
+    for (int j = 0; j < d; j++) {
+        uint64_t w = 4 * (above + z->seen[j]);
+        worst = w > worst ? w : worst;
+        above = 4 * (above + z->stop[j]);
+    }
+    return worst;
+}
+
 za_status za_plan_depths(const za_view *v, const za_scene *s, int uniform, uint64_t allowance, int8_t *depth,
                          za_hbox *box, za_plan *out)
 {
@@ -37,14 +53,14 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int uniform, uint6
             za_subdiv_size(v, &hp, c, box ? &pb : 0, &z);
             if (!z.open) { /* done: the depth it asks (a light: its leaves, at any cap >= c) */
                 depth[p] = (int8_t)(uniform ? z.depth : z.leaves ? c : -1);
-                done += uniform ? (z.depth < 0 ? 0 : pow4(z.depth)) : z.leaves;
+                done += uniform ? walk_leaves(&z, z.depth) : z.leaves;
                 za_hbox_merge(box, &pb);
                 continue;
             }
             n_open++;
             first = first < 0 ? p : first;
-            now += uniform ? pow4(c) : z.leaves;
-            next += uniform ? pow4(c + 1) : z.leaves + 3 * (uint64_t)z.open;
+            now += uniform ? walk_leaves(&z, c) : z.leaves;
+            next += uniform ? walk_leaves(&z, c + 1) : z.leaves + 3 * (uint64_t)z.open;
             za_hbox_merge(&open_box, &pb);
         }
         if (!n_open)

@@ -4,13 +4,16 @@
  * A view's patches are sized one level at a time: at level c every patch
  * still open is walked by za_subdiv_size down to c; a patch with no piece
  * left to split there is done (its depth is exactly the one an unlimited
- * sizing walk gives), the others stay open.  Before level c + 1 the leaves
- * it could cost are bounded: an eye pass cuts at most 4^depth leaves of a
- * patch, a light build's leaves grow at most by 3 for each open piece.  When
- * that bound exceeds the allowance, every open patch stops at c.  A pass at
- * level c costs at most 4 times one at c - 1, so the stopped depths always
- * fit; the first level is the deepest at which every patch fits anyway, so
- * scenes within the budget pay one sizing walk a patch, as before.
+ * sizing walk gives), the others stay open.  The sizing's counts per level
+ * bound the leaves a pass cuts at any depth up to c + 1: an eye pass's
+ * uniform walk (4 for each piece not culled one level up, never decreasing
+ * with depth, at most 4^depth), or exactly a light build's adaptive walk
+ * (the pieces it stopped at; at c + 1 at most 3 more for each open one).
+ * Before level c + 1, when its bound for the open patches would exceed the
+ * allowance, every open patch stops at c.  The bound at c was checked at
+ * c - 1, so the stopped depths always fit; the first level is the deepest
+ * at which every patch fits whatever it asks (n * 4^c leaves), so a scene
+ * within the budget pays one sizing walk a patch, or a few.
  */
 #ifndef ZA_BUDGET_H
 #define ZA_BUDGET_H

@@ -122,8 +122,10 @@ static void size_rec(const za_view *v, const za_hpatch *p, int d, int limit, za_
     int k = classify(v, p);
     if (k == NODE_CULL)
         return;
+    out->seen[d]++;
     if (k == NODE_FITS || d == limit) {
         out->leaves++;
+        out->stop[d]++;
         if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
             out->open += d < ZA_SUBDIV_MAX_DEPTH;
             return;
@@ -143,6 +145,8 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
     out->depth = -1;
     out->leaves = 0;
     out->open = 0;
+    for (int d = 0; d <= ZA_SUBDIV_MAX_DEPTH; d++)
+        out->stop[d] = out->seen[d] = 0;
     size_rec(v, p, 0, limit, box, out);
 }
 

@@ -71,6 +71,8 @@ typedef struct {
     int depth;       /* deepest level of a visible piece, -1 when nothing is visible */
     uint32_t leaves; /* pieces it stopped at: the adaptive walk's leaves with cap `limit` */
     uint32_t open;   /* of them, pieces at the limit that would split further */
+    uint32_t stop[ZA_SUBDIV_MAX_DEPTH + 1]; /* pieces it stopped at, per level */
+    uint32_t seen[ZA_SUBDIV_MAX_DEPTH + 1]; /* pieces not culled, per level (stopped or split) */
 } za_sizing;
 void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out);
 

@@ -1,0 +1,438 @@
+/* test_budget.c - bounded work: the frame's leaf budget (ZA_MAX_LEAVES).
+ *
+ *  - The planner (za_plan_depths) against independent sizing walks
+ *    (za_subdiv_size down to the cap, one patch at a time) and the walk
+ *    itself: with room for 4^depth a patch, every depth is the one asked;
+ *    with less, the planned leaves fit, bound the leaves za_subdiv_walk
+ *    gives and 4^depth, the patches that asked less keep their depth, the
+ *    others stop at one level, never shallower than the level 4^depth a
+ *    patch would allow and never deeper for less.  Below one leaf a patch:
+ *    ZA_ERR_BUDGET.
+ *  - The worst scenes built here, rendered: 512 copies of the grazing floor
+ *    (12 x 12, eye 0.05 above, looking along it), patches through the eye,
+ *    behind it and across the near plane, degenerate patches (all control
+ *    points equal, collinear, huge coordinates at the parser's Q16.16 limit,
+ *    tiny ones), alone and 512 at a time: each finishes with every leaf it
+ *    cut counted (leaves_walked) within the planned bound, and that within
+ *    the budget; the ones that would exceed it report the first coarser
+ *    patch, whose line is its line in the scene text.  (At 2^21 the
+ *    floors' pieces are all over 8x8 pixels: the eye draws none of them.)
+ *  - Shipped scenes are unaffected: the default budget gives the same
+ *    scanlines, bit for bit, and the same leaf counts as an unlimited one
+ *    (2^31), nothing coarser; the zalpha binary (ZALPHA_BIN) prints the same
+ *    counts with --stats, and on the grazing floor the warning
+ *    FILE:LINE: warning: leaf budget ... on stderr, exit 0.
+ *
+ * No wall-clock time is measured: the bound is on counted leaves.
+ * Environment: ZALPHA_BIN (default build/zalpha), ZALPHA_SCENES ("scenes").
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "budget.h"
+#include "scene_file.h"
+#include "zalpha.h"
+
+#define TEXT_MAX (1u << 20)
+#define FLOOR_LINE 5 /* the first patch's line in scene_text() */
+
+static za_scene scene;
+static char text[TEXT_MAX];
+static size_t text_len;
+
+static void put(const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    va_start(ap, fmt);
+    n = vsnprintf(text + text_len, TEXT_MAX - text_len, fmt, ap);
+    va_end(ap);
+    assert_true(n >= 0 && (size_t)n < TEXT_MAX - text_len);
+    text_len += (size_t)n;
+}
+
+/* A scene's first four lines; patches follow from FLOOR_LINE on. */
+static void scene_text(int size, const char *eye, const char *look)
+{
+    text_len = 0;
+    put("size %d %d\ncamera eye %s look %s up 0 1 0 fov 60\nambient 0.1 0.1 0.1\nlight key point 3 8 2\n", size,
+        size, eye, look);
+}
+
+/* A Bezier patch whose control point (r, c) is f(r, c). */
+typedef void (*point_fn)(int r, int c, double p[3]);
+
+static void put_patch(point_fn f)
+{
+    put("patch bezier\n");
+    for (int r = 0; r < 4; r++) {
+        for (int c = 0; c < 4; c++) {
+            double p[3];
+            f(r, c, p);
+            put("%s%.5f %.5f %.5f", c ? "  " : "", p[0], p[1], p[2]);
+        }
+        put("\n");
+    }
+}
+
+static void parse(void)
+{
+    int line = 0;
+    assert_int_equal(za_scene_parse(text, text_len, &scene, &line), ZA_OK);
+}
+
+/* The grazing floor: 12 x 12 at y = 0, seen from 0.05 above its edge. */
+#define GRAZE_EYE "0 0.05 6", "0 0.05 -6"
+static void floor_pt(int r, int c, double p[3]) { p[0] = -6 + 4 * c, p[1] = 0, p[2] = -6 + 4 * r; }
+/* A small square far away, asking a shallow depth. */
+static void far_pt(int r, int c, double p[3]) { p[0] = -0.3 + 0.2 * c, p[1] = 1, p[2] = -20 + 0.2 * r; }
+/* Through the eye: a vertical wall containing the eye point, seen edge-on,
+ * and a half cylinder of radius 1 around the eye. */
+static void wall_pt(int r, int c, double p[3]) { p[0] = 0, p[1] = -2 + 4.0 * r / 3 + 0.05, p[2] = -6 + 4 * c + 6; }
+static void around_pt(int r, int c, double p[3])
+{
+    static const double x[4] = {-1, -1, 1, 1}, z[4] = {0, -1.33, -1.33, 0};
+    p[0] = x[c], p[1] = 0.05 - 1 + 2.0 * r / 3, p[2] = 6 + z[c];
+}
+/* Behind the eye, and across the near plane (from behind to in front). */
+static void behind_pt(int r, int c, double p[3]) { p[0] = -1 + c, p[1] = -1 + r, p[2] = 8; }
+static void across_pt(int r, int c, double p[3]) { p[0] = -1 + c * 2.0 / 3, p[1] = 0.05 - 0.5 + r / 3.0, p[2] = 7 - 2 * r; }
+/* Degenerate: all control points equal; collinear; huge; tiny. */
+static void same_pt(int r, int c, double p[3]) { (void)r, (void)c, p[0] = 0.5, p[1] = 0.2, p[2] = 0; }
+static void line_pt(int r, int c, double p[3]) { p[0] = -3 + (r * 4 + c) * 0.4, p[1] = 0.01 * (r * 4 + c), p[2] = 0; }
+static void huge_pt(int r, int c, double p[3])
+{
+    p[0] = r < 2 ? -32767.99998 : 32767.99998, p[1] = c & 1 ? 32767.99998 : -32767.99998;
+    p[2] = c < 2 ? -32767.99998 : 32767.99998;
+}
+static void tiny_pt(int r, int c, double p[3]) { p[0] = 0.00002 * c, p[1] = 0.00002 * r, p[2] = 0.00002 * ((r + c) & 1); }
+
+static uint64_t pow4(int d) { return d < 0 ? 0 : (uint64_t)1 << (2 * d); }
+
+/* ------------------------------------------------------------- planner */
+
+static void count_leaf(void *ctx, const za_leaf *l)
+{
+    (void)l;
+    ++*(uint64_t *)ctx;
+}
+
+/* Leaves za_subdiv_walk gives (dropped ones included) walking every patch
+ * to its depth: what an eye pass cuts, off-screen leaves aside. */
+static uint64_t walked(const za_view *v, const int8_t *depth)
+{
+    uint64_t n = 0;
+    uint32_t dropped = 0;
+    for (int p = 0; p < scene.n_patches; p++) {
+        za_hpatch hp;
+        za_view_patch(v, &scene.patches[p], &hp);
+        za_subdiv_walk(v, &hp, depth[p], count_leaf, &n, &dropped);
+    }
+    return n + dropped;
+}
+
+static void test_planner(void **state)
+{
+    za_view v;
+    int8_t depth[ZA_MAX_PATCHES];
+    int asked[ZA_MAX_PATCHES];
+    uint64_t full = 0, allow;
+    int last_cut = ZA_SUBDIV_MAX_DEPTH;
+    za_plan pl;
+    (void)state;
+    scene_text(512, GRAZE_EYE);
+    put_patch(floor_pt);
+    put_patch(far_pt);
+    put_patch(floor_pt);
+    parse();
+    assert_int_equal(za_view_camera(&v, &scene), ZA_OK);
+    for (int p = 0; p < scene.n_patches; p++) {
+        za_hpatch hp;
+        za_sizing z;
+        za_view_patch(&v, &scene.patches[p], &hp);
+        za_subdiv_size(&v, &hp, ZA_SUBDIV_MAX_DEPTH, NULL, &z);
+        asked[p] = z.depth;
+        full += pow4(z.depth);
+    }
+    assert_int_equal(asked[0], ZA_SUBDIV_MAX_DEPTH);
+    assert_true(asked[1] >= 1 && asked[1] <= 6);
+    /* room for 4^depth a patch: the depths asked, and a bound on the leaves */
+    assert_int_equal(za_plan_depths(&v, &scene, 1, full, depth, NULL, &pl), ZA_OK);
+    assert_int_equal(pl.coarser, 0);
+    for (int p = 0; p < scene.n_patches; p++)
+        assert_int_equal(depth[p], asked[p]);
+    assert_true(walked(&v, depth) <= pl.leaves);
+    assert_true(pl.leaves <= full);
+    print_message("planner: 4^depth %llu, planned %llu, walked %llu\n", (unsigned long long)full,
+                  (unsigned long long)pl.leaves, (unsigned long long)walked(&v, depth));
+    /* less: the floors stop at a level that fits, never above the level
+     * 4^depth a patch allows, never deeper for less */
+    for (allow = pl.leaves - 1; allow >= 3; allow = allow / 3) {
+        uint64_t pow_sum = 0;
+        int cut, naive = 0;
+        uint32_t deeper = 0;
+        assert_int_equal(za_plan_depths(&v, &scene, 1, allow, depth, NULL, &pl), ZA_OK);
+        assert_int_equal(pl.first, 0);
+        cut = pl.depth;
+        for (int p = 0; p < scene.n_patches; p++)
+            deeper += asked[p] > cut;
+        assert_int_equal(pl.coarser, deeper);
+        for (int p = 0; p < scene.n_patches; p++) {
+            assert_int_equal(depth[p], asked[p] > cut ? cut : asked[p]);
+            pow_sum += pow4(depth[p]);
+        }
+        assert_true(walked(&v, depth) <= pl.leaves);
+        assert_true(pl.leaves <= allow);
+        assert_true(pl.leaves <= pow_sum);
+        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) {
+            uint64_t sum = 0;
+            for (int p = 0; p < scene.n_patches; p++)
+                sum += pow4(asked[p] > c ? c : asked[p]);
+            if (sum <= allow)
+                naive = c;
+        }
+        assert_true(cut >= naive);
+        assert_true(cut <= last_cut);
+        last_cut = cut;
+    }
+    assert_int_equal(za_plan_depths(&v, &scene, 1, 2, depth, NULL, &pl), ZA_ERR_BUDGET);
+}
+
+/* ------------------------------------------------------------ renders */
+
+/* Render the parsed scene; check the counts against the budget. */
+static za_status render_counted(uint32_t budget, za_stats *st)
+{
+    za_options o;
+    za_status s;
+    za_options_default(&o);
+    o.max_leaves = budget;
+    s = za_render(&scene, &o, NULL, NULL, st);
+    if (s != ZA_OK)
+        return s;
+    assert_true(st->budget == budget);
+    assert_true(st->leaves_walked <= st->leaves_planned);
+    assert_true(st->leaves_planned <= budget);
+    assert_true(st->leaves_light + st->leaves_eye + st->dropped <= st->leaves_walked);
+    if (st->coarser) {
+        assert_true(st->coarser_patch >= 0 && st->coarser_patch < scene.n_patches);
+        assert_true(st->coarser_depth >= 0 && st->coarser_depth < ZA_SUBDIV_MAX_DEPTH);
+    }
+    return s;
+}
+
+static void test_grazing_512(void **state)
+{
+    za_stats st;
+    (void)state;
+    scene_text(512, GRAZE_EYE);
+    for (int i = 0; i < ZA_MAX_PATCHES; i++)
+        put_patch(floor_pt);
+    parse();
+    assert_int_equal(render_counted(1u << 21, &st), ZA_OK);
+    print_message("512 grazing floors, budget 2^21: planned %llu, walked %llu (light %lu, eye pass %lu, dropped %lu), "
+                  "%lu coarser, eye depth %d\n",
+                  (unsigned long long)st.leaves_planned, (unsigned long long)st.leaves_walked,
+                  (unsigned long)st.leaves_light, (unsigned long)st.leaves_eye, (unsigned long)st.dropped,
+                  (unsigned long)st.coarser, st.coarser_depth);
+    assert_true(st.coarser >= ZA_MAX_PATCHES); /* every floor, in the eye */
+    assert_int_equal(st.coarser_patch, 0);
+    assert_int_equal(st.coarser_light, -1);
+    assert_int_equal(scene.patches[st.coarser_patch].line, FLOOR_LINE);
+}
+
+/* Each shape alone and 512 copies, within a small budget and the default. */
+static void shapes(point_fn f, const char *name)
+{
+    static const uint32_t budgets[2] = {1u << 18, ZA_MAX_LEAVES};
+    for (int copies = 1; copies <= ZA_MAX_PATCHES; copies += ZA_MAX_PATCHES - 1)
+        for (int b = 0; b < 2; b++) {
+            za_stats st;
+            za_status s;
+            if (copies > 1 && b == 1)
+                continue; /* 512 at the default: the README's worst-case figure, not a unit test */
+            scene_text(64, GRAZE_EYE);
+            for (int i = 0; i < copies; i++)
+                put_patch(f);
+            parse();
+            s = render_counted(budgets[b], &st);
+            print_message("%-7s x%3d, budget %8lu: %s, planned %llu, walked %llu, coarser %lu\n", name, copies,
+                          (unsigned long)budgets[b], za_status_message(s), (unsigned long long)st.leaves_planned,
+                          (unsigned long long)st.leaves_walked, (unsigned long)st.coarser);
+            /* too large for the formats is a clear error, anything else renders */
+            assert_true(s == ZA_OK || (s == ZA_ERR_SCENE_RANGE && f == huge_pt));
+        }
+}
+
+static void test_through_eye(void **state)
+{
+    (void)state;
+    shapes(wall_pt, "wall");
+    shapes(around_pt, "around");
+    shapes(behind_pt, "behind");
+    shapes(across_pt, "across");
+}
+
+static void test_degenerate(void **state)
+{
+    (void)state;
+    shapes(same_pt, "same");
+    shapes(line_pt, "line");
+    shapes(huge_pt, "huge");
+    shapes(tiny_pt, "tiny");
+}
+
+static void test_below_one_leaf(void **state)
+{
+    za_stats st;
+    (void)state;
+    scene_text(64, GRAZE_EYE);
+    for (int i = 0; i < 100; i++)
+        put_patch(far_pt);
+    parse();
+    assert_int_equal(render_counted(300, &st), ZA_ERR_BUDGET); /* 2 eye passes + a light: 300 leaves */
+    assert_int_equal(render_counted(1000, &st), ZA_OK);
+}
+
+/* ------------------------------------------------ shipped scenes, binary */
+
+typedef struct {
+    uint64_t h;
+} hash_ctx;
+
+static void fnv(hash_ctx *c, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++)
+        c->h = (c->h ^ b[i]) * 1099511628211u;
+}
+
+static int hash_sink(void *ctx, const za_scanline *l)
+{
+    size_t w = (size_t)l->width;
+    fnv(ctx, l->r, w * sizeof *l->r);
+    fnv(ctx, l->g, w * sizeof *l->g);
+    fnv(ctx, l->b, w * sizeof *l->b);
+    fnv(ctx, l->a, w * sizeof *l->a);
+    fnv(ctx, l->z, w * sizeof *l->z);
+    for (int k = 0; k < l->n_vis; k++)
+        fnv(ctx, l->vis[k], w * sizeof *l->vis[k]);
+    return 0;
+}
+
+static const char *env_or(const char *name, const char *def)
+{
+    const char *v = getenv(name);
+    return v && *v ? v : def;
+}
+
+/* Run the binary with args; its stderr into err (NUL-terminated). */
+static int run_binary(const char *args, char *err, size_t len)
+{
+    char cmd[8192];
+    FILE *f;
+    size_t n;
+    int rc;
+    snprintf(cmd, sizeof cmd, "%s %s 2>&1 >/dev/null", env_or("ZALPHA_BIN", "build/zalpha"), args);
+    f = popen(cmd, "r");
+    assert_non_null(f);
+    n = fread(err, 1, len - 1, f);
+    err[n] = 0;
+    rc = pclose(f);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static unsigned long stat_of(const char *line, const char *key)
+{
+    const char *p = strstr(line, key);
+    assert_non_null(p);
+    return strtoul(p + strlen(key), NULL, 10);
+}
+
+static void test_shipped_unaffected(void **state)
+{
+    static const char *names[] = {"testbed", "teapot"};
+    (void)state;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char path[4096], args[8192], err[4096];
+        za_stats st[2];
+        hash_ctx h[2];
+        snprintf(path, sizeof path, "%s/%s.scn", env_or("ZALPHA_SCENES", "scenes"), names[i]);
+        assert_int_equal(scene_file_load(path, &scene), 0);
+        for (int k = 0; k < 2; k++) {
+            h[k].h = 14695981039346656037u;
+            assert_int_equal(render_counted(k ? 2147483648u : ZA_MAX_LEAVES, &st[k]), ZA_OK);
+            assert_int_equal(za_resolve(hash_sink, &h[k]), ZA_OK);
+        }
+        print_message("%s: planned %llu of %lu, light %lu, eye %lu, hash %016llx\n", names[i],
+                      (unsigned long long)st[0].leaves_planned, (unsigned long)st[0].budget,
+                      (unsigned long)st[0].leaves_light, (unsigned long)st[0].leaves_eye,
+                      (unsigned long long)h[0].h);
+        assert_int_equal(st[0].coarser, 0);
+        assert_int_equal(st[1].coarser, 0);
+        assert_true(h[0].h == h[1].h);
+        assert_int_equal(st[0].leaves_light, st[1].leaves_light);
+        assert_int_equal(st[0].leaves_eye, st[1].leaves_eye);
+        assert_true(st[0].leaves_walked == st[1].leaves_walked);
+        assert_int_equal(st[0].max_depth, st[1].max_depth);
+        /* the binary: the same counts, nothing coarser, no warning */
+        snprintf(args, sizeof args, "render %s -o /dev/null --quiet --stats", path);
+        assert_int_equal(run_binary(args, err, sizeof err), 0);
+        assert_null(strstr(err, "warning"));
+        assert_int_equal(stat_of(err, "leaves_light="), st[0].leaves_light);
+        assert_int_equal(stat_of(err, "leaves_eye="), st[0].leaves_eye);
+        assert_int_equal(stat_of(err, "coarser="), 0);
+    }
+}
+
+static void test_binary_warning(void **state)
+{
+    char dir[] = "/tmp/test_budget.XXXXXX", scn[4200], out[4200], args[9000], err[4096], want[4400];
+    FILE *f;
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    snprintf(scn, sizeof scn, "%s/floor.scn", dir);
+    snprintf(out, sizeof out, "%s/floor.exr", dir);
+    scene_text(64, GRAZE_EYE);
+    put_patch(floor_pt);
+    f = fopen(scn, "w");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, text_len, f), text_len);
+    assert_int_equal(fclose(f), 0);
+    snprintf(args, sizeof args, "render %s -o %s --quiet --stats", scn, out);
+    assert_int_equal(run_binary(args, err, sizeof err), 0);
+    print_message("%s", err);
+    snprintf(want, sizeof want, "%s:%d: warning: leaf budget (%lu a frame): patch 0 split to depth 11 in the eye", scn,
+             FLOOR_LINE, (unsigned long)ZA_MAX_LEAVES);
+    assert_non_null(strstr(err, want));
+    assert_true(stat_of(err, "leaves_planned=") <= ZA_MAX_LEAVES);
+    assert_true(stat_of(err, "leaves_walked=") <= stat_of(err, "leaves_planned="));
+    assert_int_equal(access(out, F_OK), 0); /* a coarser image is still an image */
+    unlink(out);
+    unlink(scn);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_planner),
+        cmocka_unit_test(test_grazing_512),
+        cmocka_unit_test(test_through_eye),
+        cmocka_unit_test(test_degenerate),
+        cmocka_unit_test(test_below_one_leaf),
+        cmocka_unit_test(test_shipped_unaffected),
+        cmocka_unit_test(test_binary_warning),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
