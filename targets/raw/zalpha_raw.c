@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "budget_note.h"
 #include "scene_file.h"
 #include "cli_option.h"
 #include "zalpha.h"
@@ -182,6 +183,7 @@ int main(int argc, char **argv)
     char *tmp;
     za_status s;
     za_options opt;
+    za_stats stats;
     sink_ctx c;
 
     if (parse_args(argc, argv, &opt, &w, &h, &in, &out) != 0)
@@ -194,11 +196,12 @@ int main(int argc, char **argv)
         scene.height = h;
     }
 
-    s = za_render(&scene, &opt, NULL, NULL, NULL);
+    s = za_render(&scene, &opt, NULL, NULL, &stats);
     if (s != ZA_OK) {
         status_error(in, s);
         return 1;
     }
+    budget_note(in, &scene, &stats);
 
     tmp = malloc(strlen(out) + 5);
     if (!tmp) {
