@@ -53,6 +53,7 @@ SCENES    := $(wildcard scenes/*.scn)
 OUTS      := $(SCENES:scenes/%.scn=out/%.exr)
 include mk/cross.mk
 include mk/board.mk
+include mk/fuzz.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:

@@ -13,6 +13,9 @@
  * Configuration (define before including, or on the command line):
  *   ZA_MAX_PATCHES  static patch limit            (default 512)
  *   ZA_MAX_LIGHTS   static light limit, 1..8      (default 4)
+ *   ZA_LIGHT_MAP_SIZE  side of each light's buffers, a multiple of 16
+ *                   from 16 to 512 (default 512; the fuzz build uses 64 so
+ *                   that a frame takes milliseconds)
  */
 #ifndef ZALPHA_H
 #define ZALPHA_H
@@ -190,7 +193,12 @@ za_status za_resolve(za_scanline_sink sink, void *ctx);
  * where empty) and an alpha (Q1.15): with ZA_SHADOW_FOSSUM the layer's
  * visibility of the light, otherwise its (point-sampled) coverage, 1 where
  * the layer holds a surface. */
+#ifndef ZA_LIGHT_MAP_SIZE
 #define ZA_LIGHT_MAP_SIZE 512
+#endif
+#if ZA_LIGHT_MAP_SIZE < 16 || ZA_LIGHT_MAP_SIZE > 512 || ZA_LIGHT_MAP_SIZE % 16
+#error "ZA_LIGHT_MAP_SIZE must be a multiple of 16 from 16 to 512"
+#endif
 typedef struct {
     int width, height;
 } za_light_map_info;
