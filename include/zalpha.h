@@ -14,7 +14,7 @@
  *   ZA_MAX_PATCHES  static patch limit            (default 512)
  *   ZA_MAX_LIGHTS   static light limit, 1..8      (default 4)
  *   ZA_LIGHT_MAP_SIZE  side of each light's buffers, a multiple of 16
- *                   from 16 to 512 (default 512; the fuzz build uses 64 so
+ *                   from 16 to 512 (default 512; the fuzz build uses 32 so
  *                   that a frame takes milliseconds)
  */
 #ifndef ZALPHA_H

@@ -16,9 +16,15 @@ za_fuzz_saved_goal := $(.DEFAULT_GOAL)
 FUZZ_CC     ?= clang-15
 FUZZ_S      ?= 10
 FUZZ_SAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+# Coverage without comparison tracing: the dictionaries give the grammars'
+# words, and tracing tripled the parser's cost for no more coverage
+# (100 000 runs: cov 307 without, 308 with).
+FUZZ_COV    := -fsanitize=fuzzer-no-link -fno-sanitize-coverage=trace-cmp
 FUZZ_NAMES  := scene render board keys exr
-# Light buffers of 32 x 32 instead of 512 x 512: a frame in milliseconds.
-FUZZ_CORE   := -DZA_LIGHT_MAP_SIZE=32
+# Light buffers of 32 x 32 instead of 512 x 512 and at most 4^6 leaves a
+# patch a pass (not 4^12): a frame in well under a second (issue 9.4 is to
+# bound the work for every build).
+FUZZ_CORE   := -DZA_LIGHT_MAP_SIZE=32 -DZA_SUBDIV_MAX_DEPTH=6
 FUZZ_OBJ    := $(patsubst tests/fuzz/%.c,$(B)/tests/fuzz/%.o, \
                  $(filter-out tests/fuzz/libfuzzer_entry.c,$(wildcard tests/fuzz/*.c)))
 # What the harnesses reach beyond the core: input.c names the board's actions.
@@ -28,9 +34,16 @@ FUZZ_LDLIBS := $(LDLIBS_EXR) $(LDLIBS_GPIO) -lm
 
 .PHONY: fuzz fuzz-build
 
+FUZZ_FLAGS  := $(FUZZ_COV) $(FUZZ_SAN) $(FUZZ_CORE)
+
+# Objects do not depend on flags: other flags than last time rebuild them all
+# (the corpus stays).
 fuzz: setup
-	$(MAKE) --no-print-directory B=$(B)/fuzz CC=$(FUZZ_CC) OPT=-O1 \
-	  EXTRA_CFLAGS="-fsanitize=fuzzer-no-link $(FUZZ_SAN) $(FUZZ_CORE)" fuzz-build
+	@mkdir -p $(B)/fuzz; if [ "$$(cat $(B)/fuzz/flags 2>/dev/null)" != "$(FUZZ_CC) $(FUZZ_FLAGS)" ]; then \
+	  rm -rf $(B)/fuzz/core $(B)/fuzz/common $(B)/fuzz/host $(B)/fuzz/fbdev $(B)/fuzz/tests \
+	    $(B)/fuzz/libfuzzer $(B)/fuzz/libzalpha.a $(B)/fuzz/fuzz_*; \
+	  echo "$(FUZZ_CC) $(FUZZ_FLAGS)" >$(B)/fuzz/flags; fi
+	$(MAKE) --no-print-directory B=$(B)/fuzz CC=$(FUZZ_CC) OPT=-O1 EXTRA_CFLAGS="$(FUZZ_FLAGS)" fuzz-build
 	@FUZZ_S=$(FUZZ_S) tools/fuzz_run.sh $(B)/fuzz
 
 # Run by make fuzz with B=$(B)/fuzz and clang: one libFuzzer binary per harness.

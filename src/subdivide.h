@@ -14,14 +14,17 @@
  * Pieces: a patch is split to one depth everywhere (the deepest level any
  * visible part needs to fall within a 2x2-pixel square), so all leaves of a
  * patch meet corner to corner with no T-junctions: coverage sums to exactly
- * 1 inside a surface.  The depth is capped at ZA_SUBDIV_MAX_DEPTH.
+ * 1 inside a surface.  The depth is capped at ZA_SUBDIV_MAX_DEPTH (a
+ * build may lower it: make fuzz uses 6 to bound one frame's work).
  */
 #ifndef ZA_SUBDIVIDE_H
 #define ZA_SUBDIVIDE_H
 
 #include "view.h"
 
+#ifndef ZA_SUBDIV_MAX_DEPTH
 #define ZA_SUBDIV_MAX_DEPTH 12
+#endif
 #define ZA_SUBPX_BITS 7                 /* piece corners: Q24.7 pixels */
 #define ZA_SUBPX_ONE (1 << ZA_SUBPX_BITS)
 #define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */

@@ -16,6 +16,7 @@
 
 #include <cmocka.h>
 
+#include "exr_reader.h"
 #include "fuzz/fuzz.h"
 
 #define MANIFEST "tests/fuzz/seeds.txt"
@@ -104,10 +105,25 @@ static void test_manifest(void **state)
     }
 }
 
+/* Found by fuzz_exr: the seed with its data window's max.x raised to
+ * 83886083 made OpenEXRCore's decoder ask for 3.5 GB (and the reader for
+ * 6 GB); the reader now refuses it from the header. */
+static void test_exr_huge_window(void **state)
+{
+    exrr_image img;
+    char err[300];
+
+    (void)state;
+    assert_int_equal(exrr_load("tests/fuzz/regress/exr/oom-84m-columns.exr", &img, err, sizeof err), -1);
+    assert_non_null(strstr(err, "unreasonable image 83886084 x 3, 6 channels"));
+    assert_int_equal(img.n_channels, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_manifest),
+        cmocka_unit_test(test_exr_huge_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,6 +14,12 @@ secs=${FUZZ_S:-10}
 tmo=${FUZZ_TIMEOUT:-10}
 manifest=tests/fuzz/seeds.txt
 failed=0
+# clang-15's runtimes look for llvm-symbolizer beside clang, where Debian
+# has none: name one, so that reports give file:line
+if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ]; then
+    ASAN_SYMBOLIZER_PATH=$(command -v llvm-symbolizer-15 || command -v llvm-symbolizer || true)
+    export ASAN_SYMBOLIZER_PATH
+fi
 
 printf '%-8s %12s %10s  %s\n' harness executions exec/s result
 while read -r name dict seeds; do
@@ -33,7 +39,8 @@ while read -r name dict seeds; do
     rc=$?
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-    found=$(find "$art" -type f | head -n 1)
+    # slow-unit-*: the slowest input so far, a note, not a failure
+    found=$(find "$art" -type f ! -name 'slow-unit-*' | head -n 1)
     if [ $rc -ne 0 ] || [ -n "$found" ] || [ -z "$execs" ]; then
         result="FAILED (exit $rc${found:+, $found}; see $log)"
         failed=1

@@ -159,9 +159,13 @@ int exrr_load(const char *path, exrr_image *img, char *err, size_t errlen)
     }
     w64 = (int64_t)dw.max.x - dw.min.x + 1;
     h64 = (int64_t)dw.max.y - dw.min.y + 1;
-    if (w64 < 1 || h64 < 1 || w64 * h64 > ((int64_t)1 << 28)) {
-        snprintf(err, errlen, "unreasonable data window %lld x %lld", (long long)w64,
-                 (long long)h64);
+    /* The header alone decides how much memory the image takes, here and in
+     * OpenEXRCore's decoder (a 557-byte file claiming 84 million columns
+     * asked it for 3.5 GB): bound the samples before anything is allocated. */
+    if (w64 < 1 || h64 < 1 || w64 > EXRR_MAX_SAMPLES || h64 > EXRR_MAX_SAMPLES ||
+        w64 * h64 > EXRR_MAX_SAMPLES || w64 * h64 * chl->num_channels > EXRR_MAX_SAMPLES) {
+        snprintf(err, errlen, "unreasonable image %lld x %lld, %d channels (at most %lld samples)",
+                 (long long)w64, (long long)h64, chl->num_channels, (long long)EXRR_MAX_SAMPLES);
         goto fail_quiet;
     }
     img->width = (int)w64;

@@ -1,7 +1,8 @@
 /* exr_reader.h - read a scanline OpenEXR file back with OpenEXRCore's own
  * reader, every channel converted to float, for the tests and for checking
  * renders.  Only single-part scanline files with unsampled channels are
- * accepted (what exr_writer.c writes).
+ * accepted (what exr_writer.c writes), of at most EXRR_MAX_SAMPLES samples
+ * (pixels times channels).
  *
  * This header does not include <openexr.h>: C99 users may include it.
  */
@@ -9,6 +10,10 @@
 #define ZX_EXR_READER_H
 
 #include <stddef.h>
+
+/* 2^26 samples, 256 MiB as floats: a 4096 x 4096 RGBA screen, far more than
+ * any test reads (a 512 x 512 render with four lights has 9 channels). */
+#define EXRR_MAX_SAMPLES ((long long)1 << 26)
 
 /* The file's own pixel types (same values as OpenEXR's exr_pixel_type_t). */
 typedef enum { EXRR_UINT = 0, EXRR_HALF = 1, EXRR_FLOAT = 2 } exrr_type;

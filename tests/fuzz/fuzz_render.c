@@ -1,17 +1,18 @@
 /* fuzz_render.c - a scene that parses, rendered small with every --shadow
  * mode (and both --bias modes, and the six-buffer variant once).
  *
- * The work is bounded so that one input takes milliseconds, not the hours a
- * hostile scene can take today (issue 9.4, a per-frame leaf budget, is not
- * in the core yet): the frame is clamped to RENDER_MAX pixels a side (which
- * also bounds the eye's subdivision depth) and only the first RENDER_PATCHES
- * patches are kept.
+ * The work is bounded so that one input takes a fraction of a second under
+ * the sanitizers, not the hours a hostile scene can take today (issue 9.4,
+ * a per-frame leaf budget, is not in the core yet): the frame is clamped to
+ * RENDER_MAX pixels a side, only the first RENDER_PATCHES patches are kept,
+ * and make fuzz builds the core with 32 x 32 light buffers
+ * (ZA_LIGHT_MAP_SIZE).  The subdivision depth cap (12) still applies.
  *
  * Properties: za_render either succeeds or refuses the scene with one of
- * the statuses a scene can earn (a camera, field of view or extent the formats cannot
- * hold); a rendered frame resolves to exactly height rows of width pixels,
- * top row first, with coverage and visibility in [0, 1] and colour never
- * negative. */
+ * the statuses a scene can earn (a camera, field of view or extent the
+ * formats cannot hold); a rendered frame resolves to exactly height rows
+ * of width pixels, top row first, with coverage and visibility in [0, 1]
+ * and colour never negative. */
 #include "cli_option.h"
 #include "fuzz.h"
 #include "zalpha.h"
