@@ -29,7 +29,7 @@ FUZZ_OBJ    := $(patsubst tests/fuzz/%.c,$(B)/tests/fuzz/%.o, \
                  $(filter-out tests/fuzz/libfuzzer_entry.c,$(wildcard tests/fuzz/*.c)))
 # What the harnesses reach beyond the core: input.c names the board's actions.
 FUZZ_LINK   := $(FUZZ_OBJ) $(addprefix $(B)/fbdev/,board_config.o input.o gpio_buttons.o key_input.o) \
-               $(B)/host/exr_reader.o $(COMMON_OBJ) $(CORE_LIB)
+               $(B)/host/exr_reader.o $(COMMON_OBJ) $(TEST_SUPPORT_OBJ) $(CORE_LIB)
 FUZZ_LDLIBS := $(LDLIBS_EXR) $(LDLIBS_GPIO) -lm
 
 .PHONY: fuzz fuzz-build
@@ -58,7 +58,7 @@ $(B)/fuzz_%: $(B)/libfuzzer/%.o $(FUZZ_LINK)
 
 $(FUZZ_OBJ) $(B)/tests/test_fuzz_regress.o: tests/fuzz/fuzz.h $(wildcard targets/fbdev/*.h targets/common/*.h)
 
-$(B)/tests/test_fuzz_regress: $(B)/tests/test_fuzz_regress.o $(TEST_SUPPORT_OBJ) $(FUZZ_LINK)
+$(B)/tests/test_fuzz_regress: $(B)/tests/test_fuzz_regress.o $(FUZZ_LINK)
 	$(CC) $(OPT) $(EXTRA_CFLAGS) $^ -o $@ $(LDLIBS_TEST) $(LDLIBS_PNG) $(FUZZ_LDLIBS)
 
 .DEFAULT_GOAL := $(za_fuzz_saved_goal)

@@ -22,6 +22,7 @@
 
 #include <cmocka.h>
 
+#include "scene_round_trip.h"
 #include "za_testbed.h"
 
 #define PI 3.14159265358979323846
@@ -30,43 +31,13 @@ static za_scene scene_a, scene_b;
 
 /* ------------------------------------------------------------ scene text */
 
-typedef struct {
-    char *buf;
-    size_t len, cap;
-} text;
-
-static int to_text(void *ctx, const char *s, size_t n)
-{
-    text *t = ctx;
-    if (t->len + n > t->cap) {
-        t->cap = 2 * (t->len + n);
-        t->buf = realloc(t->buf, t->cap);
-        assert_non_null(t->buf);
-    }
-    memcpy(t->buf + t->len, s, n);
-    t->len += n;
-    return 0;
-}
-
-static void clear_lines(za_scene *s)
-{
-    for (int i = 0; i < s->n_lights; i++)
-        s->lights[i].line = 0;
-    for (int i = 0; i < s->n_patches; i++)
-        s->patches[i].line = 0;
-}
-
 /* write a, parse it into b, compare everything but line numbers */
 static void round_trip(za_scene *a)
 {
-    text t = {NULL, 0, 0};
-    int line = 0;
-    assert_int_equal(za_scene_write(a, to_text, &t), ZA_OK);
-    za_status st = za_scene_parse(t.buf, t.len, &scene_b, &line);
+    int line;
+    za_status st = scene_round_trip(a, &scene_b, &line);
     if (st != ZA_OK)
         fail_msg("written scene does not parse: line %d: %s", line, za_status_message(st));
-    clear_lines(a);
-    clear_lines(&scene_b);
     assert_int_equal(a->n_patches, scene_b.n_patches);
     assert_int_equal(a->n_lights, scene_b.n_lights);
     assert_memory_equal(a->lights, scene_b.lights, sizeof a->lights[0] * (size_t)a->n_lights);
@@ -77,7 +48,6 @@ static void round_trip(za_scene *a)
     assert_memory_equal(&a->up, &scene_b.up, sizeof a->up);
     assert_int_equal(a->fov_deg, scene_b.fov_deg);
     assert_memory_equal(&a->ambient, &scene_b.ambient, sizeof a->ambient);
-    free(t.buf);
 }
 
 static void load(const char *path, za_scene *s)

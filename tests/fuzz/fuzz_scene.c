@@ -6,39 +6,13 @@
  * scene, every field but the source lines. */
 #include <string.h>
 
+#include "../scene_round_trip.h"
 #include "fuzz.h"
 #include "zalpha.h"
-
-/* Enough for ZA_MAX_PATCHES patches of 48 numbers of at most 13 characters. */
-#define TEXT_MAX (1u << 20)
-
-typedef struct {
-    char text[TEXT_MAX];
-    size_t n;
-} text_buf;
-
-static int to_buf(void *ctx, const char *text, size_t len)
-{
-    text_buf *b = ctx;
-    if (len > TEXT_MAX - b->n)
-        return 1;
-    memcpy(b->text + b->n, text, len);
-    b->n += len;
-    return 0;
-}
-
-static void clear_lines(za_scene *s)
-{
-    for (int i = 0; i < s->n_lights; i++)
-        s->lights[i].line = 0;
-    for (int i = 0; i < s->n_patches; i++)
-        s->patches[i].line = 0;
-}
 
 int fuzz_scene(const uint8_t *data, size_t size)
 {
     static za_scene sc, back;
-    static text_buf out;
     int line = -1, lines = 1;
     za_status st = za_scene_parse((const char *)data, size, &sc, &line);
 
@@ -53,11 +27,7 @@ int fuzz_scene(const uint8_t *data, size_t size)
     FUZZ_CHECK(sc.n_patches >= 1 && sc.n_patches <= ZA_MAX_PATCHES);
     FUZZ_CHECK(sc.n_lights >= 0 && sc.n_lights <= ZA_MAX_LIGHTS);
 
-    out.n = 0;
-    FUZZ_CHECK(za_scene_write(&sc, to_buf, &out) == ZA_OK);
-    FUZZ_CHECK(za_scene_parse(out.text, out.n, &back, &line) == ZA_OK);
-    clear_lines(&sc);
-    clear_lines(&back);
+    FUZZ_CHECK(scene_round_trip(&sc, &back, &line) == ZA_OK);
     FUZZ_CHECK(memcmp(&sc, &back, sizeof sc) == 0); /* both zeroed first by the parser */
     return 0;
 }
