@@ -16,6 +16,9 @@
  *   ZA_MAX_LEAVES   leaf pieces a frame may cut, over every light buffer
  *                   and every eye pass (default 2^24; 64 * ZA_MAX_PATCHES
  *                   .. 2^31): the bound on a frame's work, see za_render
+ *   ZA_LIGHT_MAP_SIZE  side of each light's buffers, a multiple of 16
+ *                   from 16 to 512 (default 512; the fuzz build uses 32 so
+ *                   that a frame takes milliseconds)
  */
 #ifndef ZALPHA_H
 #define ZALPHA_H
@@ -226,7 +229,12 @@ za_status za_resolve(za_scanline_sink sink, void *ctx);
  * where empty) and an alpha (Q1.15): with ZA_SHADOW_FOSSUM the layer's
  * visibility of the light, otherwise its (point-sampled) coverage, 1 where
  * the layer holds a surface. */
+#ifndef ZA_LIGHT_MAP_SIZE
 #define ZA_LIGHT_MAP_SIZE 512
+#endif
+#if ZA_LIGHT_MAP_SIZE < 16 || ZA_LIGHT_MAP_SIZE > 512 || ZA_LIGHT_MAP_SIZE % 16
+#error "ZA_LIGHT_MAP_SIZE must be a multiple of 16 from 16 to 512"
+#endif
 typedef struct {
     int width, height;
 } za_light_map_info;
