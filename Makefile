@@ -58,6 +58,7 @@ include mk/board.mk
 include mk/install.mk
 include mk/mutants.mk
 include mk/oracle.mk
+include mk/fuzz.mk
 
 .PHONY: all setup host-run test unit e2e nofpu san bench size clean
 .DELETE_ON_ERROR:

@@ -14,9 +14,13 @@
  * core and its users must agree):
  *   ZA_MAX_PATCHES     static patch limit                        (default 512)
  *   ZA_MAX_LIGHTS      static light limit, 1..8                  (default 4)
+ *   ZA_MAX_LEAVES      leaf pieces a frame may cut, over every light buffer
+ *                      and every eye pass (default 2^24; 64 * ZA_MAX_PATCHES
+ *                      .. 2^31): the bound on a frame's work, see za_render
  *   ZA_MAX_W, ZA_MAX_H largest image, 16..4096 each              (default 512 512)
  *   ZA_LIGHT_MAP_SIZE  texels per side of each light's buffers,
- *                      a multiple of 16 in 64..4096              (default 512)
+ *                      a multiple of 16 in 16..4096              (default 512;
+ *                      the fuzz build uses 32 so that a frame takes milliseconds)
  * A small microcontroller may want -DZA_MAX_W=256 -DZA_MAX_H=256
  * -DZA_LIGHT_MAP_SIZE=256 (a quarter of the buffers).
  */
@@ -40,8 +44,8 @@
 #ifndef ZA_LIGHT_MAP_SIZE
 #define ZA_LIGHT_MAP_SIZE 512
 #endif
-#if ZA_LIGHT_MAP_SIZE < 64 || ZA_LIGHT_MAP_SIZE > 4096 || ZA_LIGHT_MAP_SIZE % 16 != 0
-#error "ZA_LIGHT_MAP_SIZE must be a multiple of 16 in 64..4096"
+#if ZA_LIGHT_MAP_SIZE < 16 || ZA_LIGHT_MAP_SIZE > 4096 || ZA_LIGHT_MAP_SIZE % 16 != 0
+#error "ZA_LIGHT_MAP_SIZE must be a multiple of 16 in 16..4096"
 #endif
 #ifndef ZA_MAX_PATCHES
 #define ZA_MAX_PATCHES 512
@@ -51,6 +55,14 @@
 #endif
 #if ZA_MAX_LIGHTS < 1 || ZA_MAX_LIGHTS > 8
 #error "ZA_MAX_LIGHTS must be 1..8"
+#endif
+#ifndef ZA_MAX_LEAVES
+#define ZA_MAX_LEAVES (1L << 24)
+#endif
+/* at least one leaf a patch for every pass of the default options, and
+ * counts that fit 32 bits */
+#if ZA_MAX_LEAVES < 64 * ZA_MAX_PATCHES || ZA_MAX_LEAVES > 2147483648
+#error "ZA_MAX_LEAVES must be 64 * ZA_MAX_PATCHES .. 2^31"
 #endif
 #define ZA_NAME_MAX 32 /* light name, including the terminating NUL */
 
@@ -118,7 +130,8 @@ typedef enum {
     ZA_ERR_NO_PATCHES,       /* nothing to render */
     ZA_ERR_SCENE_RANGE,      /* the scene's extent overflows the renderer's formats */
     ZA_ERR_SINK,             /* the scanline sink reported a failure */
-    ZA_ERR_STOPPED           /* the progress callback asked to stop */
+    ZA_ERR_STOPPED,          /* the progress callback asked to stop */
+    ZA_ERR_BUDGET            /* the leaf budget is below one leaf a patch a pass */
 } za_status;
 
 /* A short English message for a status (static storage). */
@@ -158,6 +171,7 @@ typedef struct {
     int reference_samples;  /* REFERENCE: 1..ZA_REFERENCE_MAX, default 64 */
     int six_buffers;        /* SOFT, FOSSUM: also the layers' area coverage (the report's
                                six-buffer variant, section 2.3); default 0 */
+    uint32_t max_leaves;    /* the frame's leaf budget, 1..2^31; default ZA_MAX_LEAVES */
 } za_options;
 
 void za_options_default(za_options *o);
@@ -179,10 +193,33 @@ typedef struct {
     int max_depth;         /* deepest subdivision level used */
     uint32_t soft_receivers;  /* soft / fossum: points whose visibility was evaluated */
     uint64_t soft_texels;     /* soft / fossum: layer texels examined for them */
+    uint64_t leaves_walked;   /* leaves the frame's walks gave their passes (all light builds and
+                                 eye passes, dropped ones included): <= leaves_planned */
+    uint64_t leaves_planned;  /* the a-priori bound its depths were chosen for: <= budget, except
+                                 with REFERENCE: + one build and one pass per light sample */
+    uint32_t budget;          /* the frame's leaf budget (za_options.max_leaves) */
+    uint32_t coarser;         /* patch views split less deep than they asked, to fit the budget */
+    int coarser_patch;        /* the first of them (patch index), -1 when none */
+    int coarser_depth;        /* the depth it was given */
+    int coarser_light;        /* its view: a light's index, -1 for the eye */
 } za_stats;
 
 /* Build every light's depth buffer and paint the scene into the eye buffers.
- * The scene must stay alive until the last za_resolve call. */
+ * The scene must stay alive until the last za_resolve call.
+ *
+ * Bounded work: before cutting any leaf, the subdivision depths are chosen
+ * so that the frame cuts at most opt->max_leaves leaves.  An eye pass cuts
+ * at most 4^depth leaves of a patch (the walk is uniform); a light build
+ * cuts exactly the leaves its sizing walk counted (the walk is adaptive).
+ * The two eye passes may take 3/4 of the budget, the light builds share
+ * the rest (REFERENCE: each light sample's build and paint pass repeat one
+ * build's share and one pass, so that the eye's depths are the same in
+ * every mode).  Within a view the patches are sized one level at a time
+ * (from the deepest level every patch can afford); when the next level
+ * would not fit, every patch still wanting more stops at the current
+ * level: a coarser image (eye pieces over 8x8 pixels are not drawn, coarse
+ * light pieces are flat), reported in stats->coarser*, never longer work.
+ * ZA_ERR_BUDGET when even one leaf a patch a pass does not fit. */
 za_status za_render(const za_scene *scene, const za_options *opt,
                     za_progress_fn progress, void *progress_ctx, za_stats *stats);
 

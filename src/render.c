@@ -11,6 +11,7 @@ static za_shadow_mode frame_shadow;
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
 static za_light_obj light_objs[ZA_MAX_LIGHTS]; /* the frame's lights */
+#define EYE_PASSES 2 /* visibility, paint (the shadow pass cuts no leaves) */
 
 const za_light_obj *za_frame_light(int li) { return &light_objs[li]; }
 
@@ -20,6 +21,7 @@ void za_options_default(za_options *o)
     o->shadow = ZA_SHADOW_SOFT;
     o->reference_samples = ZA_REFERENCE_DEFAULT;
     o->six_buffers = 0;
+    o->max_leaves = ZA_MAX_LEAVES;
 }
 
 /* A light's frame: where its buffer is rendered from, how the buffer is
@@ -157,7 +159,7 @@ typedef struct {
     za_progress_fn progress;
     void *pctx;
     int *done, total;
-    uint32_t count, every;
+    uint32_t count, every, walked;
     int tick, stopped;
 } ticker;
 
@@ -174,6 +176,7 @@ static void ticked_leaf(void *ctx, const za_leaf *leaf)
     ticker *t = ctx;
     if (t->stopped)
         return;
+    t->walked++;
     t->fn(t->ctx, leaf);
     if (++t->count == t->every && t->tick < ZA_PROGRESS_PER_PATCH - 1) {
         t->count = 0;
@@ -187,7 +190,7 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
 {
     ticker t;
     t.fn = fn, t.ctx = ec, t.progress = progress, t.pctx = pctx;
-    t.done = done, t.total = total, t.stopped = 0;
+    t.done = done, t.total = total, t.stopped = 0, t.walked = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
         int start = *done;
@@ -198,10 +201,60 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
                       za_max32(1, (int32_t)(((uint32_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH));
         za_subdiv_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
+        st->leaves_walked += t.walked;
+        t.walked = 0;
         if (report(&t, start + ZA_PROGRESS_PER_PATCH))
             return ZA_ERR_STOPPED;
     }
     return ZA_OK;
+}
+
+/* The frame's budget: two eye passes and one build per light (and the
+ * six-buffer coverage walk), whatever the shadow mode, so that the eye's
+ * depths never depend on it; REFERENCE's sample builds and passes each
+ * repeat one build's and one pass's allowance. */
+typedef struct {
+    uint64_t builds;     /* light walks; area lights counted before they are known */
+    uint64_t light_left; /* leaves left for them */
+} budget;
+
+static budget budget_of(const za_scene *s, const za_options *opt)
+{
+    budget b;
+    b.builds = (uint64_t)s->n_lights;
+    if (opt->shadow != ZA_SHADOW_HARD && opt->shadow != ZA_SHADOW_REFERENCE && opt->six_buffers)
+        for (int l = 0; l < s->n_lights; l++)
+            b.builds += s->lights[l].kind != ZA_LIGHT_POINT;
+    b.light_left = 0;
+    return b;
+}
+
+/* A view's plan, for `passes` passes, into the frame's statistics. */
+static void note_plan(za_stats *st, const za_plan *pl, int view, uint64_t passes)
+{
+    st->leaves_planned += pl->leaves * passes;
+    if (!pl->coarser)
+        return;
+    if (!st->coarser) {
+        st->coarser_patch = pl->first;
+        st->coarser_depth = pl->depth;
+        st->coarser_light = view;
+    }
+    st->coarser += pl->coarser;
+}
+
+/* Build light l's buffers from pos within its share of what the eye left. */
+static za_status light_build(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
+                             const light_frame *f, const budget *b, za_stats *stats, za_progress_fn progress,
+                             void *pctx, int *done, int total)
+{
+    za_plan pl;
+    za_status st = za_shadow_build(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
+                                   f && f->has_normal ? f->normal : NULL, b->light_left / b->builds, &pl,
+                                   stats, progress, pctx, done, total);
+    if (st == ZA_OK)
+        note_plan(stats, &pl, l, 1);
+    return st;
 }
 
 /* Corners of a world box that holds everything the eye sees: the world
@@ -244,20 +297,32 @@ static int seen_corners(const za_scene *s, const za_hbox *b, za_vec3 out[8])
     return 8;
 }
 
-/* Eye subdivision depths; they also bound what the eye sees, which the
- * light frusta are fitted to. */
-static void eye_depths(const za_scene *s, za_hbox *box, za_stats *stats)
+/* Eye subdivision depths, planned first to cut at most 3/4 of the budget
+ * over the EYE_PASSES passes, less what any mode's light builds need at
+ * the least; they also bound what the eye sees, which the light frusta
+ * are fitted to.  Sets what the budget leaves for the lights. */
+static za_status eye_depths(const za_scene *s, const za_options *opt, za_hbox *box, budget *bud, za_stats *stats)
 {
+    za_plan pl;
+    uint64_t least = 2 * (uint64_t)s->n_lights * (uint64_t)s->n_patches;
+    za_status st;
+    stats->budget = opt->max_leaves ? opt->max_leaves : (uint32_t)ZA_MAX_LEAVES;
+    stats->coarser_patch = -1;
+    stats->coarser_light = -1;
+    *bud = budget_of(s, opt);
     za_hbox_clear(box);
-    for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        int d;
-        za_view_patch(&frame_eye, &s->patches[p], &hp);
-        d = za_subdiv_depth(&frame_eye, &hp, box);
-        patch_depth[p] = (int8_t)d;
-        if (d > stats->max_depth)
-            stats->max_depth = d;
-    }
+    if (least >= stats->budget)
+        return ZA_ERR_BUDGET;
+    st = za_plan_depths(&frame_eye, s, 1,
+                        za_min64(stats->budget - stats->budget / 4, stats->budget - least) / EYE_PASSES,
+                        patch_depth, box, &pl);
+    if (st != ZA_OK)
+        return st;
+    note_plan(stats, &pl, -1, EYE_PASSES);
+    bud->light_left = stats->budget - stats->leaves_planned;
+    for (int p = 0; p < s->n_patches; p++)
+        stats->max_depth = za_max32(stats->max_depth, patch_depth[p]);
+    return ZA_OK;
 }
 
 static int reference_samples(const za_options *opt) { return za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX); }
@@ -265,7 +330,8 @@ static int reference_samples(const za_options *opt) { return za_clamp32(opt->ref
 /* The lights: each one's buffers from its centre and its method; returns
  * through area[] which lights have an area (and, with REFERENCE, samples). */
 static za_status build_lights(const za_scene *s, const za_options *opt, const za_vec3 *seen, int n_seen,
-                              light_frame *frames, int *area, za_stats *stats, za_progress_fn progress, void *pctx)
+                              light_frame *frames, int *area, const budget *bud, za_stats *stats,
+                              za_progress_fn progress, void *pctx)
 {
     int done = 0, total = s->n_lights * s->n_patches;
     for (int l = 0; l < s->n_lights; l++) {
@@ -274,6 +340,7 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         light_frame *f = &frames[l];
         za_status st;
         int64_t hx, hy;
+        uint64_t planned_before = stats->leaves_planned;
         za_vec3 mid = li->pos; /* a panel faces the middle of what the eye sees */
         if (n_seen) {
             mid.x = (za_q16)(((int64_t)seen[0].x + seen[7].x) / 2);
@@ -282,8 +349,7 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         }
         *f = frame_of(li, &mid);
         L->centre = f->centre;
-        st = za_shadow_build(&L->buf, s, &f->centre, seen, n_seen, f->has_axis ? f->axis_u : NULL,
-                             f->has_normal ? f->normal : NULL, stats, progress, pctx, &done, total);
+        st = light_build(l, s, &f->centre, seen, n_seen, f, bud, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
         half_extents(li, f, &L->buf.view, &hx, &hy);
@@ -293,8 +359,10 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         L->method = !area[l] || opt->shadow == ZA_SHADOW_REFERENCE ? ZA_METHOD_HARD
                     : opt->shadow == ZA_SHADOW_FOSSUM              ? ZA_METHOD_FOSSUM
                                                                    : ZA_METHOD_SOFT;
-        if (L->method != ZA_METHOD_HARD && opt->six_buffers)
+        if (L->method != ZA_METHOD_HARD && opt->six_buffers) { /* the build's walk again */
             za_shadow_coverage(&L->buf, s, stats);
+            stats->leaves_planned += stats->leaves_planned - planned_before;
+        }
         if (L->method == ZA_METHOD_FOSSUM)
             za_soft_prepare(&L->buf, &L->soft);
     }
@@ -302,11 +370,11 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
 }
 
 /* The shadow pass: every light once for every pixel; with REFERENCE each
- * area light is K points, its one buffer rebuilt from each (a paint
- * pass's worth of progress each). */
+ * area light is K points, its one buffer rebuilt from each within one
+ * build's allowance (a paint pass's worth of progress each). */
 static za_status shadow_pass(const za_scene *s, const za_options *opt, const light_frame *frames, const int *area,
-                             const za_vec3 *seen, int n_seen, za_stats *stats, za_progress_fn progress, void *pctx,
-                             int *done, int total)
+                             const za_vec3 *seen, int n_seen, const budget *bud, za_stats *stats,
+                             za_progress_fn progress, void *pctx, int *done, int total)
 {
     for (int l = 0; l < s->n_lights; l++) {
         za_light_obj *L = &light_objs[l];
@@ -318,7 +386,7 @@ static za_status shadow_pass(const za_scene *s, const za_options *opt, const lig
         for (int k = 0; k < k_n; k++) {
             za_vec3 q = light_sample(&s->lights[l], &frames[l], &L->buf.view, k, k_n);
             int d2 = 0;
-            za_status st = za_shadow_build(&L->buf, s, &q, seen, n_seen, NULL, NULL, stats, NULL, NULL, &d2, 0);
+            za_status st = light_build(l, s, &q, seen, n_seen, NULL, bud, stats, NULL, NULL, &d2, 0);
             if (st != ZA_OK)
                 return st;
             /* the weights of the K samples sum to exactly 1 */
@@ -339,10 +407,11 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     za_status st;
     za_vec3 seen[8];
     light_frame frames[ZA_MAX_LIGHTS];
-    int area[ZA_MAX_LIGHTS] = {0};
+    int area[ZA_MAX_LIGHTS] = {0}; /* each set in the light loop; zeroed as gcc (arm-none-eabi) cannot tell */
     za_hbox box;
+    budget bud;
     za_eye_ctx ec;
-    int done = 0, total, n_seen, passes = 2;
+    int done = 0, total, n_seen, passes = EYE_PASSES;
     if (!stats)
         stats = &local;
     memset(stats, 0, sizeof *stats);
@@ -350,11 +419,12 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     if (s->n_patches <= 0)
         return ZA_ERR_NO_PATCHES;
     st = za_view_camera(&frame_eye, s);
+    if (st == ZA_OK)
+        st = eye_depths(s, opt, &box, &bud, stats);
     if (st != ZA_OK)
         return st;
-    eye_depths(s, &box, stats);
     n_seen = seen_corners(s, &box, seen);
-    st = build_lights(s, opt, seen, n_seen, frames, area, stats, progress, pctx);
+    st = build_lights(s, opt, seen, n_seen, frames, area, &bud, stats, progress, pctx);
     if (st != ZA_OK)
         return st;
     for (int l = 0; l < s->n_lights; l++)
@@ -370,7 +440,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     if (st != ZA_OK)
         return st;
     za_eye_back_sources();
-    st = shadow_pass(s, opt, frames, area, seen, n_seen, stats, progress, pctx, &done, total);
+    st = shadow_pass(s, opt, frames, area, seen, n_seen, &bud, stats, progress, pctx, &done, total);
     ec.leaves = 0;
     if (st == ZA_OK)
         st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);

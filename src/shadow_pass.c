@@ -1,4 +1,5 @@
 /* shadow_pass.c - light buffers (two layers) and the biased hard test. */
+#include "budget.h"
 #include "coverage.h"
 #include "shadow_pass.h"
 
@@ -133,12 +134,14 @@ static void build_leaf(void *ctx, const za_leaf *l)
 }
 
 za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total)
+                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
 {
     build_ctx c;
     za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
     int64_t near, far;
+    if (st == ZA_OK)
+        st = za_plan_depths(&b->view, s, 0, allowance, b->cap, NULL, plan);
     if (st != ZA_OK)
         return st;
     /* depth codes span the scene's depth range from the light, a little
@@ -160,11 +163,12 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
         za_hpatch hp;
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p;
-        za_subdiv_walk_adaptive(&b->view, &hp, build_leaf, &c, &stats->dropped);
+        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], build_leaf, &c, &stats->dropped);
         if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
             return ZA_ERR_STOPPED;
     }
     stats->leaves_light += c.leaves;
+    stats->leaves_walked += c.leaves;
     if (c.max_depth > stats->max_depth)
         stats->max_depth = c.max_depth;
     return ZA_OK;
@@ -173,6 +177,7 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
 typedef struct {
     const za_light_buf *b;
     uint8_t *cover[2];
+    uint32_t leaves;
 } cover_ctx;
 
 static void cover_leaf(void *ctx, const za_leaf *l)
@@ -181,6 +186,7 @@ static void cover_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     int32_t z[4], tol = leaf_codes(c->b, l, z);
     int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
+    c->leaves++;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
     for (int r = 0; r < cv.ny; r++)
@@ -208,13 +214,15 @@ void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats)
     c.b = b;
     c.cover[0] = b->cover[0];
     c.cover[1] = b->cover[1];
+    c.leaves = 0;
     for (int i = 0; i < TEXELS; i++)
         c.cover[0][i] = c.cover[1][i] = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
         za_view_patch(&b->view, &s->patches[p], &hp);
-        za_subdiv_walk_adaptive(&b->view, &hp, cover_leaf, &c, &stats->dropped);
+        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], cover_leaf, &c, &stats->dropped);
     }
+    stats->leaves_walked += c.leaves;
     b->has_cover = 1;
 }
 

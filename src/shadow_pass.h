@@ -35,7 +35,7 @@
 #ifndef ZA_SHADOW_PASS_H
 #define ZA_SHADOW_PASS_H
 
-#include "subdivide.h"
+#include "budget.h"
 
 #define ZA_LIGHT_SIZE ZA_LIGHT_MAP_SIZE
 #define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
@@ -51,17 +51,20 @@ typedef struct {
     uint32_t upper[ZA_LIGHT_TEXELS], lower[ZA_LIGHT_TEXELS]; /* texels (formats.h) */
     uint8_t cover[2][ZA_LIGHT_TEXELS]; /* six-buffer variant: the layers' area coverage (255 = 1) */
     int has_cover;                     /* cover holds this frame's coverage */
+    int8_t cap[ZA_MAX_PATCHES];        /* each patch's depth cap in the last build (the coverage walk's too) */
 } za_light_buf;
 
 /* Render light b's buffers from `pos`, its frustum fitted to the n points
  * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
  * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
- * (a rectangle's normal, towards the scene). */
+ * (a rectangle's normal, towards the scene).  The patches' depths are
+ * planned first to cut at most `allowance` leaves (*plan says how). */
 za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, za_stats *stats,
-                          za_progress_fn progress, void *pctx, int *done, int total);
+                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
+                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
 
 /* The six-buffer variant (section 2.3): a second walk of light li's pieces
+ * (the same as its last build's)
  * sums each one's exact area coverage of its texels into the layer its
  * depth matches, so that a blocker covering part of its texel can block
  * only that part. */
