@@ -177,13 +177,13 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
  * surface: its depth at the centre and its normal (computed once a piece,
  * *nw: 0 before). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, uint32_t *nw)
+static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
 {
     if (*nw == 0) {
         za_q2_30 n[3];
         *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
     }
-    eye_sd[i] = code;
+    eye_sd[i] = (code & ~1u) | (uint32_t)held; /* bit 0: the piece holds the centre (2^-32 of the range lost) */
     eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
@@ -223,21 +223,23 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
-                centre_depth(e->eye, l, x, y, &sd);
-                record(e, l, i, sd, &nw);
+                int held = centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, held, &nw);
             } else if (near32(code, zf, tol)) {
                 uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
-                if (centre_depth(e->eye, l, x, y, &sd)) /* the piece holding the centre */
-                    record(e, l, i, sd, &nw);
+                /* the piece holding the centre; where a fold puts two
+                 * there, the nearer (the far side's normal is the wrong way) */
+                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                    record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
                 eye_ab[i] = eye_af[i];
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
-                centre_depth(e->eye, l, x, y, &sd);
-                record(e, l, i, sd, &nw);
+                int held = centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, held, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - tol16) {
@@ -284,26 +286,63 @@ void za_eye_back_sources(void)
         }
 }
 
+int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & 1u); }
+
+uint32_t za_eye_front_code(int x, int y) { return eye_zf[(size_t)y * ZA_MAX_W + (size_t)x] & ~TAG_BITS; }
+
 uint32_t za_eye_patch_tag(int x, int y)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     return eye_af[i] ? eye_zf[i] & ZA_TAG_PATCH : UINT32_MAX;
 }
 
-int za_eye_surface(const za_view *v, int x, int y, za_surface *s)
+/* t (Q16.16) that moves the eye-space point e along its ray onto the
+ * plane through c with eye-space normal ne (Q2.30): 1 + ne.(c - e) / ne.e,
+ * clamped to [3/4, 4/3] (a plane that grazing is no better than the centre's
+ * depth); the dot products on the normal's upper 16 bits. */
+static int64_t onto_plane(const za_q2_30 ne[3], const za_q16 c[3], const za_q16 e[3])
+{
+    int64_t num = 0, den = 0;
+    for (int k = 0; k < 3; k++) {
+        num += (int64_t)(ne[k] >> 14) * ((int64_t)c[k] - e[k]);
+        den += (int64_t)(ne[k] >> 14) * e[k];
+    }
+    if (den == 0)
+        return ZA_Q16_ONE;
+    return za_max64(za_min64(ZA_Q16_ONE + za_div_round64(num * ZA_Q16_ONE, den), 4 * ZA_Q16_ONE / 3), 3 * ZA_Q16_ONE / 4);
+}
+
+int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za_surface *s)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    za_q16 e[3];
+    za_q16 c[3], e[3];
     if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    e[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)eye_sd[i] * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
-    e[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * e[2] / v->focal_q16);
-    e[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * e[2] / v->focal_q16);
-    za_view_world_q16(v, e, &s->p);
+    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)eye_sd[i] * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
+    c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
+    if (ox || oy) {
+        /* the ray through (x + 1/2 + ox, y + 1/2 + oy) at the same depth,
+         * then along it onto the surface's tangent plane */
+        za_q2_30 ne[3];
+        int64_t t;
+        for (int k = 0; k < 3; k++)
+            ne[k] = (za_q2_30)(((int64_t)v->axis[k][0] * s->n[0] + (int64_t)v->axis[k][1] * s->n[1] +
+                                (int64_t)v->axis[k][2] * s->n[2]) >> 30);
+        e[2] = c[2];
+        e[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 + ox - v->cx_q16) * c[2] / v->focal_q16);
+        e[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2 + oy)) * c[2] / v->focal_q16);
+        t = onto_plane(ne, c, e);
+        for (int k = 0; k < 3; k++)
+            c[k] = (za_q16)(((int64_t)e[k] * t) >> 16); /* truncated: well under the depth tolerance */
+    }
+    za_view_world_q16(v, c, &s->p);
     s->patch = (int)((eye_zf[i] & TAG_BITS) >> 1);
     return 1;
 }
+
+int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
 void za_eye_paint_leaf(void *ctx, const za_leaf *l)
 {

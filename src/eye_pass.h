@@ -84,9 +84,17 @@ void za_eye_size(int *width, int *height);
 /* The patch bits of pixel (x, y)'s front layer tag (formats.h), or
  * UINT32_MAX where nothing is seen. */
 uint32_t za_eye_patch_tag(int x, int y);
+/* Whether a piece of pixel (x, y)'s front layer holds its centre (else it
+ * is a silhouette pixel), and the front layer's depth code (formats.h). */
+int za_eye_centre_held(int x, int y);
+uint32_t za_eye_front_code(int x, int y);
 /* The front surface of pixel (x, y); 0 when nothing is seen there or the
  * surface has no normal. */
 int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);
+/* The same surface seen at (x + 1/2 + ox, y + 1/2 + oy) (offsets Q16.16
+ * pixels, within the pixel): the ray there meets the plane through the
+ * centre's point with the recorded normal. */
+int za_eye_surface_at(const za_view *eye, int x, int y, int32_t ox, int32_t oy, za_surface *s);
 
 za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
                          void *ctx);

@@ -73,6 +73,81 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
     }
 }
 
+/* The hard test at one point a pixel steps from lit to shadowed where the
+ * per-leaf path averaged the pixel's 1-4 pieces: a pixel whose filtered
+ * result is strictly between 0 and 1, or differs from a 4-neighbour's that
+ * shows a surface, is evaluated again at its 2x2 sub-positions (+-1/4
+ * pixel) on its tangent plane, and takes their mean (rounded to nearest). */
+#define SUB_Q16 (ZA_Q16_ONE / 4)
+static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
+{
+    return za_eye_patch_tag(x, y) != UINT32_MAX && row[x] != v;
+}
+
+static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h)
+{
+    static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
+    for (int y = 0; y < h; y++) {
+        const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
+        memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
+        for (int x = 0; x < w; x++) {
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+            za_q1_15 v = cur[x];
+            int32_t sv = 0, sl = 0;
+            int edge;
+            if (za_eye_patch_tag(x, y) == UINT32_MAX)
+                continue;
+            edge = (v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && differs(cur, x - 1, y, v)) ||
+                   (x + 1 < w && differs(cur, x + 1, y, v)) || (y > 0 && differs(prev, x, y - 1, v)) ||
+                   (y + 1 < h && differs(next, x, y + 1, v));
+            if (!edge)
+                continue;
+            for (int k = 0; k < 4; k++) {
+                za_surface sf;
+                za_q1_15 vis = 0, lit = 0;
+                if (za_eye_surface_at(eye, x, y, k & 1 ? SUB_Q16 : -SUB_Q16, k & 2 ? SUB_Q16 : -SUB_Q16, &sf))
+                    evaluate(L, &sf, from, bias, &vis, &lit);
+                sv += vis, sl += lit;
+            }
+            L->vis[i] = (za_q1_15)((sv + 2) >> 2);
+            L->lit[i] = (za_q1_15)((sl + 2) >> 2);
+        }
+        memcpy(prev, cur, (size_t)w * sizeof *prev);
+    }
+}
+
+/* A silhouette pixel's front surface is a piece that does not hold its
+ * centre, its point on the pixel's ray off that piece, its normal often a
+ * sliver's (or a fold's far side): it takes vis and lit from the
+ * 8-neighbour of the same patch whose front layer holds its centre and is
+ * nearest in depth, when there is one (those are never changed here, so
+ * one pass in place). */
+static void borrow_silhouettes(za_light_obj *L, int w, int h)
+{
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
+            if (tag == UINT32_MAX || za_eye_centre_held(x, y))
+                continue;
+            code = za_eye_front_code(x, y);
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int nx = x + dx, ny = y + dy;
+                    uint32_t d;
+                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
+                        !za_eye_centre_held(nx, ny))
+                        continue;
+                    d = za_eye_front_code(nx, ny);
+                    d = d > code ? d - code : code - d;
+                    if (d < best)
+                        best = d, pick = (size_t)ny * ZA_MAX_W + (size_t)nx;
+                }
+            L->vis[i] = L->vis[pick];
+            L->lit[i] = L->lit[pick];
+        }
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
@@ -95,4 +170,8 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         }
     if (L->method == ZA_METHOD_SOFT)
         smooth_penumbra(L, w, h);
+    else if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
+        refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
+    if (first && weight == ZA_Q1_15_ONE)
+        borrow_silhouettes(L, w, h);
 }
