@@ -36,10 +36,12 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
 /* The soft method's visibility is a count of light samples on a grid
  * shifted per receiver (soft_shadow.c): in a penumbra neighbouring pixels
  * carry independent rounding noise of about 1/16 of the light's extent
- * across the edge.  A 5x5 tent (1 2 3 2 1) over the neighbours that show
+ * across the edge.  A 3x3 tent (1 2 1) over the neighbours that show
  * the same patch takes most of it out; only penumbra pixels (0 < vis < 1)
- * are filtered, so umbrae, lit surfaces and every hard shadow stay exact. */
-#define SMOOTH_R 2
+ * are filtered, so umbrae, lit surfaces and every hard shadow stay exact
+ * (a 5x5 tent over-blurred the 160x120 oracle scenes: test_soft_panel
+ * penumbra RMSE 0.0263 -> 0.0377). */
+#define SMOOTH_R 1
 static void smooth_penumbra(za_light_obj *L, int w, int h)
 {
     /* the unfiltered rows y - SMOOTH_R .. y, row r in [r % (SMOOTH_R + 1)] */
@@ -66,7 +68,7 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
                         v = L->vis[(size_t)ny * ZA_MAX_W + (size_t)nx], l = L->lit[(size_t)ny * ZA_MAX_W + (size_t)nx];
                     sv += wt * v, sl += wt * l, sw += wt;
                 }
-            /* sw >= 9 (the pixel itself); rounded to nearest */
+            /* sw >= (SMOOTH_R + 1)^2 (the pixel itself); rounded to nearest */
             L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + sw / 2) / sw);
             L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + sw / 2) / sw);
         }
@@ -82,6 +84,29 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
 static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
 {
     return za_eye_patch_tag(x, y) != UINT32_MAX && row[x] != v;
+}
+
+/* The normal a quarter pixel from (x, y)'s centre towards its neighbours
+ * at (x + sx, y) and (x, y + sy): moved a quarter of the way to each of
+ * theirs (of the same patch), so a terminator falls within the pixel. */
+static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surface *sf)
+{
+    int64_t m[3] = {4 * (int64_t)sf->n[0], 4 * (int64_t)sf->n[1], 4 * (int64_t)sf->n[2]};
+    za_q2_30 t[3];
+    int w, h;
+    za_eye_size(&w, &h);
+    for (int a = 0; a < 2; a++) {
+        int nx = x + (a ? 0 : sx), ny = y + (a ? sy : 0);
+        za_surface nb;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != za_eye_patch_tag(x, y) ||
+            !za_eye_surface(eye, nx, ny, &nb))
+            continue;
+        for (int j = 0; j < 3; j++)
+            m[j] += (int64_t)nb.n[j] - sf->n[j];
+    }
+    if (za_normalize3(m, t)) /* else the centre's */
+        for (int j = 0; j < 3; j++)
+            sf->n[j] = t[j];
 }
 
 static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h)
@@ -105,8 +130,10 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
             for (int k = 0; k < 4; k++) {
                 za_surface sf;
                 za_q1_15 vis = 0, lit = 0;
-                if (za_eye_surface_at(eye, x, y, k & 1 ? SUB_Q16 : -SUB_Q16, k & 2 ? SUB_Q16 : -SUB_Q16, &sf))
+                if (za_eye_surface_at(eye, x, y, k & 1 ? SUB_Q16 : -SUB_Q16, k & 2 ? SUB_Q16 : -SUB_Q16, &sf)) {
+                    sub_normal(eye, x, y, k & 1 ? 1 : -1, k & 2 ? 1 : -1, &sf);
                     evaluate(L, &sf, from, bias, &vis, &lit);
+                }
                 sv += vis, sl += lit;
             }
             L->vis[i] = (za_q1_15)((sv + 2) >> 2);
@@ -172,6 +199,6 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         smooth_penumbra(L, w, h);
     else if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
-    if (first && weight == ZA_Q1_15_ONE)
+    if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         borrow_silhouettes(L, w, h);
 }

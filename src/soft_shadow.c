@@ -134,6 +134,7 @@ typedef struct {
     int has_plane;        /* own-patch texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
+    int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
 } receiver;
 
 /* A layer texel (at centre offset dx, dy, Q.8; distance d texels) nearer
@@ -153,11 +154,13 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
     return c > rc->c0 + za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
 }
 
-/* The code of a blocker at texel (x, y) in the layer tagged like `tag`,
- * or 0; d is the texel's distance (for the threshold). */
+/* The code of a blocker in the layer tagged like `tag` at the block of
+ * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
+ * sides), or 0; d is the block's distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    x += rc->side / 2, y += rc->side_y / 2;
     if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
         return 0;
     for (int k = 0; k < 2; k++) {
@@ -203,21 +206,25 @@ static void or_rect(uint16_t *mask, int c0, int c1, int r0, int r1)
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
+/* The block of rc->side x rc->side_y texels from texel (x, y), its texel
+ * `texel` (at + half the sides) a blocker, as one rectangle: its image ORed
+ * into the mask, bridged to the neighbouring blocks' of the same patch. */
 static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, int cover, uint16_t *mask)
 {
+    const int side = rc->side, side_y = rc->side_y;
     const za_soft_state *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
     uint32_t tag = texel & ZA_TAG_BITS;
     int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
-    int64_t ex1 = ex0 + TEXEL, ey1 = ey0 + TEXEL;
+    int64_t ex1 = ex0 + side * TEXEL, ey1 = ey0 + side_y * TEXEL;
     int c_lo, c_hi, r_lo, r_hi, cb_lo, cb_hi, rb_lo, rb_hi;
     if (cover < 255) {
         /* six-buffer variant: a partly covered texel blocks a square of its
          * covered area about its centre, and shares no edges */
         int64_t h = covered_half(cover);
-        ex0 += HALF_TEXEL - h, ex1 -= HALF_TEXEL - h;
-        ey0 += HALF_TEXEL - h, ey1 -= HALF_TEXEL - h;
+        ex0 += side * (HALF_TEXEL - h), ex1 -= side * (HALF_TEXEL - h);
+        ey0 += side_y * (HALF_TEXEL - h), ey1 -= side_y * (HALF_TEXEL - h);
         tag = 0x100u; /* matches no neighbour */
     }
     if (sx <= 0 || ex0 > sx || ex1 < -sx)
@@ -231,8 +238,8 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     {
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
         sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &c_lo, &c_hi);
-        bridge(sl, rc, blocker_code(rc, x - 1, y, d, tag), cx - TEXEL, 0, &lo, &hi);
-        bridge(sl, rc, blocker_code(rc, x + 1, y, d, tag), cx + TEXEL, 0, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
         sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &cb_lo, &cb_hi);
     }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
@@ -251,8 +258,8 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     {
         int64_t lo = on_light(ey0, sy), hi = on_light(ey1, sy), cy = (ey0 + ey1) / 2;
         sample_range(lo, hi, N, rc->jy, &r_lo, &r_hi);
-        bridge(sl, rc, blocker_code(rc, x, y - 1, d, tag), cy - TEXEL, 1, &lo, &hi);
-        bridge(sl, rc, blocker_code(rc, x, y + 1, d, tag), cy + TEXEL, 1, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &lo, &hi);
         sample_range(lo, hi, N, rc->jy, &rb_lo, &rb_hi);
     }
     /* the square's image, and its bridges along x and along y separately
@@ -286,9 +293,9 @@ static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int c
         sx = sx * 227 / 256;
         sy = sx;
     }
-    ox = overlap(ex0, ex0 + TEXEL, sx);
-    oy = sl->kind == ZA_LIGHT_SEGMENT ? overlap(ey0, ey0 + TEXEL, SEG_BAND)
-                                      : overlap(ey0, ey0 + TEXEL, sy);
+    ox = overlap(ex0, ex0 + rc->side * TEXEL, sx);
+    oy = sl->kind == ZA_LIGHT_SEGMENT ? overlap(ey0, ey0 + rc->side_y * TEXEL, SEG_BAND)
+                                      : overlap(ey0, ey0 + rc->side_y * TEXEL, sy);
     w = ox * oy * cover / 255; /* Q.16; cover < 255 only in the six-buffer variant */
     f->n_q16 += w;
     f->cw_q16 += w * (cb - rc->cr) >> 8;
@@ -391,22 +398,25 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
     return 1;
 }
 
-/* The texels of [x0, x1] x [y0, y1]; returns whether one blocked. */
+/* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
+ * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
+ * sides (sides 1: every texel); returns whether one blocked. */
 static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     int hit = 0;
-    for (int y = y0; y <= y1; y++)
-        for (int x = x0; x <= x1; x++) {
-            int d = za_max32(za_max32(x - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - x),
-                             za_max32(y - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - y));
+    for (int y = y0; y <= y1; y += rc->side_y)
+        for (int x = x0; x <= x1; x += rc->side) {
+            int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1), sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
+            int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
             rc->sl->texels += 2;
             for (int k = 0; k < 2; k++) {
-                uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-                if (!is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
-                                (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+                uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
+                if (!is_blocker(rc, t, (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x,
+                                (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y, d))
                     continue;
-                int cover = rc->b->has_cover ? rc->b->cover[k][y * ZA_LIGHT_SIZE + x] : 255;
+                int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
                 if (mask)
                     block_soft(rc, x, y, d, t, cover, mask);
@@ -420,12 +430,12 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
 /* Visit every blocker texel of both layers that can reach the light,
  * through the two levels of depth bounds (tiles, then cells); stop when
  * the mask is full. */
-static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
+static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
 {
     const za_soft_state *sl = rc->sl;
     int32_t cmax = sl->max_code;
     int64_t rx, ry;
-    int x0, x1, y0, y1;
+    int x0, x1, y0, y1, side;
     rc->sl->receivers++;
     if (cmax <= rc->c0 || (mask && mask_full(sl, mask)))
         return;
@@ -437,6 +447,27 @@ static void scan(const receiver *rc, uint16_t *mask, fossum_sum *f)
     y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1);
     if (x0 > x1 || y0 > y1)
         return;
+    /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
+    side = sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
+    if (side > 1) {
+        rc->side = rc->side_y = side;
+        /* a wide search: blocks of side texels on a grid from (x0, y0), one
+         * texel each, in the tiles that may hold a blocker */
+        for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
+            for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
+                int gx = za_max32(x0, tx * ZA_SOFT_TILE), gy = za_max32(y0, ty * ZA_SOFT_TILE);
+                if (!may_block(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE,
+                               ZA_SOFT_TILE))
+                    continue;
+                gx = x0 + (gx - x0 + side - 1) / side * side; /* the first block starting in the tile */
+                gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
+                if (scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
+                                za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
+                    mask && mask_full(sl, mask))
+                    return;
+            }
+        return;
+    }
     for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
         for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
             const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
@@ -468,6 +499,7 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
 {
     rc->patch_tag = za_tag(patch, 0);
     rc->b = b;
+    rc->side = rc->side_y = 1;
     rc->sl = sl;
     rc->pos_x = pos_x;
     rc->pos_y = pos_y;

@@ -37,6 +37,19 @@
 #endif
 
 #define ZA_SOFT_CELL 4   /* texels per side of a cell of the finer depth bound */
+
+/* Bounded work a receiver: a search square of half-width r > ZA_SOFT_R_MAX
+ * texels is read in blocks of side = ceil(r / ZA_SOFT_R_MAX) texels, one
+ * texel of each block (at + side / 2) standing for the whole block as one
+ * square blocker (Guennebaud et al. 2006's coarser levels for wide
+ * searches; point-sampled, so a blocker narrower than a block may be missed
+ * or widened).  Worst case a receiver: at most (2 ZA_SOFT_R_MAX + 2)^2
+ * blocks (x 2 layers, 2 x 4,624 = 9,248 layer texels with 32) and one
+ * depth bound a 16x16 tile of the square, (ZA_LIGHT_SIZE / 16)^2 at most
+ * (1,024 at 512); narrower squares are read in full, at most
+ * (2 ZA_SOFT_R_MAX + 2)^2 texels x 2 layers and their cells' and tiles'
+ * bounds. */
+#define ZA_SOFT_R_MAX 32
 #define ZA_SOFT_CELLS (ZA_LIGHT_SIZE / ZA_SOFT_CELL)
 
 /* What a square of texels may hold: the nearest code of the upper layer
