@@ -133,8 +133,10 @@ test: setup
 	$(MAKE) --no-print-directory san
 	@echo "make test: all passed"
 
+# BASELINE: the commit make bench compares with (built in build/bench-baseline/).
+BASELINE ?= db85401
 bench: setup $(ZALPHA)
-	@tools/bench.sh $(ZALPHA)
+	@BASELINE=$(BASELINE) tools/bench.sh $(ZALPHA)
 
 size: $(CORE_LIB)
 	@tools/size.sh $(CORE_LIB)

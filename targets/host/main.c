@@ -72,6 +72,7 @@ static void help(void)
            "                        write_ms= total_ms= leaves_light= leaves_eye= dropped=\n"
            "                        max_depth= shadow=MODE soft_receivers=\n"
            "                        soft_texels_per_receiver= (layer texels examined)\n"
+           "                        covered_px= (pixels with coverage > 0)\n"
            "                        (lights_ms + paint_ms = render_ms, split at za_render's\n"
            "                        last light-buffer progress report, else its first\n"
            "                        paint report; -1 if it reported nothing; MODE is\n"
@@ -177,15 +178,19 @@ static int light_map_path(char *dst, size_t n, const char *out, const char *name
     return snprintf(dst, n, "%.*s.light.%s.exr", base, out, name) < (int)n ? 0 : -1;
 }
 
-/* Both outputs take every scanline. */
+/* Both outputs take every scanline; `covered` counts the pixels with
+ * coverage > 0 (for --stats). */
 typedef struct {
     exrw *exr;
     pngp *png;
+    unsigned long covered;
 } outputs;
 
 static int tee_sink(void *ctx, const za_scanline *line)
 {
     outputs *o = ctx;
+    for (int x = 0; x < line->width; x++)
+        o->covered += line->a[x] != 0;
     if (exrw_sink(o->exr, line) != 0)
         return 1;
     return o->png ? pngp_sink(o->png, line) : 0;
@@ -216,7 +221,7 @@ static int render(const args *a)
     char lm_path[ZA_MAX_LIGHTS][4096];
     exrw *lm[ZA_MAX_LIGHTS] = {0};
     const char *names[ZA_MAX_LIGHTS];
-    outputs o = {NULL, NULL};
+    outputs o = {NULL, NULL, 0};
     progress bar;
     za_stats st;
     za_status s;
@@ -279,13 +284,14 @@ static int render(const args *a)
         fprintf(stderr,
                 "stats: parse_ms=%.3f lights_ms=%.3f paint_ms=%.3f render_ms=%.3f "
                 "write_ms=%.3f total_ms=%.3f leaves_light=%lu leaves_eye=%lu dropped=%lu "
-                "max_depth=%d shadow=%s soft_receivers=%lu soft_texels_per_receiver=%.1f\n",
+                "max_depth=%d shadow=%s soft_receivers=%lu soft_texels_per_receiver=%.1f "
+                "covered_px=%lu\n",
                 t_parsed - t0, split < 0 ? -1.0 : split - t_parsed,
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
                 (unsigned long)st.leaves_eye, (unsigned long)st.dropped, st.max_depth,
                 cli_shadow_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
-                st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0);
+                st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0, o.covered);
     }
     return ok ? 0 : 1;
 }
