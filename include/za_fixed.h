@@ -122,4 +122,14 @@ void za_sincos_deg(za_q16 deg, za_q2_30 *s, za_q2_30 *c);
  * (and leaves out at zero), 1 otherwise. */
 int za_normalize3(const int64_t v[3], za_q2_30 out[3]);
 
+/* The same, approximately and much faster (no square root, no division: a
+ * table-seeded reciprocal square root and three Newton steps): each
+ * component within ZA_NORMALIZE3_FAST_MAX_ERR LSB of Q2.30 of the exact
+ * v_i / |v| (tests/test_fixed.c measures it against double), |out_i| <=
+ * 2^30, signs kept, zero components stay zero.  For per-piece shading,
+ * where 2^-28 of a cosine is far below a colour code; views and light
+ * frames use the correctly rounded za_normalize3. */
+#define ZA_NORMALIZE3_FAST_MAX_ERR 2 /* measured: 1.73 */
+int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3]);
+
 #endif

@@ -1,10 +1,11 @@
 /* fixed.c - zalpha's fixed-point functions that are too large to inline:
  * the exact integer square root, sine and cosine by CORDIC, and the
- * normalisation of a 3-vector.  Pure integer C99 (no float, no __int128,
+ * normalisation of a 3-vector (correctly rounded, and fast).  Pure integer C99 (no float, no __int128,
  * no libc beyond <stdint.h>, no implementation-defined shifts): the same
  * bits on every architecture.
  */
 #include "za_fixed.h"
+#include "rsqrt_table.h"
 
 /* ---------------------------------------------------------------------- */
 /* Integer square root                                                     */
@@ -251,6 +252,63 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
         }
         if (r >= d - r)
             q++;                       /* ties away from zero */
+        out[i] = v[i] < 0 ? -(za_q2_30)q : (za_q2_30)q;
+    }
+    return 1;
+}
+
+/* One Newton step for y = 1/sqrt(x): y (3 - x y^2) / 2, with y Q2.30 in
+ * (1, 2] and x Q0.32 in [1/4, 1).  While y is within 40 % of the root,
+ * x y^2 (Q.62) stays below 1.96 * 2^62, 3 - x y^2 above 0, and y (3 - x y^2)
+ * (Q.60) at most 2^62: nothing overflows.  The step lands at or below the root
+ * (relative error -1.5 e^2 - 0.5 e^3) and every shift truncates, so y
+ * approaches the root from below. */
+static uint64_t rsqrt_step(uint64_t y, uint64_t x)
+{
+    uint64_t t = x * ((y * y) >> 30);                      /* x y^2, Q.62 */
+    return y * ((3 * ((uint64_t)1 << 62) - t) >> 32) >> 31; /* Q2.30 */
+}
+
+/* Method.  With a_i = |v_i|:
+ * 1. Scale by a power of two so that the largest a_i lies in [2^30, 2^31]
+ *    (a left shift is exact; a right shift rounds to nearest, moving the
+ *    direction by at most 0.5 unit of 2^30 per component).
+ * 2. S = a_0^2 + a_1^2 + a_2^2 in [2^60, 3 * 2^62], exact in 64 bits; S' =
+ *    S / 4^e (e = 0 or 1) in [2^60, 2^62), so x = S' / 2^62 in [1/4, 1).
+ * 3. y ~ 1/sqrt(x): a seed from x's top six bits (relative error <= 1.6 %,
+ *    src/rsqrt_table.h), three Newton steps: 3.8e-4, 2.2e-7, then the
+ *    truncations' few units of 2^-31.
+ * 4. out_i = a_i / sqrt(S) * 2^30 = a_i * y / 2^(31 + e), rounded to
+ *    nearest (a_i * y <= 2^62), capped at 2^30.
+ * Error: within ZA_NORMALIZE3_FAST_MAX_ERR (2) LSB per component, from
+ * step 1's rounding and step 3's truncations (1.73 measured over 1.6
+ * million vectors of every scale, tests/test_fixed.c). */
+int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
+{
+    uint64_t a[3], m = 0, s, x, y;
+    unsigned n, e;
+    int i;
+
+    for (i = 0; i < 3; i++) {
+        a[i] = v[i] < 0 ? (uint64_t)0 - (uint64_t)v[i] : (uint64_t)v[i];
+        m = a[i] > m ? a[i] : m;
+    }
+    if (m == 0) {
+        out[0] = out[1] = out[2] = 0;
+        return 0;
+    }
+    n = bit_length64(m);
+    for (i = 0; i < 3; i++) /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
+        a[i] = n > 31 ? (a[i] + ((uint64_t)1 << (n - 32))) >> (n - 31) : a[i] << (31 - n);
+    s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    e = s >= (uint64_t)1 << 62;
+    x = s >> (30 + 2 * e);                  /* Q0.32, [2^30, 2^32) */
+    y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
+    for (i = 0; i < 3; i++)
+        y = rsqrt_step(y, x);
+    for (i = 0; i < 3; i++) {
+        uint64_t q = (a[i] * y + ((uint64_t)1 << (30 + e))) >> (31 + e);
+        q = q > (uint64_t)ZA_Q2_30_ONE ? (uint64_t)ZA_Q2_30_ONE : q;
         out[i] = v[i] < 0 ? -(za_q2_30)q : (za_q2_30)q;
     }
     return 1;

@@ -98,7 +98,9 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, con
     {
         const za_q16 amb[3] = {s->ambient.x, s->ambient.y, s->ambient.z};
         const za_q16 kdv[3] = {kd->x, kd->y, kd->z};
-        int have_n = za_normalize3(n, nn);
+        /* shading needs no correctly rounded unit vector: the fast one is
+         * within 2 LSB of Q2.30, far below a colour code */
+        int have_n = za_normalize3_fast(n, nn);
         /* two-sided: face the eye (only the sign of n . toeye matters;
          * |toeye| < 2^33 and |nn| <= 2^30 keep the dot product in 64 bits) */
         if (have_n && toeye[0] * nn[0] + toeye[1] * nn[1] + toeye[2] * nn[2] < 0)
@@ -112,7 +114,7 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, con
                             (int64_t)c->light_pos[l].z - p.z};
             za_q2_30 ln[3], cs;
             vis[l] = 0;
-            if (c->weight[l] == 0 || !have_n || !za_normalize3(L, ln))
+            if (c->weight[l] == 0 || !have_n || !za_normalize3_fast(L, ln))
                 continue;
             cs = dot30(nn, ln);
             if (c->soft && za_soft_direct(l)) {
@@ -123,7 +125,7 @@ void za_shade_piece(const za_shade_ctx *c, const za_hpatch *leaf, int patch, con
                 int64_t La[3];
                 vis[l] = za_soft_test(l, patch, &p, nn, cs > MIN_COS ? cs : MIN_COS, c->bias, &aim);
                 La[0] = (int64_t)aim.x - p.x, La[1] = (int64_t)aim.y - p.y, La[2] = (int64_t)aim.z - p.z;
-                if (vis[l] == 0 || !za_normalize3(La, ln) || (cs = dot30(nn, ln)) <= 0) {
+                if (vis[l] == 0 || !za_normalize3_fast(La, ln) || (cs = dot30(nn, ln)) <= 0) {
                     vis[l] = (za_q1_15)(((int32_t)vis[l] * c->weight[l] + (1 << 14)) >> 15);
                     continue;
                 }

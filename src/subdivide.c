@@ -43,41 +43,55 @@ void za_split4(const za_hpatch *p, za_hpatch q[4])
 
 enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
+/* The indices of the least and the greatest of c[i] / w[i] over the 16
+ * control points, every w[i] > 0, without dividing: a / b < c / d exactly
+ * when a d < c b, and |c[i]|, w[i] <= 2^29 keep each product below 2^58. */
+static void ratio_extremes(const int32_t *c, const int32_t *w, int *lo, int *hi)
+{
+    int l = 0, h = 0;
+    for (int i = 1; i < 16; i++) {
+        if ((int64_t)c[i] * w[l] < (int64_t)c[l] * w[i])
+            l = i;
+        if ((int64_t)c[i] * w[h] > (int64_t)c[h] * w[i])
+            h = i;
+    }
+    *lo = l;
+    *hi = h;
+}
+
 /* Classify by the convex hull of the control points (any piece lies inside
  * the hull of its control points, in homogeneous space as in the image). */
 static int classify(const za_view *v, const za_hpatch *p)
 {
-    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    int64_t f = v->focal_q16, dx, dy;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
     int behind = 0, out_l = 0, out_r = 0, out_t = 0, out_b = 0;
+    int lx, hx, ly, hy;
+    const int32_t *w = p->c[2];
     /* Clip-space culling: the planes px = 0, px = width, py = 0, py = height
      * are linear in (x, y, w), so when every control point is outside one of
      * them the whole hull is, whatever the sign of w. */
     for (int i = 0; i < 16; i++) {
-        int64_t fx = v->focal_q16 * p->c[0][i], fy = v->focal_q16 * p->c[1][i], w = p->c[2][i];
-        behind += w <= v->w_near;
-        out_l += fx + v->cx_q16 * w < 0;
-        out_r += fx + right * w > 0;
-        out_t += v->cy_q16 * w - fy < 0;
-        out_b += bottom * w - fy > 0;
+        int64_t fx = f * p->c[0][i], fy = f * p->c[1][i];
+        behind += w[i] <= v->w_near;
+        out_l += fx + v->cx_q16 * w[i] < 0;
+        out_r += fx + right * w[i] > 0;
+        out_t += v->cy_q16 * w[i] - fy < 0;
+        out_b += bottom * w[i] - fy > 0;
     }
     if (behind == 16 || out_l == 16 || out_r == 16 || out_t == 16 || out_b == 16)
         return NODE_CULL;
     if (behind)
         return NODE_STRADDLE;
-    for (int i = 0; i < 16; i++) {
-        int64_t px, py;
-        za_view_project(v, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
-        if (px < x0)
-            x0 = px;
-        if (px > x1)
-            x1 = px;
-        if (py < y0)
-            y0 = py;
-        if (py > y1)
-            y1 = py;
-    }
-    if (x1 - x0 <= ((int64_t)ZA_LEAF_PX << 16) && y1 - y0 <= ((int64_t)ZA_LEAF_PX << 16))
+    /* The projected box's size: za_view_project's px = cx + f x / w and
+     * py = cy - f y / w (truncating divisions, monotonic in x / w and y / w)
+     * are extreme where the ratios are, so four divisions give the width
+     * and height of the 16 projections bit for bit. */
+    ratio_extremes(p->c[0], w, &lx, &hx);
+    ratio_extremes(p->c[1], w, &ly, &hy);
+    dx = f * p->c[0][hx] / w[hx] - f * p->c[0][lx] / w[lx];
+    dy = f * p->c[1][hy] / w[hy] - f * p->c[1][ly] / w[ly];
+    if (dx <= ((int64_t)ZA_LEAF_PX << 16) && dy <= ((int64_t)ZA_LEAF_PX << 16))
         return NODE_FITS;
     return NODE_BIG;
 }

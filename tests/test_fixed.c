@@ -389,6 +389,67 @@ static void test_normalize3_random(void **state)
 }
 
 /* ---------------------------------------------------------------------- */
+/* za_normalize3_fast                                                      */
+/* ---------------------------------------------------------------------- */
+
+static double fast_max_err;
+
+static void check_fast(int64_t x, int64_t y, int64_t z)
+{
+    const int64_t v[3] = {x, y, z};
+    za_q2_30 out[3];
+    /* long double: the reference's own error stays far below 1e-6 LSB */
+    long double n = sqrtl((long double)x * x + (long double)y * y + (long double)z * z);
+    assert_int_equal(za_normalize3_fast(v, out), n != 0);
+    if (n == 0)
+        return;
+    for (int i = 0; i < 3; i++) {
+        double e = fabs((double)((long double)out[i] - (long double)v[i] / n * Q30));
+        fast_max_err = e > fast_max_err ? e : fast_max_err;
+        if (e > ZA_NORMALIZE3_FAST_MAX_ERR)
+            fail_msg("za_normalize3_fast(%lld, %lld, %lld)[%d] = %ld: %.3f LSB off",
+                     (long long)x, (long long)y, (long long)z, i, (long)out[i], e);
+        if ((v[i] < 0 && out[i] > 0) || (v[i] > 0 && out[i] < 0) || (v[i] == 0 && out[i] != 0))
+            fail_msg("za_normalize3_fast: component %d: sign flipped or zero lost", i);
+        if (out[i] > ZA_Q2_30_ONE || out[i] < -ZA_Q2_30_ONE)
+            fail_msg("za_normalize3_fast: component %d beyond 1", i);
+    }
+}
+
+static void test_normalize3_fast(void **state)
+{
+    const int64_t zero[3] = {0, 0, 0};
+    za_q2_30 out[3] = {1, 2, 3};
+    (void)state;
+    fast_max_err = 0;
+    assert_int_equal(za_normalize3_fast(zero, out), 0);
+    assert_true(out[0] == 0 && out[1] == 0 && out[2] == 0);
+    check_fast(INT64_MIN, INT64_MIN, INT64_MIN);
+    check_fast(INT64_MAX, INT64_MIN, 1);
+    check_fast(1, 0, 0);
+    /* every seed interval at both ends, and between: one axis of length
+     * s = sqrt(x) * 2^31 for x across [1/4, 1), two and three components */
+    for (int64_t k = 0; k <= 3 * 4096; k++) {
+        int64_t s = (int64_t)sqrt((0.25 + k / 16384.0) * 4611686018427387904.0); /* x * 2^62 */
+        for (int sh = -20; sh <= 30; sh += 10) {
+            int64_t a = sh < 0 ? s >> -sh : s << sh;
+            check_fast(a, 0, 0);
+            check_fast(0, -a, a / 3);
+            check_fast(a, a, -a);
+        }
+    }
+    /* random vectors of every scale, and mixed magnitudes */
+    for (unsigned bits = 1; bits <= 63; bits++)
+        for (unsigned i = 0; i < 20000; i++)
+            check_fast(rng_signed(bits), rng_signed(bits), rng_signed(bits));
+    for (unsigned i = 0; i < 300000; i++)
+        check_fast(rng_signed(1 + (unsigned)(rng64() % 63)), rng_signed(1 + (unsigned)(rng64() % 63)),
+                   rng_signed(1 + (unsigned)(rng64() % 63)));
+    print_message("normalize3_fast: max error %.3f LSB of Q2.30 (bound %d)\n", fast_max_err,
+                  ZA_NORMALIZE3_FAST_MAX_ERR);
+}
+
+/* ---------------------------------------------------------------------- */
 /* Inline helpers                                                          */
 /* ---------------------------------------------------------------------- */
 
@@ -529,6 +590,7 @@ int main(void)
         cmocka_unit_test(test_normalize3_zero),
         cmocka_unit_test(test_normalize3_exact),
         cmocka_unit_test(test_normalize3_random),
+        cmocka_unit_test(test_normalize3_fast),
         cmocka_unit_test(test_asr_floor),
         cmocka_unit_test(test_div_signs),
         cmocka_unit_test(test_mul_q16_rounding),
