@@ -43,6 +43,40 @@ void za_split4(const za_hpatch *p, za_hpatch q[4])
 
 enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
+/* The box of the 16 control points' homogeneous coordinates. */
+static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
+{
+    int32_t x0 = p->c[0][0], x1 = x0, y0 = p->c[1][0], y1 = y0, w0 = p->c[2][0], w1 = w0;
+    for (int i = 1; i < 16; i++) {
+        x0 = za_min32(x0, p->c[0][i]);
+        x1 = za_max32(x1, p->c[0][i]);
+        y0 = za_min32(y0, p->c[1][i]);
+        y1 = za_max32(y1, p->c[1][i]);
+        w0 = za_min32(w0, p->c[2][i]);
+        w1 = za_max32(w1, p->c[2][i]);
+    }
+    lo[0] = x0, lo[1] = y0, lo[2] = w0;
+    hi[0] = x1, hi[1] = y1, hi[2] = w1;
+}
+
+/* Whether every control point has a * c[k] + b * w < 0: decided by the
+ * box when the form's extremes over it (a linear form is extreme at a
+ * corner) agree, else point by point.  |a|, |b| <= 2^32 (the focal
+ * length, principal point and image size, Q16.16 pixels) and coordinates
+ * <= 2^29 keep every sum below 2^62. */
+static int all_negative(const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int k, int64_t a,
+                        int64_t b)
+{
+    int64_t top = a * (a > 0 ? hi[k] : lo[k]) + b * (b > 0 ? hi[2] : lo[2]);
+    int64_t bot = a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]);
+    if (top < 0 || bot >= 0)
+        return top < 0;
+    for (int i = 0; i < 16; i++)
+        if (a * p->c[k][i] + b * p->c[2][i] >= 0)
+            return 0;
+    return 1;
+}
+
 /* The indices of the least and the greatest of c[i] / w[i] over the 16
  * control points, every w[i] > 0, without dividing: a / b < c / d exactly
  * when a d < c b, and |c[i]|, w[i] <= 2^29 keep each product below 2^58. */
@@ -59,41 +93,62 @@ static void ratio_extremes(const int32_t *c, const int32_t *w, int *lo, int *hi)
     *hi = h;
 }
 
+/* The width (k = 0) or height (k = 1) of the 16 projections, Q16.16
+ * pixels, exactly as za_view_project gives them: px = cx + f x / w and
+ * py = cy - f y / w (truncating divisions) are monotonic in x / w and y / w,
+ * so they are extreme where the ratios are: two divisions, not 16. */
+static int64_t proj_extent(const za_view *v, const za_hpatch *p, int k)
+{
+    int l, h;
+    ratio_extremes(p->c[k], p->c[2], &l, &h);
+    return v->focal_q16 * p->c[k][h] / p->c[2][h] - v->focal_q16 * p->c[k][l] / p->c[2][l];
+}
+
+/* Bounds on that extent from the box (wlo > 0): every x / w lies within
+ * [xlo / (xlo >= 0 ? whi : wlo), xhi / (xhi >= 0 ? wlo : whi)], so this
+ * is at least the exact extent; and the four corners (on the surface,
+ * among the 16) give at most it. */
+static int64_t box_extent(const za_view *v, const int32_t lo[3], const int32_t hi[3], int k)
+{
+    int64_t f = v->focal_q16;
+    return f * hi[k] / (hi[k] >= 0 ? lo[2] : hi[2]) - f * lo[k] / (lo[k] >= 0 ? hi[2] : lo[2]);
+}
+static int64_t corner_extent(const za_view *v, const za_hpatch *p, int k)
+{
+    int64_t lo = INT64_MAX, hi = INT64_MIN;
+    for (int i = 0; i < 4; i++) {
+        int j = za_corner_index[i];
+        int64_t q = v->focal_q16 * p->c[k][j] / p->c[2][j];
+        lo = za_min64(lo, q);
+        hi = za_max64(hi, q);
+    }
+    return hi - lo;
+}
+
 /* Classify by the convex hull of the control points (any piece lies inside
- * the hull of its control points, in homogeneous space as in the image). */
+ * the hull of its control points, in homogeneous space as in the image).
+ * Decisions are those of projecting all 16 points, bit for bit; the box of
+ * the points settles most nodes with a handful of products and divisions. */
 static int classify(const za_view *v, const za_hpatch *p)
 {
-    int64_t f = v->focal_q16, dx, dy;
+    const int64_t fits = (int64_t)ZA_LEAF_PX << 16, f = v->focal_q16;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
-    int behind = 0, out_l = 0, out_r = 0, out_t = 0, out_b = 0;
-    int lx, hx, ly, hy;
-    const int32_t *w = p->c[2];
+    int32_t lo[3], hi[3];
+    hull_box(p, lo, hi);
     /* Clip-space culling: the planes px = 0, px = width, py = 0, py = height
      * are linear in (x, y, w), so when every control point is outside one of
      * them the whole hull is, whatever the sign of w. */
-    for (int i = 0; i < 16; i++) {
-        int64_t fx = f * p->c[0][i], fy = f * p->c[1][i];
-        behind += w[i] <= v->w_near;
-        out_l += fx + v->cx_q16 * w[i] < 0;
-        out_r += fx + right * w[i] > 0;
-        out_t += v->cy_q16 * w[i] - fy < 0;
-        out_b += bottom * w[i] - fy > 0;
-    }
-    if (behind == 16 || out_l == 16 || out_r == 16 || out_t == 16 || out_b == 16)
+    if (hi[2] <= v->w_near || all_negative(p, lo, hi, 0, f, v->cx_q16) ||
+        all_negative(p, lo, hi, 0, -f, -right) || all_negative(p, lo, hi, 1, -f, v->cy_q16) ||
+        all_negative(p, lo, hi, 1, f, -bottom))
         return NODE_CULL;
-    if (behind)
+    if (lo[2] <= v->w_near)
         return NODE_STRADDLE;
-    /* The projected box's size: za_view_project's px = cx + f x / w and
-     * py = cy - f y / w (truncating divisions, monotonic in x / w and y / w)
-     * are extreme where the ratios are, so four divisions give the width
-     * and height of the 16 projections bit for bit. */
-    ratio_extremes(p->c[0], w, &lx, &hx);
-    ratio_extremes(p->c[1], w, &ly, &hy);
-    dx = f * p->c[0][hx] / w[hx] - f * p->c[0][lx] / w[lx];
-    dy = f * p->c[1][hy] / w[hy] - f * p->c[1][ly] / w[ly];
-    if (dx <= ((int64_t)ZA_LEAF_PX << 16) && dy <= ((int64_t)ZA_LEAF_PX << 16))
+    if (box_extent(v, lo, hi, 0) <= fits && box_extent(v, lo, hi, 1) <= fits)
         return NODE_FITS;
-    return NODE_BIG;
+    if (corner_extent(v, p, 0) > fits || corner_extent(v, p, 1) > fits)
+        return NODE_BIG;
+    return proj_extent(v, p, 0) <= fits && proj_extent(v, p, 1) <= fits ? NODE_FITS : NODE_BIG;
 }
 
 void za_hbox_clear(za_hbox *b)
