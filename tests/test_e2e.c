@@ -629,6 +629,14 @@ static void test_usage(void **state)
         const char *argv[] = {NULL, "render", scn, "-o", out, "--frobnicate", NULL};
         assert_int_equal(run(argv, NULL), 2);
     }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--compression", "lzw", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
+    {
+        const char *argv[] = {NULL, "render", scn, "-o", out, "--compression", NULL};
+        assert_int_equal(run(argv, NULL), 2);
+    }
     assert_false(exists(out));
     {
         const char *argv[] = {NULL, "--help", NULL};
@@ -636,10 +644,13 @@ static void test_usage(void **state)
     }
     {
         const char *argv[] = {NULL, "render", scn, "-o", out, "--bias", "const", "--quiet",
-                              NULL};
+                              "--compression=piz", NULL};
         assert_int_equal(run(argv, NULL), 0);
     }
     assert_true(exists(out));
+    load_exr(out, &img);
+    assert_string_equal(img.compression, "piz");
+    exrr_free(&img);
     remove_all();
 }
 
@@ -851,7 +862,9 @@ static void card_line(int y, card_row *c, za_scanline *l)
     l->vis[1] = c->v1;
 }
 
-static void test_exr_writer_card(void **state)
+/* The card through one codec: written, read back by OpenEXRCore's own
+ * decoder, every value as converted. */
+static void write_card(exrw_compression codec, const char *name)
 {
     /* Light 0 is "zeta", light 1 "alpha": the file sorts them the other way. */
     const char *const lights[] = {"zeta", "alpha"};
@@ -861,10 +874,11 @@ static void test_exr_writer_card(void **state)
     za_scanline l;
     exrw *w;
     int x, y;
-    (void)state;
 
     tmp_path(out, "card.exr");
+    exrw_set_compression(codec);
     w = exrw_open(out, CW, CH, 2, lights);
+    exrw_set_compression(EXRW_COMPRESSION_DEFAULT);
     assert_non_null(w);
     for (y = 0; y < CH; y++) {
         card_line(y, &c, &l);
@@ -878,7 +892,7 @@ static void test_exr_writer_card(void **state)
     load_exr(out, im);
     assert_int_equal(im->width, CW);
     assert_int_equal(im->height, CH);
-    assert_string_equal(im->compression, "zip");
+    assert_string_equal(im->compression, name);
     assert_int_equal(im->n_channels, 7);
     {
         const char *order[] = {"A", "B", "G", "R", "Z", "vis.alpha", "vis.zeta"};
@@ -913,6 +927,23 @@ static void test_exr_writer_card(void **state)
     assert_true(need(im, "A", EXRR_HALF)->data[10 * CW + 10] < 1.0f);
     assert_true(need(im, "A", EXRR_HALF)->data[18 * CW + 2] == 1.0f);
     assert_true(need(im, "A", EXRR_HALF)->data[18 * CW + 10] < 1.0f);
+}
+
+static void test_exr_writer_card(void **state)
+{
+    static const char *const names[] = {"none", "rle", "zips", "zip", "piz"};
+    exrw_compression codec;
+    (void)state;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        assert_int_equal(exrw_compression_parse(names[i], &codec), 0);
+        write_card(codec, names[i]);
+        exrr_free(&img);
+        remove_all();
+    }
+    assert_int_equal(exrw_compression_parse("zip", &codec), 0);
+    assert_int_equal(codec, EXRW_COMPRESSION_DEFAULT);
+    assert_int_equal(exrw_compression_parse("lzw", &codec), -1);
+    assert_int_equal(exrw_compression_parse("ZIP", &codec), -1);
 }
 
 /* Incomplete or refused images leave nothing behind. */

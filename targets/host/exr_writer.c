@@ -20,7 +20,9 @@
 
 #define EXRW_MAX_CH (5 + ZA_MAX_LIGHTS)
 #define EXRW_NAME_MAX (4 + ZA_NAME_MAX) /* "vis." + light name + NUL */
-#define EXRW_COMPRESSION EXR_COMPRESSION_ZIP
+/* zlib's fastest level: on testbed half the instructions of OpenEXR's
+ * default level for files 15 % larger (make bench, README). */
+#define EXRW_ZIP_LEVEL 1
 /* Channel order of an image file as the sink fills it. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_VIS0 };
 
@@ -129,6 +131,32 @@ static uint16_t q3_13_to_half(za_q3_13 v) { return exrw_float_to_half((float)v /
 static uint16_t q1_15_to_half(za_q1_15 v) { return exrw_float_to_half((float)v / 32768.0f); }
 static float q16_to_float(za_q16 v) { return (float)((double)v / 65536.0); }
 
+/* ------------------------------------------------------- compression */
+
+static const struct {
+    const char *name;
+    exr_compression_t exr;
+} exrw_codecs[] = {
+    [EXRW_NONE] = {"none", EXR_COMPRESSION_NONE}, [EXRW_RLE] = {"rle", EXR_COMPRESSION_RLE},
+    [EXRW_ZIPS] = {"zips", EXR_COMPRESSION_ZIPS}, [EXRW_ZIP] = {"zip", EXR_COMPRESSION_ZIP},
+    [EXRW_PIZ] = {"piz", EXR_COMPRESSION_PIZ},
+};
+#define EXRW_N_CODECS (int)(sizeof exrw_codecs / sizeof exrw_codecs[0])
+
+static exrw_compression exrw_codec = EXRW_COMPRESSION_DEFAULT;
+
+int exrw_compression_parse(const char *name, exrw_compression *c)
+{
+    for (int i = 0; i < EXRW_N_CODECS; i++)
+        if (!strcmp(name, exrw_codecs[i].name)) {
+            *c = (exrw_compression)i;
+            return 0;
+        }
+    return -1;
+}
+
+void exrw_set_compression(exrw_compression c) { exrw_codec = c; }
+
 /* ---------------------------------------------------------- the writer */
 
 static char *exrw_strdup(const char *s)
@@ -224,7 +252,10 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     }
     rv = exr_add_part(w->ctx, NULL, EXR_STORAGE_SCANLINE, &part);
     if (rv == EXR_ERR_SUCCESS)
-        rv = exr_initialize_required_attr_simple(w->ctx, part, width, height, EXRW_COMPRESSION);
+        rv = exr_initialize_required_attr_simple(w->ctx, part, width, height,
+                                                 exrw_codecs[exrw_codec].exr);
+    if (rv == EXR_ERR_SUCCESS && (exrw_codec == EXRW_ZIP || exrw_codec == EXRW_ZIPS))
+        rv = exr_set_zip_compression_level(w->ctx, part, EXRW_ZIP_LEVEL);
     if (rv == EXR_ERR_SUCCESS && longnames)
         rv = exr_set_longname_support(w->ctx, 1);
     /* pLinear only steers lossy codecs; 0 is what OpenEXR's C++ API writes. */

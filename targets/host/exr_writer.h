@@ -6,8 +6,10 @@
  *   Z         FLOAT  eye depth along the view axis, scene units, 0 where empty
  *   vis.NAME  HALF   per light, visibility in [0,1]
  * Light maps (exrw_light_map) have their own channels, described there.
- * Compression ZIP (16 scanlines per chunk); lines are buffered one chunk at
- * a time and then encoded, so memory is one chunk, not one image.
+ * Compression: one of OpenEXR's lossless codecs (exrw_set_compression),
+ * by default ZIP (16 scanlines per chunk) at zlib level 1; lines are
+ * buffered one chunk at a time and then encoded, so memory is one chunk,
+ * not one image.
  *
  * Fixed point becomes half through float: Q3.13 and Q1.15 are exact in
  * float, then rounded to the nearest half (ties to even).  Q16.16 depth
@@ -28,6 +30,18 @@
 #include "zalpha.h"
 
 typedef struct exrw exrw; /* an image file being written (opaque) */
+
+/* OpenEXR's lossless codecs, as `zalpha render --compression` names them:
+ * none, rle, zips (ZIP, one scanline a chunk), zip (16 scanlines a chunk),
+ * piz (wavelet + Huffman, 32 scanlines); zip and zips at zlib level 1. */
+typedef enum { EXRW_NONE, EXRW_RLE, EXRW_ZIPS, EXRW_ZIP, EXRW_PIZ } exrw_compression;
+#define EXRW_COMPRESSION_DEFAULT EXRW_ZIP
+
+/* The codec of every file opened after the call (default
+ * EXRW_COMPRESSION_DEFAULT). */
+void exrw_set_compression(exrw_compression c);
+/* A codec from its name: 0, or -1 for an unknown name. */
+int exrw_compression_parse(const char *name, exrw_compression *c);
 
 /* Start the image file PATH (written as PATH.tmp.PID until exrw_commit).
  * light_names[i] names vis channel i ("vis." + name).  NULL on failure

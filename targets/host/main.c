@@ -2,7 +2,7 @@
  *
  *   zalpha render SCENE -o OUT.exr [--bias tan|const]
  *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
- *                 [--preview OUT.png] [--quiet] [--stats]
+ *                 [--compression none|rle|zips|zip|piz] [--preview OUT.png] [--quiet] [--stats]
  *   zalpha wire SCENE -o OUT.exr [...]   (the testbed's wire-frame screen)
  *   zalpha --help
  *
@@ -25,6 +25,7 @@
 typedef struct {
     const char *scene, *out, *preview;
     za_options opt;
+    exrw_compression compression;
     int light_maps, quiet, stats;
 } args;
 
@@ -32,7 +33,8 @@ static void usage(FILE *f)
 {
     fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const]\n"
           "                     [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]\n"
-          "                     [--preview OUT.png] [--quiet] [--stats]\n"
+          "                     [--compression none|rle|zips|zip|piz] [--preview OUT.png]\n"
+          "                     [--quiet] [--stats]\n"
           "       zalpha wire SCENE -o OUT.exr [--screen W H] [--select N] [--orbit STEPS]\n"
           "                   [--eye-sep S] [--preview OUT.png]   (zalpha wire --help)\n"
           "       zalpha --help\n",
@@ -65,6 +67,9 @@ static void help(void)
            "                        or a layer's visibility of the light once soft\n"
            "                        shadows are computed); upper = the closest surface,\n"
            "                        lower = the next one\n"
+           "  --compression C       the EXR files' lossless codec: zip (default: 16\n"
+           "                        scanlines a chunk, zlib level 1), zips (one scanline\n"
+           "                        a chunk), rle, piz or none\n"
            "  --preview OUT.png     also write an 8-bit sRGB preview over black\n"
            "  --quiet               no progress bar, no \"wrote\" lines\n"
            "  --stats               print one line on stderr:\n"
@@ -102,6 +107,7 @@ static int parse_args(int argc, char **argv, args *a)
 
     memset(a, 0, sizeof *a);
     za_options_default(&a->opt);
+    a->compression = EXRW_COMPRESSION_DEFAULT;
     if (argc < 2)
         return usage_error("no command", NULL);
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
@@ -142,6 +148,14 @@ static int parse_args(int argc, char **argv, args *a)
             if (cli_shadow_parse(v, &a->opt) != 0)
                 return usage_error(SHADOW_VALUES, v);
             if (s[8] != '=')
+                i++;
+        } else if (!strcmp(s, "--compression") || !strncmp(s, "--compression=", 14)) {
+            const char *v = s[13] == '=' ? s + 14 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (exrw_compression_parse(v, &a->compression) != 0)
+                return usage_error("--compression takes none, rle, zips, zip or piz, not", v);
+            if (s[13] != '=')
                 i++;
         } else if (!strcmp(s, "--six-buffers")) {
             a->opt.six_buffers = 1;
@@ -243,6 +257,7 @@ static int render(const args *a)
     }
 
     /* Light maps first: the core states them valid after za_render. */
+    exrw_set_compression(a->compression);
     ok = 1;
     for (i = 0; ok && a->light_maps && i < scene.n_lights; i++) {
         if (light_map_path(lm_path[i], sizeof lm_path[i], a->out, scene.lights[i].name) != 0) {
