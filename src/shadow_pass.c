@@ -71,11 +71,40 @@ static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint3
     }
 }
 
+/* One edge a->b of a triangle, stepped over the texel centres of its box:
+ * e = edge_fn(a, b, sample) now, and its changes one texel right and one
+ * down.  A sample is inside when e >= bias: e > 0, or e == 0 on an edge
+ * the fill rule gives this triangle. */
+typedef struct {
+    int64_t e, dx, dy, bias;
+} edge;
+
+static void edge_setup(edge *g, int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
+{
+    g->e = edge_fn(ax, ay, bx, by, px, py);
+    g->dx = -(int64_t)(by - ay) * ZA_SUBPX_ONE;
+    g->dy = (int64_t)(bx - ax) * ZA_SUBPX_ONE;
+    g->bias = !owns_edge(ax, ay, bx, by);
+}
+
+/* Triangles wider or taller than this (Q.7: 2048 texels, four times the
+ * buffer) are not drawn: below it, every edge value in the box is under
+ * 2 * 2^36 and the depth numerator under 3 * 2^37 * 2^24 < 2^63. */
+#define RASTER_EXTENT_MAX ((int32_t)1 << 18)
+
+/* Set up once per triangle, then stepped: the edge values by adds, and the
+ * depth, round((e0 z0 + e1 z1 + e2 z2) / area) (1/z is affine on screen, so
+ * barycentric interpolation is exact; inside, the numerator is >= 0 and
+ * this is za_div_round64's rounding), as a quotient and remainder of
+ * numerator + area / 2 by area, stepped without dividing (one division a
+ * row). */
 static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
                             int32_t tol, uint32_t tag, int i0, int i1, int i2)
 {
     int64_t area = edge_fn(x[i0], y[i0], x[i1], y[i1], x[i2], y[i2]);
-    int32_t xmin, xmax, ymin, ymax;
+    int32_t lo_x, hi_x, lo_y, hi_y, xmin, xmax, ymin, ymax, px, py;
+    int64_t step, qx, rx;
+    edge g[3];
     if (area == 0)
         return;
     if (area < 0) { /* make it positive so the fill rule sees one orientation */
@@ -84,28 +113,47 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
         i2 = t;
         area = -area;
     }
-    xmin = za_max32(za_asr32(za_min32(x[i0], za_min32(x[i1], x[i2])), ZA_SUBPX_BITS), 0);
-    xmax = za_min32(za_asr32(za_max32(x[i0], za_max32(x[i1], x[i2])), ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
-    ymin = za_max32(za_asr32(za_min32(y[i0], za_min32(y[i1], y[i2])), ZA_SUBPX_BITS), 0);
-    ymax = za_min32(za_asr32(za_max32(y[i0], za_max32(y[i1], y[i2])), ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
-    for (int32_t ty = ymin; ty <= ymax; ty++)
+    lo_x = za_min32(x[i0], za_min32(x[i1], x[i2]));
+    hi_x = za_max32(x[i0], za_max32(x[i1], x[i2]));
+    lo_y = za_min32(y[i0], za_min32(y[i1], y[i2]));
+    hi_y = za_max32(y[i0], za_max32(y[i1], y[i2]));
+    if ((int64_t)hi_x - lo_x > RASTER_EXTENT_MAX || (int64_t)hi_y - lo_y > RASTER_EXTENT_MAX)
+        return;
+    xmin = za_max32(za_asr32(lo_x, ZA_SUBPX_BITS), 0);
+    xmax = za_min32(za_asr32(hi_x, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
+    ymin = za_max32(za_asr32(lo_y, ZA_SUBPX_BITS), 0);
+    ymax = za_min32(za_asr32(hi_y, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
+    if (xmin > xmax || ymin > ymax)
+        return;
+    px = xmin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+    py = ymin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+    edge_setup(&g[0], x[i1], y[i1], x[i2], y[i2], px, py);
+    edge_setup(&g[1], x[i2], y[i2], x[i0], y[i0], px, py);
+    edge_setup(&g[2], x[i0], y[i0], x[i1], y[i1], px, py);
+    step = g[0].dx * z[i0] + g[1].dx * z[i1] + g[2].dx * z[i2];
+    qx = za_div_floor64(step, area);
+    rx = step - qx * area; /* [0, area) */
+    for (int32_t ty = ymin; ty <= ymax; ty++) {
+        int64_t e0 = g[0].e, e1 = g[1].e, e2 = g[2].e;
+        int64_t num = e0 * z[i0] + e1 * z[i1] + e2 * z[i2] + area / 2;
+        int64_t q = za_div_floor64(num, area), r = num - q * area;
+        uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
         for (int32_t tx = xmin; tx <= xmax; tx++) {
-            int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-            int64_t e0 = edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
-            int64_t e1 = edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
-            int64_t e2 = edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
-            int32_t d;
-            if (e0 < 0 || e1 < 0 || e2 < 0)
-                continue;
-            if ((e0 == 0 && !owns_edge(x[i1], y[i1], x[i2], y[i2])) ||
-                (e1 == 0 && !owns_edge(x[i2], y[i2], x[i0], y[i0])) ||
-                (e2 == 0 && !owns_edge(x[i0], y[i0], x[i1], y[i1])))
-                continue;
-            /* 1/z is affine on screen: barycentric interpolation is exact */
-            d = (int32_t)za_div_round64(e0 * z[i0] + e1 * z[i1] + e2 * z[i2], area);
-            deposit(&c->upper[ty * ZA_LIGHT_SIZE + tx], &c->lower[ty * ZA_LIGHT_SIZE + tx],
-                    za_max32(d, 1), tol, tag);
+            if (e0 >= g[0].bias && e1 >= g[1].bias && e2 >= g[2].bias)
+                deposit(&up[tx], &lo[tx], za_max32((int32_t)q, 1), tol, tag);
+            e0 += g[0].dx;
+            e1 += g[1].dx;
+            e2 += g[2].dx;
+            q += qx;
+            r += rx;
+            if (r >= area) {
+                r -= area;
+                q++;
+            }
         }
+        for (int k = 0; k < 3; k++)
+            g[k].e += g[k].dy;
+    }
 }
 
 /* A light piece's corner codes and its same-surface tolerance (codes). */
