@@ -127,8 +127,23 @@ float exrw_half_to_float(uint16_t hv)
     return f;
 }
 
-static uint16_t q3_13_to_half(za_q3_13 v) { return exrw_float_to_half((float)v / 8192.0f); }
-static uint16_t q1_15_to_half(za_q1_15 v) { return exrw_float_to_half((float)v / 32768.0f); }
+/* Every 16-bit code's half, converted once (a frame converts a million). */
+static uint16_t half_of_q3_13[65536], half_of_q1_15[65536];
+static int half_tables_ready;
+
+static void half_tables(void)
+{
+    if (half_tables_ready)
+        return;
+    for (uint32_t v = 0; v < 65536; v++) {
+        half_of_q3_13[v] = exrw_float_to_half((float)v / 8192.0f);
+        half_of_q1_15[v] = exrw_float_to_half((float)v / 32768.0f);
+    }
+    half_tables_ready = 1;
+}
+
+static uint16_t q3_13_to_half(za_q3_13 v) { return half_of_q3_13[v]; }
+static uint16_t q1_15_to_half(za_q1_15 v) { return half_of_q1_15[v]; }
 static float q16_to_float(za_q16 v) { return (float)((double)v / 65536.0); }
 
 /* ------------------------------------------------------- compression */
@@ -210,6 +225,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
                 width, height, nch);
         return NULL;
     }
+    half_tables();
     w = calloc(1, sizeof *w);
     if (!w || !(w->path = exrw_strdup(path))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
