@@ -1,8 +1,13 @@
 /* subdivide.c - the Catmull split and the walk down to pixel-sized pieces. */
 #include "subdivide.h"
 
-/* floor((a + b) / 2); |a|, |b| <= 2^29 so the sum cannot overflow. */
-static inline int32_t mid(int32_t a, int32_t b) { return za_asr32(a + b, 1); }
+/* floor((a + b) / 2) for |a|, |b| <= 2^29: the sum plus 2^30 lies in
+ * [0, 2^31], so an unsigned shift floors it exactly (za_asr32(a + b, 1)'s
+ * bits, in a form compilers turn into plain vector adds and shifts). */
+static inline int32_t mid(int32_t a, int32_t b)
+{
+    return (int32_t)(((uint32_t)a + (uint32_t)b + ((uint32_t)1 << 30)) >> 1) - ((int32_t)1 << 29);
+}
 
 /* de Casteljau at t = 1/2 on four points p[0], p[s], p[2s], p[3s]. */
 static inline void split_curve(const int32_t *p, int s, int32_t *lo, int32_t *hi)
@@ -19,25 +24,31 @@ static inline void split_curve(const int32_t *p, int s, int32_t *lo, int32_t *hi
     hi[3 * s] = p[3 * s];
 }
 
-void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+/* Rows at u = 1/2, columns at v = 1/2; inlined into za_split4, where the
+ * four curves of a split become vector adds and shifts. */
+static inline void split_rows(const int32_t in[16], int32_t lo[16], int32_t hi[16])
 {
     for (int r = 0; r < 4; r++)
         split_curve(in + 4 * r, 1, lo + 4 * r, hi + 4 * r);
 }
 
-void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+static inline void split_columns(const int32_t in[16], int32_t lo[16], int32_t hi[16])
 {
     for (int c = 0; c < 4; c++)
         split_curve(in + c, 4, lo + c, hi + c);
 }
 
+void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16]) { split_rows(in, lo, hi); }
+
+void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]) { split_columns(in, lo, hi); }
+
 void za_split4(const za_hpatch *p, za_hpatch q[4])
 {
     for (int k = 0; k < 3; k++) {
         int32_t ul[16], uh[16];
-        za_split_u(p->c[k], ul, uh);
-        za_split_v(ul, q[0].c[k], q[2].c[k]);
-        za_split_v(uh, q[1].c[k], q[3].c[k]);
+        split_rows(p->c[k], ul, uh);
+        split_columns(ul, q[0].c[k], q[2].c[k]);
+        split_columns(uh, q[1].c[k], q[3].c[k]);
     }
 }
 
