@@ -1,8 +1,8 @@
 /* fixed.c - zalpha's fixed-point functions that are too large to inline:
  * the exact integer square root, sine and cosine by CORDIC, and the
- * normalisation of a 3-vector (correctly rounded, and fast).  Pure integer C99 (no float, no __int128,
- * no libc beyond <stdint.h>, no implementation-defined shifts): the same
- * bits on every architecture.
+ * normalisation of a 3-vector (correctly rounded, and fast).  Pure integer
+ * C99 (no float, no __int128, no libc beyond <stdint.h>, no
+ * implementation-defined shifts): the same bits on every architecture.
  */
 #include "za_fixed.h"
 #include "rsqrt_table.h"
@@ -11,25 +11,62 @@
 /* Integer square root                                                     */
 /* ---------------------------------------------------------------------- */
 
-/* Bitwise restoring square root: one result bit per step, from the top.
- * While trying root bit k, "bit" is 4^k and r is (root bits above k) *
- * 2^(k+1) < 2^32, so r + bit < 2^63 never overflows; x keeps the remainder.
- * No division, no multiplication; exact for every uint64_t. */
+static unsigned bit_length64(uint64_t x)
+{
+    unsigned n = 0;
+    for (unsigned step = 32; step != 0; step >>= 1)
+        if (x >> step) {
+            x >>= step;
+            n += step;
+        }
+    return n + (unsigned)(x != 0);
+}
+
+/* One Newton step for y = 1/sqrt(x): y (3 - x y^2) / 2, with y Q2.30 in
+ * (1, 2] and x Q0.32 in [1/4, 1).  While y is within 40 % of the root,
+ * x y^2 (Q.62) stays below 1.96 * 2^62, 3 - x y^2 above 0, and y (3 - x y^2)
+ * (Q.60) at most 2^62: nothing overflows.  The step lands at or below the root
+ * (relative error -1.5 e^2 - 0.5 e^3) and every shift truncates, so y
+ * approaches the root from below. */
+static uint64_t rsqrt_step(uint64_t y, uint64_t x)
+{
+    uint64_t t = x * ((y * y) >> 30);                      /* x y^2, Q.62 */
+    return y * ((3 * ((uint64_t)1 << 62) - t) >> 32) >> 31; /* Q2.30 */
+}
+
+/* 1/sqrt(x) for x Q0.32 in [1/4, 1), Q2.30: a seed from x's top six bits
+ * (relative error <= 1.6 %, src/rsqrt_table.h), then three Newton steps:
+ * 3.8e-4, 2.2e-7, then the truncations' few units of 2^-31, from below. */
+static uint64_t rsqrt_q2_30(uint64_t x)
+{
+    uint64_t y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
+    for (int i = 0; i < 3; i++)
+        y = rsqrt_step(y, x);
+    return y;
+}
+
+/* x scaled by 4^t into [2^62, 2^64) has the root sqrt(x) * 2^t ~ x32 *
+ * rsqrt(x32) / 2^30 with x32 its top 32 bits; scaled back, that is within
+ * a few units of the root (5 below to 2 above, over 2e7 random values),
+ * and the last steps make it exact: the largest r
+ * with r^2 <= x (r <= 2^32 - 1, so r^2 and (r + 1)^2 fit).  Exact for
+ * every uint64_t (tests/test_fixed.c), no division. */
 uint64_t za_isqrt64(uint64_t x)
 {
-    uint64_t r = 0;
-    uint64_t bit = (uint64_t)1 << 62;
+    const uint64_t r_max = 0xffffffffu;
+    unsigned t;
+    uint64_t x32, r;
 
-    while (bit > x)
-        bit >>= 2;
-    while (bit != 0) {
-        /* branch-free: the test is data-dependent and mispredicts half the time */
-        uint64_t t = r + bit;
-        uint64_t take = (uint64_t)0 - (uint64_t)(x >= t); /* all ones or zero */
-        x -= t & take;
-        r = (r >> 1) + (bit & take);
-        bit >>= 2;
-    }
+    if (x < 2)
+        return x;
+    t = (64 - bit_length64(x)) / 2;
+    x32 = (x << 2 * t) >> 32; /* [2^30, 2^32) */
+    r = (x32 * rsqrt_q2_30(x32)) >> (30 + t);
+    r = r < r_max ? r : r_max;
+    while (r * r > x)
+        r--;
+    while (r < r_max && (r + 1) * (r + 1) <= x)
+        r++;
     return r;
 }
 
@@ -173,17 +210,6 @@ static void mul64_wide(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
     *hi = hh + (lh >> 32) + (hl >> 32) + (mid >> 32);
 }
 
-static unsigned bit_length64(uint64_t x)
-{
-    unsigned n = 0;
-    for (unsigned step = 32; step != 0; step >>= 1)
-        if (x >> step) {
-            x >>= step;
-            n += step;
-        }
-    return n + (unsigned)(x != 0);
-}
-
 /* Method.  With a_i = |v_i| (up to 2^63, so INT64_MIN is fine):
  * 1. S = a_0^2 + a_1^2 + a_2^2 exactly, in 128 bits (< 3 * 2^126).
  * 2. S' = S / 4^t with t chosen so that 2^62 <= S' < 2^64: a right shift
@@ -257,27 +283,13 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
     return 1;
 }
 
-/* One Newton step for y = 1/sqrt(x): y (3 - x y^2) / 2, with y Q2.30 in
- * (1, 2] and x Q0.32 in [1/4, 1).  While y is within 40 % of the root,
- * x y^2 (Q.62) stays below 1.96 * 2^62, 3 - x y^2 above 0, and y (3 - x y^2)
- * (Q.60) at most 2^62: nothing overflows.  The step lands at or below the root
- * (relative error -1.5 e^2 - 0.5 e^3) and every shift truncates, so y
- * approaches the root from below. */
-static uint64_t rsqrt_step(uint64_t y, uint64_t x)
-{
-    uint64_t t = x * ((y * y) >> 30);                      /* x y^2, Q.62 */
-    return y * ((3 * ((uint64_t)1 << 62) - t) >> 32) >> 31; /* Q2.30 */
-}
-
 /* Method.  With a_i = |v_i|:
  * 1. Scale by a power of two so that the largest a_i lies in [2^30, 2^31]
  *    (a left shift is exact; a right shift rounds to nearest, moving the
  *    direction by at most 0.5 unit of 2^30 per component).
  * 2. S = a_0^2 + a_1^2 + a_2^2 in [2^60, 3 * 2^62], exact in 64 bits; S' =
  *    S / 4^e (e = 0 or 1) in [2^60, 2^62), so x = S' / 2^62 in [1/4, 1).
- * 3. y ~ 1/sqrt(x): a seed from x's top six bits (relative error <= 1.6 %,
- *    src/rsqrt_table.h), three Newton steps: 3.8e-4, 2.2e-7, then the
- *    truncations' few units of 2^-31.
+ * 3. y ~ 1/sqrt(x): rsqrt_q2_30.
  * 4. out_i = a_i / sqrt(S) * 2^30 = a_i * y / 2^(31 + e), rounded to
  *    nearest (a_i * y <= 2^62), capped at 2^30.
  * Error: within ZA_NORMALIZE3_FAST_MAX_ERR (2) LSB per component, from
@@ -303,9 +315,7 @@ int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
     s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
     e = s >= (uint64_t)1 << 62;
     x = s >> (30 + 2 * e);                  /* Q0.32, [2^30, 2^32) */
-    y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
-    for (i = 0; i < 3; i++)
-        y = rsqrt_step(y, x);
+    y = rsqrt_q2_30(x);
     for (i = 0; i < 3; i++) {
         uint64_t q = (a[i] * y + ((uint64_t)1 << (30 + e))) >> (31 + e);
         q = q > (uint64_t)ZA_Q2_30_ONE ? (uint64_t)ZA_Q2_30_ONE : q;
