@@ -61,8 +61,8 @@ fi
 
 # ------------------------------------------------------------ frame times
 
-# stat KEY FILE: KEY=VALUE from the stats line in FILE, or "-".
-stat() {
+# field KEY FILE: KEY=VALUE from the stats line in FILE, or "-".
+field() {
     v=$(grep '^stats:' "$2" | tail -n 1 | tr ' ' '\n' | sed -n "s/^$1=//p")
     echo "${v:--}"
 }
@@ -81,7 +81,7 @@ one() {
         grep -v '^stats:' "$tmp/$1.err" | head -n 5 >&2
         die "$1: $2 render $3 failed"
     fi
-    stat total_ms "$tmp/$1.err" >>"$tmp/$1.ms"
+    field total_ms "$tmp/$1.err" >>"$tmp/$1.ms"
 }
 
 model=$(lscpu 2>/dev/null | sed -n 's/^Model name:[[:space:]]*//p' | head -n 1)
@@ -103,10 +103,10 @@ for scn in $scenes; do
     mn=$(median <"$tmp/new.ms")
     printf '%-18s %9.1f %9.1f %7.2fx %8s>%-8s %9s %8s>%-8s %6s>%-6s\n' \
         "$(basename "$scn" .scn)" "$mo" "$mn" "$(awk -v a="$mo" -v b="$mn" 'BEGIN { print a / b }')" \
-        "$(stat leaves_eye "$tmp/old.err")" "$(stat leaves_eye "$tmp/new.err")" \
-        "$(stat covered_px "$tmp/new.err")" \
-        "$(stat soft_receivers "$tmp/old.err")" "$(stat soft_receivers "$tmp/new.err")" \
-        "$(stat soft_texels_per_receiver "$tmp/old.err")" "$(stat soft_texels_per_receiver "$tmp/new.err")"
+        "$(field leaves_eye "$tmp/old.err")" "$(field leaves_eye "$tmp/new.err")" \
+        "$(field covered_px "$tmp/new.err")" \
+        "$(field soft_receivers "$tmp/old.err")" "$(field soft_receivers "$tmp/new.err")" \
+        "$(field soft_texels_per_receiver "$tmp/old.err")" "$(field soft_texels_per_receiver "$tmp/new.err")"
 done
 
 # ----------------------------------------------------------- instructions
