@@ -156,8 +156,10 @@ test: setup
 	@t0=$$(date +%s); $(MAKE) --no-print-directory -j$(JOBS) --output-sync=recurse $(TEST_CHECKS) && \
 	echo "make test: all passed ($(TEST_CHECKS): $$(($$(date +%s) - t0)) s)"
 
+# BASELINE: the commit make bench compares with (built in build/bench-baseline/).
+BASELINE ?= db85401
 bench: setup $(ZALPHA)
-	@tools/bench.sh $(ZALPHA)
+	@BASELINE=$(BASELINE) tools/bench.sh $(ZALPHA)
 
 size: $(CORE_LIB)
 	@tools/size.sh $(CORE_LIB)

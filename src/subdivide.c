@@ -1,8 +1,13 @@
 /* subdivide.c - the Catmull split and the walk down to pixel-sized pieces. */
 #include "subdivide.h"
 
-/* floor((a + b) / 2); |a|, |b| <= 2^29 so the sum cannot overflow. */
-static inline int32_t mid(int32_t a, int32_t b) { return za_asr32(a + b, 1); }
+/* floor((a + b) / 2) for |a|, |b| <= 2^29: the sum plus 2^30 lies in
+ * [0, 2^31], so an unsigned shift floors it exactly (za_asr32(a + b, 1)'s
+ * bits, in a form compilers turn into plain vector adds and shifts). */
+static inline int32_t mid(int32_t a, int32_t b)
+{
+    return (int32_t)(((uint32_t)a + (uint32_t)b + ((uint32_t)1 << 30)) >> 1) - ((int32_t)1 << 29);
+}
 
 /* de Casteljau at t = 1/2 on four points p[0], p[s], p[2s], p[3s]. */
 static inline void split_curve(const int32_t *p, int s, int32_t *lo, int32_t *hi)
@@ -19,67 +24,142 @@ static inline void split_curve(const int32_t *p, int s, int32_t *lo, int32_t *hi
     hi[3 * s] = p[3 * s];
 }
 
-void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+/* Rows at u = 1/2, columns at v = 1/2; inlined into za_split4, where the
+ * four curves of a split become vector adds and shifts. */
+static inline void split_rows(const int32_t in[16], int32_t lo[16], int32_t hi[16])
 {
     for (int r = 0; r < 4; r++)
         split_curve(in + 4 * r, 1, lo + 4 * r, hi + 4 * r);
 }
 
-void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16])
+static inline void split_columns(const int32_t in[16], int32_t lo[16], int32_t hi[16])
 {
     for (int c = 0; c < 4; c++)
         split_curve(in + c, 4, lo + c, hi + c);
 }
 
+void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16]) { split_rows(in, lo, hi); }
+
+void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]) { split_columns(in, lo, hi); }
+
 void za_split4(const za_hpatch *p, za_hpatch q[4])
 {
     for (int k = 0; k < 3; k++) {
         int32_t ul[16], uh[16];
-        za_split_u(p->c[k], ul, uh);
-        za_split_v(ul, q[0].c[k], q[2].c[k]);
-        za_split_v(uh, q[1].c[k], q[3].c[k]);
+        split_rows(p->c[k], ul, uh);
+        split_columns(ul, q[0].c[k], q[2].c[k]);
+        split_columns(uh, q[1].c[k], q[3].c[k]);
     }
 }
 
 enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
+/* The box of the 16 control points' homogeneous coordinates. */
+static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
+{
+    int32_t x0 = p->c[0][0], x1 = x0, y0 = p->c[1][0], y1 = y0, w0 = p->c[2][0], w1 = w0;
+    for (int i = 1; i < 16; i++) {
+        x0 = za_min32(x0, p->c[0][i]);
+        x1 = za_max32(x1, p->c[0][i]);
+        y0 = za_min32(y0, p->c[1][i]);
+        y1 = za_max32(y1, p->c[1][i]);
+        w0 = za_min32(w0, p->c[2][i]);
+        w1 = za_max32(w1, p->c[2][i]);
+    }
+    lo[0] = x0, lo[1] = y0, lo[2] = w0;
+    hi[0] = x1, hi[1] = y1, hi[2] = w1;
+}
+
+/* Whether every control point has a * c[k] + b * w < 0: decided by the
+ * box when the form's extremes over it (a linear form is extreme at a
+ * corner) agree, else point by point.  |a|, |b| <= 2^32 (the focal
+ * length, principal point and image size, Q16.16 pixels) and coordinates
+ * <= 2^29 keep every sum below 2^62. */
+static int all_negative(const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int k, int64_t a,
+                        int64_t b)
+{
+    int64_t top = a * (a > 0 ? hi[k] : lo[k]) + b * (b > 0 ? hi[2] : lo[2]);
+    int64_t bot = a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]);
+    if (top < 0 || bot >= 0)
+        return top < 0;
+    for (int i = 0; i < 16; i++)
+        if (a * p->c[k][i] + b * p->c[2][i] >= 0)
+            return 0;
+    return 1;
+}
+
+/* The indices of the least and the greatest of c[i] / w[i] over the 16
+ * control points, every w[i] > 0, without dividing: a / b < c / d exactly
+ * when a d < c b, and |c[i]|, w[i] <= 2^29 keep each product below 2^58. */
+static void ratio_extremes(const int32_t *c, const int32_t *w, int *lo, int *hi)
+{
+    int l = 0, h = 0;
+    for (int i = 1; i < 16; i++) {
+        if ((int64_t)c[i] * w[l] < (int64_t)c[l] * w[i])
+            l = i;
+        if ((int64_t)c[i] * w[h] > (int64_t)c[h] * w[i])
+            h = i;
+    }
+    *lo = l;
+    *hi = h;
+}
+
+/* The width (k = 0) or height (k = 1) of the 16 projections, Q16.16
+ * pixels, exactly as za_view_project gives them: px = cx + f x / w and
+ * py = cy - f y / w (truncating divisions) are monotonic in x / w and y / w,
+ * so they are extreme where the ratios are: two divisions, not 16. */
+static int64_t proj_extent(const za_view *v, const za_hpatch *p, int k)
+{
+    int l, h;
+    ratio_extremes(p->c[k], p->c[2], &l, &h);
+    return v->focal_q16 * p->c[k][h] / p->c[2][h] - v->focal_q16 * p->c[k][l] / p->c[2][l];
+}
+
+/* Bounds on that extent from the box (wlo > 0): every x / w lies within
+ * [xlo / (xlo >= 0 ? whi : wlo), xhi / (xhi >= 0 ? wlo : whi)], so this
+ * is at least the exact extent; and the four corners (on the surface,
+ * among the 16) give at most it. */
+static int64_t box_extent(const za_view *v, const int32_t lo[3], const int32_t hi[3], int k)
+{
+    int64_t f = v->focal_q16;
+    return f * hi[k] / (hi[k] >= 0 ? lo[2] : hi[2]) - f * lo[k] / (lo[k] >= 0 ? hi[2] : lo[2]);
+}
+static int64_t corner_extent(const za_view *v, const za_hpatch *p, int k)
+{
+    int64_t lo = INT64_MAX, hi = INT64_MIN;
+    for (int i = 0; i < 4; i++) {
+        int j = za_corner_index[i];
+        int64_t q = v->focal_q16 * p->c[k][j] / p->c[2][j];
+        lo = za_min64(lo, q);
+        hi = za_max64(hi, q);
+    }
+    return hi - lo;
+}
+
 /* Classify by the convex hull of the control points (any piece lies inside
- * the hull of its control points, in homogeneous space as in the image). */
+ * the hull of its control points, in homogeneous space as in the image).
+ * Decisions are those of projecting all 16 points, bit for bit; the box of
+ * the points settles most nodes with a handful of products and divisions. */
 static int classify(const za_view *v, const za_hpatch *p)
 {
-    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    const int64_t fits = (int64_t)ZA_LEAF_PX << 16, f = v->focal_q16;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
-    int behind = 0, out_l = 0, out_r = 0, out_t = 0, out_b = 0;
+    int32_t lo[3], hi[3];
+    hull_box(p, lo, hi);
     /* Clip-space culling: the planes px = 0, px = width, py = 0, py = height
      * are linear in (x, y, w), so when every control point is outside one of
      * them the whole hull is, whatever the sign of w. */
-    for (int i = 0; i < 16; i++) {
-        int64_t fx = v->focal_q16 * p->c[0][i], fy = v->focal_q16 * p->c[1][i], w = p->c[2][i];
-        behind += w <= v->w_near;
-        out_l += fx + v->cx_q16 * w < 0;
-        out_r += fx + right * w > 0;
-        out_t += v->cy_q16 * w - fy < 0;
-        out_b += bottom * w - fy > 0;
-    }
-    if (behind == 16 || out_l == 16 || out_r == 16 || out_t == 16 || out_b == 16)
+    if (hi[2] <= v->w_near || all_negative(p, lo, hi, 0, f, v->cx_q16) ||
+        all_negative(p, lo, hi, 0, -f, -right) || all_negative(p, lo, hi, 1, -f, v->cy_q16) ||
+        all_negative(p, lo, hi, 1, f, -bottom))
         return NODE_CULL;
-    if (behind)
+    if (lo[2] <= v->w_near)
         return NODE_STRADDLE;
-    for (int i = 0; i < 16; i++) {
-        int64_t px, py;
-        za_view_project(v, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
-        if (px < x0)
-            x0 = px;
-        if (px > x1)
-            x1 = px;
-        if (py < y0)
-            y0 = py;
-        if (py > y1)
-            y1 = py;
-    }
-    if (x1 - x0 <= ((int64_t)ZA_LEAF_PX << 16) && y1 - y0 <= ((int64_t)ZA_LEAF_PX << 16))
+    if (box_extent(v, lo, hi, 0) <= fits && box_extent(v, lo, hi, 1) <= fits)
         return NODE_FITS;
-    return NODE_BIG;
+    if (corner_extent(v, p, 0) > fits || corner_extent(v, p, 1) > fits)
+        return NODE_BIG;
+    return proj_extent(v, p, 0) <= fits && proj_extent(v, p, 1) <= fits ? NODE_FITS : NODE_BIG;
 }
 
 void za_hbox_clear(za_hbox *b)

@@ -2,7 +2,7 @@
  *
  *   zalpha render SCENE -o OUT.exr [--bias tan|const]
  *                 [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]
- *                 [--preview OUT.png] [--quiet] [--stats]
+ *                 [--compression none|rle|zips|zip|piz] [--preview OUT.png] [--quiet] [--stats]
  *   zalpha wire SCENE -o OUT.exr [...]   (the testbed's wire-frame screen)
  *   zalpha compare TRUTH.exr IMAGE.exr [...]   (an image against a truth)
  *   zalpha --help | --version
@@ -29,6 +29,7 @@
 typedef struct {
     const char *scene, *out, *preview;
     za_options opt;
+    exrw_compression compression;
     int light_maps, quiet, stats;
 } args;
 
@@ -36,7 +37,8 @@ static void usage(FILE *f)
 {
     fputs("usage: zalpha render SCENE -o OUT.exr [--bias tan|const]\n"
           "                     [--shadow soft|fossum|hard|reference[=K]] [--six-buffers] [--light-maps]\n"
-          "                     [--preview OUT.png] [--quiet] [--stats]\n"
+          "                     [--compression none|rle|zips|zip|piz] [--preview OUT.png]\n"
+          "                     [--quiet] [--stats]\n"
           "       zalpha wire SCENE -o OUT.exr [--screen W H] [--select N] [--orbit STEPS]\n"
           "                   [--eye-sep S] [--preview OUT.png]   (zalpha wire --help)\n"
           "       zalpha compare TRUTH.exr IMAGE.exr [--map OUT.png] [--max KEY=VALUE]...\n"
@@ -71,6 +73,9 @@ static void help(void)
            "                        or a layer's visibility of the light once soft\n"
            "                        shadows are computed); upper = the closest surface,\n"
            "                        lower = the next one\n"
+           "  --compression C       the EXR files' lossless codec: zip (default: 16\n"
+           "                        scanlines a chunk, zlib level 1), zips (one scanline\n"
+           "                        a chunk), rle, piz or none\n"
            "  --preview OUT.png     also write an 8-bit sRGB preview over black\n"
            "  --quiet               no progress bar, no \"wrote\" lines\n"
            "  --stats               print one line on stderr:\n"
@@ -81,6 +86,7 @@ static void help(void)
            "                        leaves_walked= leaves_planned= budget= coarser=\n"
            "                        (the leaf budget: every leaf cut, the a-priori bound,\n"
            "                        the budget, patch views made coarser to fit it)\n"
+           "                        covered_px= (pixels with coverage > 0)\n"
            "                        (lights_ms + paint_ms = render_ms, split at za_render's\n"
            "                        last light-buffer progress report, else its first\n"
            "                        paint report; -1 if it reported nothing; MODE is\n"
@@ -110,6 +116,7 @@ static int parse_args(int argc, char **argv, args *a)
 
     memset(a, 0, sizeof *a);
     za_options_default(&a->opt);
+    a->compression = EXRW_COMPRESSION_DEFAULT;
     if (argc < 2)
         return usage_error("no command", NULL);
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
@@ -155,6 +162,14 @@ static int parse_args(int argc, char **argv, args *a)
                 return usage_error(SHADOW_VALUES, v);
             if (s[8] != '=')
                 i++;
+        } else if (!strcmp(s, "--compression") || !strncmp(s, "--compression=", 14)) {
+            const char *v = s[13] == '=' ? s + 14 : val;
+            if (!v)
+                return usage_error("missing value after", s);
+            if (exrw_compression_parse(v, &a->compression) != 0)
+                return usage_error("--compression takes none, rle, zips, zip or piz, not", v);
+            if (s[13] != '=')
+                i++;
         } else if (!strcmp(s, "--six-buffers")) {
             a->opt.six_buffers = 1;
         } else if (!strcmp(s, "--light-maps")) {
@@ -190,15 +205,19 @@ static int light_map_path(char *dst, size_t n, const char *out, const char *name
     return snprintf(dst, n, "%.*s.light.%s.exr", base, out, name) < (int)n ? 0 : -1;
 }
 
-/* Both outputs take every scanline. */
+/* Both outputs take every scanline; `covered` counts the pixels with
+ * coverage > 0 (for --stats). */
 typedef struct {
     exrw *exr;
     pngp *png;
+    unsigned long covered;
 } outputs;
 
 static int tee_sink(void *ctx, const za_scanline *line)
 {
     outputs *o = ctx;
+    for (int x = 0; x < line->width; x++)
+        o->covered += line->a[x] != 0;
     if (exrw_sink(o->exr, line) != 0)
         return 1;
     return o->png ? pngp_sink(o->png, line) : 0;
@@ -229,7 +248,7 @@ static int render(const args *a)
     char lm_path[ZA_MAX_LIGHTS][4096];
     exrw *lm[ZA_MAX_LIGHTS] = {0};
     const char *names[ZA_MAX_LIGHTS];
-    outputs o = {NULL, NULL};
+    outputs o = {NULL, NULL, 0};
     progress bar;
     za_stats st;
     za_status s;
@@ -252,6 +271,7 @@ static int render(const args *a)
     budget_note(a->scene, &scene, &st);
 
     /* Light maps first: the core states them valid after za_render. */
+    exrw_set_compression(a->compression);
     ok = 1;
     for (i = 0; ok && a->light_maps && i < scene.n_lights; i++) {
         if (light_map_path(lm_path[i], sizeof lm_path[i], a->out, scene.lights[i].name) != 0) {
@@ -294,7 +314,7 @@ static int render(const args *a)
                 "stats: parse_ms=%.3f lights_ms=%.3f paint_ms=%.3f render_ms=%.3f "
                 "write_ms=%.3f total_ms=%.3f leaves_light=%lu leaves_eye=%lu dropped=%lu "
                 "max_depth=%d shadow=%s soft_receivers=%lu soft_texels_per_receiver=%.1f "
-                "leaves_walked=%llu leaves_planned=%llu budget=%lu coarser=%lu\n",
+                "leaves_walked=%llu leaves_planned=%llu budget=%lu coarser=%lu covered_px=%lu\n",
                 t_parsed - t0, split < 0 ? -1.0 : split - t_parsed,
                 split < 0 ? -1.0 : t_rendered - split, t_rendered - t_parsed,
                 t_end - t_rendered, t_end - t0, (unsigned long)st.leaves_light,
@@ -302,7 +322,7 @@ static int render(const args *a)
                 cli_shadow_name(&a->opt, mode, sizeof mode), (unsigned long)st.soft_receivers,
                 st.soft_receivers ? (double)st.soft_texels / st.soft_receivers : 0.0,
                 (unsigned long long)st.leaves_walked, (unsigned long long)st.leaves_planned,
-                (unsigned long)st.budget, (unsigned long)st.coarser);
+                (unsigned long)st.budget, (unsigned long)st.coarser, o.covered);
     }
     return ok ? 0 : 1;
 }
