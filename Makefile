@@ -131,7 +131,7 @@ unit: $(TEST_BIN) $(ZALPHA) $(ZALPHA_FB)
 check: unit
 
 $(UNIT_RUN): run-%: $(B)/tests/%
-	@t0=$$(date +%s); if ZALPHA_BIN=$(ZALPHA) ZALPHA_FB_BIN=$(ZALPHA_FB) $< >$(B)/tests/$*.log 2>&1; \
+	@t0=$$(date +%s); if $(UNIT_ENV) ZALPHA_BIN=$(ZALPHA) ZALPHA_FB_BIN=$(ZALPHA_FB) $< >$(B)/tests/$*.log 2>&1; \
 	then echo "== $< ok ($$(($$(date +%s) - t0)) s)"; \
 	else echo "== $< FAILED ($$(($$(date +%s) - t0)) s):"; cat $(B)/tests/$*.log; exit 1; fi
 
@@ -140,7 +140,9 @@ $(UNIT_RUN): run-%: $(B)/tests/%
 nofpu:
 	@tools/check_core.sh
 
-SAN_MAKE = $(MAKE) --no-print-directory B=build/san OPT="-O2 -g" \
+# Under the sanitizers test_soft leaves out its brute-force accuracy checks
+# (the soft code they measure runs in its other tests too).
+SAN_MAKE = $(MAKE) --no-print-directory B=build/san OPT="-O2 -g" UNIT_ENV="ZA_SOFT_SKIP=test_accuracy_*" \
   EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 san:
 	$(SAN_MAKE) -j$(JOBS) all

@@ -45,7 +45,9 @@
  * ZA_SOFT_SCENES=DIR writes each accuracy scene as DIR/soft_NAME.scn (the
  * scene writer's exact text), for zalpha-oracle: tests/oracle_scenes/soft_*.scn
  * are those files, measured by make oracle-check (docs/truth.md).
- * ZA_SOFT_ONLY=PATTERN runs only the tests whose names match; ZA_SOFT_TIME=1
+ * ZA_SOFT_ONLY=PATTERN runs only the tests whose names match, ZA_SOFT_SKIP=
+ * PATTERN all but those (make san skips test_accuracy_*: brute-force
+ * references of code the other tests run too); ZA_SOFT_TIME=1
  * prints each render's time.
  * ZA_SOFT_DUMP=DIR writes DIR/soft_NAME_{ref,soft,fossum}.ppm (vis in grey)
  * and DIR/soft_NAME_err.ppm (SOFT - reference: red where SOFT is brighter,
@@ -868,5 +870,7 @@ int main(void)
     };
     if (getenv("ZA_SOFT_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_SOFT_ONLY"));
+    if (getenv("ZA_SOFT_SKIP")) /* the same, for the tests not to run */
+        cmocka_set_skip_filter(getenv("ZA_SOFT_SKIP"));
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
