@@ -386,8 +386,15 @@ static void test_shipped_unaffected(void **state)
         assert_true(st[0].leaves_walked == st[1].leaves_walked);
         assert_int_equal(st[0].max_depth, st[1].max_depth);
         /* the binary: the same counts, nothing coarser, no warning */
-        snprintf(args, sizeof args, "render %s -o /dev/null --quiet --stats", path);
-        assert_int_equal(run_binary(args, err, sizeof err), 0);
+        {
+            char dir[] = "/tmp/test_budget.XXXXXX";
+            assert_non_null(mkdtemp(dir));
+            snprintf(args, sizeof args, "render %s -o %s/out.exr --quiet --stats", path, dir);
+            assert_int_equal(run_binary(args, err, sizeof err), 0);
+            snprintf(args, sizeof args, "%s/out.exr", dir);
+            unlink(args);
+            rmdir(dir);
+        }
         assert_null(strstr(err, "warning"));
         assert_int_equal(stat_of(err, "leaves_light="), st[0].leaves_light);
         assert_int_equal(stat_of(err, "leaves_eye="), st[0].leaves_eye);

@@ -597,6 +597,33 @@ static void test_unwritable_output(void **state)
     remove_all();
 }
 
+/* An output that exists but is not a regular file (a FIFO here; /dev/null
+ * as root would be the same) is refused, not renamed over: it stays what it
+ * was, and no temporary file is left. */
+static void test_output_not_regular(void **state)
+{
+    static const char *const flags[] = {"-o", "--preview"};
+    char scn[PATH_LEN], fifo[PATH_LEN], out[PATH_LEN];
+    struct stat st;
+    (void)state;
+    tmp_path(scn, "good.scn");
+    tmp_path(fifo, "fifo");
+    tmp_path(out, "good.exr");
+    write_text(scn, GOOD_SCENE);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    for (size_t i = 0; i < sizeof flags / sizeof flags[0]; i++) {
+        const char *argv[] = {NULL, "render", scn, "-o", i ? out : fifo, flags[i], fifo, "--quiet", NULL};
+        if (!i)
+            argv[5] = NULL; /* just -o FIFO */
+        assert_int_equal(run(argv, NULL), 1);
+        assert_int_equal(stat(fifo, &st), 0);
+        assert_true(S_ISFIFO(st.st_mode));
+        assert_int_equal(count_files(NULL, 1), 0);
+        assert_int_equal(access(out, F_OK), -1); /* nothing half done */
+    }
+    remove_all();
+}
+
 static void test_usage(void **state)
 {
     char scn[PATH_LEN], out[PATH_LEN];
@@ -1170,6 +1197,7 @@ int main(void)
         cmocka_unit_test_teardown(test_bad_scene, clean),
         cmocka_unit_test_teardown(test_missing_scene, clean),
         cmocka_unit_test_teardown(test_unwritable_output, clean),
+        cmocka_unit_test_teardown(test_output_not_regular, clean),
         cmocka_unit_test_teardown(test_usage, clean),
         cmocka_unit_test_teardown(test_shadow_usage, clean),
         cmocka_unit_test_teardown(test_shadow_modes, clean),

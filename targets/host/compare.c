@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "exr_reader.h"
+#include "out_file.h"
 #include "za_pixel.h"
 
 #define FULL 0.999f         /* a pixel this covered counts as fully covered */
@@ -126,6 +127,10 @@ static int write_map(const char *path, int w, int h, const float *const t[3], co
     uint8_t *px = calloc(stride, (size_t)h);
     char tmp[4096];
     int ok;
+    if (out_file_check("zalpha compare", path) != 0) {
+        free(px);
+        return -1;
+    }
     if (!px || snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
         free(px);
         fprintf(stderr, "zalpha compare: %s: cannot write the map\n", path);

@@ -10,6 +10,7 @@
  * Built as C11: OpenEXRCore's headers use an anonymous union.
  */
 #include "exr_writer.h"
+#include "out_file.h"
 
 #include <errno.h>
 #include <Imath/half.h>
@@ -163,6 +164,8 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
                 width, height, nch);
         return NULL;
     }
+    if (out_file_check("zalpha", path) != 0)
+        return NULL;
     half_tables();
     w = calloc(1, sizeof *w);
     if (!w || !(w->path = strdup(path))) {

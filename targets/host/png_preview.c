@@ -4,6 +4,7 @@
  * called it; every entry point below sets its own.
  */
 #include "png_preview.h"
+#include "out_file.h"
 
 #include "za_pixel.h"
 
@@ -83,7 +84,11 @@ static int pngp_start(pngp *p)
 pngp *pngp_open(const char *path, int width, int height)
 {
     size_t n = strlen(path) + 32;
-    pngp *p = calloc(1, sizeof *p);
+    pngp *p;
+
+    if (out_file_check("zalpha", path) != 0)
+        return NULL;
+    p = calloc(1, sizeof *p);
 
     if (!p || !(p->path = malloc(strlen(path) + 1)) || !(p->tmp = malloc(n)) ||
         width < 1 || height < 1 || !(p->row = malloc((size_t)width * 3))) {

@@ -29,6 +29,7 @@
 #include "budget_note.h"
 #include "scene_file.h"
 #include "cli_option.h"
+#include "out_file.h"
 #include "zalpha.h"
 
 static za_scene scene;
@@ -189,7 +190,7 @@ int main(int argc, char **argv)
     if (parse_args(argc, argv, &opt, &w, &h, &in, &out) != 0)
         return 2;
 
-    if (scene_file_load(in, &scene) != 0)
+    if (scene_file_load(in, &scene) != 0 || out_file_check("zalpha-raw", out) != 0)
         return 1;
     if (w) {
         scene.width = w;
