@@ -60,7 +60,7 @@ if [ -n "$missing" ] || [ -n "$archs" ]; then
     done
     echo "setup: installing$missing"
     export DEBIAN_FRONTEND=noninteractive
-    apt-get update -q >/dev/null
+    apt-get update -q >/dev/null || { echo "setup: apt-get update failed" >&2; exit 1; }
     $cmd
     force=1
 fi
