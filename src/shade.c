@@ -77,7 +77,9 @@ int za_shade_normal(const za_view *v, const za_hpatch *leaf, za_q2_30 nn[3])
     n[0] = du[1] * dv[2] - du[2] * dv[1];
     n[1] = du[2] * dv[0] - du[0] * dv[2];
     n[2] = du[0] * dv[1] - du[1] * dv[0];
-    if (!za_normalize3(n, nn))
+    /* shading needs no correctly rounded unit vector: the fast one is
+     * within 2 LSB of Q2.30, far below a colour code (main's speed work) */
+    if (!za_normalize3_fast(n, nn))
         return 0;
     /* two-sided: face the eye (only the sign of n . toeye matters;
      * |toeye| < 2^33 and |nn| <= 2^30 keep the dot product in 64 bits) */
@@ -94,7 +96,7 @@ za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towa
 {
     int64_t d[3] = {(int64_t)towards->x - p->x, (int64_t)towards->y - p->y, (int64_t)towards->z - p->z};
     za_q2_30 ln[3], cs;
-    if (vis == 0 || !za_normalize3(d, ln) || (cs = za_dot30(n, ln)) <= 0)
+    if (vis == 0 || !za_normalize3_fast(d, ln) || (cs = za_dot30(n, ln)) <= 0)
         return 0;
     /* Q2.30 * Q1.15 -> Q1.15, rounded to nearest */
     return (za_q1_15)(((int64_t)cs * vis + (1 << 29)) >> 30);
