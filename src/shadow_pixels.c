@@ -79,8 +79,12 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
  * per-leaf path averaged the pixel's 1-4 pieces: a pixel whose filtered
  * result is strictly between 0 and 1, or differs from a 4-neighbour's that
  * shows a surface, is evaluated again at its 2x2 sub-positions (+-1/4
- * pixel) on its tangent plane, and takes their mean (rounded to nearest). */
+ * pixel) on its tangent plane, and takes their mean (rounded to nearest).
+ * Where the diagonal neighbour's normal is over 60 degrees from the pixel's
+ * (two faces of a crease in one front layer, as the per-leaf path saw) a
+ * sub-position takes half of each face, the neighbour's on its own plane. */
 #define SUB_Q16 (ZA_Q16_ONE / 4)
+#define CREASE_COS (ZA_Q2_30_ONE / 2) /* normals 60 degrees apart */
 static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
 {
     return za_eye_patch_tag(x, y) != UINT32_MAX && row[x] != v;
@@ -130,9 +134,22 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
             for (int k = 0; k < 4; k++) {
                 za_surface sf;
                 za_q1_15 vis = 0, lit = 0;
-                if (za_eye_surface_at(eye, x, y, k & 1 ? SUB_Q16 : -SUB_Q16, k & 2 ? SUB_Q16 : -SUB_Q16, &sf)) {
-                    sub_normal(eye, x, y, k & 1 ? 1 : -1, k & 2 ? 1 : -1, &sf);
-                    evaluate(L, &sf, from, bias, &vis, &lit);
+                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
+                if (za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &sf)) {
+                    za_surface nb;
+                    int nx = x + sx, ny = y + sy;
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h &&
+                        za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) &&
+                        za_dot30(sf.n, nb.n) < CREASE_COS) {
+                        /* a crease within the front layer: both faces, half each */
+                        za_q1_15 v2 = 0, l2 = 0;
+                        evaluate(L, &sf, from, bias, &vis, &lit);
+                        evaluate(L, &nb, from, bias, &v2, &l2);
+                        vis = (za_q1_15)((vis + v2 + 1) >> 1), lit = (za_q1_15)((lit + l2 + 1) >> 1);
+                    } else {
+                        sub_normal(eye, x, y, sx, sy, &sf);
+                        evaluate(L, &sf, from, bias, &vis, &lit);
+                    }
                 }
                 sv += vis, sl += lit;
             }
