@@ -44,11 +44,11 @@
  * square blocker (Guennebaud et al. 2006's coarser levels for wide
  * searches; point-sampled, so a blocker narrower than a block may be missed
  * or widened).  Worst case a receiver: at most (2 ZA_SOFT_R_MAX + 2)^2
- * blocks (x 2 layers, 2 x 4,624 = 9,248 layer texels with 32) and one
- * depth bound a 16x16 tile of the square, (ZA_LIGHT_SIZE / 16)^2 at most
- * (1,024 at 512); narrower squares are read in full, at most
- * (2 ZA_SOFT_R_MAX + 2)^2 texels x 2 layers and their cells' and tiles'
- * bounds. */
+ * blocks x 2 layers (66^2 x 2 = 8,712 layer texels with 32) and one depth
+ * bound a 16x16 tile of the square, (ZA_LIGHT_SIZE / 16)^2 at most (1,024
+ * at 512); narrower squares are read in full, the same bound on texels,
+ * plus their cells' and tiles' bounds.  A segment light's search is one
+ * row, at most 2 ZA_LIGHT_SIZE layer texels, never coarser. */
 #define ZA_SOFT_R_MAX 32
 #define ZA_SOFT_CELLS (ZA_LIGHT_SIZE / ZA_SOFT_CELL)
 

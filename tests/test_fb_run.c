@@ -14,6 +14,7 @@
  *     non-zero exit, and the file untouched.
  */
 #include <setjmp.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -72,8 +73,12 @@ static int run(const char *const argv[], const char *input, const char *err_path
         _exit(127);
     }
     close(fds[0]);
-    if (input && *input)
-        assert_int_equal(write(fds[1], input, strlen(input)), (ssize_t)strlen(input));
+    if (input && *input) {
+        /* a child that fails at start may exit before it reads its input:
+         * EPIPE then (SIGPIPE is ignored, see setup), not a failure */
+        ssize_t n = write(fds[1], input, strlen(input));
+        assert_true(n == (ssize_t)strlen(input) || (n < 0 && errno == EPIPE));
+    }
     close(fds[1]);
     while (waitpid(pid, &status, 0) < 0)
         assert_int_equal(errno, EINTR);
@@ -461,6 +466,7 @@ static void test_errors_leave_the_screen(void **state)
 static int setup(void **state)
 {
     (void)state;
+    signal(SIGPIPE, SIG_IGN); /* under load the test died of it (exit 141) in test_errors_leave_the_screen */
     snprintf(tmpdir, sizeof tmpdir, "/tmp/zalpha-fb-test.XXXXXX");
     return mkdtemp(tmpdir) ? 0 : -1;
 }
