@@ -140,9 +140,12 @@ $(UNIT_RUN): run-%: $(B)/tests/%
 nofpu:
 	@tools/check_core.sh
 
-# Under the sanitizers test_soft leaves out its brute-force accuracy checks
-# (the soft code they measure runs in its other tests too).
-SAN_MAKE = $(MAKE) --no-print-directory B=build/san OPT="-O2 -g" UNIT_ENV="ZA_SOFT_SKIP=test_accuracy_*" \
+# Under the sanitizers the tests leave out their costliest comparisons with
+# brute force or whole shipped frames, whose code their other tests run too
+# (ZA_TEST_SKIP, tests/select.h): test_soft's accuracy scenes and lower
+# layer (reference=256), test_budget's shipped scenes at 512x512.
+SAN_SKIP := test_soft:test_accuracy_*,test_soft:test_lower_layer,test_budget:test_shipped_unaffected
+SAN_MAKE = $(MAKE) --no-print-directory B=build/san OPT="-O2 -g" UNIT_ENV="ZA_TEST_SKIP='$(SAN_SKIP)'" \
   EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 san:
 	$(SAN_MAKE) -j$(JOBS) all

@@ -22,8 +22,10 @@ za_saved_goal := $(.DEFAULT_GOAL)
 
 # The core tests: cmocka tests that need nothing but libzalpha.a, cmocka and
 # libm (no OpenEXR, libpng or host program).  Adding one is one word here;
-# the slowest first (they run CROSS_JOBS at a time).
-CORE_TESTS := test_subdivide test_fixed test_analytic test_scene test_coverage test_pixel test_testbed
+# the slowest first (they run CROSS_JOBS at a time).  test_analytic is not
+# one: its references are Newton solves in double, 200 s under qemu-arm,
+# and what it renders is covered by the image identity below.
+CORE_TESTS := test_subdivide test_fixed test_scene test_coverage test_pixel test_testbed
 # Per triplet, the core tests that cannot be built there, and why (none at
 # present: test_subdivide's exact references are its own 128-bit integers,
 # not __int128, so it runs on 32-bit targets too), e.g.

@@ -41,6 +41,7 @@
 
 #include "budget.h"
 #include "scene_file.h"
+#include "select.h"
 #include "zalpha.h"
 
 #define TEXT_MAX (1u << 20)
@@ -432,7 +433,7 @@ static void test_binary_warning(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {
+    struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planner),
         cmocka_unit_test(test_grazing_512),
         cmocka_unit_test(test_through_eye),
@@ -441,5 +442,5 @@ int main(void)
         cmocka_unit_test(test_shipped_unaffected),
         cmocka_unit_test(test_binary_warning),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return zt_run_group_tests("test_budget", tests);
 }

@@ -45,9 +45,8 @@
  * ZA_SOFT_SCENES=DIR writes each accuracy scene as DIR/soft_NAME.scn (the
  * scene writer's exact text), for zalpha-oracle: tests/oracle_scenes/soft_*.scn
  * are those files, measured by make oracle-check (docs/truth.md).
- * ZA_SOFT_ONLY=PATTERN runs only the tests whose names match, ZA_SOFT_SKIP=
- * PATTERN all but those (make san skips test_accuracy_*: brute-force
- * references of code the other tests run too); ZA_SOFT_TIME=1
+ * ZA_SOFT_ONLY=PATTERN runs only the tests whose names match (and
+ * ZA_TEST_SKIP, tests/select.h, leaves some out); ZA_SOFT_TIME=1
  * prints each render's time.
  * ZA_SOFT_DUMP=DIR writes DIR/soft_NAME_{ref,soft,fossum}.ppm (vis in grey)
  * and DIR/soft_NAME_err.ppm (SOFT - reference: red where SOFT is brighter,
@@ -67,6 +66,7 @@
 #include <cmocka.h>
 
 #include "scene_kit.h"
+#include "select.h"
 #include "zalpha.h"
 
 #define Q(x) ((za_q16)floor((x) * 65536.0 + 0.5))
@@ -858,7 +858,7 @@ static void test_lower_layer(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {
+    struct CMUnitTest tests[] = {
         cmocka_unit_test(test_zero_size),
         cmocka_unit_test(test_inside_hard_edge),
         cmocka_unit_test(test_width_panel),
@@ -870,7 +870,5 @@ int main(void)
     };
     if (getenv("ZA_SOFT_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_SOFT_ONLY"));
-    if (getenv("ZA_SOFT_SKIP")) /* the same, for the tests not to run */
-        cmocka_set_skip_filter(getenv("ZA_SOFT_SKIP"));
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return zt_run_group_tests("test_soft", tests);
 }
