@@ -171,7 +171,7 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
     m[2] = ZA_OCT_ONE - au - av;
     m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
     m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
-    return za_normalize3(m, n);
+    return za_normalize3_fast(m, n); /* a shading normal: 2 LSB of Q2.30 is plenty */
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front

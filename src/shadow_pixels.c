@@ -12,7 +12,7 @@ static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from,
     int64_t d[3] = {(int64_t)from->x - sf->p.x, (int64_t)from->y - sf->p.y, (int64_t)from->z - sf->p.z};
     za_q2_30 ln[3], cs;
     *vis = *lit = 0;
-    if (!za_normalize3(d, ln))
+    if (!za_normalize3_fast(d, ln)) /* within 2 LSB of Q2.30: enough for N.L and the bias */
         return;
     cs = za_dot30(sf->n, ln);
     if (L->method == ZA_METHOD_SOFT) {
@@ -108,7 +108,7 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
         for (int j = 0; j < 3; j++)
             m[j] += (int64_t)nb.n[j] - sf->n[j];
     }
-    if (za_normalize3(m, t)) /* else the centre's */
+    if (za_normalize3_fast(m, t)) /* else the centre's */
         for (int j = 0; j < 3; j++)
             sf->n[j] = t[j];
 }
