@@ -33,6 +33,9 @@ static int popcount16(uint32_t x)
     return (int)((x + (x >> 8)) & 0x1Fu);
 }
 
+/* The bound of a square that holds nothing yet, for merge_bound to grow. */
+static const za_soft_bound bound_empty = {0, ZA_CODE_MAX, 0};
+
 /* Grow bound d by bound t (formats of za_soft_bound). */
 static void merge_bound(za_soft_bound *d, const za_soft_bound *t)
 {
@@ -78,9 +81,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
     for (int c = 0; c < ZA_SOFT_CELLS * ZA_SOFT_CELLS; c++) {
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
-        d->up = 0;
-        d->far = ZA_CODE_MAX;
-        d->lo = 0;
+        *d = bound_empty;
         for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
             for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
                 za_soft_bound t;
@@ -94,9 +95,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
         int cx0 = (t % ZA_SOFT_TILES) * per, cy0 = (t / ZA_SOFT_TILES) * per;
         za_soft_bound *d = &sl->tile[t];
-        d->up = 0;
-        d->far = ZA_CODE_MAX;
-        d->lo = 0;
+        *d = bound_empty;
         for (int y = cy0; y < cy0 + per; y++)
             for (int x = cx0; x < cx0 + per; x++)
                 merge_bound(d, &sl->cell[y * ZA_SOFT_CELLS + x]);

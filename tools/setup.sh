@@ -137,7 +137,6 @@ for t in aarch64-linux-gnu:arm64:aarch64 arm-linux-gnueabihf:armhf:arm; do
     triplet=${t%%:*} rest=${t#*:}
     arch=${rest%%:*} qemu=qemu-${rest#*:}
     hdr=libc6-dev-$arch-cross
-    [ "$arch" = arm64 ] || hdr=libc6-dev-armhf-cross
     # As the builds link: zalpha-fb static with libgpiod, the tests with cmocka.
     probe "$triplet C (stdio, gpiod, cmocka)" \
         "gcc-$triplet $hdr libgpiod-dev:$arch libcmocka-dev:$arch" \
