@@ -48,6 +48,13 @@ static void merge_bound(za_soft_bound *d, const za_soft_bound *t)
     d->lo = za_max32(d->lo, t->lo);
 }
 
+/* Level k of the pyramid (ZA_SOFT_NODES(k) nodes a row). */
+static za_soft_bound *level(za_soft_state *sl, int k)
+{
+    za_soft_bound *levels[ZA_SOFT_LEVELS] = {sl->cell, sl->tile, sl->sq64, sl->sq256};
+    return levels[k];
+}
+
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
 {
@@ -91,15 +98,18 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 merge_bound(d, &t);
             }
     }
-    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
-        const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
-        int cx0 = (t % ZA_SOFT_TILES) * per, cy0 = (t / ZA_SOFT_TILES) * per;
-        za_soft_bound *d = &sl->tile[t];
-        *d = bound_empty;
-        for (int y = cy0; y < cy0 + per; y++)
-            for (int x = cx0; x < cx0 + per; x++)
-                merge_bound(d, &sl->cell[y * ZA_SOFT_CELLS + x]);
-        sl->max_code = za_max32(sl->max_code, za_layer_code(d->up));
+    for (int k = 1; k < ZA_SOFT_LEVELS; k++) {
+        const int n = ZA_SOFT_NODES(k), nc = ZA_SOFT_NODES(k - 1);
+        const za_soft_bound *child = level(sl, k - 1);
+        for (int t = 0; t < n * n; t++) {
+            za_soft_bound *d = &level(sl, k)[t];
+            *d = bound_empty;
+            for (int y = 4 * (t / n); y < za_min32(4 * (t / n) + 4, nc); y++)
+                for (int x = 4 * (t % n); x < za_min32(4 * (t % n) + 4, nc); x++)
+                    merge_bound(d, &child[y * nc + x]);
+            if (k == ZA_SOFT_LEVELS - 1)
+                sl->max_code = za_max32(sl->max_code, za_layer_code(d->up));
+        }
     }
     return 1;
 }
@@ -426,15 +436,74 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
     return hit;
 }
 
+/* The tile (tx, ty), which may hold a blocker: its blocks (a wide search)
+ * or its cells, then their texels; returns 1 when the mask is full. */
+static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
+{
+    const za_soft_state *sl = rc->sl;
+    const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
+    if (rc->side > 1) {
+        /* blocks of side texels on a grid from (x0, y0), one texel each:
+         * the first block starting in the tile, and on */
+        int gx = za_max32(x0, tx * ZA_SOFT_TILE), gy = za_max32(y0, ty * ZA_SOFT_TILE);
+        gx = x0 + (gx - x0 + rc->side - 1) / rc->side * rc->side;
+        gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
+        return scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
+                           za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
+               mask && mask_full(sl, mask);
+    }
+    for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
+        for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL); cx++) {
+            int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
+            const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
+            if (!may_block(rc, bd, gx, gy, ZA_SOFT_CELL))
+                continue;
+            if (mask && block_cell(rc, bd, gx, gy, mask)) {
+                if (mask_full(sl, mask))
+                    return 1;
+                continue;
+            }
+            if (scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
+                            za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f) &&
+                mask && mask_full(sl, mask))
+                return 1;
+        }
+    return 0;
+}
+
+/* The nodes of level k (>= 1) of the pyramid inside [nx0, nx1] x [ny0,
+ * ny1] and the search square [x0, x1] x [y0, y1]: each that may hold a
+ * blocker, down to its tiles.  may_block is exact and a node's bound holds
+ * its children's, so a node it rejects has no child it would accept: the
+ * same tiles are scanned as by a flat walk over them.  Returns 1 when the
+ * mask is full. */
+static int descend(const receiver *rc, int k, int nx0, int nx1, int ny0, int ny1, int x0, int x1, int y0, int y1,
+                   uint16_t *mask, fossum_sum *f)
+{
+    const int size = 4 << (2 * k), n = ZA_SOFT_NODES(k);
+    const za_soft_bound *nodes = level(rc->sl, k);
+    nx0 = za_max32(nx0, x0 / size), nx1 = za_min32(za_min32(nx1, x1 / size), n - 1);
+    ny0 = za_max32(ny0, y0 / size), ny1 = za_min32(za_min32(ny1, y1 / size), n - 1);
+    for (int ny = ny0; ny <= ny1; ny++)
+        for (int nx = nx0; nx <= nx1; nx++) {
+            if (!may_block(rc, &nodes[ny * n + nx], nx * size, ny * size, size))
+                continue;
+            if (k == 1 ? scan_tile(rc, nx, ny, x0, x1, y0, y1, mask, f)
+                       : descend(rc, k - 1, 4 * nx, 4 * nx + 3, 4 * ny, 4 * ny + 3, x0, x1, y0, y1, mask, f))
+                return 1;
+        }
+    return 0;
+}
+
 /* Visit every blocker texel of both layers that can reach the light,
- * through the two levels of depth bounds (tiles, then cells); stop when
- * the mask is full. */
+ * through the depth pyramid (its nodes, tiles, then cells); stop when the
+ * mask is full. */
 static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
 {
     const za_soft_state *sl = rc->sl;
     int32_t cmax = sl->max_code;
     int64_t rx, ry;
-    int x0, x1, y0, y1, side;
+    int x0, x1, y0, y1;
     rc->sl->receivers++;
     if (cmax <= rc->c0 || (mask && mask_full(sl, mask)))
         return;
@@ -447,48 +516,10 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
     if (x0 > x1 || y0 > y1)
         return;
     /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
-    side = sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
-    if (side > 1) {
-        rc->side = rc->side_y = side;
-        /* a wide search: blocks of side texels on a grid from (x0, y0), one
-         * texel each, in the tiles that may hold a blocker */
-        for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
-            for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
-                int gx = za_max32(x0, tx * ZA_SOFT_TILE), gy = za_max32(y0, ty * ZA_SOFT_TILE);
-                if (!may_block(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE,
-                               ZA_SOFT_TILE))
-                    continue;
-                gx = x0 + (gx - x0 + side - 1) / side * side; /* the first block starting in the tile */
-                gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
-                if (scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
-                                za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
-                    mask && mask_full(sl, mask))
-                    return;
-            }
-        return;
-    }
-    for (int ty = y0 / ZA_SOFT_TILE; ty <= y1 / ZA_SOFT_TILE; ty++)
-        for (int tx = x0 / ZA_SOFT_TILE; tx <= x1 / ZA_SOFT_TILE; tx++) {
-            const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
-            if (!may_block(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE, ZA_SOFT_TILE))
-                continue;
-            for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
-                for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL);
-                     cx++) {
-                    int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
-                    if (!may_block(rc, &sl->cell[cy * ZA_SOFT_CELLS + cx], gx, gy, ZA_SOFT_CELL))
-                        continue;
-                    if (mask && block_cell(rc, &sl->cell[cy * ZA_SOFT_CELLS + cx], gx, gy, mask)) {
-                        if (mask_full(sl, mask))
-                            return;
-                        continue;
-                    }
-                    if (scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                                    za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f) &&
-                        mask && mask_full(sl, mask))
-                        return;
-                }
-        }
+    rc->side = rc->side_y =
+        sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
+    descend(rc, ZA_SOFT_LEVELS - 1, 0, ZA_SOFT_NODES(ZA_SOFT_LEVELS - 1) - 1, 0, ZA_SOFT_NODES(ZA_SOFT_LEVELS - 1) - 1,
+            x0, x1, y0, y1, mask, f);
 }
 
 /* Receiver set-up: position, code, and the blocker threshold (the hard
@@ -534,26 +565,52 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
         rc->pq = -rc->pq;
 }
 
+/* The samples c in [0, n) with a + s c <= 0, as bits (n <= 64). */
+static uint64_t at_or_below(int64_t a, int64_t s, int n)
+{
+    uint64_t all = n == 64 ? ~(uint64_t)0 : (((uint64_t)1 << n) - 1);
+    int64_t c;
+    if (s == 0)
+        return a <= 0 ? all : 0;
+    if (s > 0) {
+        if (a > 0)
+            return 0;
+        c = -a / s; /* the last sample kept: floor, both >= 0 */
+        return c >= n - 1 ? all : (((uint64_t)1 << (c + 1)) - 1);
+    }
+    if (a <= 0)
+        return all;
+    c = (a - s - 1) / -s; /* the first sample kept: ceil */
+    return c > n - 1 ? 0 : all & ~(((uint64_t)1 << c) - 1);
+}
+
 /* Mark the light samples behind the receiver's tangent plane: the surface
  * itself hides them (near a terminator, or a wall edge-on to the light).
- * k0 + k1 a + k2 b > 0 keeps sample (a, b) of the light; Q16.16. */
+ * k0 + k1 a + k2 b > 0 keeps sample (a, b) of the light; Q16.16.  Along a
+ * row the test is linear in the column: one range a row. */
 static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2, uint16_t *mask)
 {
     const za_soft_state *sl = rc->sl;
     if (k0 > (k1 < 0 ? -k1 : k1) + (k2 < 0 ? -k2 : k2))
         return; /* the whole light is in front */
     if (sl->kind == ZA_LIGHT_SEGMENT) {
-        for (int i = 0; i < SEG_N; i++)
-            if (k0 * SEG_N * 65536 + k1 * ((int64_t)(2 * i + 1 - SEG_N) * 65536 + rc->jx) <= 0)
-                for (int r = 0; r < SEG_ROWS; r++)
-                    mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
+        uint64_t bits = at_or_below(k0 * SEG_N * 65536 + k1 * ((int64_t)(1 - SEG_N) * 65536 + rc->jx), k1 * 2 * 65536, SEG_N);
+        for (int r = 0; r < SEG_ROWS; r++)
+            for (int w = 0; w < 4; w++)
+                mask[4 * r + w] |= (uint16_t)(bits >> (16 * w));
         return;
     }
     for (int m = 0; m < N; m++)
-        for (int c = 0; c < N; c++)
-            if (k0 * N * 65536 + k1 * ((int64_t)(2 * c + 1 - N) * 65536 + rc->jx) +
-                    k2 * ((int64_t)(2 * m + 1 - N) * 65536 - rc->jy) <= 0)
-                mask[m] |= (uint16_t)(1u << c);
+        mask[m] |= (uint16_t)at_or_below(k0 * N * 65536 + k1 * ((int64_t)(1 - N) * 65536 + rc->jx) +
+                                             k2 * ((int64_t)(2 * m + 1 - N) * 65536 - rc->jy),
+                                         k1 * 2 * 65536, N);
+}
+
+/* The sum of the indices of the bits set in x (16 bits). */
+static int index_sum16(uint32_t x)
+{
+    return popcount16(x & 0xAAAAu) + 2 * popcount16(x & 0xCCCCu) + 4 * popcount16(x & 0xF0F0u) +
+           8 * popcount16(x & 0xFF00u);
 }
 
 static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
@@ -572,19 +629,16 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
      * half extents (Q16.16), for the shading's direction to the light */
     {
         int64_t sa = 0, sb = 0, seen = 0;
-        for (int r = 0; r < N; r++)
-            for (int c = 0; c < N; c++) {
-                int shape = rc.sl->kind == ZA_LIGHT_SEGMENT || ((rc.sl->shape[r] >> c) & 1);
-                if (!shape || ((mask[r] >> c) & 1))
-                    continue;
-                seen++;
-                if (rc.sl->kind == ZA_LIGHT_SEGMENT) { /* word r = 4 row + index / 16 */
-                    sa += (int64_t)(2 * ((r & 3) * 16 + c) + 1 - SEG_N) * 65536 + rc.jx;
-                } else {
-                    sa += (int64_t)(2 * c + 1 - N) * 65536 + rc.jx;
-                    sb += (int64_t)(2 * r + 1 - N) * 65536 - rc.jy;
-                }
-            }
+        for (int r = 0; r < N; r++) {
+            uint32_t u = ~(uint32_t)mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]);
+            int n = popcount16(u);
+            /* word r of a segment's mask: samples 16 (r & 3) + c (row r / 4) */
+            int64_t first = rc.sl->kind == ZA_LIGHT_SEGMENT ? (int64_t)(32 * (r & 3) + 1 - SEG_N) : (int64_t)(1 - N);
+            seen += n;
+            sa += n * (first * 65536 + rc.jx) + (int64_t)index_sum16(u) * 2 * 65536;
+            if (rc.sl->kind != ZA_LIGHT_SEGMENT)
+                sb += n * ((int64_t)(2 * r + 1 - N) * 65536 - rc.jy);
+        }
         {
             int n_samp = rc.sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N;
             aim[0] = seen ? sa / (seen * n_samp) : 0;

@@ -52,6 +52,14 @@
 #define ZA_SOFT_R_MAX 32
 #define ZA_SOFT_CELLS (ZA_LIGHT_SIZE / ZA_SOFT_CELL)
 
+/* A min/max depth pyramid: levels k = 0..ZA_SOFT_LEVELS-1 of squares of
+ * 4^(k+1) texels a side (cells, tiles, then 64 and 256), each the merged
+ * bound of its 4x4 children.  A receiver's search descends it from the
+ * top, skipping every square that cannot hold a blocker of it; a fully
+ * lit receiver stops after a few squares.  Nodes per side of level k: */
+#define ZA_SOFT_LEVELS 4
+#define ZA_SOFT_NODES(k) ((ZA_LIGHT_SIZE + (4 << (2 * (k))) - 1) / (4 << (2 * (k))))
+
 /* What a square of texels may hold: the nearest code of the upper layer
  * with, in the tag bits, the patch of every non-empty upper texel when one
  * patch holds them all (else 1), as a texel (formats.h); the farthest code
@@ -70,8 +78,10 @@ typedef struct {
     int64_t hx_q16, hy_q16; /* half extents along the buffer's x and y (a segment: hy = 0) */
     int64_t fx_q8, fy_q8;   /* focal (texels per unit of x/w) times half extent, Q.8 */
     int64_t da_q16;         /* 1/z (units of 2^-32) per depth code, Q.16 */
-    za_soft_bound tile[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* per tile, 12 KiB */
-    za_soft_bound cell[ZA_SOFT_CELLS * ZA_SOFT_CELLS]; /* per cell, 192 KiB */
+    za_soft_bound cell[ZA_SOFT_CELLS * ZA_SOFT_CELLS]; /* level 0, per cell, 192 KiB */
+    za_soft_bound tile[ZA_SOFT_TILES * ZA_SOFT_TILES]; /* level 1, per tile, 12 KiB */
+    za_soft_bound sq64[ZA_SOFT_NODES(2) * ZA_SOFT_NODES(2)];   /* level 2, 768 B */
+    za_soft_bound sq256[ZA_SOFT_NODES(3) * ZA_SOFT_NODES(3)];  /* level 3, 48 B */
     int32_t max_code;       /* the nearest code of all */
     uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
     int n_shape;
