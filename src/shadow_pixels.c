@@ -2,10 +2,10 @@
 #include <string.h>
 
 #include "shadow_pixels.h"
+#include "soft_pixels.h"
 
-#define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
-
-/* Visibility and lit value of L from surface sf, its light at `from`. */
+/* Visibility and lit value of L (hard or fossum; soft: soft_pixels.c) from
+ * surface sf, its light at `from`. */
 static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, za_q1_15 *vis,
                      za_q1_15 *lit)
 {
@@ -15,15 +15,6 @@ static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from,
     if (!za_normalize3_fast(d, ln)) /* within 2 LSB of Q2.30: enough for N.L and the bias */
         return;
     cs = za_dot30(sf->n, ln);
-    if (L->method == ZA_METHOD_SOFT) {
-        /* an area light: part of it may be in front of the surface even
-         * when its centre is not; shade towards the centre of the part
-         * that is seen */
-        za_vec3 aim = *from;
-        *vis = za_soft_test(&L->buf, &L->soft, sf->patch, &sf->p, sf->n, cs > MIN_COS ? cs : MIN_COS, bias, &aim);
-        *lit = za_shade_lit(&sf->p, sf->n, &aim, *vis);
-        return;
-    }
     if (cs <= 0)
         return; /* facing away: the surface itself hides the light */
     *vis = L->method == ZA_METHOD_FOSSUM ? za_soft_test(&L->buf, &L->soft, sf->patch, &sf->p, sf->n, cs, bias, NULL)
@@ -201,6 +192,11 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->vis, 0, sizeof L->vis);
         memset(L->lit, 0, sizeof L->lit);
     }
+    if (L->method == ZA_METHOD_SOFT) {
+        za_soft_pixels(L, eye, from, bias);
+        smooth_penumbra(L, w, h);
+        return;
+    }
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
@@ -212,9 +208,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
             L->vis[i] = (za_q1_15)(L->vis[i] + weighted(vis, weight));
             L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
         }
-    if (L->method == ZA_METHOD_SOFT)
-        smooth_penumbra(L, w, h);
-    else if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
+    if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         borrow_silhouettes(L, w, h);

@@ -65,6 +65,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         return 0;
     sl->mode = mode;
     sl->kind = kind;
+    sl->flat = 0;
     sl->receivers = 0;
     sl->texels = 0;
     sl->hx_q16 = hx_q16;
@@ -518,8 +519,10 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
     /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
     rc->side = rc->side_y =
         sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
-    descend(rc, ZA_SOFT_LEVELS - 1, 0, ZA_SOFT_NODES(ZA_SOFT_LEVELS - 1) - 1, 0, ZA_SOFT_NODES(ZA_SOFT_LEVELS - 1) - 1,
-            x0, x1, y0, y1, mask, f);
+    {
+        const int top = sl->flat ? 1 : ZA_SOFT_LEVELS - 1, n = ZA_SOFT_NODES(top);
+        descend(rc, top, 0, n - 1, 0, n - 1, x0, x1, y0, y1, mask, f);
+    }
 }
 
 /* Receiver set-up: position, code, and the blocker threshold (the hard

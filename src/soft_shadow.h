@@ -85,6 +85,7 @@ typedef struct {
     int32_t max_code;       /* the nearest code of all */
     uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
     int n_shape;
+    int flat;           /* for the tests: search from the tiles, without the pyramid's upper levels */
     uint32_t receivers; /* points evaluated this frame */
     uint64_t texels;    /* layer texels examined for them */
 } za_soft_state;

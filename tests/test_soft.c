@@ -659,7 +659,9 @@ static void test_zero_size(void **state)
         double sum = 0;
         build_sphere_scene(0.002, 0);
         render(ZA_SHADOW_SOFT, &s);
-        assert_true(last_stats.soft_receivers > 10000); /* the soft path was taken */
+        /* the soft path was taken: at least every pixel of even x and y
+         * (soft_pixels.h), most of the image showing the floor */
+        assert_true(last_stats.soft_receivers > n / 8);
         for (size_t i = 0; i < n; i++) {
             double d = fabs((double)s.vis[i] - p.vis[i]) / ONE;
             sum += d;

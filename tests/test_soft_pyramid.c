@@ -1,0 +1,129 @@
+/* test_soft_pyramid.c - the soft mask's depth pyramid (soft_shadow.c) skips
+ * only what holds no blocker: on random receivers over and around blockers
+ * lit by a rectangle, a sphere and a segment, the search through the
+ * pyramid gives the same visibility and the same aim, bit for bit, as the
+ * search from the tiles without its upper levels (za_soft_state.flat).
+ * The receivers must include fully lit, fully hidden and penumbra ones,
+ * so every kind of decision is compared.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "light.h"
+#include "scene_kit.h"
+#include "select.h"
+
+#define RECEIVERS 6000
+
+static za_scene sc;
+static za_light_obj L; /* a copy of the frame's light, searched both ways */
+
+static uint32_t rng = 12345u;
+static double uniform(double lo, double hi)
+{
+    rng ^= rng << 13, rng ^= rng >> 17, rng ^= rng << 5; /* xorshift32 */
+    return lo + (hi - lo) * (rng / 4294967296.0);
+}
+
+/* A floor, a panel 1.5 above it, a smaller one at 2.6 and a vertical wall,
+ * under light kind k at height 4. */
+static void build(za_light_kind k)
+{
+    const double right[3] = {1, 0, 0}, kd[3] = {0.8, 0.8, 0.8};
+    const double wa[3] = {1.6, 0, -1}, wb[3] = {1.6, 0, 1}, wc[3] = {1.6, 1.2, -1}, wd[3] = {1.6, 1.2, 1};
+    za_light *l;
+    kit_begin_down(&sc, 128, 128, 0, 0, 10, 3, right);
+    l = kit_light(&sc, "key", k, k == ZA_LIGHT_SEGMENT ? -0.6 : 0, 4, 0);
+    if (k == ZA_LIGHT_RECT) {
+        l->pos = kit_v3(-0.5, 4, -0.5);
+        l->edge_u = kit_v3(1, 0, 0);
+        l->edge_v = kit_v3(0, 0, 1);
+    } else if (k == ZA_LIGHT_SPHERE) {
+        l->radius = kit_q(0.5);
+    } else {
+        l->end = kit_v3(0.6, 4, 0);
+    }
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);          /* patch 0 */
+    kit_flat(&sc, -1, 1, -1, 1, 1.5, kd);        /* patch 1 */
+    kit_flat(&sc, -1.8, -1.2, 0.6, 1.4, 2.6, kd); /* patch 2 */
+    kit_quad(&sc, wa, wb, wc, wd, kd);          /* patch 3 */
+}
+
+static void pyramid_agrees(za_light_kind k, const char *name)
+{
+    kit_image im = {0};
+    int lit = 0, hidden = 0, part = 0;
+    build(k);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_free(&im);
+    L = *za_frame_light(0);
+    assert_int_equal(L.method, ZA_METHOD_SOFT);
+    for (int i = 0; i < RECEIVERS; i++) {
+        /* two in three on the floor under the blockers, the rest anywhere
+         * below the light with any normal that faces up */
+        int on_floor = i % 3 != 2, patch = on_floor ? 0 : (int)uniform(0, 5);
+        double p[3] = {uniform(-2.2, 2.2), on_floor ? 0 : uniform(0, 3), uniform(-2.2, 2.2)};
+        double n[3] = {on_floor ? 0 : uniform(-1, 1), 1, on_floor ? 0 : uniform(-1, 1)}, len, d[3], dl, c;
+        za_vec3 wp = {kit_q(p[0]), kit_q(p[1]), kit_q(p[2])}, aim_p, aim_f;
+        za_q2_30 nq[3], cq;
+        za_q1_15 vp, vf;
+        len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int j = 0; j < 3; j++)
+            nq[j] = (za_q2_30)floor(n[j] / len * 1073741824.0 + 0.5);
+        d[0] = L.centre.x / 65536.0 - p[0], d[1] = L.centre.y / 65536.0 - p[1], d[2] = L.centre.z / 65536.0 - p[2];
+        dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        c = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / (len * dl);
+        cq = (za_q2_30)(fmax(c, 1.0 / 64) * 1073741824.0);
+        aim_p = aim_f = L.centre;
+        L.soft.flat = 0;
+        vp = za_soft_test(&L.buf, &L.soft, patch, &wp, nq, cq, ZA_BIAS_TAN, &aim_p);
+        L.soft.flat = 1;
+        vf = za_soft_test(&L.buf, &L.soft, patch, &wp, nq, cq, ZA_BIAS_TAN, &aim_f);
+        if (vp != vf || memcmp(&aim_p, &aim_f, sizeof aim_p) != 0)
+            printf("%s: receiver %d at (%.3f %.3f %.3f) patch %d: pyramid %d, tiles %d\n", name, i, p[0], p[1], p[2],
+                   patch, vp, vf);
+        assert_int_equal(vp, vf);
+        assert_memory_equal(&aim_p, &aim_f, sizeof aim_p);
+        lit += vp == ZA_Q1_15_ONE, hidden += vp == 0, part += vp > 0 && vp < ZA_Q1_15_ONE;
+    }
+    printf("%s: %d receivers, pyramid = tiles on all: %d fully lit, %d fully hidden, %d penumbra\n", name, RECEIVERS,
+           lit, hidden, part);
+    assert_true(lit >= RECEIVERS / 20);
+    assert_true(hidden >= RECEIVERS / 20);
+    assert_true(part >= RECEIVERS / 20);
+}
+
+static void test_rect(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_RECT, "rect");
+}
+
+static void test_sphere(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_SPHERE, "sphere");
+}
+
+static void test_segment(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "segment");
+}
+
+int main(void)
+{
+    struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rect),
+        cmocka_unit_test(test_sphere),
+        cmocka_unit_test(test_segment),
+    };
+    return zt_run_group_tests("test_soft_pyramid", tests);
+}
