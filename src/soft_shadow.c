@@ -213,6 +213,26 @@ static void or_rect(uint16_t *mask, int c0, int c1, int r0, int r1)
         mask[N - 1 - r] |= bits;
 }
 
+/* OR the samples [c0, c1] of a segment's mask into the rows whose offset
+ * across it lies within [ey0, ey1] (Q.8 texels): SEG_ROWS rows of SEG_N
+ * samples, 4 words a row, across the segment within +-SEG_BAND of the
+ * receiver's row, a filter over the texel rows like the hard test's
+ * bilinear one. */
+static void or_segment(uint16_t *mask, int c0, int c1, int64_t ey0, int64_t ey1)
+{
+    uint64_t bits;
+    if (c0 > c1)
+        return;
+    bits = (c1 - c0 == SEG_N - 1 ? ~(uint64_t)0 : (((uint64_t)1 << (c1 - c0 + 1)) - 1)) << c0;
+    for (int r = 0; r < SEG_ROWS; r++) {
+        int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
+        if (o < ey0 || o > ey1)
+            continue;
+        for (int w = 0; w < 4; w++)
+            mask[4 * r + w] |= (uint16_t)(bits >> (16 * w));
+    }
+}
+
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
@@ -253,16 +273,7 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &cb_lo, &cb_hi);
     }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
-        /* SEG_ROWS rows of SEG_N samples, 4 words a row; the rows sit
-         * across the segment within +-SEG_BAND of the receiver's row, a
-         * filter over the texel rows like the hard test's bilinear one */
-        for (int r = 0; r < SEG_ROWS; r++) {
-            int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
-            if (o < ey0 || o > ey1)
-                continue;
-            for (int i = cb_lo; i <= cb_hi; i++)
-                mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
-        }
+        or_segment(mask, cb_lo, cb_hi, ey0, ey1);
         return;
     }
     {
@@ -386,13 +397,7 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
         if (lo > 65536 || hi < -65536 || ey0 > SEG_BAND || ey1 < -SEG_BAND)
             return 1;
         sample_range(lo, hi, SEG_N, rc->jx, &c_lo, &c_hi);
-        for (int r = 0; r < SEG_ROWS; r++) {
-            int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
-            if (o < ey0 || o > ey1)
-                continue;
-            for (int i = c_lo; i <= c_hi; i++)
-                mask[4 * r + (i >> 4)] |= (uint16_t)(1u << (i & 15));
-        }
+        or_segment(mask, c_lo, c_hi, ey0, ey1);
         return 1;
     }
     sn_y = scale_y(sl, za_layer_code(bd->up) - rc->cr);
