@@ -147,21 +147,51 @@ typedef struct {
     int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
 } receiver;
 
+/* The receiver's tangent plane along a row of texels, in steps of one
+ * texel: its offset trunc((pnx dx - pny dy) / pq) kept as a floor quotient
+ * q and remainder r (0 <= r < p) of the same fraction over p = |pq| > 0,
+ * so a step adds instead of dividing. */
+typedef struct {
+    int64_t q, r, p, sq, sr; /* sq, sr: a step's quotient and remainder */
+} plane_row;
+
+static void plane_row_start(plane_row *pr, const receiver *rc, int64_t dx, int64_t dy)
+{
+    int64_t sg = rc->pq > 0 ? 1 : -1, m = sg * (rc->pnx * dx - rc->pny * dy), st = sg * rc->pnx * TEXEL;
+    pr->p = sg * rc->pq;
+    pr->q = za_div_floor64(m, pr->p);
+    pr->r = m - pr->q * pr->p;
+    pr->sq = za_div_floor64(st, pr->p);
+    pr->sr = st - pr->sq * pr->p;
+}
+
+static void plane_row_step(plane_row *pr)
+{
+    pr->q += pr->sq;
+    pr->r += pr->sr;
+    if (pr->r >= pr->p)
+        pr->r -= pr->p, pr->q++;
+}
+
 /* A layer texel (at centre offset dx, dy, Q.8; distance d texels) nearer
  * than the receiver by more than the bias.  Texels of the receiver's own
  * patch must also be nearer than its tangent plane there (a smooth surface
  * does not shadow itself; without the plane, by its slope over d); other
- * patches' by the bias alone, so a far blocker is never lost. */
-static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+ * patches' by the bias alone, so a far blocker is never lost.  pr, when
+ * not NULL, holds the plane at (dx, dy). */
+static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d, const plane_row *pr)
 {
     int32_t c = za_layer_code(t);
+    int64_t off;
     if ((t & ZA_TAG_PATCH) != rc->patch_tag)
         return c > rc->c0;
     if (!rc->has_plane)
         return c > rc->c0 + rc->c1 * d;
     if (rc->pq == 0)
         return 0; /* the plane passes through the light: nothing of it can block */
-    return c > rc->c0 + za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
+    /* truncated towards zero, as C's division */
+    off = pr ? pr->q + (pr->q < 0 && pr->r != 0) : (rc->pnx * dx - rc->pny * dy) / rc->pq;
+    return c > rc->c0 + za_max64(za_min64(off, ZA_CODE_MAX), -ZA_CODE_MAX);
 }
 
 /* The code of a blocker in the layer tagged like `tag` at the block of
@@ -176,7 +206,8 @@ static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t ta
     for (int k = 0; k < 2; k++) {
         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
         if ((t & ZA_TAG_BITS) == tag &&
-            is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+            is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d,
+                       NULL))
             return za_layer_code(t);
     }
     return 0;
@@ -345,16 +376,17 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     if (cu <= rc->c0)
         return 0; /* the lower layer is never nearer than the upper */
     if (bd->lo <= rc->c0 && (bd->up & ZA_TAG_BITS) == rc->patch_tag && rc->has_plane) {
-        /* only texels of the receiver's own patch: against its plane */
-        int64_t m = ZA_CODE_MAX;
+        /* only texels of the receiver's own patch: against its plane, at
+         * the corner texel where it is least (the plane's offset is
+         * monotonic in (pnx ox - pny oy) / pq, and so is its truncation) */
+        int64_t s = rc->pq > 0 ? 1 : -1, ox = gx0 + HALF_TEXEL - rc->pos_x, oy = gy0 + HALF_TEXEL - rc->pos_y;
         if (rc->pq == 0)
             return 0;
-        for (int k = 0; k < 4; k++) {
-            int64_t ox = gx0 + (k & 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_x;
-            int64_t oy = gy0 + (k >> 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_y;
-            m = za_min64(m, za_max64(za_min64((rc->pnx * ox - rc->pny * oy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX));
-        }
-        if (cu <= rc->c0 + m)
+        if (s * rc->pnx < 0)
+            ox += (size - 1) * TEXEL;
+        if (s * rc->pny > 0)
+            oy += (size - 1) * TEXEL;
+        if (cu <= rc->c0 + za_max64(za_min64((rc->pnx * ox - rc->pny * oy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX))
             return 0;
     }
     /* the square's nearest blocker's light image */
@@ -419,17 +451,24 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
 static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    /* the plane stepped along the row where every texel is read */
+    const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
     int hit = 0;
-    for (int y = y0; y <= y1; y += rc->side_y)
+    for (int y = y0; y <= y1; y += rc->side_y) {
+        int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
+        int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
+        plane_row pr;
+        if (step)
+            plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
         for (int x = x0; x <= x1; x += rc->side) {
-            int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1), sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
+            int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1);
+            int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
             int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
                              za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
             rc->sl->texels += 2;
             for (int k = 0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!is_blocker(rc, t, (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x,
-                                (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y, d))
+                if (!is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
                     continue;
                 int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
@@ -438,7 +477,10 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
                 else
                     block_fossum(rc, x, y, t, cover, f);
             }
+            if (step)
+                plane_row_step(&pr);
         }
+    }
     return hit;
 }
 
