@@ -1,10 +1,17 @@
-/* test_soft_pyramid.c - the soft mask's depth pyramid (soft_shadow.c) skips
- * only what holds no blocker: on random receivers over and around blockers
- * lit by a rectangle, a sphere and a segment, the search through the
- * pyramid gives the same visibility and the same aim, bit for bit, as the
- * search from the tiles without its upper levels (za_soft_state.flat).
- * The receivers must include fully lit, fully hidden and penumbra ones,
- * so every kind of decision is compared.
+/* test_soft_pyramid.c - the soft pass's shortcuts against the full work.
+ *
+ * The mask's depth pyramid (soft_shadow.c) skips only what holds no
+ * blocker: on random receivers over and around blockers lit by a
+ * rectangle, a sphere and a segment, the search through the pyramid gives
+ * the same visibility and the same aim, bit for bit, as the search from
+ * the tiles without its upper levels (za_soft_state.flat).  The receivers
+ * must include fully lit, fully hidden and penumbra ones, so every kind of
+ * decision is compared.
+ *
+ * The adaptive pass (soft_pixels.c) takes a pixel as fully lit or fully
+ * hidden from its evaluated neighbours: every pixel it left at 0 or 1 is
+ * evaluated again here with the mask, and (but for shadows narrower than
+ * the grid, soft_pixels.h) gives the same.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -19,6 +26,8 @@
 #include "light.h"
 #include "scene_kit.h"
 #include "select.h"
+#include "soft_pixels.h"
+#include "view.h"
 
 #define RECEIVERS 6000
 
@@ -100,6 +109,53 @@ static void pyramid_agrees(za_light_kind k, const char *name)
     assert_true(part >= RECEIVERS / 20);
 }
 
+/* Every pixel of the frame that the adaptive pass left fully lit or fully
+ * hidden, evaluated with the mask (from a copy of the light, so that the
+ * frame's values stay as they were). */
+static void screen_agrees(za_light_kind k, const char *name)
+{
+    kit_image im = {0};
+    za_view eye;
+    const za_light_obj *frame;
+    int w, h, n = 0, lit = 0, hidden = 0, off = 0;
+    build(k);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_free(&im);
+    frame = za_frame_light(0);
+    L = *frame;
+    assert_int_equal(za_view_camera(&eye, &sc), ZA_OK);
+    za_eye_size(&w, &h);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            za_surface sf;
+            za_q1_15 v = frame->vis[(size_t)y * ZA_MAX_W + (size_t)x], vis, litv;
+            if ((v != 0 && v != ZA_Q1_15_ONE) || !za_eye_surface(&eye, x, y, &sf))
+                continue;
+            za_soft_pixel(&L, &sf, &frame->centre, ZA_BIAS_TAN, &vis, &litv, NULL);
+            n++;
+            lit += v == ZA_Q1_15_ONE, hidden += v == 0;
+            off += (vis > v ? vis - v : v - vis) > ZA_Q1_15_ONE / 4;
+        }
+    printf("%s: %d pixels left fully lit (%d) or hidden (%d) by the adaptive pass, %d of them off by > 1/4 "
+           "evaluated with the mask\n",
+           name, n, lit, hidden, off);
+    assert_true(lit >= w * h / 10);
+    assert_true(hidden >= w * h / 50);
+    assert_true(off <= n / 500);
+}
+
+static void test_screen_rect(void **state)
+{
+    (void)state;
+    screen_agrees(ZA_LIGHT_RECT, "screen rect");
+}
+
+static void test_screen_segment(void **state)
+{
+    (void)state;
+    screen_agrees(ZA_LIGHT_SEGMENT, "screen segment");
+}
+
 static void test_rect(void **state)
 {
     (void)state;
@@ -124,6 +180,8 @@ int main(void)
         cmocka_unit_test(test_rect),
         cmocka_unit_test(test_sphere),
         cmocka_unit_test(test_segment),
+        cmocka_unit_test(test_screen_rect),
+        cmocka_unit_test(test_screen_segment),
     };
     return zt_run_group_tests("test_soft_pyramid", tests);
 }
