@@ -171,6 +171,8 @@ typedef struct {
     int reference_samples;  /* REFERENCE: 1..ZA_REFERENCE_MAX, default 64 */
     int six_buffers;        /* SOFT, FOSSUM: also the layers' area coverage (the report's
                                six-buffer variant, section 2.3); default 0 */
+    int light_maps;         /* also draw the layers of lights shadowed by the alias-free test
+                               (which needs none), for za_light_map_row; default 0 */
     uint32_t max_leaves;    /* the frame's leaf budget, 1..2^31; default ZA_MAX_LEAVES */
 } za_options;
 
@@ -245,7 +247,9 @@ za_status za_resolve(za_scanline_sink sink, void *ctx);
  * surface); each with a depth along the light's axis (Q16.16 scene units, 0
  * where empty) and an alpha (Q1.15): with ZA_SHADOW_FOSSUM the layer's
  * visibility of the light, otherwise its (point-sampled) coverage, 1 where
- * the layer holds a surface. */
+ * the layer holds a surface.  A point light (the alias-free test) has
+ * layers only when the render's options asked for light_maps (else
+ * ZA_ERR_RANGE). */
 typedef struct {
     int width, height;
 } za_light_map_info;

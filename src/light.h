@@ -15,7 +15,8 @@
 
 /* How the shadow pass evaluates a light. */
 typedef enum {
-    ZA_METHOD_HARD,  /* the biased, filtered depth test (point lights, --shadow hard, reference samples) */
+    ZA_METHOD_IZB,   /* the alias-free test (izb.h): point lights, --shadow hard */
+    ZA_METHOD_HARD,  /* the biased, filtered depth test (point lights under fossum, reference's lights) */
     ZA_METHOD_SOFT,  /* soft_shadow.c's mask of light samples */
     ZA_METHOD_FOSSUM /* soft_shadow.c's lookup of the report's n / m */
 } za_light_method;

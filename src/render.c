@@ -8,6 +8,7 @@
 static za_view frame_eye;
 static int frame_lights;
 static za_shadow_mode frame_shadow;
+static int frame_maps; /* the alias-free test's lights have layers too */
 static int frame_ready;
 static int8_t patch_depth[ZA_MAX_PATCHES]; /* eye subdivision depth per patch, -1 hidden */
 static za_light_obj light_objs[ZA_MAX_LIGHTS]; /* the frame's lights */
@@ -21,6 +22,7 @@ void za_options_default(za_options *o)
     o->shadow = ZA_SHADOW_SOFT;
     o->reference_samples = ZA_REFERENCE_DEFAULT;
     o->six_buffers = 0;
+    o->light_maps = 0;
     o->max_leaves = ZA_MAX_LEAVES;
 }
 
@@ -210,9 +212,10 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
 }
 
 /* The frame's budget: two eye passes and one build per light (and the
- * six-buffer coverage walk), whatever the shadow mode, so that the eye's
- * depths never depend on it; REFERENCE's sample builds and passes each
- * repeat one build's and one pass's allowance. */
+ * six-buffer coverage walk, and the alias-free test's second walk of a
+ * point light), whatever the shadow mode, so that the eye's depths never
+ * depend on it; REFERENCE's sample builds and passes each repeat one
+ * build's and one pass's allowance. */
 typedef struct {
     uint64_t builds;     /* light walks; area lights counted before they are known */
     uint64_t light_left; /* leaves left for them */
@@ -225,6 +228,9 @@ static budget budget_of(const za_scene *s, const za_options *opt)
     if (opt->shadow != ZA_SHADOW_HARD && opt->shadow != ZA_SHADOW_REFERENCE && opt->six_buffers)
         for (int l = 0; l < s->n_lights; l++)
             b.builds += s->lights[l].kind != ZA_LIGHT_POINT;
+    if (opt->shadow == ZA_SHADOW_SOFT || opt->shadow == ZA_SHADOW_HARD) /* the alias-free test's second walk */
+        for (int l = 0; l < s->n_lights; l++)
+            b.builds += opt->shadow == ZA_SHADOW_HARD || s->lights[l].kind == ZA_LIGHT_POINT;
     b.light_left = 0;
     return b;
 }
@@ -244,14 +250,13 @@ static void note_plan(za_stats *st, const za_plan *pl, int view, uint64_t passes
 }
 
 /* Build light l's buffers from pos within its share of what the eye left. */
-static za_status light_build(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
-                             const light_frame *f, const budget *b, za_stats *stats, za_progress_fn progress,
-                             void *pctx, int *done, int total)
+/* Plan light l's view from pos within its share of what the eye left. */
+static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
+                            const light_frame *f, const budget *b, za_stats *stats)
 {
     za_plan pl;
-    za_status st = za_shadow_build(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
-                                   f && f->has_normal ? f->normal : NULL, b->light_left / b->builds, &pl,
-                                   stats, progress, pctx, done, total);
+    za_status st = za_shadow_plan(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
+                                  f && f->has_normal ? f->normal : NULL, b->light_left / b->builds, &pl);
     if (st == ZA_OK)
         note_plan(stats, &pl, l, 1);
     return st;
@@ -349,17 +354,30 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         }
         *f = frame_of(li, &mid);
         L->centre = f->centre;
-        st = light_build(l, s, &f->centre, seen, n_seen, f, bud, stats, progress, pctx, &done, total);
+        st = light_plan(l, s, &f->centre, seen, n_seen, f, bud, stats);
         if (st != ZA_OK)
             return st;
         half_extents(li, f, &L->buf.view, &hx, &hy);
-        area[l] = opt->shadow != ZA_SHADOW_HARD &&
-                  za_soft_setup(&L->buf, &L->soft, li->kind, hx, hy,
-                                opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
-        L->method = !area[l] || opt->shadow == ZA_SHADOW_REFERENCE ? ZA_METHOD_HARD
-                    : opt->shadow == ZA_SHADOW_FOSSUM              ? ZA_METHOD_FOSSUM
-                                                                   : ZA_METHOD_SOFT;
-        if (L->method != ZA_METHOD_HARD && opt->six_buffers) { /* the build's walk again */
+        /* a point (or --shadow hard) takes the alias-free test, which needs
+         * no layers, but for fossum (the report's depth test as written) and
+         * the reference (the depth test of each sample point) */
+        area[l] = opt->shadow != ZA_SHADOW_HARD && li->kind != ZA_LIGHT_POINT && (hx > 0 || hy > 0);
+        L->method = opt->shadow == ZA_SHADOW_REFERENCE || (!area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
+                        ? ZA_METHOD_HARD
+                    : !area[l]                         ? ZA_METHOD_IZB
+                    : opt->shadow == ZA_SHADOW_FOSSUM ? ZA_METHOD_FOSSUM
+                                                      : ZA_METHOD_SOFT;
+        if (L->method != ZA_METHOD_IZB)
+            st = za_shadow_draw(&L->buf, s, stats, progress, pctx, &done, total);
+        else /* its pieces are walked in the shadow pass */
+            for (int p = 0; st == ZA_OK && p < s->n_patches; p++)
+                if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++done, total))
+                    st = ZA_ERR_STOPPED;
+        if (st != ZA_OK)
+            return st;
+        area[l] = area[l] && za_soft_setup(&L->buf, &L->soft, li->kind, hx, hy,
+                                           opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
+        if ((L->method == ZA_METHOD_SOFT || L->method == ZA_METHOD_FOSSUM) && opt->six_buffers) { /* the build's walk again */
             za_shadow_coverage(&L->buf, s, stats);
             stats->leaves_planned += stats->leaves_planned - planned_before;
         }
@@ -379,6 +397,10 @@ static za_status shadow_pass(const za_scene *s, const za_options *opt, const lig
     for (int l = 0; l < s->n_lights; l++) {
         za_light_obj *L = &light_objs[l];
         int k_n = reference_samples(opt);
+        if (L->method == ZA_METHOD_IZB) {
+            za_shadow_pixels_izb(L, s, &frame_eye, opt->bias, stats);
+            continue;
+        }
         if (opt->shadow != ZA_SHADOW_REFERENCE || !area[l]) {
             za_shadow_pixels(L, &frame_eye, &L->centre, opt->bias, ZA_Q1_15_ONE, 1);
             continue;
@@ -386,7 +408,9 @@ static za_status shadow_pass(const za_scene *s, const za_options *opt, const lig
         for (int k = 0; k < k_n; k++) {
             za_vec3 q = light_sample(&s->lights[l], &frames[l], &L->buf.view, k, k_n);
             int d2 = 0;
-            za_status st = light_build(l, s, &q, seen, n_seen, NULL, bud, stats, NULL, NULL, &d2, 0);
+            za_status st = light_plan(l, s, &q, seen, n_seen, NULL, bud, stats);
+            if (st == ZA_OK)
+                st = za_shadow_draw(&L->buf, s, stats, NULL, NULL, &d2, 0);
             if (st != ZA_OK)
                 return st;
             /* the weights of the K samples sum to exactly 1 */
@@ -441,6 +465,12 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
         return st;
     za_eye_back_sources();
     st = shadow_pass(s, opt, frames, area, seen, n_seen, &bud, stats, progress, pctx, &done, total);
+    for (int l = 0; st == ZA_OK && opt->light_maps && l < s->n_lights; l++)
+        if (light_objs[l].method == ZA_METHOD_IZB) { /* its layers held the receivers: drawn now */
+            int d2 = 0;
+            st = za_shadow_draw(&light_objs[l].buf, s, stats, NULL, NULL, &d2, 0);
+            stats->leaves_planned += light_objs[l].buf.planned;
+        }
     ec.leaves = 0;
     if (st == ZA_OK)
         st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
@@ -453,6 +483,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     }
     frame_lights = s->n_lights;
     frame_shadow = opt->shadow;
+    frame_maps = opt->light_maps;
     frame_ready = 1;
     return ZA_OK;
 }
@@ -470,7 +501,7 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
     const za_light_buf *b;
     const uint32_t *row;
     if (!frame_ready || light < 0 || light >= frame_lights || layer < 0 || layer > 1 || y < 0 ||
-        y >= ZA_LIGHT_SIZE)
+        y >= ZA_LIGHT_SIZE || (light_objs[light].method == ZA_METHOD_IZB && !frame_maps))
         return ZA_ERR_RANGE;
     b = &light_objs[light].buf;
     row = (layer ? b->lower : b->upper) + y * ZA_LIGHT_SIZE;

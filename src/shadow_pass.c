@@ -152,8 +152,7 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
     }
 }
 
-/* A light piece's corner codes and its same-surface tolerance (codes). */
-static int32_t leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
+int32_t za_shadow_leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
 {
     int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
     for (int i = 0; i < 4; i++) {
@@ -174,7 +173,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
     uint32_t tag;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
-    tol = leaf_codes(c->b, l, z);
+    tol = za_shadow_leaf_codes(c->b, l, z);
     tag = za_tag(c->patch, edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
@@ -185,7 +184,13 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
                           const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
                           za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
 {
-    build_ctx c;
+    za_status st = za_shadow_plan(b, s, pos, fit, n, axis_u, normal, allowance, plan);
+    return st == ZA_OK ? za_shadow_draw(b, s, stats, progress, pctx, done, total) : st;
+}
+
+za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+                         const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan)
+{
     za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
     int64_t near, far;
     if (st == ZA_OK)
@@ -200,6 +205,14 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
     b->inv_near = ((int64_t)1 << 48) / near;
     b->inv_far = ((int64_t)1 << 48) / far;
     b->has_cover = 0;
+    b->planned = plan->leaves;
+    return ZA_OK;
+}
+
+za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,
+                         int *done, int total)
+{
+    build_ctx c;
     c.b = b;
     c.upper = b->upper;
     c.lower = b->lower;
@@ -232,7 +245,7 @@ static void cover_leaf(void *ctx, const za_leaf *l)
 {
     cover_ctx *c = ctx;
     za_cover cv;
-    int32_t z[4], tol = leaf_codes(c->b, l, z);
+    int32_t z[4], tol = za_shadow_leaf_codes(c->b, l, z);
     int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
     c->leaves++;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))

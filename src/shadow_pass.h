@@ -52,16 +52,25 @@ typedef struct {
     uint8_t cover[2][ZA_LIGHT_TEXELS]; /* six-buffer variant: the layers' area coverage (255 = 1) */
     int has_cover;                     /* cover holds this frame's coverage */
     int8_t cap[ZA_MAX_PATCHES];        /* each patch's depth cap in the last build (the coverage walk's too) */
+    uint64_t planned;                  /* the leaves of one walk with those caps */
 } za_light_buf;
 
 /* Render light b's buffers from `pos`, its frustum fitted to the n points
  * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
  * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
  * (a rectangle's normal, towards the scene).  The patches' depths are
- * planned first to cut at most `allowance` leaves (*plan says how). */
+ * planned first to cut at most `allowance` leaves (*plan says how):
+ * za_shadow_plan, then za_shadow_draw. */
 za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                           const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
                           za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
+
+/* Light b's view, depth range and plan alone (the alias-free test, izb.h,
+ * walks the pieces itself); then its layers drawn (progress per patch). */
+za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
+                         const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan);
+za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,
+                         int *done, int total);
 
 /* The six-buffer variant (section 2.3): a second walk of light li's pieces
  * (the same as its last build's)
@@ -69,6 +78,11 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
  * depth matches, so that a blocker covering part of its texel can block
  * only that part. */
 void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats);
+
+/* A light piece's corner codes z[] (in za_leaf's order) and its
+ * same-surface tolerance in codes: its depth slope over
+ * SAME_SURFACE_TEXELS texels, + 16. */
+int32_t za_shadow_leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4]);
 
 /* Depth code of a depth along the light's axis (Q16.16), and back. */
 int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16);

@@ -1,20 +1,34 @@
 /* shadow_pixels.c - the shadow pass (see shadow_pixels.h). */
 #include <string.h>
 
+#include "izb.h"
 #include "shadow_pixels.h"
 
 #define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
+
+/* N.L of surface sf towards `from` (Q2.30); 0 when the light is at the
+ * surface (no direction). */
+static int light_cos(const za_surface *sf, const za_vec3 *from, za_q2_30 *cs)
+{
+    int64_t d[3] = {(int64_t)from->x - sf->p.x, (int64_t)from->y - sf->p.y, (int64_t)from->z - sf->p.z};
+    za_q2_30 ln[3];
+    if (!za_normalize3_fast(d, ln)) /* within 2 LSB of Q2.30: enough for N.L and the bias */
+        return 0;
+    *cs = za_dot30(sf->n, ln);
+    return 1;
+}
+
+/* vis * cos for a hard test: Q2.30 * Q1.15, rounded. */
+static za_q1_15 lit_of(za_q2_30 cs, za_q1_15 vis) { return (za_q1_15)(((int64_t)cs * vis + (1 << 29)) >> 30); }
 
 /* Visibility and lit value of L from surface sf, its light at `from`. */
 static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, za_q1_15 *vis,
                      za_q1_15 *lit)
 {
-    int64_t d[3] = {(int64_t)from->x - sf->p.x, (int64_t)from->y - sf->p.y, (int64_t)from->z - sf->p.z};
-    za_q2_30 ln[3], cs;
+    za_q2_30 cs;
     *vis = *lit = 0;
-    if (!za_normalize3_fast(d, ln)) /* within 2 LSB of Q2.30: enough for N.L and the bias */
+    if (!light_cos(sf, from, &cs))
         return;
-    cs = za_dot30(sf->n, ln);
     if (L->method == ZA_METHOD_SOFT) {
         /* an area light: part of it may be in front of the surface even
          * when its centre is not; shade towards the centre of the part
@@ -28,7 +42,7 @@ static void evaluate(za_light_obj *L, const za_surface *sf, const za_vec3 *from,
         return; /* facing away: the surface itself hides the light */
     *vis = L->method == ZA_METHOD_FOSSUM ? za_soft_test(&L->buf, &L->soft, sf->patch, &sf->p, sf->n, cs, bias, NULL)
                                          : za_shadow_test(&L->buf, &sf->p, cs, bias);
-    *lit = (za_q1_15)(((int64_t)cs * *vis + (1 << 29)) >> 30); /* Q2.30 * Q1.15, rounded */
+    *lit = lit_of(cs, *vis);
 }
 
 static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32_t)v * weight + (1 << 14)) >> 15); }
@@ -113,6 +127,44 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
             sf->n[j] = t[j];
 }
 
+/* The points a pixel is evaluated at again: per sub-position k, its
+ * surface (nk[k] = 1), or the two faces of a crease (nk[k] = 2), or none
+ * (0, nothing seen there); returns how many (<= 8) are in pts. */
+static int sub_points(const za_view *eye, int x, int y, int w, int h, za_surface pts[8], int nk[4])
+{
+    int n = 0;
+    for (int k = 0; k < 4; k++) {
+        int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy;
+        nk[k] = 0;
+        if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pts[n]))
+            continue;
+        if (nx >= 0 && ny >= 0 && nx < w && ny < h &&
+            za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
+            za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS) {
+            nk[k] = 2; /* a crease within the front layer: both faces, half each */
+        } else {
+            sub_normal(eye, x, y, sx, sy, &pts[n]);
+            nk[k] = 1;
+        }
+        n += nk[k];
+    }
+    return n;
+}
+
+/* The mean of the sub-positions' results v[], l[] (in sub_points' order),
+ * each rounded to nearest. */
+static void sub_mean(const int nk[4], const za_q1_15 *v, const za_q1_15 *l, za_q1_15 *vis, za_q1_15 *lit)
+{
+    int32_t sv = 0, sl = 0;
+    for (int k = 0, q = 0; k < 4; q += nk[k], k++)
+        if (nk[k] == 2)
+            sv += (v[q] + v[q + 1] + 1) >> 1, sl += (l[q] + l[q + 1] + 1) >> 1;
+        else if (nk[k] == 1)
+            sv += v[q], sl += l[q];
+    *vis = (za_q1_15)((sv + 2) >> 2);
+    *lit = (za_q1_15)((sl + 2) >> 2);
+}
+
 static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h)
 {
     static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
@@ -121,40 +173,19 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
         memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
         for (int x = 0; x < w; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            za_q1_15 v = cur[x];
-            int32_t sv = 0, sl = 0;
-            int edge;
+            za_q1_15 v = cur[x], pv[8], pl[8];
+            za_surface pts[8];
+            int nk[4], n;
             if (za_eye_patch_tag(x, y) == UINT32_MAX)
                 continue;
-            edge = (v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && differs(cur, x - 1, y, v)) ||
-                   (x + 1 < w && differs(cur, x + 1, y, v)) || (y > 0 && differs(prev, x, y - 1, v)) ||
-                   (y + 1 < h && differs(next, x, y + 1, v));
-            if (!edge)
+            if (!((v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && differs(cur, x - 1, y, v)) ||
+                  (x + 1 < w && differs(cur, x + 1, y, v)) || (y > 0 && differs(prev, x, y - 1, v)) ||
+                  (y + 1 < h && differs(next, x, y + 1, v))))
                 continue;
-            for (int k = 0; k < 4; k++) {
-                za_surface sf;
-                za_q1_15 vis = 0, lit = 0;
-                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
-                if (za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &sf)) {
-                    za_surface nb;
-                    int nx = x + sx, ny = y + sy;
-                    if (nx >= 0 && ny >= 0 && nx < w && ny < h &&
-                        za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) &&
-                        za_dot30(sf.n, nb.n) < CREASE_COS) {
-                        /* a crease within the front layer: both faces, half each */
-                        za_q1_15 v2 = 0, l2 = 0;
-                        evaluate(L, &sf, from, bias, &vis, &lit);
-                        evaluate(L, &nb, from, bias, &v2, &l2);
-                        vis = (za_q1_15)((vis + v2 + 1) >> 1), lit = (za_q1_15)((lit + l2 + 1) >> 1);
-                    } else {
-                        sub_normal(eye, x, y, sx, sy, &sf);
-                        evaluate(L, &sf, from, bias, &vis, &lit);
-                    }
-                }
-                sv += vis, sl += lit;
-            }
-            L->vis[i] = (za_q1_15)((sv + 2) >> 2);
-            L->lit[i] = (za_q1_15)((sl + 2) >> 2);
+            n = sub_points(eye, x, y, w, h, pts, nk);
+            for (int q = 0; q < n; q++)
+                evaluate(L, &pts[q], from, bias, &pv[q], &pl[q]);
+            sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
         }
         memcpy(prev, cur, (size_t)w * sizeof *prev);
     }
@@ -218,4 +249,122 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         borrow_silhouettes(L, w, h);
+}
+
+/* The alias-free test's first pass, per pixel: whether its centre is lit
+ * (1 bit a pixel, row stride ZA_MAX_W), for the edges of the second. */
+static uint8_t centre_lit[(ZA_PIXELS + 7) / 8];
+
+static int lit_bit(int x, int y)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return centre_lit[i >> 3] >> (i & 7) & 1;
+}
+
+/* A pixel showing a surface whose centre's result differs from a
+ * 4-neighbour's that shows one. */
+static int izb_edge(int x, int y, int w, int h)
+{
+    static const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
+    if (za_eye_patch_tag(x, y) == UINT32_MAX)
+        return 0;
+    for (int k = 0; k < 4; k++) {
+        int nx = x + dx[k], ny = y + dy[k];
+        if (nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_patch_tag(nx, ny) != UINT32_MAX &&
+            lit_bit(nx, ny) != lit_bit(x, y))
+            return 1;
+    }
+    return 0;
+}
+
+/* One walk of L's pieces over the receivers added; every walk after the
+ * first is counted into the plan, as the coverage walk is. */
+static void izb_walk(za_light_obj *L, const za_scene *s, za_stats *stats, int *walks)
+{
+    if (za_izb_room() == ZA_IZB_SLOTS)
+        return; /* no receivers */
+    za_izb_run(&L->buf, s, stats);
+    if ((*walks)++)
+        stats->leaves_planned += L->buf.planned;
+}
+
+/* Receivers of pixel (x, y) for the second pass: its sub-positions that
+ * face the light; with `j` (not NULL) their results are read back from
+ * receiver *j on, in the same order, into vis and lit. */
+static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h,
+                    uint32_t *j)
+{
+    za_surface pts[8];
+    za_q1_15 pv[8], pl[8];
+    int nk[4], n = sub_points(eye, x, y, w, h, pts, nk);
+    for (int q = 0; q < n; q++) {
+        za_q2_30 cs;
+        pv[q] = pl[q] = 0;
+        if (!light_cos(&pts[q], &L->centre, &cs) || cs <= 0)
+            continue;
+        if (!j) {
+            za_izb_add(&L->buf, &pts[q].p, pts[q].patch, cs, bias);
+            continue;
+        }
+        pv[q] = za_izb_shadowed(&L->buf, (*j)++) ? 0 : ZA_Q1_15_ONE;
+        pl[q] = lit_of(cs, pv[q]);
+    }
+    if (j)
+        sub_mean(nk, pv, pl, &L->vis[(size_t)y * ZA_MAX_W + (size_t)x], &L->lit[(size_t)y * ZA_MAX_W + (size_t)x]);
+}
+
+void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
+                          za_stats *stats)
+{
+    int w, h, walks = 0;
+    size_t n;
+    za_eye_size(&w, &h);
+    n = (size_t)w * (size_t)h;
+    memset(L->vis, 0, sizeof L->vis);
+    memset(L->lit, 0, sizeof L->lit);
+    /* first pass: every pixel's centre that faces the light, in batches
+     * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
+    for (size_t start = 0, i; start < n; start = i) {
+        uint32_t j = 0;
+        za_izb_begin(&L->buf);
+        for (i = start; i < n && za_izb_room() > 0; i++) {
+            size_t k = i / (size_t)w * ZA_MAX_W + i % (size_t)w;
+            za_surface sf;
+            za_q2_30 cs;
+            if (!za_eye_surface(eye, (int)(i % (size_t)w), (int)(i / (size_t)w), &sf) ||
+                !light_cos(&sf, &L->centre, &cs) || cs <= 0)
+                continue;
+            za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias);
+            L->vis[k] = ZA_Q1_15_ONE;
+            L->lit[k] = lit_of(cs, ZA_Q1_15_ONE);
+        }
+        izb_walk(L, s, stats, &walks);
+        for (size_t q = start; q < i; q++) {
+            size_t k = q / (size_t)w * ZA_MAX_W + q % (size_t)w;
+            if (L->vis[k] && za_izb_shadowed(&L->buf, j++))
+                L->vis[k] = L->lit[k] = 0;
+        }
+    }
+    memset(centre_lit, 0, sizeof centre_lit);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
+            centre_lit[k >> 3] = (uint8_t)(centre_lit[k >> 3] | (L->vis[k] != 0) << (k & 7));
+        }
+    /* second pass: the 2x2 sub-positions of the edges, in batches of
+     * whole pixels (at most 8 receivers each) */
+    for (size_t start = 0, i; start < n; start = i) {
+        uint32_t j = 0;
+        za_izb_begin(&L->buf);
+        for (i = start; i < n && za_izb_room() >= 8; i++)
+            if (izb_edge((int)(i % (size_t)w), (int)(i / (size_t)w), w, h))
+                izb_sub(L, eye, bias, (int)(i % (size_t)w), (int)(i / (size_t)w), w, h, NULL);
+        if (za_izb_room() == ZA_IZB_SLOTS)
+            continue;
+        izb_walk(L, s, stats, &walks);
+        for (size_t q = start; q < i; q++)
+            if (izb_edge((int)(q % (size_t)w), (int)(q / (size_t)w), w, h))
+                izb_sub(L, eye, bias, (int)(q % (size_t)w), (int)(q / (size_t)w), w, h, &j);
+    }
+    borrow_silhouettes(L, w, h);
 }

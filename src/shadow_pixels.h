@@ -15,4 +15,12 @@
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first);
 
+/* Light L (method ZA_METHOD_IZB) for every pixel by the alias-free test
+ * (izb.h): each pixel's centre, then the 2x2 sub-positions (+-1/4 pixel)
+ * of the pixels whose centre's result differs from a 4-neighbour's, which
+ * take their mean; silhouette pixels borrow a neighbour's, as the hard
+ * method's do. */
+void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
+                          za_stats *stats);
+
 #endif

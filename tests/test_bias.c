@@ -620,6 +620,7 @@ static void render(za_bias_mode mode)
 {
     za_options o;
     za_options_default(&o);
+    o.shadow = ZA_SHADOW_FOSSUM; /* a point light's depth map and its bias */
     o.bias = mode;
     assert_int_equal(za_render(&sc, &o, NULL, NULL, NULL), ZA_OK);
     assert_int_equal(za_resolve(sink, NULL), ZA_OK);

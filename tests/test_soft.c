@@ -652,11 +652,14 @@ static void test_zero_size(void **state)
         /* The soft path itself on a light too small to show: a sphere of
          * radius 0.002 casts a penumbra 2 r h / (H - h) ~ 0.001 wide on
          * the floor, a tenth of a pixel, so SOFT must give the point
-         * light's hard shadow but at its edge (where the hard test filters
-         * over the texels and SOFT sees the light's disc), and nowhere
-         * light where it is dark or dark where it is lit. */
+         * light's hard shadow from the same light buffer (the depth test
+         * of --shadow fossum's point light, not the alias-free one) but at
+         * its edge (where the hard test filters over the texels and SOFT
+         * sees the light's disc), and nowhere light where it is dark or
+         * dark where it is lit. */
         size_t off = 0, flipped = 0, edge = 0;
         double sum = 0;
+        render(ZA_SHADOW_FOSSUM, &p);
         build_sphere_scene(0.002, 0);
         render(ZA_SHADOW_SOFT, &s);
         assert_true(last_stats.soft_receivers > 10000); /* the soft path was taken */

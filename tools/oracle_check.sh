@@ -68,16 +68,17 @@ done
 awk '
 / light=/ { n = split($0, f, " "); row = ""; for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
             rows[++nr] = $1; light[nr] = v["light"]; fr[nr] = v["facing_rmse"]; pr[nr] = v["penumbra_rmse"];
-            pn[nr] = v["penumbra_n"]; off[nr] = v["off"]; zs[nr] = v["zalpha_s"]; os[nr] = v["oracle_s"] }
+            pn[nr] = v["penumbra_n"]; off[nr] = v["off"]; op[nr] = v["off_pct"]; acne[nr] = v["acne"];
+            zs[nr] = v["zalpha_s"]; os[nr] = v["oracle_s"] }
 / image / { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); img[$1, kv[1]] = kv[2] } }
 END {
-    print "| scene | light | RMSE facing | RMSE penumbra (pixels) | off by > 0.25 | mean abs dA | Z p99 | mean abs dRGB | zalpha s | oracle s |"
-    print "|---|---|---|---|---|---|---|---|---|---|"
+    print "| scene | light | RMSE facing | RMSE penumbra (pixels) | off by > 0.25 (% of facing) | acne | mean abs dA | Z p99 | mean abs dRGB | zalpha s | oracle s |"
+    print "|---|---|---|---|---|---|---|---|---|---|---|"
     for (i = 1; i <= nr; i++) {
         s = rows[i]; first = (i == 1 || rows[i - 1] != s)
-        printf "| %s | %s | %s | %s (%s) | %s | %s | %s | %s | %s | %s |\n", first ? s : "", light[i], fr[i], pr[i], pn[i],
-               off[i], first ? img[s, "dA_mean"] : "", first ? img[s, "z_p99"] : "", first ? img[s, "dRGB_mean"] : "",
-               first ? zs[i] : "", first ? os[i] : ""
+        printf "| %s | %s | %s | %s (%s) | %s (%s %%) | %s | %s | %s | %s | %s | %s |\n", first ? s : "", light[i], fr[i],
+               pr[i], pn[i], off[i], op[i], acne[i], first ? img[s, "dA_mean"] : "", first ? img[s, "z_p99"] : "",
+               first ? img[s, "dRGB_mean"] : "", first ? zs[i] : "", first ? os[i] : ""
     }
 }' "$results" >"$WORK/table.md"
 
@@ -86,7 +87,8 @@ END {
     echo
     echo "Written by \`make oracle-check\` (tools/oracle_check.sh); see README \"How true is it\"."
     echo "Facing = truth A = 1 and N.L > 0.25; penumbra = truth A = 1 and truth vis in (0.02, 0.98);"
-    echo "off = truth A = 1, N.L > 0, |vis error| > 0.25; Z p99 in scene units where both A = 1."
+    echo "off = truth A = 1, N.L > 0, |vis error| > 0.25 (and in % of facing pixels); acne = truth A = 1, N.L > 0.1,"
+    echo "truth vis >= 0.98, zalpha vis < 0.5; Z p99 in scene units where both A = 1."
     echo "Oracle: ${ORACLE_OPTS:-default options (16 eye rays, 256 light samples a pixel)}; its time is that of the run that filled .cache/oracle."
     echo
     cat "$WORK/table.md"

@@ -18,12 +18,15 @@
 #define PEN_LO 0.02f        /* penumbra: truth strictly between these */
 #define PEN_HI 0.98f
 #define OFF 0.25f           /* a pixel "off" differs by more than this */
+#define ACNE_NDL 0.1f       /* acne: truly lit (vis >= PEN_HI), N.L above this, */
+#define ACNE_VIS 0.5f       /* and the image's vis below this */
 #define MAX_LIMITS 64
 
 typedef struct {
     char name[40];
     double facing_rmse, penumbra_rmse;
-    long facing_n, penumbra_n, off;
+    long facing_n, penumbra_n, off, acne;
+    double off_pct; /* off, in % of facing_n */
 } light_stats;
 
 typedef struct {
@@ -41,10 +44,11 @@ static void usage(FILE *f)
     fputs("usage: zalpha compare TRUTH.exr IMAGE.exr [--map OUT.png] [--map-light NAME]\n"
           "                      [--max KEY=VALUE]...\n"
           "  prints one key=value line per light and one for the image:\n"
-          "    light=NAME facing_rmse= facing_n= penumbra_rmse= penumbra_n= off=\n"
+          "    light=NAME facing_rmse= facing_n= penumbra_rmse= penumbra_n= off= off_pct= acne=\n"
           "    image dA_mean= z_p99= z_n= dRGB_mean=\n"
           "  facing: truth A = 1 and truth ndl > 0.25; penumbra: truth A = 1 and truth vis\n"
-          "  in (0.02, 0.98); off: truth A = 1, ndl > 0, |vis difference| > 0.25;\n"
+          "  in (0.02, 0.98); off: truth A = 1, ndl > 0, |vis difference| > 0.25 (off_pct:\n"
+          "  in % of facing_n); acne: truth A = 1, ndl > 0.1, vis >= 0.98, image vis < 0.5;\n"
           "  z_p99: 99th percentile of |Z difference| where both A = 1.\n"
           "  --map OUT.png     truth | image | error x 4 (red: image too bright, blue: too\n"
           "                    dark), of RGB, or of vis.NAME with --map-light NAME\n"
@@ -76,7 +80,10 @@ static void light_compare(const float *ta, const float *tv, const float *tn, con
             sp += d * d, ls->penumbra_n++;
         if (tn[i] > 0 && fabs(d) > OFF)
             ls->off++;
+        if (tn[i] > ACNE_NDL && tv[i] >= PEN_HI && iv[i] < ACNE_VIS)
+            ls->acne++;
     }
+    ls->off_pct = ls->facing_n ? 100.0 * (double)ls->off / (double)ls->facing_n : 0;
     ls->facing_rmse = ls->facing_n ? sqrt(sf / ls->facing_n) : 0;
     ls->penumbra_rmse = ls->penumbra_n ? sqrt(sp / ls->penumbra_n) : 0;
 }
@@ -281,11 +288,14 @@ int compare_main(int argc, char **argv)
             if (!(tn = chan(&ti, nd, tpath)) || !(iv = chan(&mi, name, ipath)))
                 goto done;
             light_compare(t[3], ti.channels[c].data, tn, iv, n, &ls);
-            printf("light=%s facing_rmse=%.4f facing_n=%ld penumbra_rmse=%.4f penumbra_n=%ld off=%ld\n", ls.name,
-                   ls.facing_rmse, ls.facing_n, ls.penumbra_rmse, ls.penumbra_n, ls.off);
+            printf("light=%s facing_rmse=%.4f facing_n=%ld penumbra_rmse=%.4f penumbra_n=%ld off=%ld off_pct=%.4f "
+                   "acne=%ld\n",
+                   ls.name, ls.facing_rmse, ls.facing_n, ls.penumbra_rmse, ls.penumbra_n, ls.off, ls.off_pct, ls.acne);
             bad += check(lim, nl, ls.name, "facing_rmse", ls.facing_rmse, matched);
             bad += check(lim, nl, ls.name, "penumbra_rmse", ls.penumbra_rmse, matched);
             bad += check(lim, nl, ls.name, "off", (double)ls.off, matched);
+            bad += check(lim, nl, ls.name, "off_pct", ls.off_pct, matched);
+            bad += check(lim, nl, ls.name, "acne", (double)ls.acne, matched);
             if (map && map_light && !strcmp(map_light, ls.name)) {
                 const float *tp[3] = {ti.channels[c].data}, *mp[3] = {iv};
                 if (write_map(map, ti.width, ti.height, tp, mp, 1) != 0)

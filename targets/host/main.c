@@ -173,7 +173,7 @@ static int parse_args(int argc, char **argv, args *a)
         } else if (!strcmp(s, "--six-buffers")) {
             a->opt.six_buffers = 1;
         } else if (!strcmp(s, "--light-maps")) {
-            a->light_maps = 1;
+            a->light_maps = a->opt.light_maps = 1;
         } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) {
             a->quiet = 1;
         } else if (!strcmp(s, "--stats")) {

@@ -1,0 +1,209 @@
+/* izb.c - the alias-free hard shadow test (see izb.h). */
+#include "izb.h"
+#include "subdivide.h"
+
+/* A receiver's position: Q.(POS_FRAC) light texels, x << 16 | y. */
+#if ZA_LIGHT_SIZE <= 512
+#define POS_FRAC 7
+#elif ZA_LIGHT_SIZE <= 1024
+#define POS_FRAC 6
+#elif ZA_LIGHT_SIZE <= 2048
+#define POS_FRAC 5
+#else
+#define POS_FRAC 4
+#endif
+#define POS_UP (ZA_SUBPX_BITS - POS_FRAC) /* to the pieces' Q.7 */
+
+#define GRID (ZA_LIGHT_SIZE / 2)                  /* cells per side, 2x2 texels each */
+#define CELL_SHIFT (ZA_SUBPX_BITS + 1)            /* Q.7 light texels to cells */
+#define SHADOWED 1u                               /* lower[j]: code << 8 | patch << 1 | shadowed */
+
+/* Per cell the end of its receivers in `order` (after binning), per slot a
+ * receiver index; 3 bytes each (indices < 2^24). */
+static uint8_t cell_end[3 * GRID * GRID];
+static uint8_t order[3 * ZA_IZB_SLOTS];
+static uint32_t n_rcv;
+
+static uint32_t get3(const uint8_t *a, uint32_t i)
+{
+    return (uint32_t)a[3 * i] | (uint32_t)a[3 * i + 1] << 8 | (uint32_t)a[3 * i + 2] << 16;
+}
+
+static void put3(uint8_t *a, uint32_t i, uint32_t v)
+{
+    a[3 * i] = (uint8_t)v, a[3 * i + 1] = (uint8_t)(v >> 8), a[3 * i + 2] = (uint8_t)(v >> 16);
+}
+
+void za_izb_begin(za_light_buf *b)
+{
+    (void)b;
+    n_rcv = 0;
+}
+
+uint32_t za_izb_room(void) { return ZA_IZB_SLOTS - n_rcv; }
+
+void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias)
+{
+    const za_view *v = &b->view;
+    uint32_t j = n_rcv++;
+    za_q16 e[3];
+    int64_t px, py, lim = (int64_t)ZA_LIGHT_SIZE << POS_FRAC;
+    za_view_eye_q16(v, p, e);
+    b->lower[j] = 0; /* not binned: outside the light's image, lit */
+    if (e[2] <= 0)
+        return;
+    /* Q16.16 texels, rounded to nearest Q.POS_FRAC */
+    px = v->cx_q16 + v->focal_q16 * e[0] / e[2];
+    py = v->cy_q16 - v->focal_q16 * e[1] / e[2];
+    px = za_asr64(px + ((int64_t)1 << (15 - POS_FRAC)), 16 - POS_FRAC);
+    py = za_asr64(py + ((int64_t)1 << (15 - POS_FRAC)), 16 - POS_FRAC);
+    if (px < 0 || py < 0 || px >= lim || py >= lim)
+        return;
+    b->upper[j] = (uint32_t)px << 16 | (uint32_t)py;
+    b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) / ZA_IZB_BIAS_DIV),
+                           (uint32_t)(patch & 0x7F) << 1);
+}
+
+int za_izb_shadowed(const za_light_buf *b, uint32_t j) { return (b->lower[j] & SHADOWED) != 0; }
+
+/* The cell of a receiver's position. */
+static uint32_t cell_of(uint32_t pos)
+{
+    return ((pos & 0xFFFF) >> (POS_FRAC + 1)) * GRID + (pos >> 16 >> (POS_FRAC + 1));
+}
+
+/* Counting sort of the binned receivers by cell. */
+static void bin(const za_light_buf *b)
+{
+    uint32_t sum = 0;
+    for (uint32_t c = 0; c < GRID * GRID; c++)
+        put3(cell_end, c, 0);
+    for (uint32_t j = 0; j < n_rcv; j++)
+        if (b->lower[j])
+            put3(cell_end, cell_of(b->upper[j]), get3(cell_end, cell_of(b->upper[j])) + 1);
+    for (uint32_t c = 0; c < GRID * GRID; c++) { /* each cell's start */
+        uint32_t k = get3(cell_end, c);
+        put3(cell_end, c, sum);
+        sum += k;
+    }
+    for (uint32_t j = 0; j < n_rcv; j++)
+        if (b->lower[j]) {
+            uint32_t c = cell_of(b->upper[j]), k = get3(cell_end, c);
+            put3(order, k, j);
+            put3(cell_end, c, k + 1); /* now the cell's end */
+        }
+}
+
+typedef struct {
+    za_light_buf *b;
+    int patch;        /* the piece's patch, 7 bits */
+    uint32_t leaves;
+} walk_ctx;
+
+/* Twice the signed area of (a, b, p), Q.14 (shadow_pass.c's). */
+static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
+{
+    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
+}
+
+/* How far (homogeneous w) the piece may stray from its two triangles: its
+ * control points from the bilinear patch of its corners (the surface lies
+ * within their hull, and a bilinear net gives the bilinear patch), plus the
+ * twist between the triangles and that patch (at its centre). */
+static int64_t flatness_w(const int32_t w[16])
+{
+    int64_t dev = 0, twist = (int64_t)w[0] + w[15] - w[3] - w[12];
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++) {
+            int64_t bl = (int64_t)(3 - r) * (3 - c) * w[0] + (int64_t)(3 - r) * c * w[3] +
+                         (int64_t)r * c * w[15] + (int64_t)r * (3 - c) * w[12];
+            int64_t d = 9 * (int64_t)w[r * 4 + c] - bl;
+            dev = za_max64(dev, d < 0 ? -d : d);
+        }
+    return (dev + 8) / 9 + ((twist < 0 ? -twist : twist) + 3) / 4; /* rounded up */
+}
+
+/* Pieces wider or taller than this (Q.7: 2048 texels) are not tested, as
+ * shadow_pass.c does not draw them: below it, |edge values| < 2^37 in the
+ * box, the depth numerator < 3 * 2^37 * 2^24 < 2^63. */
+#define EXTENT_MAX ((int32_t)1 << 18)
+
+/* Every unshadowed receiver in the cells of triangle (i0, i1, i2)'s box
+ * that lies inside it (edges inclusive) and behind its plane by more than
+ * tol[own patch]. */
+static void test_triangle(walk_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z, const int32_t tol[2],
+                          int i0, int i1, int i2)
+{
+    za_light_buf *b = c->b;
+    int64_t area = edge_fn(x[i0], y[i0], x[i1], y[i1], x[i2], y[i2]);
+    int32_t lo_x, hi_x, lo_y, hi_y;
+    if (area == 0)
+        return;
+    if (area < 0) { /* positive, so inside is e >= 0 on every edge */
+        int t = i1;
+        i1 = i2;
+        i2 = t;
+        area = -area;
+    }
+    lo_x = za_min32(x[i0], za_min32(x[i1], x[i2]));
+    hi_x = za_max32(x[i0], za_max32(x[i1], x[i2]));
+    lo_y = za_min32(y[i0], za_min32(y[i1], y[i2]));
+    hi_y = za_max32(y[i0], za_max32(y[i1], y[i2]));
+    if ((int64_t)hi_x - lo_x > EXTENT_MAX || (int64_t)hi_y - lo_y > EXTENT_MAX)
+        return;
+    for (int32_t cy = za_max32(za_asr32(lo_y, CELL_SHIFT), 0); cy <= za_min32(za_asr32(hi_y, CELL_SHIFT), GRID - 1);
+         cy++)
+        for (int32_t cx = za_max32(za_asr32(lo_x, CELL_SHIFT), 0);
+             cx <= za_min32(za_asr32(hi_x, CELL_SHIFT), GRID - 1); cx++) {
+            uint32_t cell = (uint32_t)cy * GRID + (uint32_t)cx;
+            uint32_t end = get3(cell_end, cell);
+            for (uint32_t k = cell ? get3(cell_end, cell - 1) : 0; k < end; k++) {
+                uint32_t j = get3(order, k), lw = b->lower[j], pos = b->upper[j];
+                int32_t px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
+                int64_t e0, e1, e2;
+                if ((lw & SHADOWED) || px < lo_x || px > hi_x || py < lo_y || py > hi_y)
+                    continue;
+                e0 = edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
+                e1 = edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
+                e2 = edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
+                if (e0 < 0 || e1 < 0 || e2 < 0)
+                    continue;
+                /* the plane's code here, (e0 z0 + e1 z1 + e2 z2) / area, nearer
+                 * than the receiver's by more than the tolerance */
+                if (e0 * z[i0] + e1 * z[i1] + e2 * z[i2] >
+                    ((int64_t)za_layer_code(lw) + tol[(int)((lw >> 1) & 0x7F) == c->patch]) * area)
+                    b->lower[j] = lw | SHADOWED;
+            }
+        }
+}
+
+static void izb_leaf(void *ctx, const za_leaf *l)
+{
+    walk_ctx *c = ctx;
+    int32_t z[4], tol[2];
+    int64_t wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
+    za_q16 zn = za_view_h_to_q16(&c->b->view, wmin);
+    int64_t flat = flatness_w(l->hp->c[2]);
+    c->leaves++;
+    (void)za_shadow_leaf_codes(c->b, l, z);
+    tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + 16;
+    tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + 16;
+    test_triangle(c, l->sx, l->sy, z, tol, 0, 1, 2);
+    test_triangle(c, l->sx, l->sy, z, tol, 0, 2, 3);
+}
+
+void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
+{
+    walk_ctx c;
+    bin(b);
+    c.b = b;
+    c.leaves = 0;
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        c.patch = p & 0x7F;
+        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], izb_leaf, &c, &stats->dropped);
+    }
+    stats->leaves_light += c.leaves;
+    stats->leaves_walked += c.leaves;
+}

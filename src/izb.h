@@ -1,0 +1,61 @@
+/* izb.h - the alias-free hard shadow test of a point light: an irregular
+ * z-buffer (Aila & Laine 2004; Johnson, Lee, Burns & Mark 2005).
+ *
+ * The receivers (points on the surfaces the eye sees, known after the eye's
+ * visibility pass) are projected into the light's view and binned into a
+ * grid of cells over the light's image; then the light's blocker pieces (the
+ * same pieces a light buffer would be built from, za_subdiv_walk_adaptive in
+ * the light's view) are walked once, and each receiver in a cell a piece's
+ * triangle touches is tested exactly: at its own position in the light's
+ * image (integer edge functions, Q.7 light texels, edges inclusive so no
+ * receiver falls between two triangles), and at its own depth, against the
+ * triangle's plane (1/z codes, affine on the light's image: exact).  No
+ * texel, no filter: the only approximations left are the pieces' flatness
+ * and the receivers' rounding.
+ *
+ * A receiver at light depth z, its normal at theta to the light, is
+ * shadowed by a triangle whose plane at the receiver's position is nearer
+ * than code(z - bias) by more than the triangle's tolerance, where
+ *   bias = za_shadow_bias(z, theta) / ZA_IZB_BIAS_DIV (the depth map's bias
+ *          scaled down: no texel footprint to cover, only the receiver's
+ *          own piece, which is flat within a fraction of it), and
+ *   tolerance = the piece's same-surface tolerance (its depth slope over two
+ *          texels, shadow_pass.c) for a piece of the receiver's own patch (a
+ *          smooth surface does not shadow itself), else the piece's
+ *          flatness: how far its control points stray from the bilinear
+ *          patch of its corners, plus the twist of its two triangles (the
+ *          surface lies within that distance of them: convex hull).
+ *
+ * Storage: the receivers live in the light's own layers, which a point
+ * light under this test never fills (upper[j]: position, lower[j]: biased
+ * depth code, patch, result); the cells and the receivers' order are
+ * static, shared by the lights (one light at a time): cells 3 bytes each,
+ * (ZA_LIGHT_SIZE / 2)^2 of them, the order 3 bytes a receiver slot,
+ * ZA_LIGHT_TEXELS slots (at 512: 192 KiB + 768 KiB).
+ *
+ * Work: one walk of the light's pieces per batch of ZA_IZB_SLOTS receivers;
+ * each piece tests the receivers of the cells its triangles' boxes touch
+ * (cells of 2x2 texels, pieces within about 2x2 texels: a receiver meets
+ * a few pieces per surface over it). */
+#ifndef ZA_IZB_H
+#define ZA_IZB_H
+
+#include "light.h"
+
+#define ZA_IZB_SLOTS (ZA_LIGHT_TEXELS < (1 << 24) ? ZA_LIGHT_TEXELS : (1 << 24) - 1)
+#define ZA_IZB_BIAS_DIV 8
+
+/* Empty the receiver list of light buffer b. */
+void za_izb_begin(za_light_buf *b);
+/* Receivers left before the list is full. */
+uint32_t za_izb_room(void);
+/* Add world point p of patch `patch` (cos_nl = N.L > 0, Q2.30) as the next
+ * receiver (the list must have room). */
+void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias);
+/* Bin the receivers and walk the scene's pieces in b's view (b's last
+ * plan), marking every shadowed receiver. */
+void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats);
+/* Whether receiver j (in the order added) is shadowed. */
+int za_izb_shadowed(const za_light_buf *b, uint32_t j);
+
+#endif
