@@ -3,18 +3,18 @@
 #include "subdivide.h"
 
 /* A receiver's position: Q.(POS_FRAC) light texels, x << 16 | y. */
-#if ZA_LIGHT_SIZE <= 512
+#if ZA_IZB_VIEW <= 512
 #define POS_FRAC 7
-#elif ZA_LIGHT_SIZE <= 1024
+#elif ZA_IZB_VIEW <= 1024
 #define POS_FRAC 6
-#elif ZA_LIGHT_SIZE <= 2048
+#elif ZA_IZB_VIEW <= 2048
 #define POS_FRAC 5
 #else
 #define POS_FRAC 4
 #endif
 #define POS_UP (ZA_SUBPX_BITS - POS_FRAC) /* to the pieces' Q.7 */
 
-#define GRID (ZA_LIGHT_SIZE / 2)                  /* cells per side, 2x2 texels each */
+#define GRID (ZA_IZB_VIEW / 2)                    /* cells per side, 2x2 texels each */
 #define CELL_SHIFT (ZA_SUBPX_BITS + 1)            /* Q.7 light texels to cells */
 #define SHADOWED 1u                               /* lower[j]: code << 8 | patch << 1 | shadowed */
 
@@ -47,7 +47,7 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
     const za_view *v = &b->view;
     uint32_t j = n_rcv++;
     za_q16 e[3];
-    int64_t px, py, lim = (int64_t)ZA_LIGHT_SIZE << POS_FRAC;
+    int64_t px, py, lim = (int64_t)ZA_IZB_VIEW << POS_FRAC;
     za_view_eye_q16(v, p, e);
     b->lower[j] = 0; /* not binned: outside the light's image, lit */
     if (e[2] <= 0)
@@ -177,15 +177,37 @@ static void test_triangle(walk_ctx *c, const int32_t *x, const int32_t *y, const
         }
 }
 
+/* Whether a cell of the box (Q.7 light texels) holds a receiver. */
+static int box_has_receivers(int32_t lo_x, int32_t hi_x, int32_t lo_y, int32_t hi_y)
+{
+    int32_t x0 = za_max32(za_asr32(lo_x, CELL_SHIFT), 0), x1 = za_min32(za_asr32(hi_x, CELL_SHIFT), GRID - 1);
+    for (int32_t cy = za_max32(za_asr32(lo_y, CELL_SHIFT), 0); cy <= za_min32(za_asr32(hi_y, CELL_SHIFT), GRID - 1);
+         cy++)
+        if (x0 <= x1) {
+            uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0;
+            if (get3(cell_end, first + (uint32_t)(x1 - x0)) > (first ? get3(cell_end, first - 1) : 0))
+                return 1;
+        }
+    return 0;
+}
+
 static void izb_leaf(void *ctx, const za_leaf *l)
 {
     walk_ctx *c = ctx;
     int32_t z[4], tol[2];
-    int64_t wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
-    za_q16 zn = za_view_h_to_q16(&c->b->view, wmin);
-    int64_t flat = flatness_w(l->hp->c[2]);
+    int64_t wmin, flat;
+    za_q16 zn;
     c->leaves++;
-    (void)za_shadow_leaf_codes(c->b, l, z);
+    /* most pieces lie over no receiver: set up only the others */
+    if (!box_has_receivers(za_min32(za_min32(l->sx[0], l->sx[1]), za_min32(l->sx[2], l->sx[3])),
+                           za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3])),
+                           za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3])),
+                           za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]))))
+        return;
+    wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
+    zn = za_view_h_to_q16(&c->b->view, wmin);
+    flat = flatness_w(l->hp->c[2]);
+    za_shadow_corner_codes(c->b, l, z);
     tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + 16;
     tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + 16;
     test_triangle(c, l->sx, l->sy, z, tol, 0, 1, 2);

@@ -42,6 +42,10 @@
 
 #include "light.h"
 
+/* The light's view for the test: pieces within 2x2 of its texels. */
+#ifndef ZA_IZB_VIEW
+#define ZA_IZB_VIEW (ZA_LIGHT_SIZE / 2)
+#endif
 #define ZA_IZB_SLOTS (ZA_LIGHT_TEXELS < (1 << 24) ? ZA_LIGHT_TEXELS : (1 << 24) - 1)
 #define ZA_IZB_BIAS_DIV 8
 

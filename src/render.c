@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "eye_pass.h"
+#include "izb.h"
 #include "shadow_pixels.h"
 
 static za_view frame_eye;
@@ -85,6 +86,15 @@ static light_frame frame_of(const za_light *l, const za_vec3 *seen_centre)
         }
     }
     return f;
+}
+
+/* Whether a light has an extent (else it is a point light). */
+static int has_area(const za_light *l, const light_frame *f)
+{
+    if (l->kind == ZA_LIGHT_SPHERE)
+        return l->radius > 0;
+    return l->kind != ZA_LIGHT_POINT &&
+           (f->half_u.x || f->half_u.y || f->half_u.z || f->half_v.x || f->half_v.y || f->half_v.z);
 }
 
 /* |v . axis| for a Q16.16 vector and a Q2.30 unit axis, Q16.16. */
@@ -256,7 +266,9 @@ static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const 
 {
     za_plan pl;
     za_status st = za_shadow_plan(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
-                                  f && f->has_normal ? f->normal : NULL, b->light_left / b->builds, &pl);
+                                  f && f->has_normal ? f->normal : NULL,
+                                  light_objs[l].method == ZA_METHOD_IZB ? ZA_IZB_VIEW : ZA_LIGHT_SIZE,
+                                  b->light_left / b->builds, &pl);
     if (st == ZA_OK)
         note_plan(stats, &pl, l, 1);
     return st;
@@ -354,19 +366,19 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         }
         *f = frame_of(li, &mid);
         L->centre = f->centre;
-        st = light_plan(l, s, &f->centre, seen, n_seen, f, bud, stats);
-        if (st != ZA_OK)
-            return st;
-        half_extents(li, f, &L->buf.view, &hx, &hy);
         /* a point (or --shadow hard) takes the alias-free test, which needs
          * no layers, but for fossum (the report's depth test as written) and
          * the reference (the depth test of each sample point) */
-        area[l] = opt->shadow != ZA_SHADOW_HARD && li->kind != ZA_LIGHT_POINT && (hx > 0 || hy > 0);
+        area[l] = opt->shadow != ZA_SHADOW_HARD && has_area(li, f);
         L->method = opt->shadow == ZA_SHADOW_REFERENCE || (!area[l] && opt->shadow == ZA_SHADOW_FOSSUM)
                         ? ZA_METHOD_HARD
                     : !area[l]                         ? ZA_METHOD_IZB
                     : opt->shadow == ZA_SHADOW_FOSSUM ? ZA_METHOD_FOSSUM
                                                       : ZA_METHOD_SOFT;
+        st = light_plan(l, s, &f->centre, seen, n_seen, f, bud, stats);
+        if (st != ZA_OK)
+            return st;
+        half_extents(li, f, &L->buf.view, &hx, &hy);
         if (L->method != ZA_METHOD_IZB)
             st = za_shadow_draw(&L->buf, s, stats, progress, pctx, &done, total);
         else /* its pieces are walked in the shadow pass */
@@ -377,6 +389,8 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
             return st;
         area[l] = area[l] && za_soft_setup(&L->buf, &L->soft, li->kind, hx, hy,
                                            opt->shadow == ZA_SHADOW_REFERENCE ? ZA_SHADOW_SOFT : opt->shadow);
+        if (!area[l] && L->method != ZA_METHOD_IZB) /* too small to show in its buffer: the depth test */
+            L->method = ZA_METHOD_HARD;
         if ((L->method == ZA_METHOD_SOFT || L->method == ZA_METHOD_FOSSUM) && opt->six_buffers) { /* the build's walk again */
             za_shadow_coverage(&L->buf, s, stats);
             stats->leaves_planned += stats->leaves_planned - planned_before;
@@ -504,8 +518,10 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
         y >= ZA_LIGHT_SIZE || (light_objs[light].method == ZA_METHOD_IZB && !frame_maps))
         return ZA_ERR_RANGE;
     b = &light_objs[light].buf;
+    if (y >= b->view.height) /* the alias-free test's view is smaller */
+        return ZA_ERR_RANGE;
     row = (layer ? b->lower : b->upper) + y * ZA_LIGHT_SIZE;
-    for (int x = 0; x < ZA_LIGHT_SIZE; x++) {
+    for (int x = 0; x < b->view.width; x++) {
         int32_t c = za_layer_code(row[x]);
         if (depth)
             depth[x] = c ? za_shadow_depth(b, c) : 0;
@@ -516,8 +532,8 @@ za_status za_light_map_row(int light, int layer, int y, za_q16 *depth, za_q1_15 
                                                                : ZA_Q1_15_ONE;
     }
     if (info) {
-        info->width = ZA_LIGHT_SIZE;
-        info->height = ZA_LIGHT_SIZE;
+        info->width = b->view.width;
+        info->height = b->view.height;
     }
     return ZA_OK;
 }

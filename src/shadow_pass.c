@@ -152,11 +152,18 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
     }
 }
 
-int32_t za_shadow_leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
+void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
+{
+    for (int i = 0; i < 4; i++)
+        z[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, l->hp->c[2][za_corner_index[i]]));
+}
+
+/* A light piece's corner codes and its same-surface tolerance (codes). */
+static int32_t leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
 {
     int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
+    za_shadow_corner_codes(b, l, z);
     for (int i = 0; i < 4; i++) {
-        z[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, l->hp->c[2][za_corner_index[i]]));
         lo = za_min64(lo, z[i]);
         hi = za_max64(hi, z[i]);
     }
@@ -173,7 +180,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
     uint32_t tag;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
-    tol = za_shadow_leaf_codes(c->b, l, z);
+    tol = leaf_codes(c->b, l, z);
     tag = za_tag(c->patch, edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
@@ -184,14 +191,14 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
                           const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
                           za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
 {
-    za_status st = za_shadow_plan(b, s, pos, fit, n, axis_u, normal, allowance, plan);
+    za_status st = za_shadow_plan(b, s, pos, fit, n, axis_u, normal, ZA_LIGHT_SIZE, allowance, plan);
     return st == ZA_OK ? za_shadow_draw(b, s, stats, progress, pctx, done, total) : st;
 }
 
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                         const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan)
+                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan)
 {
-    za_status st = za_view_light(&b->view, s, pos, ZA_LIGHT_SIZE, fit, n, axis_u, normal);
+    za_status st = za_view_light(&b->view, s, pos, size, fit, n, axis_u, normal);
     int64_t near, far;
     if (st == ZA_OK)
         st = za_plan_depths(&b->view, s, 0, allowance, b->cap, NULL, plan);
@@ -245,7 +252,7 @@ static void cover_leaf(void *ctx, const za_leaf *l)
 {
     cover_ctx *c = ctx;
     za_cover cv;
-    int32_t z[4], tol = za_shadow_leaf_codes(c->b, l, z);
+    int32_t z[4], tol = leaf_codes(c->b, l, z);
     int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
     c->leaves++;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))

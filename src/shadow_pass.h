@@ -65,10 +65,11 @@ za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos
                           const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
                           za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
 
-/* Light b's view, depth range and plan alone (the alias-free test, izb.h,
- * walks the pieces itself); then its layers drawn (progress per patch). */
+/* Light b's view (size x size texels, <= ZA_LIGHT_SIZE), depth range and
+ * plan alone (the alias-free test, izb.h, walks the pieces itself); then
+ * its layers drawn (progress per patch). */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                         const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan);
+                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan);
 za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,
                          int *done, int total);
 
@@ -79,10 +80,8 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
  * only that part. */
 void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats);
 
-/* A light piece's corner codes z[] (in za_leaf's order) and its
- * same-surface tolerance in codes: its depth slope over
- * SAME_SURFACE_TEXELS texels, + 16. */
-int32_t za_shadow_leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4]);
+/* A light piece's corner codes z[] (in za_leaf's order). */
+void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4]);
 
 /* Depth code of a depth along the light's axis (Q16.16), and back. */
 int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16);

@@ -251,47 +251,54 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         borrow_silhouettes(L, w, h);
 }
 
-/* The alias-free test's first pass, per pixel: whether its centre is lit
- * (1 bit a pixel, row stride ZA_MAX_W), for the edges of the second. */
-static uint8_t centre_lit[(ZA_PIXELS + 7) / 8];
+/* The alias-free test's first pass, 2 bits a pixel (row stride ZA_MAX_W):
+ * what its centre showed. */
+enum { ST_NONE, ST_AWAY, ST_DARK, ST_LIT }; /* nothing; a surface not facing the light; shadowed; lit */
+static uint8_t state[(ZA_PIXELS + 3) / 4];
 
-static int lit_bit(int x, int y)
+static int st_at(size_t i) { return state[i >> 2] >> (2 * (i & 3)) & 3; }
+static void st_set(size_t i, int v)
 {
-    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    return centre_lit[i >> 3] >> (i & 7) & 1;
+    unsigned sh = 2 * (unsigned)(i & 3);
+    state[i >> 2] = (uint8_t)((state[i >> 2] & ~(3u << sh)) | (unsigned)v << sh);
 }
 
-/* A pixel showing a surface whose centre's result differs from a
- * 4-neighbour's that shows one. */
-static int izb_edge(int x, int y, int w, int h)
+/* Pixel (x, y) as an edge for the second pass: 0 none (as refine_edges:
+ * it shows a surface, and whether its centre is lit differs from a
+ * 4-neighbour's that shows one); 1 at the terminator alone (no shadowed
+ * centre in or beside it: its sub-positions are taken as lit); 2 at a
+ * shadow's edge (they are tested). */
+static int edge_kind(int x, int y, int w, int h)
 {
     static const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
-    if (za_eye_patch_tag(x, y) == UINT32_MAX)
+    int sc = st_at((size_t)y * ZA_MAX_W + (size_t)x), edge = 0, dark = sc == ST_DARK;
+    if (sc == ST_NONE)
         return 0;
     for (int k = 0; k < 4; k++) {
-        int nx = x + dx[k], ny = y + dy[k];
-        if (nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_patch_tag(nx, ny) != UINT32_MAX &&
-            lit_bit(nx, ny) != lit_bit(x, y))
-            return 1;
+        int nx = x + dx[k], ny = y + dy[k], t;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h || (t = st_at((size_t)ny * ZA_MAX_W + (size_t)nx)) == ST_NONE)
+            continue;
+        edge |= (t == ST_LIT) != (sc == ST_LIT);
+        dark |= t == ST_DARK;
     }
-    return 0;
+    return !edge ? 0 : dark ? 2 : 1;
 }
 
 /* One walk of L's pieces over the receivers added; every walk after the
  * first is counted into the plan, as the coverage walk is. */
 static void izb_walk(za_light_obj *L, const za_scene *s, za_stats *stats, int *walks)
 {
-    if (za_izb_room() == ZA_IZB_SLOTS)
-        return; /* no receivers */
     za_izb_run(&L->buf, s, stats);
     if ((*walks)++)
         stats->leaves_planned += L->buf.planned;
 }
 
-/* Receivers of pixel (x, y) for the second pass: its sub-positions that
- * face the light; with `j` (not NULL) their results are read back from
- * receiver *j on, in the same order, into vis and lit. */
-static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h,
+/* The sub-positions of pixel (x, y) that face the light: SUB_ADD adds
+ * them as receivers; SUB_READ reads their results back (from receiver *j
+ * on, in the same order), SUB_LIT takes them as lit, into the pixel's vis
+ * and lit. */
+enum { SUB_ADD, SUB_READ, SUB_LIT };
+static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h, int how,
                     uint32_t *j)
 {
     za_surface pts[8];
@@ -302,14 +309,14 @@ static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int 
         pv[q] = pl[q] = 0;
         if (!light_cos(&pts[q], &L->centre, &cs) || cs <= 0)
             continue;
-        if (!j) {
+        if (how == SUB_ADD) {
             za_izb_add(&L->buf, &pts[q].p, pts[q].patch, cs, bias);
             continue;
         }
-        pv[q] = za_izb_shadowed(&L->buf, (*j)++) ? 0 : ZA_Q1_15_ONE;
+        pv[q] = how == SUB_READ && za_izb_shadowed(&L->buf, (*j)++) ? 0 : ZA_Q1_15_ONE;
         pl[q] = lit_of(cs, pv[q]);
     }
-    if (j)
+    if (how != SUB_ADD)
         sub_mean(nk, pv, pl, &L->vis[(size_t)y * ZA_MAX_W + (size_t)x], &L->lit[(size_t)y * ZA_MAX_W + (size_t)x]);
 }
 
@@ -322,49 +329,55 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
     n = (size_t)w * (size_t)h;
     memset(L->vis, 0, sizeof L->vis);
     memset(L->lit, 0, sizeof L->lit);
+    memset(state, 0, sizeof state);
     /* first pass: every pixel's centre that faces the light, in batches
      * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
         za_izb_begin(&L->buf);
         for (i = start; i < n && za_izb_room() > 0; i++) {
-            size_t k = i / (size_t)w * ZA_MAX_W + i % (size_t)w;
+            int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w);
+            size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
             za_surface sf;
             za_q2_30 cs;
-            if (!za_eye_surface(eye, (int)(i % (size_t)w), (int)(i / (size_t)w), &sf) ||
-                !light_cos(&sf, &L->centre, &cs) || cs <= 0)
+            if (za_eye_patch_tag(x, y) != UINT32_MAX)
+                st_set(k, ST_AWAY);
+            if (!za_eye_surface(eye, x, y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
                 continue;
             za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias);
+            st_set(k, ST_LIT);
             L->vis[k] = ZA_Q1_15_ONE;
             L->lit[k] = lit_of(cs, ZA_Q1_15_ONE);
         }
+        if (za_izb_room() == ZA_IZB_SLOTS)
+            continue;
         izb_walk(L, s, stats, &walks);
         for (size_t q = start; q < i; q++) {
             size_t k = q / (size_t)w * ZA_MAX_W + q % (size_t)w;
-            if (L->vis[k] && za_izb_shadowed(&L->buf, j++))
+            if (L->vis[k] && za_izb_shadowed(&L->buf, j++)) {
+                st_set(k, ST_DARK);
                 L->vis[k] = L->lit[k] = 0;
+            }
         }
     }
-    memset(centre_lit, 0, sizeof centre_lit);
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
-            centre_lit[k >> 3] = (uint8_t)(centre_lit[k >> 3] | (L->vis[k] != 0) << (k & 7));
-        }
     /* second pass: the 2x2 sub-positions of the edges, in batches of
      * whole pixels (at most 8 receivers each) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
         za_izb_begin(&L->buf);
-        for (i = start; i < n && za_izb_room() >= 8; i++)
-            if (izb_edge((int)(i % (size_t)w), (int)(i / (size_t)w), w, h))
-                izb_sub(L, eye, bias, (int)(i % (size_t)w), (int)(i / (size_t)w), w, h, NULL);
+        for (i = start; i < n && za_izb_room() >= 8; i++) {
+            int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), kind = edge_kind(x, y, w, h);
+            if (kind)
+                izb_sub(L, eye, bias, x, y, w, h, kind == 2 ? SUB_ADD : SUB_LIT, NULL);
+        }
         if (za_izb_room() == ZA_IZB_SLOTS)
             continue;
         izb_walk(L, s, stats, &walks);
-        for (size_t q = start; q < i; q++)
-            if (izb_edge((int)(q % (size_t)w), (int)(q / (size_t)w), w, h))
-                izb_sub(L, eye, bias, (int)(q % (size_t)w), (int)(q / (size_t)w), w, h, &j);
+        for (size_t q = start; q < i; q++) {
+            int x = (int)(q % (size_t)w), y = (int)(q / (size_t)w);
+            if (edge_kind(x, y, w, h) == 2)
+                izb_sub(L, eye, bias, x, y, w, h, SUB_READ, &j);
+        }
     }
     borrow_silhouettes(L, w, h);
 }
