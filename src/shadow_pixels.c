@@ -95,7 +95,9 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
  * shows a surface, is evaluated again at its 2x2 sub-positions (+-1/4
  * pixel) on its tangent plane, and takes their mean (rounded to nearest).
  * Where the diagonal neighbour's normal is over 60 degrees from the pixel's
- * (two faces of a crease in one front layer, as the per-leaf path saw) a
+ * and its plane is a little nearer the eye at the sub-position (two faces
+ * of a convex crease, as the per-leaf path saw; at a concave one the other
+ * face's plane lies behind, at a silhouette far in front) a
  * sub-position takes half of each face, the neighbour's on its own plane. */
 #define SUB_Q16 (ZA_Q16_ONE / 4)
 #define CREASE_COS (ZA_Q2_30_ONE / 2) /* normals 60 degrees apart */
@@ -127,6 +129,19 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
             sf->n[j] = t[j];
 }
 
+/* Whether a neighbour's surface a, seen at the sub-position of surface b,
+ * is the other face of a convex crease with b: nearer the eye (along the
+ * view axis), by at most CREASE_PX pixels' footprint there (not a
+ * silhouette over something farther). */
+#define CREASE_PX 4
+static int convex_crease(const za_view *eye, const za_surface *a, const za_surface *b)
+{
+    za_q16 ea[3], eb[3];
+    za_view_eye_q16(eye, &a->p, ea);
+    za_view_eye_q16(eye, &b->p, eb);
+    return ea[2] < eb[2] && ((int64_t)eb[2] - ea[2]) * eye->focal_q16 <= (int64_t)CREASE_PX * eb[2] * ZA_Q16_ONE;
+}
+
 /* The points a pixel is evaluated at again: per sub-position k, its
  * surface (nk[k] = 1), or the two faces of a crease (nk[k] = 2), or none
  * (0, nothing seen there); returns how many (<= 8) are in pts. */
@@ -140,7 +155,7 @@ static int sub_points(const za_view *eye, int x, int y, int w, int h, za_surface
             continue;
         if (nx >= 0 && ny >= 0 && nx < w && ny < h &&
             za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
-            za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS) {
+            za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS && convex_crease(eye, &pts[n + 1], &pts[n])) {
             nk[k] = 2; /* a crease within the front layer: both faces, half each */
         } else {
             sub_normal(eye, x, y, sx, sy, &pts[n]);

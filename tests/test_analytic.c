@@ -26,6 +26,13 @@
  *  f. Two blockers stacked under a panel so that the upper hides the lower
  *     from the light's centre: where the lower decides, vis against the
  *     union of their exact shadows on the light (the lower layer matters).
+ *  g. Hard shadows of a point light (the alias-free test, src/izb.c): a
+ *     tilted parallelogram over a floor, and a wall standing on the floor
+ *     (contact); the exact shadow polygon (the blocker's corners projected
+ *     from the light onto the floor) against vis per floor pixel: 0 where
+ *     the polygon covers the pixel, 1 where it misses it (no acne, no leak,
+ *     no stairs), within 0.3 of the uncovered fraction between (2x2
+ *     sub-positions: 0.25 at a straight edge), RMS 0.12.
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -583,12 +590,109 @@ static void test_penumbra_stacked(void **state)
     assert_true(sqrt(se / n) <= 0.04);
 }
 
+/* ------------------------------------------------------------ g. hard shadows */
+
+#define G_W 160
+#define G_LIGHT_X 1.1
+#define G_LIGHT_Y 4.0
+#define G_LIGHT_Z -0.8
+
+/* Corner q of a blocker seen from the light, on the floor y = 0. */
+static void on_floor(const double q[3], double out[3])
+{
+    double t = G_LIGHT_Y / (G_LIGHT_Y - q[1]);
+    out[0] = G_LIGHT_X + (q[0] - G_LIGHT_X) * t;
+    out[1] = 0;
+    out[2] = G_LIGHT_Z + (q[2] - G_LIGHT_Z) * t;
+}
+
+typedef struct {
+    int lit, dark, partial; /* floor pixels the polygon misses, covers, cuts */
+    int wrong;              /* lit or dark pixels with the other answer */
+    double se, worst;       /* partial pixels: squared error sum, worst error */
+} g_score;
+
+/* Blocker q (kit_quad's corners a b c d, planar) over the floor, rendered
+ * with mode; every floor pixel clear of the blocker's image against the
+ * exact shadow polygon. */
+static void hard_shadow(const double q[4][3], za_shadow_mode mode, g_score *g)
+{
+    const double kd[3] = {0.6, 0.6, 0.6};
+    double shadow[4][3], bx[4], by[4], sx[4], sy[4];
+    kit_image im = {0};
+    kit_camera cam;
+    memset(g, 0, sizeof *g);
+    kit_begin_down(&sc, G_W, G_W, 0.05, -0.03, 6, 1.6, RIGHT_X);
+    kit_light(&sc, "key", ZA_LIGHT_POINT, G_LIGHT_X, G_LIGHT_Y, G_LIGHT_Z);
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
+    kit_quad(&sc, q[0], q[1], q[2], q[3], kd);
+    assert_int_equal(kit_render(&sc, mode, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    outline(&cam, q, bx, by);
+    for (int i = 0; i < 4; i++)
+        on_floor(q[i], shadow[i]);
+    outline(&cam, (const double(*)[3])shadow, sx, sy);
+    for (int y = 1; y < im.h - 1; y++)
+        for (int x = 1; x < im.w - 1; x++) {
+            double want, got = kit_vis(&im, 0, x, y);
+            if (kit_pixel_overlap(bx, by, 4, x, y) > 0 || kit_a(&im, x, y) < 1)
+                continue; /* the blocker's image */
+            want = 1 - kit_pixel_overlap(sx, sy, 4, x, y);
+            if (want >= 1 || want <= 0) {
+                g->lit += want >= 1, g->dark += want <= 0;
+                g->wrong += got != want;
+                continue;
+            }
+            g->partial++;
+            g->se += (got - want) * (got - want);
+            g->worst = fmax(g->worst, fabs(got - want));
+        }
+    kit_free(&im);
+}
+
+static void hard_case(const char *what, const double q[4][3])
+{
+    g_score g, f;
+    hard_shadow(q, ZA_SHADOW_SOFT, &g);
+    hard_shadow(q, ZA_SHADOW_FOSSUM, &f); /* the depth map, for comparison */
+    printf("hard shadow, %s: %d lit, %d dark, %d partly shadowed floor pixels; wrong lit/dark %d (depth map %d); "
+           "partly: RMS %.4f max %.4f (depth map %.4f %.4f)\n",
+           what, g.lit, g.dark, g.partial, g.wrong, f.wrong, sqrt(g.se / g.partial), g.worst,
+           sqrt(f.se / f.partial), f.worst);
+    assert_true(g.dark > 300 && g.partial > 60 && g.lit > 10000);
+    assert_int_equal(g.wrong, 0);
+    assert_true(g.worst <= 0.3); /* 2x2 samples of a straight edge: 0.25, a corner a little more */
+    assert_true(sqrt(g.se / g.partial) <= 0.12);
+}
+
+static void test_hard_tilted(void **state)
+{
+    /* a parallelogram (d = b + c - a), tilted, its edges slanted */
+    double q[4][3] = {{-0.55, 1.1, -0.35}, {0.2, 1.45, -0.6}, {-0.35, 0.95, 0.4}, {0, 0, 0}};
+    (void)state;
+    for (int k = 0; k < 3; k++)
+        q[3][k] = q[1][k] + q[2][k] - q[0][k];
+    for (int i = 0; i < 4; i++)
+        quantise(q[i]);
+    hard_case("tilted blocker", (const double(*)[3])q);
+}
+
+static void test_hard_contact(void **state)
+{
+    /* a wall standing on the floor, the light on one side of it */
+    double q[4][3] = {{-0.9, 0, 0.35}, {0.5, 0, 0.62}, {-0.9, 0.7, 0.35}, {0.5, 0.7, 0.62}};
+    (void)state;
+    for (int i = 0; i < 4; i++)
+        quantise(q[i]);
+    hard_case("wall on the floor", (const double(*)[3])q);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
-        cmocka_unit_test(test_penumbra_stacked),
+        cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
