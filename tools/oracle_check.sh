@@ -12,7 +12,8 @@
 # zalpha | error x 4, red where zalpha is too bright).  Fails when a figure
 # exceeds its limit, or a scene has no limits.  --write-limits rewrites the
 # limits file from this run's figures plus a margin (RMSE and means x 1.15 +
-# small constants, counts x 1.15 + 20): a regression guard, not a target.
+# small constants, counts x 1.15 + 20; acne 0 and off_pct <= 0.05 stay 0 and
+# 0.05, issue 12's targets): a regression guard, not a target.
 set -eu
 ZALPHA=${ZALPHA:-build/zalpha}
 ORACLE=${ORACLE:-build/zalpha-oracle}
@@ -100,14 +101,17 @@ if [ $write = 1 ]; then
     / light=/ { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
                 printf "%s %s.facing_rmse %.4f\n", $1, v["light"], v["facing_rmse"] * 1.15 + 0.002
                 printf "%s %s.penumbra_rmse %.4f\n", $1, v["light"], v["penumbra_rmse"] * 1.15 + 0.004
-                printf "%s %s.off %d\n", $1, v["light"], v["off"] * 1.15 + 20 }
+                printf "%s %s.off %d\n", $1, v["light"], v["off"] * 1.15 + 20
+                if (v["off_pct"] <= 0.05) printf "%s %s.off_pct 0.05\n", $1, v["light"]
+                printf "%s %s.acne %d\n", $1, v["light"], v["acne"] == 0 ? 0 : v["acne"] * 1.15 + 20 }
     / image / { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
                 printf "%s dA_mean %.6f\n", $1, v["dA_mean"] * 1.15 + 0.0001
                 printf "%s z_p99 %.5f\n", $1, v["z_p99"] * 1.15 + 0.001
                 printf "%s dRGB_mean %.6f\n", $1, v["dRGB_mean"] * 1.15 + 0.0005 }' "$results" >"$LIMITS.tmp"
     { echo "# tests/oracle_limits.txt - regression guards for make oracle-check: SCENE KEY MAX"
       echo "# (zalpha compare --max KEY=MAX), written by tools/oracle_check.sh --write-limits from"
-      echo "# the figures measured then, plus a margin; not targets."
+      echo "# the figures measured then, plus a margin; not targets, but for off_pct 0.05 and acne 0"
+      echo "# (issue 12's targets, kept where met)."
       cat "$LIMITS.tmp"; } >"$LIMITS"
     rm -f "$LIMITS.tmp"
     echo "oracle-check: wrote $LIMITS"
