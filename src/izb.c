@@ -34,10 +34,46 @@ static void put3(uint8_t *a, uint32_t i, uint32_t v)
     a[3 * i] = (uint8_t)v, a[3 * i + 1] = (uint8_t)(v >> 8), a[3 * i + 2] = (uint8_t)(v >> 16);
 }
 
-void za_izb_begin(za_light_buf *b)
+/* Per patch tag (7 bits), whether every patch of that tag is planar. */
+static uint8_t tag_planar[128];
+
+/* A patch whose 16 control points lie within PLANAR_LSB (Q16.16) of the
+ * plane of its corners P00 P03 P30: its pieces are its surface exactly. */
+#define PLANAR_LSB 4
+static int planar(const za_patch *pt)
+{
+    const za_vec3 *c = pt->cp;
+    int64_t u[3] = {(int64_t)c[3].x - c[0].x, (int64_t)c[3].y - c[0].y, (int64_t)c[3].z - c[0].z};
+    int64_t v[3] = {(int64_t)c[12].x - c[0].x, (int64_t)c[12].y - c[0].y, (int64_t)c[12].z - c[0].z};
+    int64_t n[3];
+    za_q2_30 nn[3];
+    unsigned sh = za_fit_shift3(u, v, 30);
+    for (int k = 0; k < 3; k++)
+        u[k] = za_asr64(u[k], sh), v[k] = za_asr64(v[k], sh);
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+    if (!za_normalize3(n, nn))
+        return 0;
+    for (int i = 0; i < 16; i++) {
+        /* offsets (< 2^32) / 4 times a Q2.30 unit: the distance in Q16 << 28 */
+        int64_t d = za_asr64((int64_t)c[i].x - c[0].x, 2) * nn[0] + za_asr64((int64_t)c[i].y - c[0].y, 2) * nn[1] +
+                    za_asr64((int64_t)c[i].z - c[0].z, 2) * nn[2];
+        if ((d < 0 ? -d : d) > ((int64_t)PLANAR_LSB << 28))
+            return 0;
+    }
+    return 1;
+}
+
+void za_izb_begin(za_light_buf *b, const za_scene *s)
 {
     (void)b;
     n_rcv = 0;
+    for (int t = 0; t < 128; t++)
+        tag_planar[t] = 1;
+    for (int p = 0; p < s->n_patches; p++)
+        if (!planar(&s->patches[p]))
+            tag_planar[p & 0x7F] = 0;
 }
 
 uint32_t za_izb_room(void) { return ZA_IZB_SLOTS - n_rcv; }
@@ -60,7 +96,9 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
     if (px < 0 || py < 0 || px >= lim || py >= lim)
         return;
     b->upper[j] = (uint32_t)px << 16 | (uint32_t)py;
-    b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) / ZA_IZB_BIAS_DIV),
+    b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) /
+                                                                 (tag_planar[patch & 0x7F] ? ZA_IZB_BIAS_DIV_PLANAR
+                                                                                           : ZA_IZB_BIAS_DIV)),
                            (uint32_t)(patch & 0x7F) << 1);
 }
 

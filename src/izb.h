@@ -18,7 +18,10 @@
  * than code(z - bias) by more than the triangle's tolerance, where
  *   bias = za_shadow_bias(z, theta) / ZA_IZB_BIAS_DIV (the depth map's bias
  *          scaled down: no texel footprint to cover, only the receiver's
- *          own piece, which is flat within a fraction of it), and
+ *          own piece, which is flat within a fraction of it), or /
+ *          ZA_IZB_BIAS_DIV_PLANAR on a planar patch (its pieces are its
+ *          surface: only rounding to cover; a smaller bias leaks less where
+ *          a blocker stands on it), and
  *   tolerance = the piece's same-surface tolerance (its depth slope over two
  *          texels, shadow_pass.c) for a piece of the receiver's own patch (a
  *          smooth surface does not shadow itself), else the piece's
@@ -47,10 +50,15 @@
 #define ZA_IZB_VIEW (ZA_LIGHT_SIZE / 2)
 #endif
 #define ZA_IZB_SLOTS (ZA_LIGHT_TEXELS < (1 << 24) ? ZA_LIGHT_TEXELS : (1 << 24) - 1)
+#ifndef ZA_IZB_BIAS_DIV
 #define ZA_IZB_BIAS_DIV 8
+#endif
+#ifndef ZA_IZB_BIAS_DIV_PLANAR
+#define ZA_IZB_BIAS_DIV_PLANAR 32
+#endif
 
-/* Empty the receiver list of light buffer b. */
-void za_izb_begin(za_light_buf *b);
+/* Empty the receiver list of light buffer b (for scene s). */
+void za_izb_begin(za_light_buf *b, const za_scene *s);
 /* Receivers left before the list is full. */
 uint32_t za_izb_room(void);
 /* Add world point p of patch `patch` (cos_nl = N.L > 0, Q2.30) as the next

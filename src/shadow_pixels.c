@@ -349,7 +349,7 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
      * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
-        za_izb_begin(&L->buf);
+        za_izb_begin(&L->buf, s);
         for (i = start; i < n && za_izb_room() > 0; i++) {
             int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w);
             size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
@@ -379,7 +379,7 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
      * whole pixels (at most 8 receivers each) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
-        za_izb_begin(&L->buf);
+        za_izb_begin(&L->buf, s);
         for (i = start; i < n && za_izb_room() >= 8; i++) {
             int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), kind = edge_kind(x, y, w, h);
             if (kind)
