@@ -12,7 +12,8 @@
 # zalpha | error x 4, red where zalpha is too bright).  Fails when a figure
 # exceeds its limit, or a scene has no limits.  --write-limits rewrites the
 # limits file from this run's figures plus a margin (RMSE and means x 1.15 +
-# small constants, counts x 1.15 + 20): a regression guard, not a target.
+# small constants, counts x 1.15 + 20; acne 0 and off_pct <= 0.05 stay 0 and
+# 0.05, issue 12's targets): a regression guard, not a target.
 set -eu
 ZALPHA=${ZALPHA:-build/zalpha}
 ORACLE=${ORACLE:-build/zalpha-oracle}
@@ -68,16 +69,17 @@ done
 awk '
 / light=/ { n = split($0, f, " "); row = ""; for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
             rows[++nr] = $1; light[nr] = v["light"]; fr[nr] = v["facing_rmse"]; pr[nr] = v["penumbra_rmse"];
-            pn[nr] = v["penumbra_n"]; off[nr] = v["off"]; zs[nr] = v["zalpha_s"]; os[nr] = v["oracle_s"] }
+            pn[nr] = v["penumbra_n"]; off[nr] = v["off"]; op[nr] = v["off_pct"]; acne[nr] = v["acne"];
+            zs[nr] = v["zalpha_s"]; os[nr] = v["oracle_s"] }
 / image / { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); img[$1, kv[1]] = kv[2] } }
 END {
-    print "| scene | light | RMSE facing | RMSE penumbra (pixels) | off by > 0.25 | mean abs dA | Z p99 | mean abs dRGB | zalpha s | oracle s |"
-    print "|---|---|---|---|---|---|---|---|---|---|"
+    print "| scene | light | RMSE facing | RMSE penumbra (pixels) | off by > 0.25 (% of facing) | acne | mean abs dA | Z p99 | mean abs dRGB | zalpha s | oracle s |"
+    print "|---|---|---|---|---|---|---|---|---|---|---|"
     for (i = 1; i <= nr; i++) {
         s = rows[i]; first = (i == 1 || rows[i - 1] != s)
-        printf "| %s | %s | %s | %s (%s) | %s | %s | %s | %s | %s | %s |\n", first ? s : "", light[i], fr[i], pr[i], pn[i],
-               off[i], first ? img[s, "dA_mean"] : "", first ? img[s, "z_p99"] : "", first ? img[s, "dRGB_mean"] : "",
-               first ? zs[i] : "", first ? os[i] : ""
+        printf "| %s | %s | %s | %s (%s) | %s (%s %%) | %s | %s | %s | %s | %s | %s |\n", first ? s : "", light[i], fr[i],
+               pr[i], pn[i], off[i], op[i], acne[i], first ? img[s, "dA_mean"] : "", first ? img[s, "z_p99"] : "",
+               first ? img[s, "dRGB_mean"] : "", first ? zs[i] : "", first ? os[i] : ""
     }
 }' "$results" >"$WORK/table.md"
 
@@ -86,7 +88,8 @@ END {
     echo
     echo "Written by \`make oracle-check\` (tools/oracle_check.sh); see README \"How true is it\"."
     echo "Facing = truth A = 1 and N.L > 0.25; penumbra = truth A = 1 and truth vis in (0.02, 0.98);"
-    echo "off = truth A = 1, N.L > 0, |vis error| > 0.25; Z p99 in scene units where both A = 1."
+    echo "off = truth A = 1, N.L > 0, |vis error| > 0.25 (and in % of facing pixels); acne = truth A = 1, N.L > 0.1,"
+    echo "truth vis >= 0.98, zalpha vis < 0.5; Z p99 in scene units where both A = 1."
     echo "Oracle: ${ORACLE_OPTS:-default options (16 eye rays, 256 light samples a pixel)}; its time is that of the run that filled .cache/oracle."
     echo
     cat "$WORK/table.md"
@@ -98,14 +101,17 @@ if [ $write = 1 ]; then
     / light=/ { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
                 printf "%s %s.facing_rmse %.4f\n", $1, v["light"], v["facing_rmse"] * 1.15 + 0.002
                 printf "%s %s.penumbra_rmse %.4f\n", $1, v["light"], v["penumbra_rmse"] * 1.15 + 0.004
-                printf "%s %s.off %d\n", $1, v["light"], v["off"] * 1.15 + 20 }
+                printf "%s %s.off %d\n", $1, v["light"], v["off"] * 1.15 + 20
+                if (v["off_pct"] <= 0.05) printf "%s %s.off_pct 0.05\n", $1, v["light"]
+                printf "%s %s.acne %d\n", $1, v["light"], v["acne"] == 0 ? 0 : v["acne"] * 1.15 + 20 }
     / image / { n = split($0, f, " "); for (i = 1; i <= n; i++) { split(f[i], kv, "="); v[kv[1]] = kv[2] }
                 printf "%s dA_mean %.6f\n", $1, v["dA_mean"] * 1.15 + 0.0001
                 printf "%s z_p99 %.5f\n", $1, v["z_p99"] * 1.15 + 0.001
                 printf "%s dRGB_mean %.6f\n", $1, v["dRGB_mean"] * 1.15 + 0.0005 }' "$results" >"$LIMITS.tmp"
     { echo "# tests/oracle_limits.txt - regression guards for make oracle-check: SCENE KEY MAX"
       echo "# (zalpha compare --max KEY=MAX), written by tools/oracle_check.sh --write-limits from"
-      echo "# the figures measured then, plus a margin; not targets."
+      echo "# the figures measured then, plus a margin; not targets, but for off_pct 0.05 and acne 0"
+      echo "# (issue 12's targets, kept where met)."
       cat "$LIMITS.tmp"; } >"$LIMITS"
     rm -f "$LIMITS.tmp"
     echo "oracle-check: wrote $LIMITS"
