@@ -5,23 +5,34 @@
 
 static uint64_t pow4(int c) { return (uint64_t)1 << (2 * c); }
 
-/* Leaves an eye pass cuts walking a patch to depth d (za_subdiv_walk:
- * 4 leaves for each piece not culled at level d - 1, 1 at depth 0): at
- * level j those are the sizing's pieces there and, at most, every
- * descendant of the pieces it stopped at above.  The largest over the
- * depths up to d, so that it never decreases with d.  d <= limit + 1. */
-static uint64_t walk_leaves(const za_sizing *z, int d)
+/* The eye: every patch's bound once; sum[c]: the bounds with cap c (or
+ * the depth asked, when less). */
+static void plan_eye(const za_view *v, const za_scene *s, uint64_t allowance, int8_t *depth, za_hbox *box,
+                     za_plan *out)
 {
-    uint64_t worst = d < 0 ? 0 : 1, above = 0; /* above: descendants at level j of pieces stopped above */
-    for (int j = 0; j < d; j++) {
-        uint64_t w = 4 * (above + z->seen[j]);
-        worst = w > worst ? w : worst;
-        above = 4 * (above + z->stop[j]);
+    uint64_t sum[ZA_SUBDIV_MAX_DEPTH + 1] = {0};
+    int c = ZA_SUBDIV_MAX_DEPTH;
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        za_screen_bound b;
+        za_view_patch(v, &s->patches[p], &hp);
+        za_screen_bound_patch(v, &hp, box, &b);
+        depth[p] = (int8_t)b.depth;
+        for (int k = 0; k <= ZA_SUBDIV_MAX_DEPTH; k++)
+            sum[k] += b.leaves[za_max32(0, za_min32(k, b.depth))];
     }
-    return worst;
+    while (c > 0 && sum[c] > allowance) /* sum[0] <= one leaf a patch <= allowance */
+        c--;
+    for (int p = 0; p < s->n_patches; p++)
+        if (depth[p] > c) {
+            out->first = out->coarser++ ? out->first : p;
+            depth[p] = (int8_t)c;
+        }
+    out->depth = out->coarser ? c : 0;
+    out->leaves = sum[c];
 }
 
-za_status za_plan_depths(const za_view *v, const za_scene *s, int uniform, uint64_t allowance, int8_t *depth,
+za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
                          za_hbox *box, za_plan *out)
 {
     uint64_t done = 0; /* leaves of the patches already sized */
@@ -31,6 +42,10 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int uniform, uint6
     out->depth = 0;
     if ((uint64_t)s->n_patches > allowance)
         return ZA_ERR_BUDGET;
+    if (eye) {
+        plan_eye(v, s, allowance, depth, box, out);
+        return ZA_OK;
+    }
     /* the first level: every patch may reach it whatever it asks */
     while (c < ZA_SUBDIV_MAX_DEPTH && (uint64_t)s->n_patches * pow4(c + 1) <= allowance)
         c++;
@@ -51,16 +66,16 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int uniform, uint6
             za_view_patch(v, &s->patches[p], &hp);
             za_hbox_clear(&pb);
             za_subdiv_size(v, &hp, c, box ? &pb : 0, &z);
-            if (!z.open) { /* done: the depth it asks (a light: its leaves, at any cap >= c) */
-                depth[p] = (int8_t)(uniform ? z.depth : z.leaves ? c : -1);
-                done += uniform ? walk_leaves(&z, z.depth) : z.leaves;
+            if (!z.open) { /* done: its leaves, at any cap >= c */
+                depth[p] = (int8_t)(z.leaves ? c : -1);
+                done += z.leaves;
                 za_hbox_merge(box, &pb);
                 continue;
             }
             n_open++;
             first = first < 0 ? p : first;
-            now += uniform ? walk_leaves(&z, c) : z.leaves;
-            next += uniform ? walk_leaves(&z, c + 1) : z.leaves + 3 * (uint64_t)z.open;
+            now += z.leaves;
+            next += z.leaves + 3 * (uint64_t)z.open;
             za_hbox_merge(&open_box, &pb);
         }
         if (!n_open)

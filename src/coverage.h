@@ -30,8 +30,9 @@ typedef struct {
     int32_t c[ZA_COVER_CELLS][ZA_COVER_CELLS]; /* [row][column] coverage, Q1.15 (0..65536) */
 } za_cover;
 
-/* Coverage of the closed polygon sx/sy (n <= 8 corners, Q24.7).  Returns 0
- * when the piece is empty (zero area) or larger than ZA_COVER_CELLS. */
+/* Coverage of the closed polygon sx/sy (n corners, Q24.7; n <= 128 keeps
+ * every cell's sums far inside int32).  Returns 0 when the piece is empty
+ * (zero area) or larger than ZA_COVER_CELLS. */
 int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out);
 
 #endif

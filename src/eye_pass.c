@@ -9,9 +9,11 @@
 #define SAME_SURFACE_EPS ((uint32_t)1 << 20) /* 1/4096 of the depth range, Q0.32 */
 #define SAME_SURFACE_PX 4                    /* pixels of depth slope one surface may span */
 #define SAME_SURFACE_MAX ((int64_t)1 << 30)  /* cap: 1/4 of the depth range */
+#define TAG_BITS ZA_TAG_BITS                 /* low bits of zf: patch tag and orientation */
 
 static uint32_t eye_zf[PIX];
 static uint16_t eye_zb[PIX];
+static uint16_t eye_tf[PIX], eye_tb[PIX]; /* each layer's same-surface tolerance: its pieces' largest, Q0.16 */
 static za_q1_15 eye_af[PIX], eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the front surface at the pixel centre (formats.h) */
@@ -81,13 +83,23 @@ static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint
 
 static int near32(uint32_t a, uint32_t b, uint32_t tol) { return (a > b ? a - b : b - a) <= tol; }
 
+/* A piece's tolerance against pixel i's front (back) layer: the larger of
+ * its own and the layer's, so that a piece and a layer agree whichever came
+ * first (a steep piece and a flat one at a silhouette), in both passes. */
+static uint32_t front_tol(uint32_t tol, size_t i)
+{
+    uint32_t t = (uint32_t)eye_tf[i] << 16;
+    return tol > t ? tol : t;
+}
+static uint16_t back_tol(uint16_t tol16, size_t i) { return tol16 > eye_tb[i] ? tol16 : eye_tb[i]; }
+static uint16_t max16(uint16_t a, uint16_t b) { return a > b ? a : b; }
+
 static za_q1_15 add_sat(za_q1_15 a, int32_t b)
 {
     int32_t s = a + b;
     return (za_q1_15)(s > 0xFFFF ? 0xFFFF : s);
 }
 
-#define TAG_BITS ZA_TAG_BITS /* low bits of zf: patch tag and orientation */
 
 static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv) { return za_tag(e->patch, cv->orient > 0); }
 
@@ -114,25 +126,50 @@ static int64_t tri_weights(const za_leaf *l, int a, int b, int c, int32_t px, in
     return za_min64(e[0], za_min64(e[1], e[2]));
 }
 
+/* Whether point (px, py) (Q24.7) lies inside the leaf's outline: the
+ * crossings of the ray to its right, each edge taken half-open in y (so a
+ * vertex on the ray counts once), as the coverage's fill. */
+static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
+{
+    int in = 0;
+    for (int i = 0, j = l->n - 1; i < l->n; j = i++) {
+        int32_t xi = l->px[i], yi = l->py[i], xj = l->px[j], yj = l->py[j];
+        if ((yi > py) != (yj > py)) {
+            int64_t side = edge_fn(xj, yj, xi, yi, px, py); /* (crossing x - px) * (yi - yj) */
+            in ^= yi > yj ? side > 0 : side < 0;
+        }
+    }
+    return in;
+}
+
 /* The piece's depth code (Q0.32) at pixel (x, y)'s centre: 1/w is affine on
  * screen across a triangle, so w = 1 / sum(weight_i / w_i), in the triangle
- * of the quad that holds the centre (else the nearer one, its weights
- * clamped at 0: the triangle's nearest point, roughly).  Returns whether the
- * centre lies inside the piece. */
-static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code)
+ * of the corners' quad that holds the centre (else the nearer one, its
+ * weights clamped at 0: the triangle's nearest point, roughly), and the
+ * centre's parameter in the piece, st[0] along P00 -> P03 and st[1] along
+ * P00 -> P30 (Q16.16, from the same weights over w: perspective-correct;
+ * -1 when degenerate).  Returns whether the centre lies inside the piece's
+ * outline. */
+static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code, int32_t st[2])
 {
     static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    static const int corner_s[4] = {0, 1, 1, 0}, corner_t[4] = {0, 0, 1, 1}; /* quad order P00 P03 P33 P30 */
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     int64_t e[2][3], m0 = tri_weights(l, 0, 1, 2, px, py, e[0]), m1 = tri_weights(l, 0, 2, 3, px, py, e[1]);
-    int t = m1 > m0, inside = (t ? m1 : m0) >= 0;
-    int64_t sum = 0, s = 0, wmin = INT32_MAX;
+    int t = m1 > m0, inside = l->n == 4 ? (t ? m1 : m0) >= 0 : outline_holds(l, px, py);
+    int64_t sum = 0, s = 0, ps = 0, pt = 0, wmin = INT32_MAX;
     for (int k = 0; k < 3; k++)
         wmin = za_min64(wmin, l->hp->c[2][za_corner_index[tri[t][k]]]);
     for (int k = 0; k < 3; k++) {
-        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[tri[t][k]]];
+        int c = tri[t][k];
+        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[c]];
+        int64_t b = ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30]; ek < 2^22 */
         sum += ek;
-        s += ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30] */
+        s += b;
+        ps += corner_s[c] * b;
+        pt += corner_t[c] * b;
     }
+    st[0] = st[1] = -1;
     if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
         int64_t m = 0;
         for (int k = 0; k < 4; k++)
@@ -142,6 +179,11 @@ static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y
     }
     /* s / sum = 2^30 wmin / w, the weights' mean of 2^30 wmin / w_i */
     *code = depth_code(v, (wmin << 30) / (s / sum));
+    /* ps, pt <= s < 2^54: Q16.16 by dividing by s / 2^16 (exactly when s < 2^16) */
+    st[0] = (int32_t)(s < (1 << 16) ? (ps << 16) / s : ps / (s >> 16));
+    st[1] = (int32_t)(s < (1 << 16) ? (pt << 16) / s : pt / (s >> 16));
+    st[0] = za_min32(st[0], ZA_Q16_ONE);
+    st[1] = za_min32(st[1], ZA_Q16_ONE);
     return inside;
 }
 
@@ -175,16 +217,20 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
- * surface: its depth at the centre and its normal (computed once a piece,
- * *nw: 0 before). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
+ * surface: its depth at the centre and its normal there (the piece's own,
+ * computed once a piece in *nw (0 before), where that fails). */
+static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, const int32_t st[2],
+                   uint32_t *nw)
 {
-    if (*nw == 0) {
-        za_q2_30 n[3];
-        *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
+    za_q2_30 n[3];
+    if (st[0] >= 0 && za_shade_normal_at(e->eye, l->hp, st[0], st[1], n)) {
+        eye_sn[i] = oct_encode(n);
+    } else {
+        if (*nw == 0)
+            *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
+        eye_sn[i] = *nw == 1u ? 0 : *nw;
     }
     eye_sd[i] = (code & ~1u) | (uint32_t)held; /* bit 0: the piece holds the centre (2^-32 of the range lost) */
-    eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -199,7 +245,8 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol, tag, nw = 0;
     uint16_t code16, tol16;
-    if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
+    int32_t st[2];
+    if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
     tag = piece_tag(e, &cv);
@@ -223,30 +270,36 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
-                int held = centre_depth(e->eye, l, x, y, &sd);
-                record(e, l, i, sd, held, &nw);
-            } else if (near32(code, zf, tol)) {
+                eye_tf[i] = tol16;
+                int held = centre_depth(e->eye, l, x, y, &sd, st);
+                record(e, l, i, sd, held, st, &nw);
+            } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
+                eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
-                    record(e, l, i, sd, 1, &nw);
+                if (centre_depth(e->eye, l, x, y, &sd, st) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                    record(e, l, i, sd, 1, st, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
                 eye_ab[i] = eye_af[i];
+                eye_tb[i] = eye_tf[i];
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
-                int held = centre_depth(e->eye, l, x, y, &sd);
-                record(e, l, i, sd, held, &nw);
+                eye_tf[i] = tol16;
+                int held = centre_depth(e->eye, l, x, y, &sd, st);
+                record(e, l, i, sd, held, st, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
-            } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - tol16) {
+            } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - back_tol(tol16, i)) {
                 eye_zb[i] = code16;
                 eye_ab[i] = add_sat(0, cov);
-            } else if (near32(code16, eye_zb[i], tol16)) {
+                eye_tb[i] = tol16;
+            } else if (near32(code16, eye_zb[i], back_tol(tol16, i))) {
                 eye_ab[i] = add_sat(eye_ab[i], cov);
+                eye_tb[i] = max16(eye_tb[i], tol16);
             }
         }
     }
@@ -351,7 +404,7 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     uint32_t code, tol;
     uint16_t code16, tol16;
     int any = 0;
-    if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
+    if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
     code &= ~TAG_BITS;
@@ -368,10 +421,10 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
             i = (size_t)y * ZA_MAX_W + (size_t)x;
             af = eye_af[i];
             ab = eye_ab[i];
-            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, tol)) {
+            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i))) {
                 w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
                 src = i;
-            } else if (ab > 0 && near32(code16, eye_zb[i], tol16)) {
+            } else if (ab > 0 && near32(code16, eye_zb[i], back_tol(tol16, i))) {
                 w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
                 src = back_source(i);
             }
@@ -420,7 +473,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
             a[x] = (za_q1_15)alpha;
-            z[x] = eye_af[i] ? depth_q16(eye, eye_zf[i] & ~TAG_BITS)
+            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i]) /* the front surface at the centre */
                              : eye_ab[i] ? depth_q16(eye, (uint64_t)eye_zb[i] << 16) : 0;
             /* visibility of the surfaces seen, weighted as their colours, not
              * premultiplied */

@@ -70,7 +70,7 @@ typedef struct {
 } za_surface;
 
 void za_eye_clear(int width, int height);
-/* Leaf callbacks for za_subdiv_walk (ctx is a za_eye_ctx). */
+/* Leaf callbacks for za_screen_walk (ctx is a za_eye_ctx). */
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l);
 void za_eye_paint_leaf(void *ctx, const za_leaf *l);
 

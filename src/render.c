@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "eye_pass.h"
+#include "screen_walk.h"
 #include "shadow_pixels.h"
 
 static za_view frame_eye;
@@ -150,9 +151,10 @@ static za_vec3 light_sample(const za_light *l, const light_frame *f, const za_vi
 }
 
 /* A paint pass's leaves go through here: it reports progress every
- * 1/ZA_PROGRESS_PER_PATCH of a patch's 4^depth leaves (fewer when pieces
- * are culled: the patch's end then catches up) and skips the remaining
- * leaves once the callback asks to stop. */
+ * 1/ZA_PROGRESS_PER_PATCH of a patch's 4^depth leaves (a bound: the walk
+ * cuts far fewer, and the patch's end then catches up one step at a time,
+ * so that a progress bar never jumps) and skips the remaining leaves once
+ * the callback asks to stop. */
 typedef struct {
     za_leaf_fn fn;
     void *ctx;
@@ -199,12 +201,14 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         ec->patch = p;
         t.count = 0, t.tick = 0;
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
-                      za_max32(1, (int32_t)(((uint32_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH));
-        za_subdiv_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
+                      (uint32_t)za_max64(1, za_min64(((int64_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH,
+                                                     INT32_MAX));
+        za_screen_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
         st->leaves_walked += t.walked;
         t.walked = 0;
-        if (report(&t, start + ZA_PROGRESS_PER_PATCH))
-            return ZA_ERR_STOPPED;
+        while (*done < start + ZA_PROGRESS_PER_PATCH)
+            if (report(&t, *done + 1))
+                return ZA_ERR_STOPPED;
     }
     return ZA_OK;
 }

@@ -182,7 +182,7 @@ void za_hbox_merge(za_hbox *b, const za_hbox *o)
     b->empty = 0;
 }
 
-static void hbox_add(za_hbox *b, const za_hpatch *p)
+void za_hbox_add(za_hbox *b, const za_hpatch *p)
 {
     if (!b)
         return;
@@ -202,16 +202,14 @@ static void size_rec(const za_view *v, const za_hpatch *p, int d, int limit, za_
     int k = classify(v, p);
     if (k == NODE_CULL)
         return;
-    out->seen[d]++;
     if (k == NODE_FITS || d == limit) {
         out->leaves++;
-        out->stop[d]++;
         if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
             out->open += d < ZA_SUBDIV_MAX_DEPTH;
             return;
         }
         out->open += k == NODE_BIG && d < ZA_SUBDIV_MAX_DEPTH;
-        hbox_add(box, p);
+        za_hbox_add(box, p);
         out->depth = za_max32(out->depth, d);
         return;
     }
@@ -225,8 +223,6 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
     out->depth = -1;
     out->leaves = 0;
     out->open = 0;
-    for (int d = 0; d <= ZA_SUBDIV_MAX_DEPTH; d++)
-        out->stop[d] = out->seen[d] = 0;
     size_rec(v, p, 0, limit, box, out);
 }
 
@@ -234,6 +230,22 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
 #define CORNER_MAX ((int64_t)1 << 36)
 
 const int za_corner_index[4] = {0, 3, 15, 12};
+
+int za_piece_culled(const za_view *v, const za_hpatch *p) { return classify(v, p) == NODE_CULL; }
+
+int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
+                    int32_t *sy)
+{
+    if (w <= v->w_near)
+        return 0;
+    za_view_project(v, x, y, w, px, py);
+    if (*px < -CORNER_MAX || *px > CORNER_MAX || *py < -CORNER_MAX || *py > CORNER_MAX)
+        return 0;
+    /* Q16.16 -> Q24.7, rounded to nearest */
+    *sx = (int32_t)za_round_shift64(*px, 16 - ZA_SUBPX_BITS);
+    *sy = (int32_t)za_round_shift64(*py, 16 - ZA_SUBPX_BITS);
+    return 1;
+}
 
 static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
                  uint32_t *dropped)
@@ -243,54 +255,23 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
     for (int i = 0; i < 4; i++) {
         int j = za_corner_index[i];
         int64_t px, py;
-        if (p->c[2][j] <= v->w_near) {
+        if (!za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
             ++*dropped;
             return;
         }
-        za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
-        if (px < x0)
-            x0 = px;
-        if (px > x1)
-            x1 = px;
-        if (py < y0)
-            y0 = py;
-        if (py > y1)
-            y1 = py;
-        if (px < -CORNER_MAX || px > CORNER_MAX || py < -CORNER_MAX || py > CORNER_MAX) {
-            ++*dropped;
-            return;
-        }
-        /* Q16.16 -> Q24.7, rounded to nearest */
-        l.sx[i] = (int32_t)za_round_shift64(px, 16 - ZA_SUBPX_BITS);
-        l.sy[i] = (int32_t)za_round_shift64(py, 16 - ZA_SUBPX_BITS);
+        x0 = za_min64(x0, px);
+        x1 = za_max64(x1, px);
+        y0 = za_min64(y0, py);
+        y1 = za_max64(y1, py);
     }
     if (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16))
         return;
     l.hp = p;
     l.depth = d;
+    l.n = 4;
+    l.px = l.sx;
+    l.py = l.sy;
     fn(ctx, &l);
-}
-
-static void walk_rec(const za_view *v, const za_hpatch *p, int d, int depth, za_leaf_fn fn,
-                     void *ctx, uint32_t *dropped)
-{
-    za_hpatch q[4];
-    if (d == depth) {
-        leaf(v, p, d, fn, ctx, dropped);
-        return;
-    }
-    if (classify(v, p) == NODE_CULL)
-        return;
-    za_split4(p, q);
-    for (int i = 0; i < 4; i++)
-        walk_rec(v, &q[i], d + 1, depth, fn, ctx, dropped);
-}
-
-void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn fn, void *ctx,
-                    uint32_t *dropped)
-{
-    if (depth >= 0)
-        walk_rec(v, p, 0, depth, fn, ctx, dropped);
 }
 
 static void adaptive_rec(const za_view *v, const za_hpatch *p, int d, int cap, za_leaf_fn fn, void *ctx,

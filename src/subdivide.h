@@ -11,11 +11,11 @@
  * the curve's direction, so children and neighbouring patches share their
  * common boundary control points bit for bit.
  *
- * Pieces: a patch is split to one depth everywhere (the deepest level any
- * visible part needs to fall within a 2x2-pixel square), so all leaves of a
- * patch meet corner to corner with no T-junctions: coverage sums to exactly
- * 1 inside a surface.  The depth is capped at ZA_SUBDIV_MAX_DEPTH (a
- * build may lower it: make fuzz uses 6 to bound one frame's work).
+ * Pieces: the light buffers' walk here splits each branch until its piece
+ * falls within a 2x2-pixel square; the eye's walk is screen_walk.h's.  The
+ * depth is capped at ZA_SUBDIV_MAX_DEPTH, 16: a floor seen from just above
+ * needs 2^15 pieces across where it leaves the view (a build may lower it:
+ * make fuzz uses 6 to bound one frame's work).
  */
 #ifndef ZA_SUBDIVIDE_H
 #define ZA_SUBDIVIDE_H
@@ -24,7 +24,16 @@
 #include "view.h"
 
 #ifndef ZA_SUBDIV_MAX_DEPTH
-#define ZA_SUBDIV_MAX_DEPTH 12
+#define ZA_SUBDIV_MAX_DEPTH 16
+/* Whether the hull of p's control points lies outside view v. */
+int za_piece_culled(const za_view *v, const za_hpatch *p);
+
+/* A point of a piece in Q24.7 pixels (rounded to nearest), its Q16.16
+ * projection in *px, *py; 0 when it is not in front of the near plane or
+ * lies beyond 2^20 pixels (where Q24.7 arithmetic would not fit). */
+int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
+                    int32_t *sy);
+
 #endif
 #define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */
 
@@ -40,9 +49,13 @@ void za_split4(const za_hpatch *p, za_hpatch q[4]);
  * corners lie on the surface), in the order of za_leaf's quad. */
 extern const int za_corner_index[4];
 
+#define ZA_LEAF_MAX_VERTS 128 /* vertices of a leaf's outline (screen_walk.h) */
+
 typedef struct {
     const za_hpatch *hp; /* the leaf's control points */
     int32_t sx[4], sy[4]; /* corners P00, P03, P33, P30 (a closed quad), Q24.7 pixels */
+    int n;                /* its outline, n vertices (the corners among them), Q24.7 pixels: */
+    const int32_t *px, *py; /* the quad itself (n = 4) from the walk here */
     int depth;
 } za_leaf;
 
@@ -60,28 +73,22 @@ typedef struct {
 } za_hbox;
 
 void za_hbox_clear(za_hbox *b);
+/* b grows to contain p's control points (nothing when b is NULL). */
+void za_hbox_add(za_hbox *b, const za_hpatch *p);
 /* b grows to contain o (nothing when b is NULL). */
 void za_hbox_merge(za_hbox *b, const za_hbox *o);
 
 /* The sizing walk of a patch in view v, down to level `limit` at most
  * (<= ZA_SUBDIV_MAX_DEPTH): each branch stops where its piece falls within
- * ZA_LEAF_PX pixels or at the limit.  With limit = ZA_SUBDIV_MAX_DEPTH,
- * depth is the depth at which every visible piece fits (capped).  When box
- * is not NULL it grows to contain the control points of every visible piece
- * it stopped at: a bound on what the view sees. */
+ * ZA_LEAF_PX pixels or at the limit, as za_subdiv_walk_adaptive's with cap
+ * `limit`.  When box is not NULL it grows to contain the control points of
+ * every visible piece it stopped at: a bound on what the view sees. */
 typedef struct {
     int depth;       /* deepest level of a visible piece, -1 when nothing is visible */
     uint32_t leaves; /* pieces it stopped at: the adaptive walk's leaves with cap `limit` */
     uint32_t open;   /* of them, pieces at the limit that would split further */
-    uint32_t stop[ZA_SUBDIV_MAX_DEPTH + 1]; /* pieces it stopped at, per level */
-    uint32_t seen[ZA_SUBDIV_MAX_DEPTH + 1]; /* pieces not culled, per level (stopped or split) */
 } za_sizing;
 void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out);
-
-/* Split to `depth` everywhere and call fn for each leaf in front of the near
- * plane that touches the view; *dropped counts leaves crossing the near plane. */
-void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn fn, void *ctx,
-                    uint32_t *dropped);
 
 /* Split adaptively: each branch stops as soon as it falls within
  * ZA_LEAF_PX pixels or at depth `cap` (nothing when cap < 0).  Neighbouring
@@ -89,5 +96,14 @@ void za_subdiv_walk(const za_view *v, const za_hpatch *p, int depth, za_leaf_fn 
  * pixel: harmless for point-sampled depth buffers, not for exact coverage. */
 void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped);
+
+/* Whether the hull of p's control points lies outside view v. */
+int za_piece_culled(const za_view *v, const za_hpatch *p);
+
+/* A point of a piece in Q24.7 pixels (rounded to nearest), its Q16.16
+ * projection in *px, *py; 0 when it is not in front of the near plane or
+ * lies beyond 2^20 pixels (where Q24.7 arithmetic would not fit). */
+int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
+                    int32_t *sy);
 
 #endif

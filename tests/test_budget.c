@@ -1,13 +1,13 @@
 /* test_budget.c - bounded work: the frame's leaf budget (ZA_MAX_LEAVES).
  *
- *  - The planner (za_plan_depths) against independent sizing walks
- *    (za_subdiv_size down to the cap, one patch at a time) and the walk
- *    itself: with room for 4^depth a patch, every depth is the one asked;
- *    with less, the planned leaves fit, bound the leaves za_subdiv_walk
- *    gives and 4^depth, the patches that asked less keep their depth, the
- *    others stop at one level, never shallower than the level 4^depth a
- *    patch would allow and never deeper for less.  Below one leaf a patch:
- *    ZA_ERR_BUDGET.
+ *  - The eye's bound (za_screen_bound_patch) against the walk it bounds
+ *    (za_screen_walk, every cap): the walk's leaves never exceed it, and at
+ *    the depth it asks the walk is the unlimited one, leaf for leaf.  The
+ *    planner (za_plan_depths): with room for the bounds, every depth is the
+ *    one asked; with less, the planned leaves fit and bound the leaves the
+ *    walk gives, the patches that asked less keep their depth, the others
+ *    stop at the deepest level that fits, never deeper for less.  Below one
+ *    leaf a patch: ZA_ERR_BUDGET.
  *  - The worst scenes built here, rendered: 512 copies of the grazing floor
  *    (12 x 12, eye 0.05 above, looking along it), patches through the eye,
  *    behind it and across the near plane, degenerate patches (all control
@@ -20,7 +20,7 @@
  *  - Shipped scenes are unaffected: the default budget gives the same
  *    scanlines, bit for bit, and the same leaf counts as an unlimited one
  *    (2^31), nothing coarser; the zalpha binary (ZALPHA_BIN) prints the same
- *    counts with --stats, and on the grazing floor the warning
+ *    counts with --stats, and on 512 grazing floors (128x128) the warning
  *    FILE:LINE: warning: leaf budget ... on stderr, exit 0.
  *
  * No wall-clock time is measured: the bound is on counted leaves.
@@ -40,6 +40,7 @@
 #include <unistd.h>
 
 #include "budget.h"
+#include "screen_walk.h"
 #include "scene_file.h"
 #include "select.h"
 #include "zalpha.h"
@@ -118,35 +119,69 @@ static void huge_pt(int r, int c, double p[3])
 }
 static void tiny_pt(int r, int c, double p[3]) { p[0] = 0.00002 * c, p[1] = 0.00002 * r, p[2] = 0.00002 * ((r + c) & 1); }
 
-static uint64_t pow4(int d) { return d < 0 ? 0 : (uint64_t)1 << (2 * d); }
 
 /* ------------------------------------------------------------- planner */
 
+typedef struct {
+    uint64_t n, h; /* leaves, and a hash of their outlines */
+} leaf_count;
+
 static void count_leaf(void *ctx, const za_leaf *l)
 {
-    (void)l;
-    ++*(uint64_t *)ctx;
+    leaf_count *c = ctx;
+    c->n++;
+    for (int i = 0; i < l->n; i++)
+        c->h = ((c->h ^ (uint32_t)l->px[i]) * 1099511628211u ^ (uint32_t)l->py[i]) * 1099511628211u;
 }
 
-/* Leaves za_subdiv_walk gives (dropped ones included) walking every patch
- * to its depth: what an eye pass cuts, off-screen leaves aside. */
+/* za_screen_walk of patch p with cap `cap`: its leaves, dropped ones
+ * included (what an eye pass cuts, off-screen leaves aside). */
+static leaf_count walk_patch(const za_view *v, int p, int cap)
+{
+    leaf_count c = {0, 14695981039346656037u};
+    uint32_t dropped = 0;
+    za_hpatch hp;
+    za_view_patch(v, &scene.patches[p], &hp);
+    za_screen_walk(v, &hp, cap, count_leaf, &c, &dropped);
+    c.n += dropped;
+    return c;
+}
+
 static uint64_t walked(const za_view *v, const int8_t *depth)
 {
     uint64_t n = 0;
-    uint32_t dropped = 0;
+    for (int p = 0; p < scene.n_patches; p++)
+        n += walk_patch(v, p, depth[p]).n;
+    return n;
+}
+
+/* The bounds against the walks they bound: for every cap, the walk's leaves
+ * are within the bound; at the depth asked the walk is the unlimited one,
+ * leaf for leaf. */
+static void check_bounds(const za_view *v, za_screen_bound *b)
+{
     for (int p = 0; p < scene.n_patches; p++) {
         za_hpatch hp;
+        leaf_count all;
         za_view_patch(v, &scene.patches[p], &hp);
-        za_subdiv_walk(v, &hp, depth[p], count_leaf, &n, &dropped);
+        za_screen_bound_patch(v, &hp, NULL, &b[p]);
+        all = walk_patch(v, p, ZA_SUBDIV_MAX_DEPTH);
+        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) {
+            leaf_count w = walk_patch(v, p, c);
+            assert_true(w.n <= b[p].leaves[c]);
+            if (c >= b[p].depth)
+                assert_true(w.n == all.n && w.h == all.h);
+        }
+        print_message("patch %d: depth asked %d, bound %llu, leaves %llu\n", p, b[p].depth,
+                      (unsigned long long)b[p].leaves[za_max32(b[p].depth, 0)], (unsigned long long)all.n);
     }
-    return n + dropped;
 }
 
 static void test_planner(void **state)
 {
     za_view v;
     int8_t depth[ZA_MAX_PATCHES];
-    int asked[ZA_MAX_PATCHES];
+    za_screen_bound b[3];
     uint64_t full = 0, allow;
     int last_cut = ZA_SUBDIV_MAX_DEPTH;
     za_plan pl;
@@ -157,52 +192,37 @@ static void test_planner(void **state)
     put_patch(floor_pt);
     parse();
     assert_int_equal(za_view_camera(&v, &scene), ZA_OK);
-    for (int p = 0; p < scene.n_patches; p++) {
-        za_hpatch hp;
-        za_sizing z;
-        za_view_patch(&v, &scene.patches[p], &hp);
-        za_subdiv_size(&v, &hp, ZA_SUBDIV_MAX_DEPTH, NULL, &z);
-        asked[p] = z.depth;
-        full += pow4(z.depth);
-    }
-    assert_int_equal(asked[0], ZA_SUBDIV_MAX_DEPTH);
-    assert_true(asked[1] >= 1 && asked[1] <= 6);
-    /* room for 4^depth a patch: the depths asked, and a bound on the leaves */
+    check_bounds(&v, b);
+    for (int p = 0; p < scene.n_patches; p++)
+        full += b[p].leaves[b[p].depth];
+    assert_true(b[1].depth >= 1 && b[1].depth <= 6);
+    /* room for the bounds: the depths asked */
     assert_int_equal(za_plan_depths(&v, &scene, 1, full, depth, NULL, &pl), ZA_OK);
     assert_int_equal(pl.coarser, 0);
     for (int p = 0; p < scene.n_patches; p++)
-        assert_int_equal(depth[p], asked[p]);
+        assert_int_equal(depth[p], b[p].depth);
+    assert_true(pl.leaves == full);
     assert_true(walked(&v, depth) <= pl.leaves);
-    assert_true(pl.leaves <= full);
-    print_message("planner: 4^depth %llu, planned %llu, walked %llu\n", (unsigned long long)full,
-                  (unsigned long long)pl.leaves, (unsigned long long)walked(&v, depth));
-    /* less: the floors stop at a level that fits, never above the level
-     * 4^depth a patch allows, never deeper for less */
-    for (allow = pl.leaves - 1; allow >= 3; allow = allow / 3) {
-        uint64_t pow_sum = 0;
-        int cut, naive = 0;
+    print_message("planner: bound %llu, walked %llu\n", (unsigned long long)full,
+                  (unsigned long long)walked(&v, depth));
+    /* less: the floors stop at the deepest level whose bound fits, never
+     * deeper for less; the small square keeps its depth while it can */
+    for (allow = full - 1; allow >= 3; allow = allow / 3) {
+        int cut;
         uint32_t deeper = 0;
+        uint64_t next = 0;
         assert_int_equal(za_plan_depths(&v, &scene, 1, allow, depth, NULL, &pl), ZA_OK);
         assert_int_equal(pl.first, 0);
         cut = pl.depth;
-        for (int p = 0; p < scene.n_patches; p++)
-            deeper += asked[p] > cut;
-        assert_int_equal(pl.coarser, deeper);
         for (int p = 0; p < scene.n_patches; p++) {
-            assert_int_equal(depth[p], asked[p] > cut ? cut : asked[p]);
-            pow_sum += pow4(depth[p]);
+            deeper += b[p].depth > cut;
+            assert_int_equal(depth[p], b[p].depth > cut ? cut : b[p].depth);
+            next += b[p].leaves[b[p].depth > cut ? cut + 1 : b[p].depth];
         }
+        assert_int_equal(pl.coarser, deeper);
         assert_true(walked(&v, depth) <= pl.leaves);
         assert_true(pl.leaves <= allow);
-        assert_true(pl.leaves <= pow_sum);
-        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) {
-            uint64_t sum = 0;
-            for (int p = 0; p < scene.n_patches; p++)
-                sum += pow4(asked[p] > c ? c : asked[p]);
-            if (sum <= allow)
-                naive = c;
-        }
-        assert_true(cut >= naive);
+        assert_true(next > allow); /* one level deeper would not fit */
         assert_true(cut <= last_cut);
         last_cut = cut;
     }
@@ -411,8 +431,9 @@ static void test_binary_warning(void **state)
     assert_non_null(mkdtemp(dir));
     snprintf(scn, sizeof scn, "%s/floor.scn", dir);
     snprintf(out, sizeof out, "%s/floor.exr", dir);
-    scene_text(64, GRAZE_EYE);
-    put_patch(floor_pt);
+    scene_text(128, GRAZE_EYE); /* 512 floors: their eye bound exceeds the default budget */
+    for (int i = 0; i < ZA_MAX_PATCHES; i++)
+        put_patch(floor_pt);
     f = fopen(scn, "w");
     assert_non_null(f);
     assert_int_equal(fwrite(text, 1, text_len, f), text_len);
@@ -420,9 +441,11 @@ static void test_binary_warning(void **state)
     snprintf(args, sizeof args, "render %s -o %s --quiet --stats", scn, out);
     assert_int_equal(run_binary(args, err, sizeof err), 0);
     print_message("%s", err);
-    snprintf(want, sizeof want, "%s:%d: warning: leaf budget (%lu a frame): patch 0 split to depth 11 in the eye", scn,
+    snprintf(want, sizeof want, "%s:%d: warning: leaf budget (%lu a frame): patch 0 split to depth ", scn,
              FLOOR_LINE, (unsigned long)ZA_MAX_LEAVES);
     assert_non_null(strstr(err, want));
+    assert_true(stat_of(err, want) < ZA_SUBDIV_MAX_DEPTH);
+    assert_non_null(strstr(strstr(err, want), " in the eye"));
     assert_true(stat_of(err, "leaves_planned=") <= ZA_MAX_LEAVES);
     assert_true(stat_of(err, "leaves_walked=") <= stat_of(err, "leaves_planned="));
     assert_int_equal(access(out, F_OK), 0); /* a coarser image is still an image */

@@ -21,7 +21,8 @@
  *  - a render of a patch covering the whole view (flat from above, flat in
  *    perspective, curved, towards the horizon; partly behind the eye) has
  *    alpha and front coverage exactly 1.0 in every pixel, and the leaves of
- *    za_subdiv_walk alone sum to exactly 1.0 in every pixel;
+ *    za_screen_walk alone (their outlines) sum to exactly 1.0 in every pixel,
+ *    also across the shared edges of four patches tiling one plane;
  *  - two renders of a scene hash alike, and a 1/65536 change does not.
  * The full-view renders are 512x512, or ZA_TEST_FRAME x ZA_TEST_FRAME when
  * that is set (make cross-test: 128 under qemu, where a 512x512 render costs
@@ -41,7 +42,7 @@
 
 #include "coverage.h"
 #include "eye_pass.h"
-#include "subdivide.h"
+#include "screen_walk.h"
 #include "zalpha.h"
 
 /* ---------------------------------------------------------------------- */
@@ -713,7 +714,7 @@ static void assert_plane_covers_rect(double x0, double y0, double x1, double y1,
 static void assert_plane_covers_view(double s, double margin) { assert_plane_covers_rect(-s, -s, s, s, margin); }
 
 /* Leaf-level check, without the eye pass: the coverage of every leaf of
- * za_subdiv_walk, summed per pixel. */
+ * za_screen_walk (their outlines), summed per pixel. */
 static int32_t leaf_sum[ZA_MAX_H][ZA_MAX_W];
 static long leaf_rejected;
 
@@ -721,7 +722,7 @@ static void sum_leaf(void *ctx, const za_leaf *l)
 {
     za_cover cv;
     (void)ctx;
-    if (!za_cover_polygon(l->sx, l->sy, 4, &cv)) {
+    if (!za_cover_polygon(l->px, l->py, l->n, &cv)) {
         leaf_rejected++; /* zero area, or more than ZA_COVER_CELLS wide */
         return;
     }
@@ -733,7 +734,7 @@ static void sum_leaf(void *ctx, const za_leaf *l)
         }
 }
 
-/* Pixels where the leaves at `depth` do not sum to exactly 1.0. */
+/* Pixels where the leaves with cap `depth` do not sum to exactly 1.0. */
 static long leaf_sum_errors(int depth, const char *what)
 {
     za_view v;
@@ -745,7 +746,7 @@ static long leaf_sum_errors(int depth, const char *what)
     for (int p = 0; p < scene.n_patches; p++) {
         za_hpatch hp;
         za_view_patch(&v, &scene.patches[p], &hp);
-        za_subdiv_walk(&v, &hp, depth, sum_leaf, NULL, &dropped);
+        za_screen_walk(&v, &hp, depth, sum_leaf, NULL, &dropped);
     }
     for (int y = 0; y < scene.height; y++)
         for (int x = 0; x < scene.width; x++)
@@ -758,7 +759,7 @@ static long leaf_sum_errors(int depth, const char *what)
 }
 
 /* Render and resolve one patch (scene), then check:
- *  - the leaves (za_subdiv_walk at the render's depth, za_cover_polygon)
+ *  - the leaves (za_screen_walk with the render's cap, za_cover_polygon)
  *    sum to exactly 1.0 in every pixel: no crack, no overlap (always);
  *  - nothing dropped unless the patch reaches behind the eye (allow_drop:
  *    leaves crossing the near plane, all of them off-screen);
@@ -889,6 +890,22 @@ static void test_render_grazing(void **state)
                  bad);
 }
 
+/* Four patches tiling one tilted plane, each with its own bump: their
+ * shared edges are bit for bit alike, but the pieces on either side differ
+ * (near against far, flat against curved).  The leaves' outlines must still
+ * sum to exactly 1.0 in every pixel, across the patch edges too. */
+static void test_render_shared_edges(void **state)
+{
+    static const double cut[3] = {-30, 37.5, 105};
+    (void)state;
+    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 60);
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 2; i++)
+            add_rect(cut[i], cut[j], cut[i + 1], cut[j + 1], 4 * (i + 2 * j));
+    assert_plane_covers_rect(-30, -30, 105, 105, 1);
+    render_full_cover("four patches, shared edges", 0, 0);
+}
+
 /* A lit bump smaller than the view: silhouettes, shading, shadows. */
 static void lit_scene(void)
 {
@@ -953,6 +970,7 @@ int main(void)
         cmocka_unit_test(test_render_flat_perspective),
         cmocka_unit_test(test_render_curved),
         cmocka_unit_test(test_render_grazing),
+        cmocka_unit_test(test_render_shared_edges),
         cmocka_unit_test(test_render_deterministic),
     };
     return cmocka_run_group_tests_name("subdivide", tests, NULL, NULL);

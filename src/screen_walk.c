@@ -1,0 +1,352 @@
+/* screen_walk.c - the eye's screen-sized, watertight walk and the bound
+ * on its leaves (see screen_walk.h). */
+#include "screen_walk.h"
+
+/* Eye curves are halved down to ZA_LEAF_PX pixels, as the light buffers'
+ * pieces: shadows are evaluated per pixel, not per piece, so the pieces
+ * only carry coverage and depth. */
+#define EYE_CURVE_Q16 ((int64_t)ZA_LEAF_PX << 16)
+#define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
+#define EYE_BENT_DEV 16                 /* bent: an inner point 1/16 pixel (Q.8) off the chord */
+
+/* A boundary curve: x, y, w of its 4 control points. */
+typedef struct {
+    int32_t c[3][4];
+} curve;
+
+/* The sides in the polygon's order (P00 P03 P33 P30, as za_leaf's quad):
+ * row 0 forward, column 3 forward, row 3 and column 0 backward.  Sides 0
+ * and 2 run along u (halved by a split in u), 1 and 3 along v. */
+static const int side_index[4][4] = {{0, 1, 2, 3}, {3, 7, 11, 15}, {15, 14, 13, 12}, {12, 8, 4, 0}};
+
+static void side_curve(const za_hpatch *p, int s, curve *e)
+{
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 4; i++)
+            e->c[k][i] = p->c[k][side_index[s][i]];
+}
+
+/* Whether a curve at `level` halvings is halved again: its control points'
+ * projected box over EYE_CURVE_Q16 either way, or over EYE_BENT_Q16 when
+ * its inner control points stray over EYE_BENT_DEV from its chord (a
+ * curve bent on screen: where it crosses a silhouette, a piece folds over
+ * itself and its outline says little of what it covers), or a point not in
+ * front of the near plane (it cannot be projected: pieces there are split
+ * to the cap and dropped).  Symmetric in the curve's direction. */
+static int curve_splits(const za_view *v, const curve *e, int level)
+{
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, c2;
+    if (level >= ZA_SUBDIV_MAX_DEPTH)
+        return 0;
+    for (int i = 0; i < 4; i++) {
+        if (e->c[2][i] <= v->w_near)
+            return 1;
+        za_view_project(v, e->c[0][i], e->c[1][i], e->c[2][i], &px[i], &py[i]);
+        x0 = za_min64(x0, px[i]);
+        x1 = za_max64(x1, px[i]);
+        y0 = za_min64(y0, py[i]);
+        y1 = za_max64(y1, py[i]);
+    }
+    size = za_max64(x1 - x0, y1 - y0);
+    if (size > EYE_CURVE_Q16)
+        return 1;
+    if (size <= EYE_BENT_Q16)
+        return 0;
+    /* within 2 pixels, in Q.8: cross products below 2^21, squares below 2^42 */
+    cx = (px[3] - px[0]) >> 8, cy = (py[3] - py[0]) >> 8, c2 = cx * cx + cy * cy;
+    for (int i = 1; i < 3; i++) {
+        int64_t dx = (px[i] - px[0]) >> 8, dy = (py[i] - py[0]) >> 8, cr = dx * cy - dy * cx;
+        if (cr * cr > EYE_BENT_DEV * EYE_BENT_DEV * c2 || (c2 == 0 && (dx || dy)))
+            return 1;
+    }
+    return 0;
+}
+
+/* All four control points the same: a pole, whose halves are that point. */
+static int curve_collapsed(const curve *e)
+{
+    for (int k = 0; k < 3; k++)
+        if (e->c[k][1] != e->c[k][0] || e->c[k][2] != e->c[k][0] || e->c[k][3] != e->c[k][0])
+            return 0;
+    return 1;
+}
+
+static void split_curve(const curve *e, curve *lo, curve *hi)
+{
+    for (int k = 0; k < 3; k++) {
+        int32_t in[16] = {0}, l[16], h[16];
+        for (int i = 0; i < 4; i++)
+            in[i] = e->c[k][i];
+        za_split_u(in, l, h);
+        for (int i = 0; i < 4; i++) {
+            lo->c[k][i] = l[i];
+            hi->c[k][i] = h[i];
+        }
+    }
+}
+
+/* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v. */
+static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv)
+{
+    int splits[4], collapsed[4], w = 0;
+    for (int s = 0; s < 4; s++) {
+        curve e;
+        side_curve(p, s, &e);
+        splits[s] = curve_splits(v, &e, s & 1 ? lv : lu);
+        collapsed[s] = !splits[s] && curve_collapsed(&e);
+    }
+    for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
+        if ((splits[a] || collapsed[a]) && (splits[a + 2] || collapsed[a + 2]) && (splits[a] || splits[a + 2]))
+            w |= 1 << a;
+    return w;
+}
+
+/* Halve in u (way 1), v (way 2) or both (3): n children in q. */
+static int split_piece(const za_hpatch *p, int way, za_hpatch q[4])
+{
+    if (way == 3) {
+        za_split4(p, q);
+        return 4;
+    }
+    for (int k = 0; k < 3; k++)
+        (way == 1 ? za_split_u : za_split_v)(p->c[k], q[0].c[k], q[1].c[k]);
+    return 2;
+}
+
+/* ------------------------------------------------------------ leaves */
+
+typedef struct {
+    const za_view *v;
+    int32_t sx[ZA_LEAF_MAX_VERTS], sy[ZA_LEAF_MAX_VERTS];
+    int64_t x0, x1, y0, y1; /* box of the projections, Q16.16 */
+    int n, bad;             /* bad: a vertex dropped, or too many */
+} outline;
+
+static void emit(outline *o, const curve *e)
+{
+    int64_t px, py;
+    if (o->n == ZA_LEAF_MAX_VERTS ||
+        !za_piece_vertex(o->v, e->c[0][0], e->c[1][0], e->c[2][0], &px, &py, &o->sx[o->n], &o->sy[o->n])) {
+        o->bad = 1;
+        return;
+    }
+    o->x0 = za_min64(o->x0, px);
+    o->x1 = za_max64(o->x1, px);
+    o->y0 = za_min64(o->y0, py);
+    o->y1 = za_max64(o->y1, py);
+    o->n++;
+}
+
+/* The polyline of a curve, its last point left to the next side. */
+static void tessellate(outline *o, const curve *e, int level)
+{
+    curve lo, hi;
+    if (o->bad)
+        return;
+    if (!curve_splits(o->v, e, level)) {
+        emit(o, e);
+        return;
+    }
+    split_curve(e, &lo, &hi);
+    tessellate(o, &lo, level + 1);
+    tessellate(o, &hi, level + 1);
+}
+
+static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, za_leaf_fn fn, void *ctx,
+                 uint32_t *dropped)
+{
+    outline o;
+    za_leaf l;
+    o.v = v;
+    o.n = o.bad = 0;
+    o.x0 = o.y0 = INT64_MAX;
+    o.x1 = o.y1 = INT64_MIN;
+    for (int s = 0; s < 4; s++) {
+        curve e;
+        side_curve(p, s, &e);
+        l.sx[s] = o.n; /* the corner's vertex, filled in below */
+        tessellate(&o, &e, s & 1 ? lv : lu);
+    }
+    if (o.bad) {
+        ++*dropped;
+        return;
+    }
+    if (o.x1 < 0 || o.y1 < 0 || o.x0 > ((int64_t)v->width << 16) || o.y0 > ((int64_t)v->height << 16))
+        return;
+    for (int s = 0; s < 4; s++) {
+        int i = l.sx[s];
+        l.sx[s] = o.sx[i];
+        l.sy[s] = o.sy[i];
+    }
+    l.hp = p;
+    l.depth = za_max32(lu, lv);
+    l.n = o.n;
+    l.px = o.sx;
+    l.py = o.sy;
+    fn(ctx, &l);
+}
+
+/* ------------------------------------------------------------- walks */
+
+static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, za_leaf_fn fn, void *ctx,
+                     uint32_t *dropped)
+{
+    za_hpatch q[4];
+    int way, n;
+    if (za_piece_culled(v, p))
+        return;
+    way = wants_split(v, p, lu, lv) & ((lu < cap) | (lv < cap) << 1);
+    if (!way) {
+        leaf(v, p, lu, lv, fn, ctx, dropped);
+        return;
+    }
+    n = split_piece(p, way, q);
+    for (int i = 0; i < n; i++)
+        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, fn, ctx, dropped);
+}
+
+void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx, uint32_t *dropped)
+{
+    if (cap >= 0)
+        walk_rec(v, p, 0, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), fn, ctx, dropped);
+}
+
+
+/* ------------------------------------------------------------- bound */
+
+#define BOUND_LEAVES_LOG2 6 /* refine the bound down to pieces of at most 2^6 leaves */
+#define BOUND_LEVELS 8      /* or this deep */
+#define ROUND_LSB (3 * ZA_SUBDIV_MAX_DEPTH) /* floor error of a point below a piece, homogeneous LSB */
+#define SPAN_MAX ((int64_t)1 << 28)         /* a piece's projected box, 2^12 pixels (Q16.16): keeps g in 2^57 */
+#define CORNER_MAX ((int64_t)1 << 36)       /* projections within 2^20 pixels (Q16.16) */
+
+static int64_t abs64(int64_t a) { return a < 0 ? -a : a; }
+
+/* The levels below piece p at which its curves may still split: k[0] in u
+ * (along a row), k[1] in v (see screen_walk.h); 0 when it has no bound (a
+ * control point not clear of the near plane, or projected too far). */
+static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
+{
+    const int64_t tol = EYE_BENT_Q16; /* any curve may be bent */
+    int64_t q[2][16], far = 0, err;
+    int32_t wmin = INT32_MAX, wmax = 0;
+    for (int i = 0; i < 16; i++) {
+        int32_t w = p->c[2][i];
+        if (w <= v->w_near + ROUND_LSB)
+            return 0;
+        za_view_project(v, p->c[0][i], p->c[1][i], w, &q[0][i], &q[1][i]);
+        far = za_max64(far, za_max64(abs64(q[0][i] - v->cx_q16), abs64(q[1][i] - v->cy_q16)));
+        wmin = za_min32(wmin, w);
+        wmax = za_max32(wmax, w);
+    }
+    if (far > CORNER_MAX)
+        return 0;
+    /* a point off by ROUND_LSB in x, y and w moves (f + |p|) ROUND_LSB / w
+     * on screen; twice that for a box, 1 LSB each for the truncations */
+    err = 2 * (ROUND_LSB * (v->focal_q16 + far) / wmin + 1);
+    if (2 * err >= tol)
+        return 0;
+    k[0] = k[1] = 0;
+    for (int a = 0; a < 2; a++) {
+        int64_t lo = INT64_MAX, hi = INT64_MIN, g[16], s;
+        for (int i = 0; i < 16; i++) {
+            lo = za_min64(lo, q[a][i]);
+            hi = za_max64(hi, q[a][i]);
+        }
+        s = hi - lo;
+        if (s > SPAN_MAX)
+            return 0;
+        /* g = w (q - centre), linear in the homogeneous coordinates */
+        for (int i = 0; i < 16; i++)
+            g[i] = (int64_t)p->c[2][i] * (q[a][i] - (lo + s / 2));
+        for (int d = 0; d < 2; d++) { /* d = 0: along a row (u), 1: along a column (v) */
+            int64_t dg = 0, dw = 0, b;
+            int r = 0;
+            for (int m = 0; m < 4; m++)
+                for (int n = 0; n < 3; n++) {
+                    int i = d ? n * 4 + m : m * 4 + n, j = i + (d ? 4 : 1);
+                    dg = za_max64(dg, abs64(g[j] - g[i]));
+                    dw = za_max64(dw, abs64((int64_t)p->c[2][j] - p->c[2][i]));
+                }
+            /* 3 (D_g + S/2 D_w) / w_min; g is off by up to w where q was truncated */
+            b = 3 * ((dg + 2 * (int64_t)wmax + (s / 2 + 1) * dw) / wmin + 1);
+            while (r <= ZA_SUBDIV_MAX_DEPTH && b > (tol - err) << r)
+                r++;
+            k[d] = za_max32(k[d], r);
+        }
+    }
+    return 1;
+}
+
+/* What the view sees of a piece, into box: the piece itself when its
+ * control points all project into the view or within ZA_LEAF_PX pixels (or
+ * at the depth cap), else its quadrants that are not culled: the box is as
+ * tight along the view's edges as pixel-sized pieces make it. */
+static void box_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box)
+{
+    const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    za_hpatch q[4];
+    int near = 0;
+    if (za_piece_culled(v, p))
+        return;
+    for (int i = 0; i < 16 && !near; i++) {
+        int64_t px, py;
+        near = p->c[2][i] <= v->w_near;
+        if (near)
+            break;
+        za_view_project(v, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
+        x0 = za_min64(x0, px);
+        x1 = za_max64(x1, px);
+        y0 = za_min64(y0, py);
+        y1 = za_max64(y1, py);
+    }
+    if (!near && ((x0 >= 0 && y0 >= 0 && x1 <= ((int64_t)v->width << 16) && y1 <= ((int64_t)v->height << 16)) ||
+                  (x1 - x0 <= fits && y1 - y0 <= fits))) {
+        za_hbox_add(box, p);
+        return;
+    }
+    if (level >= ZA_SUBDIV_MAX_DEPTH) /* across the near plane at the cap: clipped */
+        return;
+    za_split4(p, q);
+    for (int i = 0; i < 4; i++)
+        box_rec(v, &q[i], level + 1, box);
+}
+
+static void bound_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box, za_screen_bound *out)
+{
+    za_hpatch q[4];
+    int k[2], bounded;
+    if (za_piece_culled(v, p)) { /* a coarser leaf may still reach over it */
+        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
+            out->leaves[c]++;
+        out->depth = za_max32(out->depth, level - 1);
+        return;
+    }
+    bounded = split_levels(v, p, k);
+    if ((!bounded || k[0] + k[1] > BOUND_LEAVES_LOG2) && level < BOUND_LEVELS) {
+        za_split4(p, q);
+        for (int i = 0; i < 4; i++)
+            bound_rec(v, &q[i], level + 1, box, out);
+        return;
+    }
+    if (box)
+        box_rec(v, p, level, box);
+    if (!bounded)
+        k[0] = k[1] = ZA_SUBDIV_MAX_DEPTH;
+    out->depth = za_max32(out->depth, za_min32(level + za_max32(k[0], k[1]), ZA_SUBDIV_MAX_DEPTH));
+    for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) {
+        int ru = c < level ? 0 : za_min32(k[0], c - level), rv = c < level ? 0 : za_min32(k[1], c - level);
+        out->leaves[c] += (uint64_t)1 << (ru + rv);
+    }
+}
+
+void za_screen_bound_patch(const za_view *v, const za_hpatch *p, za_hbox *box, za_screen_bound *out)
+{
+    out->depth = -1;
+    for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
+        out->leaves[c] = 0;
+    bound_rec(v, p, 0, box, out);
+    for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) /* at most 2^c by 2^c pieces */
+        out->leaves[c] = out->depth < 0 ? 0 : za_min64(out->leaves[c], (uint64_t)1 << (2 * c));
+}
