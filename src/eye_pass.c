@@ -145,31 +145,22 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
 /* The piece's depth code (Q0.32) at pixel (x, y)'s centre: 1/w is affine on
  * screen across a triangle, so w = 1 / sum(weight_i / w_i), in the triangle
  * of the corners' quad that holds the centre (else the nearer one, its
- * weights clamped at 0: the triangle's nearest point, roughly), and the
- * centre's parameter in the piece, st[0] along P00 -> P03 and st[1] along
- * P00 -> P30 (Q16.16, from the same weights over w: perspective-correct;
- * -1 when degenerate).  Returns whether the centre lies inside the piece's
- * outline. */
-static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code, int32_t st[2])
+ * weights clamped at 0: the triangle's nearest point, roughly).  Returns
+ * whether the centre lies inside the piece's outline. */
+static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code)
 {
     static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
-    static const int corner_s[4] = {0, 1, 1, 0}, corner_t[4] = {0, 0, 1, 1}; /* quad order P00 P03 P33 P30 */
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     int64_t e[2][3], m0 = tri_weights(l, 0, 1, 2, px, py, e[0]), m1 = tri_weights(l, 0, 2, 3, px, py, e[1]);
     int t = m1 > m0, inside = l->n == 4 ? (t ? m1 : m0) >= 0 : outline_holds(l, px, py);
-    int64_t sum = 0, s = 0, ps = 0, pt = 0, wmin = INT32_MAX;
+    int64_t sum = 0, s = 0, wmin = INT32_MAX;
     for (int k = 0; k < 3; k++)
         wmin = za_min64(wmin, l->hp->c[2][za_corner_index[tri[t][k]]]);
     for (int k = 0; k < 3; k++) {
-        int c = tri[t][k];
-        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[c]];
-        int64_t b = ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30]; ek < 2^22 */
+        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[tri[t][k]]];
         sum += ek;
-        s += b;
-        ps += corner_s[c] * b;
-        pt += corner_t[c] * b;
+        s += ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30] */
     }
-    st[0] = st[1] = -1;
     if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
         int64_t m = 0;
         for (int k = 0; k < 4; k++)
@@ -179,11 +170,6 @@ static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y
     }
     /* s / sum = 2^30 wmin / w, the weights' mean of 2^30 wmin / w_i */
     *code = depth_code(v, (wmin << 30) / (s / sum));
-    /* ps, pt <= s < 2^54: Q16.16 by dividing by s / 2^16 (exactly when s < 2^16) */
-    st[0] = (int32_t)(s < (1 << 16) ? (ps << 16) / s : ps / (s >> 16));
-    st[1] = (int32_t)(s < (1 << 16) ? (pt << 16) / s : pt / (s >> 16));
-    st[0] = za_min32(st[0], ZA_Q16_ONE);
-    st[1] = za_min32(st[1], ZA_Q16_ONE);
     return inside;
 }
 
@@ -217,20 +203,16 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
- * surface: its depth at the centre and its normal there (the piece's own,
- * computed once a piece in *nw (0 before), where that fails). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, const int32_t st[2],
-                   uint32_t *nw)
+ * surface: its depth at the centre and its normal (computed once a piece,
+ * *nw: 0 before). */
+static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
 {
-    za_q2_30 n[3];
-    if (st[0] >= 0 && za_shade_normal_at(e->eye, l->hp, st[0], st[1], n)) {
-        eye_sn[i] = oct_encode(n);
-    } else {
-        if (*nw == 0)
-            *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
-        eye_sn[i] = *nw == 1u ? 0 : *nw;
+    if (*nw == 0) {
+        za_q2_30 n[3];
+        *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
     }
     eye_sd[i] = (code & ~1u) | (uint32_t)held; /* bit 0: the piece holds the centre (2^-32 of the range lost) */
+    eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -245,7 +227,6 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol, tag, nw = 0;
     uint16_t code16, tol16;
-    int32_t st[2];
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
@@ -271,16 +252,16 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, x, y, &sd, st);
-                record(e, l, i, sd, held, st, &nw);
+                int held = centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, held, &nw);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd, st) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
-                    record(e, l, i, sd, 1, st, &nw);
+                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                    record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
@@ -289,8 +270,8 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, x, y, &sd, st);
-                record(e, l, i, sd, held, st, &nw);
+                int held = centre_depth(e->eye, l, x, y, &sd);
+                record(e, l, i, sd, held, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - back_tol(tol16, i)) {

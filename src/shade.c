@@ -59,13 +59,17 @@ za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
     return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
 }
 
-/* The unit normal of tangents du_e, dv_e (eye space) at eye point eq,
- * turned towards the eye. */
-static int normal_of(const za_view *v, const int64_t du_e[3], const int64_t dv_e[3], const za_q16 eq[3],
-                     za_q2_30 nn[3])
+int za_shade_normal(const za_view *v, const za_hpatch *leaf, za_q2_30 nn[3])
 {
-    int64_t du[3], dv[3], n[3], toeye[3];
+    int64_t du_e[3], dv_e[3], du[3], dv[3], n[3], toeye[3];
+    za_q16 eq[3];
     za_vec3 p;
+    for (int k = 0; k < 3; k++) {
+        const int32_t *q = leaf->c[k];
+        du_e[k] = ((int64_t)q[3] + q[15]) - ((int64_t)q[0] + q[12]);
+        dv_e[k] = ((int64_t)q[12] + q[15]) - ((int64_t)q[0] + q[3]);
+        eq[k] = za_view_h_to_q16(v, ((int64_t)q[0] + q[3] + q[12] + q[15]) / 4);
+    }
     za_view_world_q16(v, eq, &p);
     to_world_dir(v, du_e, du);
     to_world_dir(v, dv_e, dv);
@@ -86,33 +90,6 @@ static int normal_of(const za_view *v, const int64_t du_e[3], const int64_t dv_e
         for (int k = 0; k < 3; k++)
             nn[k] = -nn[k];
     return 1;
-}
-
-int za_shade_normal(const za_view *v, const za_hpatch *leaf, za_q2_30 nn[3])
-{
-    int64_t du_e[3], dv_e[3];
-    za_q16 eq[3];
-    for (int k = 0; k < 3; k++) {
-        const int32_t *q = leaf->c[k];
-        du_e[k] = ((int64_t)q[3] + q[15]) - ((int64_t)q[0] + q[12]);
-        dv_e[k] = ((int64_t)q[12] + q[15]) - ((int64_t)q[0] + q[3]);
-        eq[k] = za_view_h_to_q16(v, ((int64_t)q[0] + q[3] + q[12] + q[15]) / 4);
-    }
-    return normal_of(v, du_e, dv_e, eq, nn);
-}
-
-int za_shade_normal_at(const za_view *v, const za_hpatch *leaf, int32_t s, int32_t t, za_q2_30 nn[3])
-{
-    int64_t du_e[3], dv_e[3];
-    za_q16 eq[3];
-    for (int k = 0; k < 3; k++) {
-        const int32_t *q = leaf->c[k];
-        /* edges <= 2^31, weights <= 2^16: each product below 2^47 */
-        du_e[k] = ((int64_t)q[3] - q[0]) * (ZA_Q16_ONE - t) + ((int64_t)q[15] - q[12]) * t;
-        dv_e[k] = ((int64_t)q[12] - q[0]) * (ZA_Q16_ONE - s) + ((int64_t)q[15] - q[3]) * s;
-        eq[k] = za_view_h_to_q16(v, ((int64_t)q[0] + q[3] + q[12] + q[15]) / 4);
-    }
-    return normal_of(v, du_e, dv_e, eq, nn);
 }
 
 za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis)

@@ -31,11 +31,6 @@ void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3
 /* The unit normal (world, Q2.30) of a piece seen by the eye, turned
  * towards it; returns 0 (and n zero) when the piece has none. */
 int za_shade_normal(const za_view *eye, const za_hpatch *piece, za_q2_30 n[3]);
-/* The same at parameter (s, t) of the piece (Q16.16 in [0, 1], u along
- * P00 -> P03, v along P00 -> P30): the normal of the corners' bilinear
- * surface there, (1 - t)(P03 - P00) + t (P33 - P30) across
- * (1 - s)(P30 - P00) + s (P33 - P03), so that it turns across a piece. */
-int za_shade_normal_at(const za_view *eye, const za_hpatch *piece, int32_t s, int32_t t, za_q2_30 n[3]);
 
 /* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
  * point faces away. */
