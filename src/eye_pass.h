@@ -1,10 +1,13 @@
 /* eye_pass.h - the eye's z and alpha buffers, the paint, and the resolve.
  *
- * Buffers, per pixel (16 bytes, 4 MiB at 512x512):
+ * Buffers, per pixel (20 bytes, 5 MiB at 512x512):
  *   zf  uint32  front layer: depth in the top 24 bits (Q0.24 of the view's
  *               [w_lo, w_hi]), then a 7-bit tag of its first piece's patch
  *               and 1 bit of that piece's orientation on screen
  *   zb  uint16  back layer depth, Q0.16 of the same range
+ *   tf, tb uint16  each layer's same-surface tolerance, Q0.16: the largest
+ *               of its pieces' (a piece matches a layer within the larger
+ *               of its own and the layer's, in both passes)
  *   af  Q1.15   front layer coverage (sum of its pieces' areas, saturating at 2)
  *   ab  Q1.15   back layer coverage
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
@@ -25,9 +28,10 @@
  * further out), else the pixel itself.  An approximation: one pixel off.
  *
  * Two passes over the same pieces (the same subdivision, bit for bit):
- *  1. visibility: each piece adds its exact area coverage to the layer of
- *     the pixel whose depth it matches (|depth - layer| <= the piece's depth
- *     slope over 4 pixels + 1/4096 of the range: the same surface); a nearer
+ *  1. visibility: each piece (its outline's exact area coverage) adds to
+ *     the layer of the pixel whose depth it matches (|depth - layer| <= the
+ *     larger of the piece's and the layer's tolerance, a piece's being its
+ *     depth slope over 4 pixels + 1/4096 of the range: the same surface); a nearer
  *     surface pushes the front layer to the back, a farther one lands in the
  *     back layer or is hidden.  A farther piece of the front layer's own
  *     patch that faces the other way on screen is the far side of a fold
