@@ -85,10 +85,11 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
     }
 }
 
-/* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v. */
-static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv)
+/* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v;
+ * splits[s]: whether side s is halved (its tessellation's first step). */
+static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
-    int splits[4], collapsed[4], w = 0;
+    int collapsed[4], w = 0;
     for (int s = 0; s < 4; s++) {
         curve e;
         side_curve(p, s, &e);
@@ -137,23 +138,24 @@ static void emit(outline *o, const curve *e)
     o->n++;
 }
 
-/* The polyline of a curve, its last point left to the next side. */
-static void tessellate(outline *o, const curve *e, int level)
+/* The polyline of a curve at `level`, its last point left to the next
+ * side; splits: curve_splits of it, known to the caller. */
+static void tessellate(outline *o, const curve *e, int level, int splits)
 {
     curve lo, hi;
     if (o->bad)
         return;
-    if (!curve_splits(o->v, e, level)) {
+    if (!splits) {
         emit(o, e);
         return;
     }
     split_curve(e, &lo, &hi);
-    tessellate(o, &lo, level + 1);
-    tessellate(o, &hi, level + 1);
+    tessellate(o, &lo, level + 1, curve_splits(o->v, &lo, level + 1));
+    tessellate(o, &hi, level + 1, curve_splits(o->v, &hi, level + 1));
 }
 
-static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, za_leaf_fn fn, void *ctx,
-                 uint32_t *dropped)
+static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int splits[4], za_leaf_fn fn,
+                 void *ctx, uint32_t *dropped)
 {
     outline o;
     za_leaf l;
@@ -165,7 +167,7 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, za_leaf_f
         curve e;
         side_curve(p, s, &e);
         l.sx[s] = o.n; /* the corner's vertex, filled in below */
-        tessellate(&o, &e, s & 1 ? lv : lu);
+        tessellate(&o, &e, s & 1 ? lv : lu, splits[s]);
     }
     if (o.bad) {
         ++*dropped;
@@ -192,12 +194,12 @@ static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int c
                      uint32_t *dropped)
 {
     za_hpatch q[4];
-    int way, n;
+    int way, n, splits[4];
     if (za_piece_culled(v, p))
         return;
-    way = wants_split(v, p, lu, lv) & ((lu < cap) | (lv < cap) << 1);
+    way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
-        leaf(v, p, lu, lv, fn, ctx, dropped);
+        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
         return;
     }
     n = split_piece(p, way, q);

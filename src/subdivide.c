@@ -136,22 +136,29 @@ static int64_t corner_extent(const za_view *v, const za_hpatch *p, int k)
     return hi - lo;
 }
 
+/* Whether the hull lies outside the view (box lo, hi of its points).
+ * Clip-space culling: the planes px = 0, px = width, py = 0, py = height
+ * are linear in (x, y, w), so when every control point is outside one of
+ * them the whole hull is, whatever the sign of w. */
+static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3])
+{
+    const int64_t f = v->focal_q16;
+    int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
+    return hi[2] <= v->w_near || all_negative(p, lo, hi, 0, f, v->cx_q16) ||
+           all_negative(p, lo, hi, 0, -f, -right) || all_negative(p, lo, hi, 1, -f, v->cy_q16) ||
+           all_negative(p, lo, hi, 1, f, -bottom);
+}
+
 /* Classify by the convex hull of the control points (any piece lies inside
  * the hull of its control points, in homogeneous space as in the image).
  * Decisions are those of projecting all 16 points, bit for bit; the box of
  * the points settles most nodes with a handful of products and divisions. */
 static int classify(const za_view *v, const za_hpatch *p)
 {
-    const int64_t fits = (int64_t)ZA_LEAF_PX << 16, f = v->focal_q16;
-    int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
+    const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int32_t lo[3], hi[3];
     hull_box(p, lo, hi);
-    /* Clip-space culling: the planes px = 0, px = width, py = 0, py = height
-     * are linear in (x, y, w), so when every control point is outside one of
-     * them the whole hull is, whatever the sign of w. */
-    if (hi[2] <= v->w_near || all_negative(p, lo, hi, 0, f, v->cx_q16) ||
-        all_negative(p, lo, hi, 0, -f, -right) || all_negative(p, lo, hi, 1, -f, v->cy_q16) ||
-        all_negative(p, lo, hi, 1, f, -bottom))
+    if (outside(v, p, lo, hi))
         return NODE_CULL;
     if (lo[2] <= v->w_near)
         return NODE_STRADDLE;
@@ -231,7 +238,12 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
 
 const int za_corner_index[4] = {0, 3, 15, 12};
 
-int za_piece_culled(const za_view *v, const za_hpatch *p) { return classify(v, p) == NODE_CULL; }
+int za_piece_culled(const za_view *v, const za_hpatch *p)
+{
+    int32_t lo[3], hi[3];
+    hull_box(p, lo, hi);
+    return outside(v, p, lo, hi);
+}
 
 int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
                     int32_t *sy)
