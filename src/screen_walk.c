@@ -7,7 +7,7 @@
  * only carry coverage and depth. */
 #define EYE_CURVE_Q16 ((int64_t)ZA_LEAF_PX << 16)
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
-#define EYE_BENT_DEV 16                 /* bent: an inner point 1/16 pixel (Q.8) off the chord */
+#define EYE_BENT_DEV 4                  /* bent: an inner point 1/64 pixel (Q.8: 4/256) off the chord */
 
 /* A boundary curve: x, y, w of its 4 control points. */
 typedef struct {
