@@ -5,10 +5,11 @@
  * each, which Catmull's split gives bit for bit alike to both pieces
  * sharing a curve, in either direction) are each tessellated on their own:
  * a curve is halved while its control points' projected box is wider or
- * taller than ZA_LEAF_PX pixels (or reaches behind the near plane), down to
- * ZA_SUBDIV_MAX_DEPTH halvings from its patch's edge, and the ends of the
- * final sub-curves are its polyline.  The decision depends on the curve and
- * the view only.
+ * taller than ZA_LEAF_PX pixels, or than 1 pixel when it is bent on screen
+ * (where it crosses a silhouette), or while it reaches behind the near
+ * plane, down to ZA_SUBDIV_MAX_DEPTH halvings from its patch's edge, and
+ * the ends of the final sub-curves are its polyline.  The decision depends
+ * on the curve and the view only.
  *
  * Pieces.  A piece is halved in u (the two boundary curves along u) only
  * when both of those curves are themselves halved (or collapsed to one
@@ -34,7 +35,8 @@
  * projection x / w that is 3 h (D_g + S/2 D_w) / w_min on screen, with
  * g = w (px - centre of the piece's projected box) and S that box's size
  * (both linear in the homogeneous coordinates), plus the rounding of the
- * midpoints (<= 3 LSB a level, ZA_SUBDIV_MAX_DEPTH levels).  So below a
+ * midpoints (<= 3 LSB a level, ZA_SUBDIV_MAX_DEPTH levels), against the
+ * bent curves' 1 pixel (any curve may be bent).  So below a
  * piece its curves split at most k_u levels in u and k_v in v, and the
  * leaves that meet it are at most 2^k_u 2^k_v: dyadic rectangles of
  * the piece's parameter square, none smaller than that.  The bound walks
