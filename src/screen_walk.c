@@ -7,7 +7,9 @@
  * only carry coverage and depth. */
 #define EYE_CURVE_Q16 ((int64_t)ZA_LEAF_PX << 16)
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
-#define EYE_BENT_DEV 4                  /* bent: an inner point 1/64 pixel (Q.8: 4/256) off the chord */
+#define EYE_BENT_DEV ((int64_t)1 << 10)  /* bent: an inner point 1/64 pixel (Q16.16) off the chord */
+
+static int64_t abs64(int64_t a) { return a < 0 ? -a : a; }
 
 /* A boundary curve: x, y, w of its 4 control points. */
 typedef struct {
@@ -35,7 +37,7 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * to the cap and dropped).  Symmetric in the curve's direction. */
 static int curve_splits(const za_view *v, const curve *e, int level)
 {
-    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, c2;
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
     for (int i = 0; i < 4; i++) {
@@ -52,11 +54,14 @@ static int curve_splits(const za_view *v, const curve *e, int level)
         return 1;
     if (size <= EYE_BENT_Q16)
         return 0;
-    /* within 2 pixels, in Q.8: cross products below 2^21, squares below 2^42 */
-    cx = (px[3] - px[0]) >> 8, cy = (py[3] - py[0]) >> 8, c2 = cx * cx + cy * cy;
+    /* an inner point's distance from the chord line, |cross| / |chord|,
+     * against the chord's larger component (within sqrt 2 of its length):
+     * exact integers, the same either way along the curve (within 2
+     * pixels: cross products below 2^36) */
+    cx = px[3] - px[0], cy = py[3] - py[0], cm = za_max64(abs64(cx), abs64(cy));
     for (int i = 1; i < 3; i++) {
-        int64_t dx = (px[i] - px[0]) >> 8, dy = (py[i] - py[0]) >> 8, cr = dx * cy - dy * cx;
-        if (cr * cr > EYE_BENT_DEV * EYE_BENT_DEV * c2 || (c2 == 0 && (dx || dy)))
+        int64_t dx = px[i] - px[0], dy = py[i] - py[0];
+        if (cm ? abs64(dx * cy - dy * cx) > EYE_BENT_DEV * cm : za_max64(abs64(dx), abs64(dy)) > EYE_BENT_DEV)
             return 1;
     }
     return 0;
@@ -222,7 +227,6 @@ void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn
 #define SPAN_MAX ((int64_t)1 << 28)         /* a piece's projected box, 2^12 pixels (Q16.16): keeps g in 2^57 */
 #define CORNER_MAX ((int64_t)1 << 36)       /* projections within 2^20 pixels (Q16.16) */
 
-static int64_t abs64(int64_t a) { return a < 0 ? -a : a; }
 
 /* The levels below piece p at which its curves may still split: k[0] in u
  * (along a row), k[1] in v (see screen_walk.h); 0 when it has no bound (a

@@ -893,17 +893,22 @@ static void test_render_grazing(void **state)
 /* Four patches tiling one tilted plane, each with its own bump: their
  * shared edges are bit for bit alike, but the pieces on either side differ
  * (near against far, flat against curved).  The leaves' outlines must still
- * sum to exactly 1.0 in every pixel, across the patch edges too. */
+ * sum to exactly 1.0 in every pixel, across the patch edges too.  At
+ * 128x128 this caught a curve test that was not the same both ways along
+ * the curve (a floor shift of differences from either end). */
 static void test_render_shared_edges(void **state)
 {
     static const double cut[3] = {-30, 37.5, 105};
+    const int sizes[][2] = {{64, 48}, {128, 128}, {frame_side(), frame_side()}};
     (void)state;
-    scene_init(frame_side(), frame_side(), v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 60);
-    for (int j = 0; j < 2; j++)
-        for (int i = 0; i < 2; i++)
-            add_rect(cut[i], cut[j], cut[i + 1], cut[j + 1], 4 * (i + 2 * j));
-    assert_plane_covers_rect(-30, -30, 105, 105, 1);
-    render_full_cover("four patches, shared edges", 0, 0);
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        scene_init(sizes[k][0], sizes[k][1], v3(-12, -20, 30), v3(3, 4, 0), v3(0, 0, 1), 60);
+        for (int j = 0; j < 2; j++)
+            for (int i = 0; i < 2; i++)
+                add_rect(cut[i], cut[j], cut[i + 1], cut[j + 1], 4 * (i + 2 * j));
+        assert_plane_covers_rect(-30, -30, 105, 105, 1);
+        render_full_cover("four patches, shared edges", 0, 0);
+    }
 }
 
 /* A lit bump smaller than the view: silhouettes, shading, shadows. */
