@@ -42,7 +42,10 @@
  * the piece's parameter square, none smaller than that.  The bound walks
  * a patch by quadrants down to pieces whose bound is at most
  * BOUND_LEAVES (or BOUND_LEVELS deep) and sums their bounds for every cap:
- * a few nodes for a thousand leaves, no leaf cut or counted.
+ * a few nodes for a thousand leaves, no leaf cut or counted.  A culled
+ * piece counts 1 (a coarser leaf may reach over it); the walk's own pieces
+ * inside it are taken as culled too, though reached through other orders
+ * of u and v splits their points may differ by the midpoints' rounding.
  */
 #ifndef ZA_SCREEN_WALK_H
 #define ZA_SCREEN_WALK_H
