@@ -129,33 +129,85 @@ typedef struct {
     za_soft_state *sl; /* its counts grow */
     int64_t pos_x, pos_y; /* receiver, Q.8 texels */
     int32_t cr, c0, c1;   /* receiver code; blocker threshold c0 (+ c1 * distance on its own patch) */
+    int32_t c0_own;       /* with the plane: own-patch texels' threshold (c0 is then other patches') */
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
-    int has_plane;        /* own-patch texels against the tangent plane instead of c1: */
+    int has_plane;        /* texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
     int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
 } receiver;
 
-/* A layer texel (at centre offset dx, dy, Q.8; distance d texels) nearer
- * than the receiver by more than the bias.  Texels of the receiver's own
- * patch must also be nearer than its tangent plane there (a smooth surface
- * does not shadow itself; without the plane, by its slope over d); other
- * patches' by the bias alone, so a far blocker is never lost. */
+/* The receiver's tangent plane at texel offset (dx, dy), Q.8, as codes
+ * nearer than the receiver (rc->pq != 0). */
+static int64_t plane_at(const receiver *rc, int64_t dx, int64_t dy)
+{
+    return za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
+}
+
+/* Whether the texel at centre offset (dx, dy), Q.8, is inside the surface
+ * `tag` shows: its four neighbours show it too (in either layer). */
+static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
+{
+    static const int nx[4] = {-1, 1, 0, 0}, ny[4] = {0, 0, -1, 1};
+    int x = (int)za_asr64(rc->pos_x + dx, 8), y = (int)za_asr64(rc->pos_y + dy, 8);
+    for (int k = 0; k < 4; k++) {
+        int u = x + nx[k], v = y + ny[k];
+        if (u < 0 || v < 0 || u >= ZA_LIGHT_SIZE || v >= ZA_LIGHT_SIZE ||
+            ((rc->b->upper[v * ZA_LIGHT_SIZE + u] ^ tag) & ZA_TAG_PATCH &&
+             (rc->b->lower[v * ZA_LIGHT_SIZE + u] ^ tag) & ZA_TAG_PATCH))
+            return 0;
+    }
+    return 1;
+}
+
+/* A layer texel (at centre offset dx, dy, Q.8; distance d texels) that may
+ * hide part of the light from the receiver.  With the tangent plane (soft):
+ * a texel behind the plane can hide only what the plane hides already, so
+ * every texel must be nearer than the plane by the bias (c0_own), as on the
+ * receiver's own patch (a smooth surface does not shadow itself).  Another
+ * patch's texel within that bias still blocks when nearer than the plane and
+ * the receiver by K0 texels (c0, the depths' sampling) and inside its
+ * surface: a blocker touching the receiver (a wall's foot on the floor)
+ * blocks from half a texel above the contact; at a blocker's rim the texel
+ * square overstates the surface by up to half a texel, which so near the
+ * receiver is the whole light.  Without the plane (fossum), other patches'
+ * texels by the bias alone, own patch's by its slope over d. */
 static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
-    if ((t & ZA_TAG_PATCH) != rc->patch_tag)
-        return c > rc->c0;
+    int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
+    int64_t pl;
     if (!rc->has_plane)
-        return c > rc->c0 + rc->c1 * d;
+        return own ? c > rc->c0 + rc->c1 * d : c > rc->c0;
     if (rc->pq == 0)
-        return 0; /* the plane passes through the light: nothing of it can block */
-    return c > rc->c0 + za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
+        return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
+    pl = plane_at(rc, dx, dy);
+    if (c > rc->c0_own + pl)
+        return 1;
+    return !own && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
 }
 
-/* The code of a blocker in the layer tagged like `tag` at the block of
+/* Whether a blocker's neighbouring texel t of the same surface (offset dx,
+ * dy, Q.8; distance d) carries the blocker's image on: a blocker itself, or,
+ * of another patch than the receiver's, any texel in front of the tangent
+ * plane and nearer than the receiver (no margin).  That surface goes on
+ * towards the receiver's depth, where its image on the light grows without
+ * bound: a wall standing on the floor, seen from the floor by its foot,
+ * hides the light down to the contact, however close to it the texel's
+ * depth is. */
+static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+{
+    if (is_blocker(rc, t, dx, dy, d))
+        return 1;
+    if (!rc->has_plane || rc->pq == 0 || (t & ZA_TAG_PATCH) == rc->patch_tag)
+        return 0;
+    return za_layer_code(t) > rc->cr + za_max64(plane_at(rc, dx, dy), 0);
+}
+
+/* The code of a texel in the layer tagged like `tag` at the block of
  * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
- * sides), or 0; d is the block's distance (for the threshold). */
+ * sides) that carries a blocker's image (carries), or 0; d is the block's
+ * distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
@@ -165,7 +217,7 @@ static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t ta
     for (int k = 0; k < 2; k++) {
         uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
         if ((t & ZA_TAG_BITS) == tag &&
-            is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+            carries(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
             return za_layer_code(t);
     }
     return 0;
@@ -226,14 +278,12 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         ey0 += side_y * (HALF_TEXEL - h), ey1 -= side_y * (HALF_TEXEL - h);
         tag = 0x100u; /* matches no neighbour */
     }
-    if (sx <= 0 || ex0 > sx || ex1 < -sx)
+    /* a square whose image misses the light along one axis may still
+     * reach it through its bridges along that axis (drawn with its image
+     * along the other); missing along both, nothing is drawn */
+    if (sx <= 0 || (sl->kind == ZA_LIGHT_SEGMENT ? ey0 > SEG_BAND || ey1 < -SEG_BAND
+                                                  : sy <= 0 || ((ex0 > sx || ex1 < -sx) && (ey0 > sy || ey1 < -sy))))
         return;
-    if (sl->kind == ZA_LIGHT_SEGMENT) {
-        if (ey0 > SEG_BAND || ey1 < -SEG_BAND)
-            return;
-    } else if (sy <= 0 || ey0 > sy || ey1 < -sy) {
-        return;
-    }
     {
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
         sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &c_lo, &c_hi);
@@ -330,9 +380,9 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
         for (int k = 0; k < 4; k++) {
             int64_t ox = gx0 + (k & 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_x;
             int64_t oy = gy0 + (k >> 1) * (size - 1) * TEXEL + HALF_TEXEL - rc->pos_y;
-            m = za_min64(m, za_max64(za_min64((rc->pnx * ox - rc->pny * oy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX));
+            m = za_min64(m, plane_at(rc, ox, oy));
         }
-        if (cu <= rc->c0 + m)
+        if (cu <= rc->c0_own + m)
             return 0;
     }
     /* the square's nearest blocker's light image */
@@ -527,6 +577,8 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
     int64_t k = za_asr64(nl[0] * e[0] + nl[1] * e[1] + nl[2] * e[2], 30); /* Q16.16 */
     int64_t den = (rc->b->view.focal_q16 >> 8) * ((k < 0 ? -k : k) >> 4);
     rc->has_plane = 1;
+    rc->c0_own = rc->c0;
+    rc->c0 = za_shadow_code(rc->b, e[2] - za_shadow_bias(rc->b, e[2], ZA_Q2_30_ONE, ZA_BIAS_TAN));
     rc->pnx = nl[0];
     rc->pny = nl[1];
     rc->pq = mul_shr(den, rc->sl->da_q16, 22);
