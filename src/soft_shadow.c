@@ -294,7 +294,15 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         /* SEG_ROWS rows of SEG_N samples, 4 words a row; the rows sit
          * across the segment within +-SEG_BAND of the receiver's row, a
-         * filter over the texel rows like the hard test's bilinear one */
+         * filter over the texel rows like the hard test's bilinear one.
+         * The rows reach on to the centre of a neighbouring row's texel of
+         * the same surface that carries the image (carries): a wall's
+         * foot, where its rim texel is too near the receiver to block */
+        int64_t cy = (ey0 + ey1) / 2;
+        if (blocker_code(rc, x, y - side_y, d, tag))
+            ey0 = za_min64(ey0, cy - side_y * TEXEL);
+        if (blocker_code(rc, x, y + side_y, d, tag))
+            ey1 = za_max64(ey1, cy + side_y * TEXEL);
         for (int r = 0; r < SEG_ROWS; r++) {
             int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
             if (o < ey0 || o > ey1)
@@ -571,7 +579,15 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
 /* The receiver's tangent plane (normal nl in the light's frame, Q2.30, at
  * light-space point e, Q16.16) as codes over texel offsets: along the
  * plane, 1/w = 1/w_r + (n_x dx - n_y dy) / (focal k) with k = n . e, so
- * code - cr = (n_x dx - n_y dy) 2^42 / (focal k da) in these units. */
+ * code - cr = (n_x dx - n_y dy) 2^42 / (focal k da) in these units.
+ * pq below is 2^8 times that (shift 22 where 30 gives the formula): the
+ * plane's slope is 1/256 of the tangent plane's, so the tests against it
+ * are, in effect, against the receiver's depth plus the bias.  Measured
+ * with the formula's slope: testbed_soft's green penumbra RMSE 0.103 ->
+ * 0.168 (0.145 with a K0 margin on its own patch), since near a terminator
+ * the tangent plane's code slope (15 M codes a texel there) is far steeper
+ * than the surface's within a texel; kept until a margin that knows the
+ * curvature replaces the bias. */
 static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
 {
     int64_t k = za_asr64(nl[0] * e[0] + nl[1] * e[1] + nl[2] * e[2], 30); /* Q16.16 */
