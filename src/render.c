@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "eye_pass.h"
+#include "shadow_fit.h"
 #include "shadow_pixels.h"
 
 static za_view frame_eye;
@@ -31,6 +32,8 @@ typedef struct {
     int64_t axis_u[3], normal[3];
     int has_axis, has_normal;
     za_vec3 half_u, half_v; /* half edges (rect), half segment (segment, in half_u) */
+    za_vec3 fit[8];         /* what its frustum is fitted to (shadow_fit.h), n_fit points */
+    int n_fit;
 } light_frame;
 
 static int64_t dot3(const int64_t a[3], const int64_t b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -325,6 +328,39 @@ static za_status eye_depths(const za_scene *s, const za_options *opt, za_hbox *b
     return ZA_OK;
 }
 
+/* The farthest any point of light l is from its centre (bounded), Q16.16. */
+static int64_t light_reach(const za_light *l, const light_frame *f)
+{
+    const za_q16 c[6] = {f->half_u.x, f->half_u.y, f->half_u.z, f->half_v.x, f->half_v.y, f->half_v.z};
+    int64_t r = 0;
+    if (l->kind == ZA_LIGHT_SPHERE)
+        return l->radius;
+    if (l->kind == ZA_LIGHT_POINT)
+        return 0;
+    for (int k = 0; k < 6; k++) /* |u|_1 + |v|_1 >= |a u + b v| for |a|, |b| <= 1 */
+        r += c[k] < 0 ? -(int64_t)c[k] : c[k];
+    return r;
+}
+
+/* The points light l's frustum is fitted to: the part of what the eye sees
+ * where its shadows can fall (shadow_fit.h), else all that the eye sees. */
+static void fit_frame(const za_scene *s, const za_light *li, light_frame *f, const za_vec3 *seen, int n_seen)
+{
+    za_view v;
+    za_vec3 w[4];
+    f->n_fit = n_seen;
+    for (int i = 0; i < n_seen; i++)
+        f->fit[i] = seen[i];
+    if (n_seen == 8 &&
+        za_view_light(&v, s, &f->centre, ZA_LIGHT_SIZE, seen, n_seen, f->has_axis ? f->axis_u : NULL,
+                      f->has_normal ? f->normal : NULL) == ZA_OK &&
+        za_shadow_fit(&v, s, &f->centre, light_reach(li, f), li->kind == ZA_LIGHT_SEGMENT, seen, w)) {
+        f->n_fit = 4;
+        for (int i = 0; i < 4; i++)
+            f->fit[i] = w[i];
+    }
+}
+
 static int reference_samples(const za_options *opt) { return za_clamp32(opt->reference_samples, 1, ZA_REFERENCE_MAX); }
 
 /* The lights: each one's buffers from its centre and its method; returns
@@ -349,7 +385,8 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
         }
         *f = frame_of(li, &mid);
         L->centre = f->centre;
-        st = light_build(l, s, &f->centre, seen, n_seen, f, bud, stats, progress, pctx, &done, total);
+        fit_frame(s, li, f, seen, n_seen);
+        st = light_build(l, s, &f->centre, f->fit, f->n_fit, f, bud, stats, progress, pctx, &done, total);
         if (st != ZA_OK)
             return st;
         half_extents(li, f, &L->buf.view, &hx, &hy);
@@ -373,7 +410,7 @@ static za_status build_lights(const za_scene *s, const za_options *opt, const za
  * area light is K points, its one buffer rebuilt from each within one
  * build's allowance (a paint pass's worth of progress each). */
 static za_status shadow_pass(const za_scene *s, const za_options *opt, const light_frame *frames, const int *area,
-                             const za_vec3 *seen, int n_seen, const budget *bud, za_stats *stats,
+                             const budget *bud, za_stats *stats,
                              za_progress_fn progress, void *pctx, int *done, int total)
 {
     for (int l = 0; l < s->n_lights; l++) {
@@ -386,7 +423,7 @@ static za_status shadow_pass(const za_scene *s, const za_options *opt, const lig
         for (int k = 0; k < k_n; k++) {
             za_vec3 q = light_sample(&s->lights[l], &frames[l], &L->buf.view, k, k_n);
             int d2 = 0;
-            za_status st = light_build(l, s, &q, seen, n_seen, NULL, bud, stats, NULL, NULL, &d2, 0);
+            za_status st = light_build(l, s, &q, frames[l].fit, frames[l].n_fit, NULL, bud, stats, NULL, NULL, &d2, 0);
             if (st != ZA_OK)
                 return st;
             /* the weights of the K samples sum to exactly 1 */
@@ -440,7 +477,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     if (st != ZA_OK)
         return st;
     za_eye_back_sources();
-    st = shadow_pass(s, opt, frames, area, seen, n_seen, &bud, stats, progress, pctx, &done, total);
+    st = shadow_pass(s, opt, frames, area, &bud, stats, progress, pctx, &done, total);
     ec.leaves = 0;
     if (st == ZA_OK)
         st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);

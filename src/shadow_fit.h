@@ -1,0 +1,34 @@
+/* shadow_fit.h - a light's frustum fitted to where shadows can fall.
+ *
+ * A light buffer fitted to all that the eye sees spends its texels on
+ * receivers no caster can reach (a floor far from any object).  A receiver
+ * Q can be shadowed by a caster P only where, seen from the light's centre,
+ * Q's screen box meets P's box widened by the light's reach r at P's
+ * nearest depth w (r * focal / w pixels: a blocker hides a light point at
+ * most that far from the centre's ray, by similar triangles), P nearer
+ * than Q's farthest point, and not when P is flat with Q and the whole
+ * light on one side of its plane (a floor shadows nothing above it, nor
+ * itself).  The window is the union of those meetings, within the box of
+ * what the eye sees, widened once more by the largest widening so that the
+ * blockers of every receiver in it stay in the buffer.  Control points
+ * bound their patch (convex hull), so nothing that can be shadowed is
+ * left out.
+ */
+#ifndef ZA_SHADOW_FIT_H
+#define ZA_SHADOW_FIT_H
+
+#include "view.h"
+
+/* v: the light's view fitted to the eight corners `seen` of the box of
+ * what the eye sees; reach_q16 bounds the distance of any point of the
+ * light from its centre (0: a point light); `centred` keeps v's axis (a
+ * segment light must stay square to its buffer's view axis: the soft
+ * geometry has it at depth 0), else the window's middle is aimed at.
+ * Writes four world points
+ * whose frustum from the light's centre holds every receiver that can be
+ * shadowed (and its blockers) and returns 4; returns 0 (keep `seen`) when
+ * there is no window or a control point is not in front of the light. */
+int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int64_t reach_q16, int centred,
+                  const za_vec3 seen[8], za_vec3 out[4]);
+
+#endif
