@@ -8,6 +8,8 @@
 #                      zalpha and by the oracle (cached in .cache/oracle/),
 #                      compared (zalpha compare), the table in docs/truth.md,
 #                      error maps in docs/truth/, limits tests/oracle_limits.txt
+#   make oracle-before the baseline (BASELINE, default db85401) against the
+#                      same cached truth: docs/truth_before.md, docs/truth/before/
 
 za_oracle_saved_goal := $(.DEFAULT_GOAL)
 
@@ -18,7 +20,7 @@ ORACLE      := $(B)/zalpha-oracle
 ORACLE_TEST := $(B)/oracle/test_oracle
 LDLIBS_EMBREE := $(shell pkg-config --libs embree3 2>/dev/null || echo -lembree3)
 
-.PHONY: oracle oracle-check
+.PHONY: oracle oracle-check oracle-before
 
 $(B)/oracle/%.o: tools/oracle/%.c tools/oracle/oracle.h $(wildcard include/*.h targets/host/*.h targets/common/*.h)
 	@mkdir -p $(@D)
@@ -35,5 +37,8 @@ oracle: $(ORACLE) $(ORACLE_TEST)
 oracle-check: setup $(ORACLE) $(ORACLE_TEST) $(ZALPHA)
 	$(ORACLE_TEST)
 	@ZALPHA=$(ZALPHA) ORACLE=$(ORACLE) tools/oracle_check.sh
+
+oracle-before: $(ZALPHA)
+	@tools/oracle_before.sh
 
 .DEFAULT_GOAL := $(za_oracle_saved_goal)
