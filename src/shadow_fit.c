@@ -149,6 +149,15 @@ int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int
      * grid (a square buffer: its wider side sets the texel) */
     if (10 * za_max64(wx1 - wx0, wy1 - wy0) >= 9 * za_max64(ex1 - ex0, ey1 - ey0))
         return 0;
+    /* and never below 1/ZA_FIT_FINEST of it, grown about its middle (the
+     * bound on the soft search, shadow_fit.h) */
+    {
+        int64_t least = za_max64(ex1 - ex0, ey1 - ey0) / ZA_FIT_FINEST;
+        if (za_max64(wx1 - wx0, wy1 - wy0) < least) {
+            int64_t gx = (least - (wx1 - wx0) + 1) / 2, gy = (least - (wy1 - wy0) + 1) / 2;
+            wx0 -= gx, wx1 += gx, wy0 -= gy, wy1 += gy;
+        }
+    }
     if (centred) { /* the same axis: a window symmetric about its centre */
         int64_t a = za_max64(v->cx_q16 - wx0, wx1 - v->cx_q16), b = za_max64(v->cy_q16 - wy0, wy1 - v->cy_q16);
         wx0 = v->cx_q16 - a, wx1 = v->cx_q16 + a, wy0 = v->cy_q16 - b, wy1 = v->cy_q16 + b;

@@ -13,11 +13,21 @@
  * blockers of every receiver in it stay in the buffer.  Control points
  * bound their patch (convex hull), so nothing that can be shadowed is
  * left out.
+ *
+ * The window is never narrower than 1/ZA_FIT_FINEST of the eye's box (it
+ * grows about its middle): texels at most ZA_FIT_FINEST times finer, so a
+ * soft receiver's search, its light image through a blocker in texels,
+ * reads at most ZA_FIT_FINEST^2 times the texels of the eye's box.  At 2
+ * soft_sphere keeps penumbra RMSE 0.0128 (0.0120 unbounded, 0.0342 unfitted)
+ * at 172 texels a receiver (383 unbounded, 95 unfitted); the contact scenes
+ * give back some of the unbounded fit's gain (README, issue 12).
  */
 #ifndef ZA_SHADOW_FIT_H
 #define ZA_SHADOW_FIT_H
 
 #include "view.h"
+
+#define ZA_FIT_FINEST 2 /* a window at least 1/ZA_FIT_FINEST of the eye's box */
 
 /* v: the light's view fitted to the eight corners `seen` of the box of
  * what the eye sees; reach_q16 bounds the distance of any point of the

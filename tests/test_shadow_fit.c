@@ -6,8 +6,9 @@
  * light point sees the plate in front of lie within |x|, |z| <= (0.5 + 0.3)
  * * 4 / 3 - 0.3 = 0.767 (a light point at l projects the plate's edge e to
  * l + (e - l) * 4 / 3).  The fitted view must hold those points and the
- * plate (its blockers) inside its buffer, and be much narrower than the
- * view of the whole floor; the floor alone casts on nothing. */
+ * plate (its blockers) inside its buffer, and be ZA_FIT_FINEST times
+ * finer than the view of the whole floor (the shadow's window alone would
+ * be over 3 times: the bound sets it); the floor alone casts on nothing. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -69,9 +70,10 @@ static void test_plate_window(void **state)
         assert_true(inside(&f, sx * r, 0, sz * r));     /* the penumbra's outer corners */
         assert_true(inside(&f, sx * 0.5, 1, sz * 0.5)); /* the blocker */
     }
-    /* the floor's corners are outside: the window is the shadow's, not the floor's */
-    assert_false(inside(&f, 4, 0, 4));
-    assert_true(f.focal_q16 > 3 * v.focal_q16);
+    /* the shadow's window is narrower than 1/ZA_FIT_FINEST of the floor's:
+     * the bound sets it, ZA_FIT_FINEST times finer than the whole floor */
+    assert_true(f.focal_q16 > (ZA_FIT_FINEST - 0.01) * v.focal_q16);
+    assert_true(f.focal_q16 < (ZA_FIT_FINEST + 0.01) * v.focal_q16);
 }
 
 static void test_floor_alone(void **state)
