@@ -10,6 +10,9 @@
 #                      absolute)
 #   make board-demo    boots, paints scenes/testbed.scn, leaves the screen in
 #                      out/board-demo.png
+#   make board-bench   the board's paint time, this tree against BASELINE
+#                      (default db85401), testbed and soft_panel
+#                      (tools/board_bench.sh)
 #   make board-fetch   only downloads the kernel and busybox into .cache/board
 #
 # The host-side tools (screen_check, qmon) and the guest's console check
@@ -21,7 +24,7 @@ BOARD_DIR   := $(B)/board
 BOARD_CROSS := aarch64-linux-gnu-
 BOARD_TOOLS := $(BOARD_DIR)/screen_check $(BOARD_DIR)/qmon $(BOARD_DIR)/kdmode
 
-.PHONY: board-test board-demo board-fetch
+.PHONY: board-test board-demo board-fetch board-bench
 
 $(BOARD_DIR)/screen_check: tools/board/screen_check.c
 	@mkdir -p $(@D)
@@ -40,6 +43,9 @@ board-test: setup $(BOARD_TOOLS)
 
 board-demo: setup $(BOARD_TOOLS)
 	@MAKE="$(MAKE)" B="$(B)" tools/board/board_test.sh --demo out/board-demo.png
+
+board-bench: setup $(BOARD_TOOLS)
+	@tools/board_bench.sh
 
 board-fetch:
 	@tools/board/fetch.sh
