@@ -12,11 +12,12 @@
  * pass knows which neighbouring texels belong to one surface); the fossum
  * method overwrites it with the layer's visibility.
  *
- * The frustum is fitted to the box of what the eye sees (section 3.3 fits
- * the scene's bounds; every point whose shadow is looked up is in that box,
- * and every blocker of such a point lies on a segment from the light into
- * it, so inside the same frustum: nothing is lost, and texels go where they
- * are looked up).  A rectangle light looks along its normal with its edges
+ * The frustum is fitted to the points it is given (section 3.3 fits the
+ * scene's bounds): render.c passes the window where shadows can fall
+ * (shadow_fit.h), else the box of what the eye sees; every point whose
+ * shadow is looked up is in it, and every blocker of such a point lies on
+ * a segment from the light into it, so inside the same frustum: nothing is
+ * lost, and texels go where they are looked up.  A rectangle light looks along its normal with its edges
  * as axes, a segment light has its segment along the buffer's x axis, so
  * that each light is axis-aligned in its own buffer.  Patches are split
  * adaptively to pieces within 2x2 texels, point-sampled at texel centres as
