@@ -3,6 +3,7 @@
 
 #include "coverage.h"
 #include "eye_pass.h"
+#include "tri.h"
 
 #define PIX (ZA_MAX_W * ZA_MAX_H)
 #define ONE15 32768
@@ -103,21 +104,15 @@ static za_q1_15 add_sat(za_q1_15 a, int32_t b)
 
 static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv) { return za_tag(e->patch, cv->orient > 0); }
 
-/* Twice the signed area of (a, b, p), Q.14. */
-static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
-{
-    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
-}
-
 /* Screen barycentric weights (Q.14, scaled by twice the area) of point
  * (px, py) in the piece's triangle of corners a, b, c, oriented so that the
  * area is >= 0; returns the smallest weight (>= 0: inside). */
 static int64_t tri_weights(const za_leaf *l, int a, int b, int c, int32_t px, int32_t py, int64_t e[3])
 {
-    int64_t area = edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], l->sx[c], l->sy[c]);
-    e[0] = edge_fn(l->sx[b], l->sy[b], l->sx[c], l->sy[c], px, py);
-    e[1] = edge_fn(l->sx[c], l->sy[c], l->sx[a], l->sy[a], px, py);
-    e[2] = edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], px, py);
+    int64_t area = za_edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], l->sx[c], l->sy[c]);
+    e[0] = za_edge_fn(l->sx[b], l->sy[b], l->sx[c], l->sy[c], px, py);
+    e[1] = za_edge_fn(l->sx[c], l->sy[c], l->sx[a], l->sy[a], px, py);
+    e[2] = za_edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], px, py);
     if (area < 0)
         for (int k = 0; k < 3; k++)
             e[k] = -e[k];
@@ -135,7 +130,7 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
     for (int i = 0, j = l->n - 1; i < l->n; j = i++) {
         int32_t xi = l->px[i], yi = l->py[i], xj = l->px[j], yj = l->py[j];
         if ((yi > py) != (yj > py)) {
-            int64_t side = edge_fn(xj, yj, xi, yi, px, py); /* (crossing x - px) * (yi - yj) */
+            int64_t side = za_edge_fn(xj, yj, xi, yi, px, py); /* (crossing x - px) * (yi - yj) */
             in ^= yi > yj ? side > 0 : side < 0;
         }
     }

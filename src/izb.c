@@ -1,6 +1,7 @@
 /* izb.c - the alias-free hard shadow test (see izb.h). */
 #include "izb.h"
 #include "subdivide.h"
+#include "tri.h"
 
 /* A receiver's position: Q.(POS_FRAC) light texels, x << 16 | y. */
 #if ZA_IZB_VIEW <= 512
@@ -138,12 +139,6 @@ typedef struct {
     uint32_t leaves;
 } walk_ctx;
 
-/* Twice the signed area of (a, b, p), Q.14 (shadow_pass.c's). */
-static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
-{
-    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
-}
-
 /* How far (homogeneous w) the piece may stray from its two triangles: its
  * control points from the bilinear patch of its corners (the surface lies
  * within their hull, and a bilinear net gives the bilinear patch), plus the
@@ -173,22 +168,12 @@ static void test_triangle(walk_ctx *c, const int32_t *x, const int32_t *y, const
                           int i0, int i1, int i2)
 {
     za_light_buf *b = c->b;
-    int64_t area = edge_fn(x[i0], y[i0], x[i1], y[i1], x[i2], y[i2]);
-    int32_t lo_x, hi_x, lo_y, hi_y;
+    int32_t box[4], lo_x, hi_x, lo_y, hi_y;
+    /* positive, so inside is e >= 0 on every edge */
+    int64_t area = za_tri_setup(x, y, i0, &i1, &i2, EXTENT_MAX, box);
     if (area == 0)
         return;
-    if (area < 0) { /* positive, so inside is e >= 0 on every edge */
-        int t = i1;
-        i1 = i2;
-        i2 = t;
-        area = -area;
-    }
-    lo_x = za_min32(x[i0], za_min32(x[i1], x[i2]));
-    hi_x = za_max32(x[i0], za_max32(x[i1], x[i2]));
-    lo_y = za_min32(y[i0], za_min32(y[i1], y[i2]));
-    hi_y = za_max32(y[i0], za_max32(y[i1], y[i2]));
-    if ((int64_t)hi_x - lo_x > EXTENT_MAX || (int64_t)hi_y - lo_y > EXTENT_MAX)
-        return;
+    lo_x = box[0], hi_x = box[1], lo_y = box[2], hi_y = box[3];
     for (int32_t cy = za_max32(za_asr32(lo_y, CELL_SHIFT), 0); cy <= za_min32(za_asr32(hi_y, CELL_SHIFT), GRID - 1);
          cy++)
         for (int32_t cx = za_max32(za_asr32(lo_x, CELL_SHIFT), 0);
@@ -201,9 +186,9 @@ static void test_triangle(walk_ctx *c, const int32_t *x, const int32_t *y, const
                 int64_t e0, e1, e2;
                 if ((lw & SHADOWED) || px < lo_x || px > hi_x || py < lo_y || py > hi_y)
                     continue;
-                e0 = edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
-                e1 = edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
-                e2 = edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
+                e0 = za_edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
+                e1 = za_edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
+                e2 = za_edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
                 if (e0 < 0 || e1 < 0 || e2 < 0)
                     continue;
                 /* the plane's code here, (e0 z0 + e1 z1 + e2 z2) / area, nearer

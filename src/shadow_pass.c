@@ -2,6 +2,7 @@
 #include "budget.h"
 #include "coverage.h"
 #include "shadow_pass.h"
+#include "tri.h"
 
 #define TEXELS ZA_LIGHT_TEXELS
 #define SAME_SURFACE_TEXELS 2 /* depth slope over this many texels is one surface */
@@ -34,12 +35,6 @@ za_q16 za_shadow_depth(const za_light_buf *b, int32_t code)
     return (za_q16)za_div_round64((int64_t)1 << 48, a);
 }
 
-/* Twice the signed area of (a, b, p), Q.14. */
-static int64_t edge_fn(int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
-{
-    return (int64_t)(bx - ax) * (py - ay) - (int64_t)(by - ay) * (px - ax);
-}
-
 /* Top-left rule: a sample exactly on edge a->b belongs to the triangle when
  * the edge points down, or right along a row; the reversed edge of the
  * neighbouring triangle then does not, so no sample is taken twice or lost. */
@@ -68,7 +63,7 @@ static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint3
 }
 
 /* One edge a->b of a triangle, stepped over the texel centres of its box:
- * e = edge_fn(a, b, sample) now, and its changes one texel right and one
+ * e = za_edge_fn(a, b, sample) now, and its changes one texel right and one
  * down.  A sample is inside when e >= bias: e > 0, or e == 0 on an edge
  * the fill rule gives this triangle. */
 typedef struct {
@@ -77,7 +72,7 @@ typedef struct {
 
 static void edge_setup(edge *g, int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
 {
-    g->e = edge_fn(ax, ay, bx, by, px, py);
+    g->e = za_edge_fn(ax, ay, bx, by, px, py);
     g->dx = -(int64_t)(by - ay) * ZA_SUBPX_ONE;
     g->dy = (int64_t)(bx - ax) * ZA_SUBPX_ONE;
     g->bias = !owns_edge(ax, ay, bx, by);
@@ -97,24 +92,14 @@ static void edge_setup(edge *g, int32_t ax, int32_t ay, int32_t bx, int32_t by, 
 static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
                             int32_t tol, uint32_t tag, int i0, int i1, int i2)
 {
-    int64_t area = edge_fn(x[i0], y[i0], x[i1], y[i1], x[i2], y[i2]);
-    int32_t lo_x, hi_x, lo_y, hi_y, xmin, xmax, ymin, ymax, px, py;
+    int32_t box[4], lo_x, hi_x, lo_y, hi_y, xmin, xmax, ymin, ymax, px, py;
     int64_t step, qx, rx;
     edge g[3];
+    /* positive, so the fill rule sees one orientation */
+    int64_t area = za_tri_setup(x, y, i0, &i1, &i2, RASTER_EXTENT_MAX, box);
     if (area == 0)
         return;
-    if (area < 0) { /* make it positive so the fill rule sees one orientation */
-        int t = i1;
-        i1 = i2;
-        i2 = t;
-        area = -area;
-    }
-    lo_x = za_min32(x[i0], za_min32(x[i1], x[i2]));
-    hi_x = za_max32(x[i0], za_max32(x[i1], x[i2]));
-    lo_y = za_min32(y[i0], za_min32(y[i1], y[i2]));
-    hi_y = za_max32(y[i0], za_max32(y[i1], y[i2]));
-    if ((int64_t)hi_x - lo_x > RASTER_EXTENT_MAX || (int64_t)hi_y - lo_y > RASTER_EXTENT_MAX)
-        return;
+    lo_x = box[0], hi_x = box[1], lo_y = box[2], hi_y = box[3];
     xmin = za_max32(za_asr32(lo_x, ZA_SUBPX_BITS), 0);
     xmax = za_min32(za_asr32(hi_x, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
     ymin = za_max32(za_asr32(lo_y, ZA_SUBPX_BITS), 0);
@@ -181,7 +166,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     tol = leaf_codes(c->b, l, z);
-    tag = za_tag(c->patch, edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
+    tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
     c->leaves++;
