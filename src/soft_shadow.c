@@ -34,18 +34,25 @@ static int popcount16(uint32_t x)
 }
 
 /* The bound of a square that holds nothing yet, for merge_bound to grow. */
-static const za_soft_bound bound_empty = {0, ZA_CODE_MAX, 0};
+static const za_soft_bound bound_empty = {0, 0, ZA_CODE_MAX};
+
+/* Texels a and b merged (a bound's layer): the nearer code, and in the tag
+ * the patch of every non-empty texel when one patch holds them all, else 1. */
+static uint32_t merge_texel(uint32_t a, uint32_t b)
+{
+    int32_t ca = za_layer_code(a), cb = za_layer_code(b);
+    uint32_t tag = a & ZA_TAG_BITS;
+    if (cb != 0)
+        tag = ca == 0 ? (b & ZA_TAG_BITS) : tag == (b & ZA_TAG_BITS) ? tag : 1u;
+    return za_texel(za_max32(ca, cb), tag);
+}
 
 /* Grow bound d by bound t (formats of za_soft_bound). */
 static void merge_bound(za_soft_bound *d, const za_soft_bound *t)
 {
-    int32_t cd = za_layer_code(d->up), ct = za_layer_code(t->up);
-    uint32_t tag = d->up & ZA_TAG_BITS;
-    if (ct != 0)
-        tag = cd == 0 ? (t->up & ZA_TAG_BITS) : tag == (t->up & ZA_TAG_BITS) ? tag : 1u;
-    d->up = za_texel(za_max32(cd, ct), tag);
+    d->up = merge_texel(d->up, t->up);
     d->far = za_min32(d->far, t->far);
-    d->lo = za_max32(d->lo, t->lo);
+    d->lo = merge_texel(d->lo, t->lo);
 }
 
 /* Level k of the pyramid (ZA_SOFT_NODES(k) nodes a row). */
@@ -66,6 +73,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
     sl->mode = mode;
     sl->kind = kind;
     sl->flat = 0;
+    sl->fine = 0;
     sl->receivers = 0;
     sl->texels = 0;
     sl->hx_q16 = hx_q16;
@@ -95,7 +103,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 za_soft_bound t;
                 t.up = b->upper[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1; /* the patch bits only */
                 t.far = za_layer_code(t.up);
-                t.lo = za_layer_code(b->lower[y * ZA_LIGHT_SIZE + x]);
+                t.lo = b->lower[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1;
                 merge_bound(d, &t);
             }
     }
@@ -418,11 +426,45 @@ static int mask_full(const za_soft_state *sl, const uint16_t *mask)
     return 1;
 }
 
+/* The receiver's tangent plane (plane_at, rc->pq != 0) at the centre of
+ * the corner texel of the square of `size` texels at texel (x0, y0) where
+ * it is least (most = 0) or most (most = 1): the plane's offset is
+ * monotonic in (pnx ox - pny oy) / pq, and so is its truncation. */
+static int64_t plane_corner(const receiver *rc, int x0, int y0, int size, int most)
+{
+    int64_t s = rc->pq > 0 ? 1 : -1, ox = (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x,
+            oy = (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y;
+    if ((s * rc->pnx > 0) == most && rc->pnx != 0)
+        ox += (size - 1) * TEXEL;
+    if ((s * rc->pny < 0) == most && rc->pny != 0)
+        oy += (size - 1) * TEXEL;
+    return plane_at(rc, ox, oy);
+}
+
+/* Whether a layer of the square of `size` texels at texel (x0, y0) (its
+ * bound's texel t, formats of za_soft_bound) may hold a texel is_blocker
+ * accepts: nearer than c0 (as may_block's first test), and nearer than the
+ * plane where it is least by the bias (c0_own), or, with another patch in
+ * it, by c0. */
+static inline int layer_may_block(const receiver *rc, uint32_t t, int x0, int y0, int size)
+{
+    int32_t c = za_layer_code(t);
+    int other = (t & ZA_TAG_BITS) != rc->patch_tag;
+    int64_t pl;
+    if (c <= rc->c0)
+        return 0;
+    if (!rc->has_plane)
+        return 1;
+    if (rc->pq == 0)
+        return other && c > rc->c0_own;
+    pl = plane_corner(rc, x0, y0, size, 0);
+    return c > rc->c0_own + pl || (other && c > rc->c0 + za_max64(pl, 0));
+}
+
 /* Whether the square of `size` texels at texel (x0, y0), bounded by bd, may
- * hold a blocker of the receiver: one nearer than the threshold (for the
- * receiver's own patch: than its tangent plane, at the square's corners,
- * where the plane's bound is least), whose light image reaches the
- * receiver.  Exact: a square it rejects holds no texel is_blocker accepts. */
+ * hold a blocker of the receiver (layer_may_block, either layer) whose
+ * light image reaches the receiver.  Exact: a square it rejects holds no
+ * texel is_blocker accepts. */
 static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
 {
     const za_soft_state *sl = rc->sl;
@@ -430,20 +472,8 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     int64_t gx0 = (int64_t)x0 * TEXEL, gy0 = (int64_t)y0 * TEXEL, rx, ry, dx, dy;
     if (cu <= rc->c0)
         return 0; /* the lower layer is never nearer than the upper */
-    if (bd->lo <= rc->c0 && (bd->up & ZA_TAG_BITS) == rc->patch_tag && rc->has_plane) {
-        /* only texels of the receiver's own patch: against its plane, at
-         * the corner texel where it is least (the plane's offset is
-         * monotonic in (pnx ox - pny oy) / pq, and so is its truncation) */
-        int64_t s = rc->pq > 0 ? 1 : -1, ox = gx0 + HALF_TEXEL - rc->pos_x, oy = gy0 + HALF_TEXEL - rc->pos_y;
-        if (rc->pq == 0)
-            return 0;
-        if (s * rc->pnx < 0)
-            ox += (size - 1) * TEXEL;
-        if (s * rc->pny > 0)
-            oy += (size - 1) * TEXEL;
-        if (cu <= rc->c0_own + plane_at(rc, ox, oy))
-            return 0;
-    }
+    if (!layer_may_block(rc, bd->up, x0, y0, size) && !layer_may_block(rc, bd->lo, x0, y0, size))
+        return 0;
     /* the square's nearest blocker's light image */
     rx = scale_x(sl, cu - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL;
@@ -453,30 +483,41 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
 }
 
 #define COARSE_SPREAD (2 * 65536 / N) /* a mask cell, in the light's half extents (Q16.16) */
+/* at a blocker's edge the bound's excess is the shadow's error itself:
+ * there a quarter of a mask cell */
+#define EDGE_SPREAD (COARSE_SPREAD / 4)
 
-/* A cell whose upper texels all block (another patch's, nearer than the
- * threshold) and whose lower layer holds no blocker is one square blocker:
- * the union of its texels' images, bounded by the images of its edges at
- * its nearest and farthest depth, when those differ by less than a mask
- * cell (Guennebaud et al.'s coarser blockers where their images are small;
- * the bound adds at most that much at the edges).  Returns 1 when the cell
- * was taken so, 0 when its texels must be visited. */
-static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, uint16_t *mask)
+/* The square of `size` texels at texel (gx, gy) whose texels all block
+ * (of one patch, not the receiver's; codes cn nearest, cf farthest) as one
+ * square blocker: the union of its texels' images, bounded by the images
+ * of its edges at its nearest and farthest depth, when those differ by
+ * less than a mask cell (Guennebaud et al.'s coarser blockers where their
+ * images are small; the bound adds at most that much at the edges).
+ * Returns 1 when the square was taken so, 0 when its texels must be
+ * visited. */
+/* The part inside the light, [-1, 1] (Q16.16, where every sample lies),
+ * of the span between an edge's images a0 and a1: beyond the light the
+ * bound's excess hides no sample. */
+static int64_t edge_spread(int64_t a0, int64_t a1)
+{
+    a0 = za_max64(za_min64(a0, 65536), -65536), a1 = za_max64(za_min64(a1, 65536), -65536);
+    return a0 > a1 ? a0 - a1 : a1 - a0;
+}
+
+static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int gy, int size, int64_t spread,
+                        uint16_t *mask)
 {
     const za_soft_state *sl = rc->sl;
     int64_t sn_x, sf_x, sn_y = 0, sf_y = 0, ex0, ex1, ey0, ey1, a0, a1, b0, b1, lo, hi;
     int c_lo, c_hi, r_lo, r_hi;
-    if (bd->far <= rc->c0 || bd->lo > rc->c0 || (bd->up & ZA_TAG_BITS) == rc->patch_tag ||
-        (bd->up & ZA_TAG_BITS) == 1u || rc->b->has_cover)
-        return 0;
-    sn_x = scale_x(sl, za_layer_code(bd->up) - rc->cr);
-    sf_x = scale_x(sl, bd->far - rc->cr);
+    sn_x = scale_x(sl, cn - rc->cr);
+    sf_x = scale_x(sl, cf - rc->cr);
     if (sf_x <= 0)
         return 0;
-    ex0 = (int64_t)gx * TEXEL - rc->pos_x, ex1 = ex0 + ZA_SOFT_CELL * TEXEL;
-    ey0 = (int64_t)gy * TEXEL - rc->pos_y, ey1 = ey0 + ZA_SOFT_CELL * TEXEL;
+    ex0 = (int64_t)gx * TEXEL - rc->pos_x, ex1 = ex0 + size * TEXEL;
+    ey0 = (int64_t)gy * TEXEL - rc->pos_y, ey1 = ey0 + size * TEXEL;
     a0 = on_light(ex0, sn_x), a1 = on_light(ex0, sf_x), b0 = on_light(ex1, sn_x), b1 = on_light(ex1, sf_x);
-    if (za_max64(a0 > a1 ? a0 - a1 : a1 - a0, b0 > b1 ? b0 - b1 : b1 - b0) > COARSE_SPREAD)
+    if (za_max64(edge_spread(a0, a1), edge_spread(b0, b1)) > spread)
         return 0;
     lo = za_min64(a0, a1), hi = za_max64(b0, b1);
     rc->sl->texels += 2;
@@ -487,17 +528,61 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
         or_segment(mask, c_lo, c_hi, ey0, ey1);
         return 1;
     }
-    sn_y = scale_y(sl, za_layer_code(bd->up) - rc->cr);
-    sf_y = scale_y(sl, bd->far - rc->cr);
+    sn_y = scale_y(sl, cn - rc->cr);
+    sf_y = scale_y(sl, cf - rc->cr);
     if (sf_y <= 0)
         return 0;
     a0 = on_light(ey0, sn_y), a1 = on_light(ey0, sf_y), b0 = on_light(ey1, sn_y), b1 = on_light(ey1, sf_y);
-    if (za_max64(a0 > a1 ? a0 - a1 : a1 - a0, b0 > b1 ? b0 - b1 : b1 - b0) > COARSE_SPREAD)
+    if (za_max64(edge_spread(a0, a1), edge_spread(b0, b1)) > spread)
         return 0;
     sample_range(lo, hi, N, rc->jx, &c_lo, &c_hi);
     sample_range(za_min64(a0, a1), za_max64(b0, b1), N, rc->jy, &r_lo, &r_hi);
     or_rect(mask, c_lo, c_hi, r_lo, r_hi);
     return 1;
+}
+
+/* A square of `size` texels at texel (gx, gy), bounded by bd (a cell or a
+ * tile), whose upper texels all block and whose lower layer holds no
+ * blocker (layer_may_block), as one square blocker (block_square).  Every
+ * upper texel is of one other patch than the receiver's and nearer than
+ * the tangent plane where it is most by the bias (c0_own), so is_blocker
+ * accepts each; those it accepts only by the K0 margin (c0, inside their
+ * surface) are left to the texels.  Returns 1 when it was taken so. */
+static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int size, uint16_t *mask)
+{
+    uint32_t tag = bd->up & ZA_TAG_BITS;
+    if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
+        bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
+        layer_may_block(rc, bd->lo, gx, gy, size))
+        return 0;
+    return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, COARSE_SPREAD, mask);
+}
+
+/* The 2x2 texels at (gx, gy), inside the buffer, of a cell whose lower
+ * layer holds no blocker, as one square blocker (block_square) when their
+ * upper texels are all of one other patch and each a blocker (is_blocker):
+ * a cell that only partly blocks (a blocker's edge) taken a quarter at a
+ * time.  Returns 1 when so. */
+static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
+{
+    const uint32_t *up = rc->b->upper;
+    uint32_t tag = up[gy * ZA_LIGHT_SIZE + gx] & ZA_TAG_PATCH;
+    int32_t cn = 0, cf = ZA_CODE_MAX;
+    if (tag == rc->patch_tag)
+        return 0;
+    for (int k = 0; k < 4; k++) {
+        int x = gx + (k & 1), y = gy + (k >> 1);
+        uint32_t t = up[y * ZA_LIGHT_SIZE + x];
+        int32_t c = za_layer_code(t);
+        /* d unused: the receiver has its plane (scan_cell) */
+        if ((t & ZA_TAG_PATCH) != tag || c == 0 ||
+            !is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
+                        0, NULL))
+            return 0;
+        cn = za_max32(cn, c), cf = za_min32(cf, c);
+    }
+    rc->sl->texels += 4;
+    return block_square(rc, cn, cf, gx, gy, 2, EDGE_SPREAD, mask);
 }
 
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
@@ -539,12 +624,42 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
     return hit;
 }
 
+/* The cell at texel (gx, gy), bounded by bd, within the search square
+ * [x0, x1] x [y0, y1], texel by texel, but with a mask a quarter at a time where it is
+ * whole in the square and one blocker (block_quad); returns whether one
+ * blocked. */
+static int scan_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int x0, int x1, int y0, int y1,
+                     uint16_t *mask, fossum_sum *f)
+{
+    int done = 0; /* bit 2 (qy / 2) + qx / 2: the quarter at (gx + qx, gy + qy) taken whole */
+    /* not in a cell of the receiver's own patch alone: no quarter of it is another's */
+    if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag &&
+        !layer_may_block(rc, bd->lo, gx, gy, ZA_SOFT_CELL))
+        for (int q = 0; q < 4; q++) {
+            int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
+            if (qx >= x0 && qx + 1 <= x1 && qy >= y0 && qy + 1 <= y1 && block_quad(rc, qx, qy, mask))
+                done |= 1 << q;
+        }
+    if (!done) /* the whole cell in one pass: the plane stepped along its rows */
+        return scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
+                           za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f);
+    for (int q = 0; q < 4; q++) {
+        int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
+        if (!(done >> q & 1))
+            scan_texels(rc, za_max32(x0, qx), za_min32(x1, qx + 1), za_max32(y0, qy), za_min32(y1, qy + 1), mask, f);
+    }
+    return 1;
+}
+
 /* The tile (tx, ty), which may hold a blocker: its blocks (a wide search)
  * or its cells, then their texels; returns 1 when the mask is full. */
 static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
 {
     const za_soft_state *sl = rc->sl;
     const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
+    if (mask && block_cell(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE, ZA_SOFT_TILE,
+                           mask))
+        return mask_full(sl, mask);
     if (rc->side > 1) {
         /* blocks of side texels on a grid from (x0, y0), one texel each:
          * the first block starting in the tile, and on */
@@ -561,14 +676,12 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
             const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
             if (!may_block(rc, bd, gx, gy, ZA_SOFT_CELL))
                 continue;
-            if (mask && block_cell(rc, bd, gx, gy, mask)) {
+            if (mask && block_cell(rc, bd, gx, gy, ZA_SOFT_CELL, mask)) {
                 if (mask_full(sl, mask))
                     return 1;
                 continue;
             }
-            if (scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                            za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f) &&
-                mask && mask_full(sl, mask))
+            if (scan_cell(rc, bd, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(sl, mask))
                 return 1;
         }
     return 0;

@@ -60,14 +60,13 @@
 #define ZA_SOFT_LEVELS 4
 #define ZA_SOFT_NODES(k) ((ZA_LIGHT_SIZE + (4 << (2 * (k))) - 1) / (4 << (2 * (k))))
 
-/* What a square of texels may hold: the nearest code of the upper layer
- * with, in the tag bits, the patch of every non-empty upper texel when one
- * patch holds them all (else 1), as a texel (formats.h); the farthest code
- * of the upper layer (0 when a texel is empty); the nearest code of the
- * lower layer. */
+/* What a square of texels may hold: for each layer (up, lo) the nearest
+ * code with, in the tag bits, the patch of every non-empty texel of that
+ * layer when one patch holds them all (else 1), as a texel (formats.h);
+ * the farthest code of the upper layer (0 when a texel is empty). */
 typedef struct {
-    uint32_t up;
-    int32_t far, lo;
+    uint32_t up, lo;
+    int32_t far;
 } za_soft_bound;
 
 /* One light's soft-shadow state (after its buffers are built). */
@@ -86,6 +85,7 @@ typedef struct {
     uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
     int n_shape;
     int flat;           /* for the tests: search from the tiles, without the pyramid's upper levels */
+    int fine;           /* for the tests: every blocker texel by itself, no square taken whole */
     uint32_t receivers; /* points evaluated this frame */
     uint64_t texels;    /* layer texels examined for them */
 } za_soft_state;

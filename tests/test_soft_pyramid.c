@@ -65,10 +65,16 @@ static void build(za_light_kind k)
     kit_quad(&sc, wa, wb, wc, wd, kd);          /* patch 3 */
 }
 
-static void pyramid_agrees(za_light_kind k, const char *name)
+/* coarse = 0: the pyramid against the tiles, bit for bit; coarse = 1:
+ * squares taken whole (block_cell, block_quad) against every blocker texel
+ * by itself (za_soft_state.fine), within a few mask samples, the shortcut
+ * taken (fewer texels examined). */
+static void pyramid_agrees(za_light_kind k, const char *name, int coarse)
 {
     kit_image im = {0};
-    int lit = 0, hidden = 0, part = 0;
+    int lit = 0, hidden = 0, part = 0, worst = 0;
+    long long sum = 0;
+    uint64_t tx_whole = 0, tx_fine = 0;
     build(k);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
     kit_free(&im);
@@ -91,16 +97,40 @@ static void pyramid_agrees(za_light_kind k, const char *name)
         c = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / (len * dl);
         cq = (za_q2_30)(fmax(c, 1.0 / 64) * 1073741824.0);
         aim_p = aim_f = L.centre;
-        L.soft.flat = 0;
+        L.soft.flat = L.soft.fine = 0;
+        tx_whole -= L.soft.texels;
         vp = za_soft_test(&L.buf, &L.soft, patch, &wp, nq, cq, ZA_BIAS_TAN, &aim_p);
-        L.soft.flat = 1;
+        tx_whole += L.soft.texels;
+        if (coarse)
+            L.soft.fine = 1;
+        else
+            L.soft.flat = 1;
+        tx_fine -= L.soft.texels;
         vf = za_soft_test(&L.buf, &L.soft, patch, &wp, nq, cq, ZA_BIAS_TAN, &aim_f);
+        tx_fine += L.soft.texels;
+        L.soft.fine = 0;
+        lit += vp == ZA_Q1_15_ONE, hidden += vp == 0, part += vp > 0 && vp < ZA_Q1_15_ONE;
+        if (coarse) {
+            int e = vp > vf ? vp - vf : vf - vp;
+            worst = e > worst ? e : worst;
+            sum += e;
+            continue;
+        }
         if (vp != vf || memcmp(&aim_p, &aim_f, sizeof aim_p) != 0)
             printf("%s: receiver %d at (%.3f %.3f %.3f) patch %d: pyramid %d, tiles %d\n", name, i, p[0], p[1], p[2],
                    patch, vp, vf);
         assert_int_equal(vp, vf);
         assert_memory_equal(&aim_p, &aim_f, sizeof aim_p);
-        lit += vp == ZA_Q1_15_ONE, hidden += vp == 0, part += vp > 0 && vp < ZA_Q1_15_ONE;
+    }
+    if (coarse) {
+        printf("%s: squares whole against texel by texel: worst %d, mean %.1f (Q1.15), texels %llu against %llu\n",
+               name, worst, (double)sum / RECEIVERS, (unsigned long long)tx_whole, (unsigned long long)tx_fine);
+        /* a bound's excess is at most a mask cell at a square's edge: within
+         * an eighth of the light, a quarter of a sample on average */
+        assert_true(worst <= ZA_Q1_15_ONE / 8);
+        assert_true(sum <= (long long)RECEIVERS * ZA_Q1_15_ONE / 1024);
+        assert_true(tx_whole < tx_fine);
+        return;
     }
     printf("%s: %d receivers, pyramid = tiles on all: %d fully lit, %d fully hidden, %d penumbra\n", name, RECEIVERS,
            lit, hidden, part);
@@ -159,19 +189,37 @@ static void test_screen_segment(void **state)
 static void test_rect(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_RECT, "rect");
+    pyramid_agrees(ZA_LIGHT_RECT, "rect", 0);
 }
 
 static void test_sphere(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SPHERE, "sphere");
+    pyramid_agrees(ZA_LIGHT_SPHERE, "sphere", 0);
 }
 
 static void test_segment(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SEGMENT, "segment");
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "segment", 0);
+}
+
+static void test_whole_rect(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_RECT, "whole rect", 1);
+}
+
+static void test_whole_sphere(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_SPHERE, "whole sphere", 1);
+}
+
+static void test_whole_segment(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "whole segment", 1);
 }
 
 int main(void)
@@ -180,6 +228,9 @@ int main(void)
         cmocka_unit_test(test_rect),
         cmocka_unit_test(test_sphere),
         cmocka_unit_test(test_segment),
+        cmocka_unit_test(test_whole_rect),
+        cmocka_unit_test(test_whole_sphere),
+        cmocka_unit_test(test_whole_segment),
         cmocka_unit_test(test_screen_rect),
         cmocka_unit_test(test_screen_segment),
     };
