@@ -12,6 +12,12 @@
  * hidden from its evaluated neighbours: every pixel it left at 0 or 1 is
  * evaluated again here with the mask, and (but for shadows narrower than
  * the grid, soft_pixels.h) gives the same.
+ *
+ * Squares taken whole agree with every texel by itself within an eighth of
+ * the light, over the whole scene and at the wall's foot, where another
+ * patch blocks only within the bias.  (These receivers do not tell the
+ * cell rule's c0_own + plane from a plain c0: with either, the foot's
+ * squares agree exactly under the rectangle.)
  */
 #include <math.h>
 #include <setjmp.h>
@@ -69,7 +75,7 @@ static void build(za_light_kind k)
  * squares taken whole (block_cell, block_quad) against every blocker texel
  * by itself (za_soft_state.fine), within a few mask samples, the shortcut
  * taken (fewer texels examined). */
-static void pyramid_agrees(za_light_kind k, const char *name, int coarse)
+static void pyramid_agrees(za_light_kind k, const char *name, int coarse, int contact)
 {
     kit_image im = {0};
     int lit = 0, hidden = 0, part = 0, worst = 0;
@@ -83,8 +89,9 @@ static void pyramid_agrees(za_light_kind k, const char *name, int coarse)
     for (int i = 0; i < RECEIVERS; i++) {
         /* two in three on the floor under the blockers, the rest anywhere
          * below the light with any normal that faces up */
-        int on_floor = i % 3 != 2, patch = on_floor ? 0 : (int)uniform(0, 5);
-        double p[3] = {uniform(-2.2, 2.2), on_floor ? 0 : uniform(0, 3), uniform(-2.2, 2.2)};
+        int on_floor = contact || i % 3 != 2, patch = on_floor ? 0 : (int)uniform(0, 5);
+        double p[3] = {contact ? uniform(1.3, 1.9) : uniform(-2.2, 2.2), on_floor ? 0 : uniform(0, 3),
+                       contact ? uniform(-0.9, 0.9) : uniform(-2.2, 2.2)};
         double n[3] = {on_floor ? 0 : uniform(-1, 1), 1, on_floor ? 0 : uniform(-1, 1)}, len, d[3], dl, c;
         za_vec3 wp = {kit_q(p[0]), kit_q(p[1]), kit_q(p[2])}, aim_p, aim_f;
         za_q2_30 nq[3], cq;
@@ -189,37 +196,52 @@ static void test_screen_segment(void **state)
 static void test_rect(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_RECT, "rect", 0);
+    pyramid_agrees(ZA_LIGHT_RECT, "rect", 0, 0);
 }
 
 static void test_sphere(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SPHERE, "sphere", 0);
+    pyramid_agrees(ZA_LIGHT_SPHERE, "sphere", 0, 0);
 }
 
 static void test_segment(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SEGMENT, "segment", 0);
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "segment", 0, 0);
 }
 
 static void test_whole_rect(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_RECT, "whole rect", 1);
+    pyramid_agrees(ZA_LIGHT_RECT, "whole rect", 1, 0);
 }
 
 static void test_whole_sphere(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SPHERE, "whole sphere", 1);
+    pyramid_agrees(ZA_LIGHT_SPHERE, "whole sphere", 1, 0);
 }
 
 static void test_whole_segment(void **state)
 {
     (void)state;
-    pyramid_agrees(ZA_LIGHT_SEGMENT, "whole segment", 1);
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "whole segment", 1, 0);
+}
+
+/* Squares taken whole at the wall's foot, where another patch's texels
+ * block only within the bias (is_blocker's margin and interior rule),
+ * against every texel by itself. */
+static void test_whole_contact_rect(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_RECT, "whole rect at contact", 1, 1);
+}
+
+static void test_whole_contact_segment(void **state)
+{
+    (void)state;
+    pyramid_agrees(ZA_LIGHT_SEGMENT, "whole segment at contact", 1, 1);
 }
 
 int main(void)
@@ -231,6 +253,8 @@ int main(void)
         cmocka_unit_test(test_whole_rect),
         cmocka_unit_test(test_whole_sphere),
         cmocka_unit_test(test_whole_segment),
+        cmocka_unit_test(test_whole_contact_rect),
+        cmocka_unit_test(test_whole_contact_segment),
         cmocka_unit_test(test_screen_rect),
         cmocka_unit_test(test_screen_segment),
     };
