@@ -66,6 +66,15 @@ int cli_bias_parse(const char *v, za_options *o)
     return 0;
 }
 
+int cli_option_value(const char *arg, const char *name, const char *next, const char **v)
+{
+    size_t n = strlen(name);
+    if (strncmp(arg, name, n) != 0 || (arg[n] != '\0' && arg[n] != '='))
+        return 0;
+    *v = arg[n] == '=' ? arg + n + 1 : next;
+    return arg[n] == '=' ? 1 : 2;
+}
+
 int cli_int_parse(const char *s, long lo, long hi, int *v)
 {
     char *end;

@@ -19,6 +19,12 @@ const char *cli_shadow_name(const za_options *o, char *buf, size_t n);
 /* --bias: tan | const.  0 with o->bias set, or -1. */
 int cli_bias_parse(const char *v, za_options *o);
 
+/* Whether arg is option `name` with a value, as "--name VALUE" or
+ * "--name=VALUE": 0 when it is not; else the number of arguments it takes
+ * (1: =VALUE, 2: VALUE is next, which may be NULL when missing), with *v
+ * the value or NULL. */
+int cli_option_value(const char *arg, const char *name, const char *next, const char **v);
+
 /* A whole decimal number in lo..hi.  0 with *v set, or -1. */
 int cli_int_parse(const char *s, long lo, long hi, int *v);
 

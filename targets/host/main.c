@@ -131,7 +131,8 @@ static int parse_args(int argc, char **argv, args *a)
         return usage_error("unknown command", argv[1]);
     for (i = 2; i < argc; i++) {
         const char *s = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL, *v = NULL;
+        int took;
         if (only_files || s[0] != '-' || !strcmp(s, "-")) {
             if (a->scene)
                 return usage_error("more than one scene", s);
@@ -146,30 +147,24 @@ static int parse_args(int argc, char **argv, args *a)
                 return usage_error("given twice", s);
             *dst = val;
             i++;
-        } else if (!strcmp(s, "--bias") || !strncmp(s, "--bias=", 7)) {
-            const char *v = s[6] == '=' ? s + 7 : val;
+        } else if ((took = cli_option_value(s, "--bias", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (cli_bias_parse(v, &a->opt) != 0)
                 return usage_error("--bias takes tan or const, not", v);
-            if (s[6] != '=')
-                i++;
-        } else if (!strcmp(s, "--shadow") || !strncmp(s, "--shadow=", 9)) {
-            const char *v = s[8] == '=' ? s + 9 : val;
+            i += took - 1;
+        } else if ((took = cli_option_value(s, "--shadow", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (cli_shadow_parse(v, &a->opt) != 0)
                 return usage_error(SHADOW_VALUES, v);
-            if (s[8] != '=')
-                i++;
-        } else if (!strcmp(s, "--compression") || !strncmp(s, "--compression=", 14)) {
-            const char *v = s[13] == '=' ? s + 14 : val;
+            i += took - 1;
+        } else if ((took = cli_option_value(s, "--compression", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (exrw_compression_parse(v, &a->compression) != 0)
                 return usage_error("--compression takes none, rle, zips, zip or piz, not", v);
-            if (s[13] != '=')
-                i++;
+            i += took - 1;
         } else if (!strcmp(s, "--six-buffers")) {
             a->opt.six_buffers = 1;
         } else if (!strcmp(s, "--light-maps")) {

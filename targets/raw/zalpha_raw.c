@@ -124,41 +124,36 @@ static int parse_args(int argc, char **argv, za_options *opt, int *w, int *h, co
     za_options_default(opt);
     for (i = 1; i < argc; i++) {
         const char *s = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL, *v = NULL;
+        int took;
         if (only_files || s[0] != '-' || !strcmp(s, "-")) {
             if (n == 2)
                 return usage_error("more than two files", s);
             files[n++] = s;
         } else if (!strcmp(s, "--")) {
             only_files = 1;
-        } else if (!strcmp(s, "--bias") || !strncmp(s, "--bias=", 7)) {
-            const char *v = s[6] == '=' ? s + 7 : val;
+        } else if ((took = cli_option_value(s, "--bias", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (cli_bias_parse(v, opt) != 0)
                 return usage_error("--bias takes tan or const, not", v);
-            if (s[6] != '=')
-                i++;
-        } else if (!strcmp(s, "--shadow") || !strncmp(s, "--shadow=", 9)) {
-            const char *v = s[8] == '=' ? s + 9 : val;
+            i += took - 1;
+        } else if ((took = cli_option_value(s, "--shadow", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (cli_shadow_parse(v, opt) != 0)
                 return usage_error("--shadow takes soft, fossum, hard, reference or reference=K (K = "
                                    "1.." ZR_STR(ZA_REFERENCE_MAX) "), not",
                                    v);
-            if (s[8] != '=')
-                i++;
-        } else if (!strcmp(s, "--size") || !strncmp(s, "--size=", 7)) {
-            const char *v = s[6] == '=' ? s + 7 : val;
+            i += took - 1;
+        } else if ((took = cli_option_value(s, "--size", val, &v)) != 0) {
             if (!v)
                 return usage_error("missing value after", s);
             if (parse_size(v, w, h) != 0)
                 return usage_error("--size takes WxH (1.." ZR_STR(ZA_MAX_W) " x 1.." ZR_STR(
                                        ZA_MAX_H) "), not",
                                    v);
-            if (s[6] != '=')
-                i++;
+            i += took - 1;
         } else if (!strcmp(s, "--six-buffers")) {
             opt->six_buffers = 1;
         } else {
