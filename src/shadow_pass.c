@@ -172,14 +172,6 @@ static void build_leaf(void *ctx, const za_leaf *l)
     c->leaves++;
 }
 
-za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
-                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total)
-{
-    za_status st = za_shadow_plan(b, s, pos, fit, n, axis_u, normal, ZA_LIGHT_SIZE, allowance, plan);
-    return st == ZA_OK ? za_shadow_draw(b, s, stats, progress, pctx, done, total) : st;
-}
-
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                          const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan)
 {

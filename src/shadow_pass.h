@@ -56,19 +56,14 @@ typedef struct {
     uint64_t planned;                  /* the leaves of one walk with those caps */
 } za_light_buf;
 
-/* Render light b's buffers from `pos`, its frustum fitted to the n points
- * `fit` (see za_view_light).  `axis_u`, when not NULL, is a direction the
- * buffer's x axis is aligned with; `normal`, when not NULL, is the view axis
- * (a rectangle's normal, towards the scene).  The patches' depths are
- * planned first to cut at most `allowance` leaves (*plan says how):
- * za_shadow_plan, then za_shadow_draw. */
-za_status za_shadow_build(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                          const int64_t *axis_u, const int64_t *normal, uint64_t allowance, za_plan *plan,
-                          za_stats *stats, za_progress_fn progress, void *pctx, int *done, int total);
-
-/* Light b's view (size x size texels, <= ZA_LIGHT_SIZE), depth range and
- * plan alone (the alias-free test, izb.h, walks the pieces itself); then
- * its layers drawn (progress per patch). */
+/* Light b's view from `pos` (size x size texels, <= ZA_LIGHT_SIZE), its
+ * frustum fitted to the n points `fit` (see za_view_light), its depth range
+ * and its patches' depths planned to cut at most `allowance` leaves (*plan
+ * says how); `axis_u`, when not NULL, is a direction the buffer's x axis is
+ * aligned with; `normal`, when not NULL, is the view axis (a rectangle's
+ * normal, towards the scene).  Then, where the layers are needed (not the
+ * alias-free test, izb.h, which walks the pieces itself), za_shadow_draw
+ * renders them (progress per patch). */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                          const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan);
 za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,

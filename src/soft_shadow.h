@@ -90,7 +90,7 @@ typedef struct {
     uint64_t texels;    /* layer texels examined for them */
 } za_soft_state;
 
-/* Prepare the soft state of the light of b (after za_shadow_build); hx, hy
+/* Prepare the soft state of the light of b (after za_shadow_draw); hx, hy
  * are the light's half extents along the buffer's axes (Q16.16 scene
  * units).  Returns 0 for a light of zero size, which then casts hard
  * shadows. */
