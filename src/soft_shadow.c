@@ -182,11 +182,14 @@ static void plane_row_step(plane_row *pr)
         pr->r -= pr->p, pr->q++;
 }
 
+/* A plane offset in codes, clamped to +-ZA_CODE_MAX. */
+static int64_t plane_clamp(int64_t off) { return za_max64(za_min64(off, ZA_CODE_MAX), -ZA_CODE_MAX); }
+
 /* The receiver's tangent plane at texel offset (dx, dy), Q.8, as codes
  * nearer than the receiver (rc->pq != 0). */
 static int64_t plane_at(const receiver *rc, int64_t dx, int64_t dy)
 {
-    return za_max64(za_min64((rc->pnx * dx - rc->pny * dy) / rc->pq, ZA_CODE_MAX), -ZA_CODE_MAX);
+    return plane_clamp((rc->pnx * dx - rc->pny * dy) / rc->pq);
 }
 
 /* Whether the texel at centre offset (dx, dy), Q.8, is inside the surface
@@ -228,7 +231,7 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
     if (rc->pq == 0)
         return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
     /* a step's offset truncated towards zero, as plane_at's division */
-    pl = pr ? za_max64(za_min64(pr->q + (pr->q < 0 && pr->r != 0), ZA_CODE_MAX), -ZA_CODE_MAX) : plane_at(rc, dx, dy);
+    pl = pr ? plane_clamp(pr->q + (pr->q < 0 && pr->r != 0)) : plane_at(rc, dx, dy);
     if (c > rc->c0_own + pl)
         return 1;
     return !own && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
