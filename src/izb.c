@@ -79,13 +79,14 @@ void za_izb_begin(za_light_buf *b, const za_scene *s)
 
 uint32_t za_izb_room(void) { return ZA_IZB_SLOTS - n_rcv; }
 
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias)
+void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note)
 {
     const za_view *v = &b->view;
     uint32_t j = n_rcv++;
     za_q16 e[3];
     int64_t px, py, lim = (int64_t)ZA_IZB_VIEW << POS_FRAC;
     za_view_eye_q16(v, p, e);
+    b->cover[0][j] = (uint8_t)note, b->cover[1][j] = (uint8_t)(note >> 8);
     b->lower[j] = 0; /* not binned: outside the light's image, lit */
     if (e[2] <= 0)
         return;
@@ -104,6 +105,8 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
 }
 
 int za_izb_shadowed(const za_light_buf *b, uint32_t j) { return (b->lower[j] & SHADOWED) != 0; }
+
+uint16_t za_izb_note(const za_light_buf *b, uint32_t j) { return (uint16_t)(b->cover[0][j] | b->cover[1][j] << 8); }
 
 /* The cell of a receiver's position. */
 static uint32_t cell_of(uint32_t pos)
@@ -156,76 +159,112 @@ static int64_t flatness_w(const int32_t w[16])
     return (dev + 8) / 9 + ((twist < 0 ? -twist : twist) + 3) / 4; /* rounded up */
 }
 
+/* A triangle (i0, i1, i2) set up once for its receivers, in coordinates
+ * relative to corner i0 (dx, dy, Q.7): e1 = ax1 dy - ay1 dx and
+ * e2 = ax2 dy - ay2 dx are za_edge_fn's edges (i2, i0) and (i0, i1), and
+ * e0 = area - e1 - e2 (the three sum to the doubled area), so the plane's
+ * numerator e0 z0 + e1 z1 + e2 z2 is area z0 + e1 dz1 + e2 dz2: the same
+ * integers as evaluating all three edges, with 4 products instead of 6. */
+typedef struct {
+    int64_t area;         /* doubled, Q.14, > 0; 0: the triangle is not tested */
+    int32_t x0, y0;       /* corner i0, Q.7 */
+    int32_t box[4];       /* lo_x, hi_x, lo_y, hi_y, Q.7 */
+    int64_t ax1, ay1, ax2, ay2;
+    int32_t z0, dz1, dz2; /* codes: z[i0], z[i1] - z0, z[i2] - z0 */
+} tri_test;
+
 /* Pieces wider or taller than this (Q.7: 2048 texels) are not tested, as
  * shadow_pass.c does not draw them: below it, |edge values| < 2^37 in the
- * box, the depth numerator < 3 * 2^37 * 2^24 < 2^63. */
+ * box; inside (e1, e2 in [0, area]) e1 dz1 + e2 dz2 < 2 * 2^37 * 2^25. */
 #define EXTENT_MAX ((int32_t)1 << 18)
 
-/* Every unshadowed receiver in the cells of triangle (i0, i1, i2)'s box
- * that lies inside it (edges inclusive) and behind its plane by more than
- * tol[own patch]. */
-static void test_triangle(walk_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z, const int32_t tol[2],
-                          int i0, int i1, int i2)
+static void tri_prep(tri_test *t, const int32_t *x, const int32_t *y, const int32_t *z, int i0, int i1, int i2)
 {
-    za_light_buf *b = c->b;
-    int32_t box[4], lo_x, hi_x, lo_y, hi_y;
     /* positive, so inside is e >= 0 on every edge */
-    int64_t area = za_tri_setup(x, y, i0, &i1, &i2, EXTENT_MAX, box);
-    if (area == 0)
-        return;
-    lo_x = box[0], hi_x = box[1], lo_y = box[2], hi_y = box[3];
-    for (int32_t cy = za_max32(za_asr32(lo_y, CELL_SHIFT), 0); cy <= za_min32(za_asr32(hi_y, CELL_SHIFT), GRID - 1);
-         cy++)
-        for (int32_t cx = za_max32(za_asr32(lo_x, CELL_SHIFT), 0);
-             cx <= za_min32(za_asr32(hi_x, CELL_SHIFT), GRID - 1); cx++) {
-            uint32_t cell = (uint32_t)cy * GRID + (uint32_t)cx;
-            uint32_t end = get3(cell_end, cell);
-            for (uint32_t k = cell ? get3(cell_end, cell - 1) : 0; k < end; k++) {
-                uint32_t j = get3(order, k), lw = b->lower[j], pos = b->upper[j];
-                int32_t px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
-                int64_t e0, e1, e2;
-                if ((lw & SHADOWED) || px < lo_x || px > hi_x || py < lo_y || py > hi_y)
-                    continue;
-                e0 = za_edge_fn(x[i1], y[i1], x[i2], y[i2], px, py);
-                e1 = za_edge_fn(x[i2], y[i2], x[i0], y[i0], px, py);
-                e2 = za_edge_fn(x[i0], y[i0], x[i1], y[i1], px, py);
-                if (e0 < 0 || e1 < 0 || e2 < 0)
-                    continue;
-                /* the plane's code here, (e0 z0 + e1 z1 + e2 z2) / area, nearer
-                 * than the receiver's by more than the tolerance */
-                if (e0 * z[i0] + e1 * z[i1] + e2 * z[i2] >
-                    ((int64_t)za_layer_code(lw) + tol[(int)((lw >> 1) & 0x7F) == c->patch]) * area)
-                    b->lower[j] = lw | SHADOWED;
-            }
-        }
+    t->area = za_tri_setup(x, y, i0, &i1, &i2, EXTENT_MAX, t->box);
+    t->x0 = x[i0], t->y0 = y[i0];
+    t->ax1 = (int64_t)x[i0] - x[i2], t->ay1 = (int64_t)y[i0] - y[i2];
+    t->ax2 = (int64_t)x[i1] - x[i0], t->ay2 = (int64_t)y[i1] - y[i0];
+    t->z0 = z[i0], t->dz1 = z[i1] - z[i0], t->dz2 = z[i2] - z[i0];
 }
 
-/* Whether a cell of the box (Q.7 light texels) holds a receiver. */
-static int box_has_receivers(int32_t lo_x, int32_t hi_x, int32_t lo_y, int32_t hi_y)
+/* Whether receiver (px, py) lies inside t (edges inclusive) and its plane
+ * there is nearer than code `lim` (the receiver's plus its tolerance). */
+static int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t lim)
 {
-    int32_t x0 = za_max32(za_asr32(lo_x, CELL_SHIFT), 0), x1 = za_min32(za_asr32(hi_x, CELL_SHIFT), GRID - 1);
-    for (int32_t cy = za_max32(za_asr32(lo_y, CELL_SHIFT), 0); cy <= za_min32(za_asr32(hi_y, CELL_SHIFT), GRID - 1);
-         cy++)
-        if (x0 <= x1) {
-            uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0;
-            if (get3(cell_end, first + (uint32_t)(x1 - x0)) > (first ? get3(cell_end, first - 1) : 0))
-                return 1;
+    int64_t dx, dy, e1, e2;
+    if (!t->area || px < t->box[0] || px > t->box[1] || py < t->box[2] || py > t->box[3])
+        return 0;
+    dx = px - t->x0, dy = py - t->y0;
+    e1 = t->ax1 * dy - t->ay1 * dx;
+    e2 = t->ax2 * dy - t->ay2 * dx;
+    if (e1 < 0 || e2 < 0 || e1 + e2 > t->area)
+        return 0;
+    /* the plane's code here, (e0 z0 + e1 z1 + e2 z2) / area, above lim */
+    return e1 * t->dz1 + e2 * t->dz2 > (lim - t->z0) * t->area;
+}
+
+/* Every unshadowed receiver in the cells of the piece's box (Q.7) that a
+ * triangle of it hides by more than tol[own patch].  The plane lies within
+ * its corners' codes (zmax the largest): a receiver at or above zmax - tol
+ * is not hidden, decided before its position is read.  The cells of one
+ * row are consecutive in `order`. */
+static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], int32_t zmax, const int32_t tol[2])
+{
+    za_light_buf *b = c->b;
+    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
+    if (x0 > x1)
+        return;
+    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
+         cy++) {
+        uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0, end = get3(cell_end, first + (uint32_t)(x1 - x0));
+        for (uint32_t k = first ? get3(cell_end, first - 1) : 0; k < end; k++) {
+            uint32_t j = get3(order, k), lw = b->lower[j], pos;
+            int64_t lim;
+            int32_t px, py;
+            if (lw & SHADOWED)
+                continue;
+            lim = (int64_t)za_layer_code(lw) + tol[(int)((lw >> 1) & 0x7F) == c->patch];
+            if (lim >= zmax)
+                continue;
+            pos = b->upper[j];
+            px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
+            if (tri_hides(&t[0], px, py, lim) || tri_hides(&t[1], px, py, lim))
+                b->lower[j] = lw | SHADOWED;
         }
+    }
+}
+
+/* Whether a cell of box lo_x, hi_x, lo_y, hi_y (Q.7 light texels) holds a
+ * receiver. */
+static int box_has_receivers(const int32_t box[4])
+{
+    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
+    if (x0 > x1)
+        return 0;
+    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
+         cy++) {
+        uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0;
+        if (get3(cell_end, first + (uint32_t)(x1 - x0)) > (first ? get3(cell_end, first - 1) : 0))
+            return 1;
+    }
     return 0;
 }
 
 static void izb_leaf(void *ctx, const za_leaf *l)
 {
     walk_ctx *c = ctx;
-    int32_t z[4], tol[2];
+    int32_t z[4], tol[2], box[4];
     int64_t wmin, flat;
     za_q16 zn;
+    tri_test t[2];
     c->leaves++;
+    box[0] = za_min32(za_min32(l->sx[0], l->sx[1]), za_min32(l->sx[2], l->sx[3]));
+    box[1] = za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3]));
+    box[2] = za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3]));
+    box[3] = za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]));
     /* most pieces lie over no receiver: set up only the others */
-    if (!box_has_receivers(za_min32(za_min32(l->sx[0], l->sx[1]), za_min32(l->sx[2], l->sx[3])),
-                           za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3])),
-                           za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3])),
-                           za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]))))
+    if (!box_has_receivers(box))
         return;
     wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
     zn = za_view_h_to_q16(&c->b->view, wmin);
@@ -233,8 +272,69 @@ static void izb_leaf(void *ctx, const za_leaf *l)
     za_shadow_corner_codes(c->b, l, z);
     tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + 16;
     tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + 16;
-    test_triangle(c, l->sx, l->sy, z, tol, 0, 1, 2);
-    test_triangle(c, l->sx, l->sy, z, tol, 0, 2, 3);
+    tri_prep(&t[0], l->sx, l->sy, z, 0, 1, 2);
+    tri_prep(&t[1], l->sx, l->sy, z, 0, 2, 3);
+    test_piece(c, t, box, za_max32(za_max32(z[0], z[1]), za_max32(z[2], z[3])), tol);
+}
+
+/* Nodes whose light-image box is wider or taller than this (Q.7: 8
+ * texels) are split here, so that a branch over no receiver is dropped
+ * before the walk sets up its pieces; smaller ones go to the walk whole. */
+#define SPLIT_EXTENT ((int32_t)8 << ZA_SUBPX_BITS)
+
+/* A box (Q.7 light texels) holding the corners of every piece the adaptive
+ * walk of p down `levels` more levels would give: each level's midpoints
+ * floor at most 3 LSB below the exact ones (subdivide.h), which lie in the
+ * hull of p's control points; 0 when a piece there could be dropped
+ * (behind w_near or beyond 2^36 Q16.16: no bound, and the walk's count of
+ * dropped pieces is kept) or f x / w could overflow. */
+#define CORNER_MAX ((int64_t)1 << 36)
+static int node_box(const za_view *v, const za_hpatch *p, int levels, int32_t box[4])
+{
+    int64_t lo[3], hi[3], f = v->focal_q16, q[4];
+    for (int k = 0; k < 3; k++) {
+        lo[k] = hi[k] = p->c[k][0];
+        for (int i = 1; i < 16; i++)
+            lo[k] = za_min64(lo[k], p->c[k][i]), hi[k] = za_max64(hi[k], p->c[k][i]);
+        lo[k] -= 3 * levels;
+    }
+    if (lo[2] <= v->w_near || lo[2] <= 0)
+        return 0;
+    /* x / w over the box: [xlo / (xlo >= 0 ? whi : wlo), xhi / (xhi >= 0 ? wlo : whi)];
+     * truncating divisions are monotonic, so these bound za_view_project's */
+    q[0] = v->cx_q16 + f * lo[0] / (lo[0] >= 0 ? hi[2] : lo[2]);
+    q[1] = v->cx_q16 + f * hi[0] / (hi[0] >= 0 ? lo[2] : hi[2]);
+    q[2] = v->cy_q16 - f * hi[1] / (hi[1] >= 0 ? lo[2] : hi[2]);
+    q[3] = v->cy_q16 - f * lo[1] / (lo[1] >= 0 ? hi[2] : lo[2]);
+    for (int i = 0; i < 4; i++) {
+        if (q[i] < -CORNER_MAX || q[i] > CORNER_MAX)
+            return 0;
+        /* Q16.16 -> Q.7, one LSB wider than the corners' rounding */
+        box[i] = (int32_t)za_asr64(q[i], 16 - ZA_SUBPX_BITS) + (i & 1 ? 1 : -1);
+    }
+    return 1;
+}
+
+/* za_subdiv_walk_adaptive of p down to `cap` levels, the same pieces
+ * (bit for bit: the same splits), less the branches over no receiver. */
+static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, uint32_t *dropped)
+{
+    int32_t box[4];
+    int bounded = node_box(v, p, cap, box);
+    if (bounded && !box_has_receivers(box))
+        return;
+    if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
+        za_sizing sz;
+        za_subdiv_size(v, p, 0, NULL, &sz); /* open: the walk splits p (it is big or straddles w_near) */
+        if (sz.open) {
+            za_hpatch q[4];
+            za_split4(p, q);
+            for (int i = 0; i < 4; i++)
+                walk_node(c, v, &q[i], cap - 1, dropped);
+            return;
+        }
+    }
+    za_subdiv_walk_adaptive(v, p, cap, izb_leaf, c, dropped);
 }
 
 void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
@@ -247,7 +347,8 @@ void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
         za_hpatch hp;
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p & 0x7F;
-        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], izb_leaf, &c, &stats->dropped);
+        if (b->cap[p] >= 0)
+            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), &stats->dropped);
     }
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;

@@ -31,7 +31,8 @@
  *
  * Storage: the receivers live in the light's own layers, which a point
  * light under this test never fills (upper[j]: position, lower[j]: biased
- * depth code, patch, result); the cells and the receivers' order are
+ * depth code, patch, result; its two coverage bytes, unused as well: the
+ * caller's note); the cells and the receivers' order are
  * static, shared by the lights (one light at a time): cells 3 bytes each,
  * (ZA_LIGHT_SIZE / 2)^2 of them, the order 3 bytes a receiver slot,
  * ZA_LIGHT_TEXELS slots (at 512: 192 KiB + 768 KiB).
@@ -62,12 +63,14 @@ void za_izb_begin(za_light_buf *b, const za_scene *s);
 /* Receivers left before the list is full. */
 uint32_t za_izb_room(void);
 /* Add world point p of patch `patch` (cos_nl = N.L > 0, Q2.30) as the next
- * receiver (the list must have room). */
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias);
+ * receiver (the list must have room), with 16 bits of the caller's, `note`. */
+void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note);
 /* Bin the receivers and walk the scene's pieces in b's view (b's last
  * plan), marking every shadowed receiver. */
 void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats);
 /* Whether receiver j (in the order added) is shadowed. */
 int za_izb_shadowed(const za_light_buf *b, uint32_t j);
+/* Receiver j's note. */
+uint16_t za_izb_note(const za_light_buf *b, uint32_t j);
 
 #endif

@@ -279,17 +279,19 @@ static void st_set(size_t i, int v)
  * shadow's edge (they are tested). */
 static int edge_kind(int x, int y, int w, int h)
 {
-    static const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
-    int sc = st_at((size_t)y * ZA_MAX_W + (size_t)x), edge = 0, dark = sc == ST_DARK;
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    int sc = st_at(i), nb[4], edge = 0, dark = sc == ST_DARK;
     if (sc == ST_NONE)
         return 0;
-    for (int k = 0; k < 4; k++) {
-        int nx = x + dx[k], ny = y + dy[k], t;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h || (t = st_at((size_t)ny * ZA_MAX_W + (size_t)nx)) == ST_NONE)
-            continue;
-        edge |= (t == ST_LIT) != (sc == ST_LIT);
-        dark |= t == ST_DARK;
-    }
+    nb[0] = x > 0 ? st_at(i - 1) : ST_NONE;
+    nb[1] = x + 1 < w ? st_at(i + 1) : ST_NONE;
+    nb[2] = y > 0 ? st_at(i - ZA_MAX_W) : ST_NONE;
+    nb[3] = y + 1 < h ? st_at(i + ZA_MAX_W) : ST_NONE;
+    for (int k = 0; k < 4; k++)
+        if (nb[k] != ST_NONE) {
+            edge |= (nb[k] == ST_LIT) != (sc == ST_LIT);
+            dark |= nb[k] == ST_DARK;
+        }
     return !edge ? 0 : dark ? 2 : 1;
 }
 
@@ -302,31 +304,56 @@ static void izb_walk(za_light_obj *L, const za_scene *s, za_stats *stats, int *w
         stats->leaves_planned += L->buf.planned;
 }
 
-/* The sub-positions of pixel (x, y) that face the light: SUB_ADD adds
- * them as receivers; SUB_READ reads their results back (from receiver *j
- * on, in the same order), SUB_LIT takes them as lit, into the pixel's vis
- * and lit. */
-enum { SUB_ADD, SUB_READ, SUB_LIT };
-static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h, int how,
-                    uint32_t *j)
+/* The sub-positions of pixel (x, y) that face the light.  SUB_LIT takes
+ * them as lit, into the pixel's vis and lit.  SUB_ADD adds them as
+ * receivers, each noting its lit value, and keeps in the pixel's vis which
+ * sub_points gave (nk[k] in bits 2k, 2k + 1) and which of those face the
+ * light (point q: bit 8 + q), its lit WAITING, for izb_read. */
+enum { SUB_ADD, SUB_LIT };
+#define WAITING 0xFFFFu /* above any lit value (<= 1 + a rounding) */
+static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h, int how)
 {
     za_surface pts[8];
     za_q1_15 pv[8], pl[8];
     int nk[4], n = sub_points(eye, x, y, w, h, pts, nk);
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    unsigned shape = (unsigned)(nk[0] | nk[1] << 2 | nk[2] << 4 | nk[3] << 6);
     for (int q = 0; q < n; q++) {
         za_q2_30 cs;
         pv[q] = pl[q] = 0;
         if (!light_cos(&pts[q], &L->centre, &cs) || cs <= 0)
             continue;
+        pv[q] = ZA_Q1_15_ONE;
+        pl[q] = lit_of(cs, ZA_Q1_15_ONE);
         if (how == SUB_ADD) {
-            za_izb_add(&L->buf, &pts[q].p, pts[q].patch, cs, bias);
-            continue;
+            za_izb_add(&L->buf, &pts[q].p, pts[q].patch, cs, bias, pl[q]);
+            shape |= 1u << (8 + q);
         }
-        pv[q] = how == SUB_READ && za_izb_shadowed(&L->buf, (*j)++) ? 0 : ZA_Q1_15_ONE;
-        pl[q] = lit_of(cs, pv[q]);
     }
-    if (how != SUB_ADD)
-        sub_mean(nk, pv, pl, &L->vis[(size_t)y * ZA_MAX_W + (size_t)x], &L->lit[(size_t)y * ZA_MAX_W + (size_t)x]);
+    if (how == SUB_ADD)
+        L->vis[i] = (za_q1_15)shape, L->lit[i] = (za_q1_15)WAITING;
+    else
+        sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
+}
+
+/* The results of pixel i's sub-positions, added by izb_sub from receiver
+ * *j on, into its vis and lit. */
+static void izb_read(za_light_obj *L, size_t i, uint32_t *j)
+{
+    unsigned shape = L->vis[i];
+    za_q1_15 pv[8], pl[8];
+    int nk[4], n = 0;
+    for (int k = 0; k < 4; k++)
+        n += nk[k] = (int)(shape >> (2 * k) & 3);
+    for (int q = 0; q < n; q++) {
+        pv[q] = pl[q] = 0;
+        if (!(shape >> (8 + q) & 1))
+            continue;
+        if (!za_izb_shadowed(&L->buf, *j))
+            pv[q] = ZA_Q1_15_ONE, pl[q] = za_izb_note(&L->buf, *j);
+        ++*j;
+    }
+    sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
 }
 
 void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
@@ -353,7 +380,7 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
                 st_set(k, ST_AWAY);
             if (!za_eye_surface(eye, x, y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
                 continue;
-            za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias);
+            za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias, 0);
             st_set(k, ST_LIT);
             L->vis[k] = ZA_Q1_15_ONE;
             L->lit[k] = lit_of(cs, ZA_Q1_15_ONE);
@@ -377,15 +404,14 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
         for (i = start; i < n && za_izb_room() >= 8; i++) {
             int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), kind = edge_kind(x, y, w, h);
             if (kind)
-                izb_sub(L, eye, bias, x, y, w, h, kind == 2 ? SUB_ADD : SUB_LIT, NULL);
+                izb_sub(L, eye, bias, x, y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
         }
-        if (za_izb_room() == ZA_IZB_SLOTS)
-            continue;
-        izb_walk(L, s, stats, &walks);
+        if (za_izb_room() < ZA_IZB_SLOTS)
+            izb_walk(L, s, stats, &walks);
         for (size_t q = start; q < i; q++) {
-            int x = (int)(q % (size_t)w), y = (int)(q / (size_t)w);
-            if (edge_kind(x, y, w, h) == 2)
-                izb_sub(L, eye, bias, x, y, w, h, SUB_READ, &j);
+            size_t k = q / (size_t)w * ZA_MAX_W + q % (size_t)w;
+            if (L->lit[k] == WAITING)
+                izb_read(L, k, &j);
         }
     }
     borrow_silhouettes(L, w, h);
