@@ -1,4 +1,6 @@
 /* izb.c - the alias-free hard shadow test (see izb.h). */
+#include <string.h>
+
 #include "izb.h"
 #include "subdivide.h"
 #include "tri.h"
@@ -15,13 +17,20 @@
 #endif
 #define POS_UP (ZA_SUBPX_BITS - POS_FRAC) /* to the pieces' Q.7 */
 
-#define GRID (ZA_IZB_VIEW / 2)                    /* cells per side, 2x2 texels each */
-#define CELL_SHIFT (ZA_SUBPX_BITS + 1)            /* Q.7 light texels to cells */
+#ifndef ZA_IZB_CELL_BITS
+#define ZA_IZB_CELL_BITS 0 /* cells of 2^bits x 2^bits texels */
+#endif
+#define GRID (ZA_IZB_VIEW >> ZA_IZB_CELL_BITS)          /* cells per side */
+#define CELL_SHIFT (ZA_SUBPX_BITS + ZA_IZB_CELL_BITS) /* Q.7 light texels to cells */
 #define SHADOWED 1u                               /* lower[j]: code << 8 | patch << 1 | shadowed */
 
-/* Per cell the end of its receivers in `order` (after binning), per slot a
- * receiver index; 3 bytes each (indices < 2^24). */
-static uint8_t cell_end[3 * GRID * GRID];
+#if ZA_CODE_MAX != 0xFFFFFF
+#error "cell_min holds 3-byte codes, ZA_CODE_MAX all of their bits"
+#endif
+/* Per cell the end of its receivers in `order` (after binning) and their
+ * least code (ZA_CODE_MAX when none), per slot a receiver index; 3 bytes
+ * each (indices < 2^24). */
+static uint8_t cell_end[3 * GRID * GRID], cell_min[3 * GRID * GRID];
 static uint8_t order[3 * ZA_IZB_SLOTS];
 static uint32_t n_rcv;
 
@@ -111,18 +120,22 @@ uint16_t za_izb_note(const za_light_buf *b, uint32_t j) { return (uint16_t)(b->c
 /* The cell of a receiver's position. */
 static uint32_t cell_of(uint32_t pos)
 {
-    return ((pos & 0xFFFF) >> (POS_FRAC + 1)) * GRID + (pos >> 16 >> (POS_FRAC + 1));
+    return ((pos & 0xFFFF) >> (POS_FRAC + ZA_IZB_CELL_BITS)) * GRID + (pos >> 16 >> (POS_FRAC + ZA_IZB_CELL_BITS));
 }
 
 /* Counting sort of the binned receivers by cell. */
 static void bin(const za_light_buf *b)
 {
     uint32_t sum = 0;
-    for (uint32_t c = 0; c < GRID * GRID; c++)
-        put3(cell_end, c, 0);
+    memset(cell_end, 0, sizeof cell_end);
+    memset(cell_min, 0xFF, sizeof cell_min); /* ZA_CODE_MAX in every cell */
     for (uint32_t j = 0; j < n_rcv; j++)
-        if (b->lower[j])
-            put3(cell_end, cell_of(b->upper[j]), get3(cell_end, cell_of(b->upper[j])) + 1);
+        if (b->lower[j]) {
+            uint32_t c = cell_of(b->upper[j]);
+            put3(cell_end, c, get3(cell_end, c) + 1);
+            if ((uint32_t)za_layer_code(b->lower[j]) < get3(cell_min, c))
+                put3(cell_min, c, (uint32_t)za_layer_code(b->lower[j]));
+        }
     for (uint32_t c = 0; c < GRID * GRID; c++) { /* each cell's start */
         uint32_t k = get3(cell_end, c);
         put3(cell_end, c, sum);
@@ -235,26 +248,26 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
     }
 }
 
-/* Whether a cell of box lo_x, hi_x, lo_y, hi_y (Q.7 light texels) holds a
- * receiver. */
-static int box_has_receivers(const int32_t box[4])
+/* Whether a piece within box lo_x, hi_x, lo_y, hi_y (Q.7 light texels),
+ * no code of it above zmax, may hide a receiver: one in a cell of the box
+ * whose code plus the least tolerance (16, see izb_leaf) lies below zmax
+ * (test_piece rejects the others). */
+#define TOL_MIN 16
+static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
     int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-    if (x0 > x1)
-        return 0;
     for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
-         cy++) {
-        uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0;
-        if (get3(cell_end, first + (uint32_t)(x1 - x0)) > (first ? get3(cell_end, first - 1) : 0))
-            return 1;
-    }
+         cy++)
+        for (int32_t cx = x0; cx <= x1; cx++)
+            if ((int32_t)get3(cell_min, (uint32_t)cy * GRID + (uint32_t)cx) + TOL_MIN < zmax)
+                return 1;
     return 0;
 }
 
 static void izb_leaf(void *ctx, const za_leaf *l)
 {
     walk_ctx *c = ctx;
-    int32_t z[4], tol[2], box[4];
+    int32_t z[4], tol[2], box[4], zmax;
     int64_t wmin, flat;
     za_q16 zn;
     tri_test t[2];
@@ -263,18 +276,20 @@ static void izb_leaf(void *ctx, const za_leaf *l)
     box[1] = za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3]));
     box[2] = za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3]));
     box[3] = za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]));
-    /* most pieces lie over no receiver: set up only the others */
-    if (!box_has_receivers(box))
+    za_shadow_corner_codes(c->b, l, z);
+    zmax = za_max32(za_max32(z[0], z[1]), za_max32(z[2], z[3]));
+    /* most pieces lie over no receiver, or behind them: set up only the others */
+    if (!box_may_hide(box, zmax))
         return;
     wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
     zn = za_view_h_to_q16(&c->b->view, wmin);
     flat = flatness_w(l->hp->c[2]);
-    za_shadow_corner_codes(c->b, l, z);
-    tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + 16;
-    tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + 16;
+    /* each >= TOL_MIN: codes fall as depth grows */
+    tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + TOL_MIN;
+    tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + TOL_MIN;
     tri_prep(&t[0], l->sx, l->sy, z, 0, 1, 2);
     tri_prep(&t[1], l->sx, l->sy, z, 0, 2, 3);
-    test_piece(c, t, box, za_max32(za_max32(z[0], z[1]), za_max32(z[2], z[3])), tol);
+    test_piece(c, t, box, zmax, tol);
 }
 
 /* Nodes whose light-image box is wider or taller than this (Q.7: 8
@@ -285,12 +300,14 @@ static void izb_leaf(void *ctx, const za_leaf *l)
 /* A box (Q.7 light texels) holding the corners of every piece the adaptive
  * walk of p down `levels` more levels would give: each level's midpoints
  * floor at most 3 LSB below the exact ones (subdivide.h), which lie in the
- * hull of p's control points; 0 when a piece there could be dropped
+ * hull of p's control points, and the largest code they may have
+ * (*zmax, from the least w); 0 when a piece there could be dropped
  * (behind w_near or beyond 2^36 Q16.16: no bound, and the walk's count of
  * dropped pieces is kept) or f x / w could overflow. */
 #define CORNER_MAX ((int64_t)1 << 36)
-static int node_box(const za_view *v, const za_hpatch *p, int levels, int32_t box[4])
+static int node_box(const za_light_buf *b, const za_hpatch *p, int levels, int32_t box[4], int32_t *zmax)
 {
+    const za_view *v = &b->view;
     int64_t lo[3], hi[3], f = v->focal_q16, q[4];
     for (int k = 0; k < 3; k++) {
         lo[k] = hi[k] = p->c[k][0];
@@ -300,6 +317,7 @@ static int node_box(const za_view *v, const za_hpatch *p, int levels, int32_t bo
     }
     if (lo[2] <= v->w_near || lo[2] <= 0)
         return 0;
+    *zmax = za_shadow_code(b, za_view_h_to_q16(v, lo[2])); /* codes fall as w grows */
     /* x / w over the box: [xlo / (xlo >= 0 ? whi : wlo), xhi / (xhi >= 0 ? wlo : whi)];
      * truncating divisions are monotonic, so these bound za_view_project's */
     q[0] = v->cx_q16 + f * lo[0] / (lo[0] >= 0 ? hi[2] : lo[2]);
@@ -319,9 +337,9 @@ static int node_box(const za_view *v, const za_hpatch *p, int levels, int32_t bo
  * (bit for bit: the same splits), less the branches over no receiver. */
 static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, uint32_t *dropped)
 {
-    int32_t box[4];
-    int bounded = node_box(v, p, cap, box);
-    if (bounded && !box_has_receivers(box))
+    int32_t box[4], zmax;
+    int bounded = node_box(c->b, p, cap, box, &zmax);
+    if (bounded && !box_may_hide(box, zmax))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;

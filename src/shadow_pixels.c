@@ -356,6 +356,13 @@ static void izb_read(za_light_obj *L, size_t i, uint32_t *j)
     sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
 }
 
+/* The next pixel in row order. */
+static void next_px(int *x, int *y, int w)
+{
+    if (++*x == w)
+        *x = 0, ++*y;
+}
+
 void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
                           za_stats *stats)
 {
@@ -370,14 +377,15 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
      * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
+        int x0 = (int)(start % (size_t)w), y0 = (int)(start / (size_t)w), x = x0, y = y0;
         za_izb_begin(&L->buf, s);
-        for (i = start; i < n && za_izb_room() > 0; i++) {
-            int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w);
+        for (i = start; i < n && za_izb_room() > 0; i++, next_px(&x, &y, w)) {
             size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
             za_surface sf;
             za_q2_30 cs;
-            if (za_eye_patch_tag(x, y) != UINT32_MAX)
-                st_set(k, ST_AWAY);
+            if (za_eye_patch_tag(x, y) == UINT32_MAX)
+                continue; /* nothing seen */
+            st_set(k, ST_AWAY);
             if (!za_eye_surface(eye, x, y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
                 continue;
             za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias, 0);
@@ -388,8 +396,8 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
         if (za_izb_room() == ZA_IZB_SLOTS)
             continue;
         izb_walk(L, s, stats, &walks);
-        for (size_t q = start; q < i; q++) {
-            size_t k = q / (size_t)w * ZA_MAX_W + q % (size_t)w;
+        for (size_t q = start; q < i; q++, next_px(&x0, &y0, w)) {
+            size_t k = (size_t)y0 * ZA_MAX_W + (size_t)x0;
             if (L->vis[k] && za_izb_shadowed(&L->buf, j++)) {
                 st_set(k, ST_DARK);
                 L->vis[k] = L->lit[k] = 0;
@@ -400,16 +408,17 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
      * whole pixels (at most 8 receivers each) */
     for (size_t start = 0, i; start < n; start = i) {
         uint32_t j = 0;
+        int x0 = (int)(start % (size_t)w), y0 = (int)(start / (size_t)w), x = x0, y = y0;
         za_izb_begin(&L->buf, s);
-        for (i = start; i < n && za_izb_room() >= 8; i++) {
-            int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), kind = edge_kind(x, y, w, h);
+        for (i = start; i < n && za_izb_room() >= 8; i++, next_px(&x, &y, w)) {
+            int kind = edge_kind(x, y, w, h);
             if (kind)
                 izb_sub(L, eye, bias, x, y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
         }
         if (za_izb_room() < ZA_IZB_SLOTS)
             izb_walk(L, s, stats, &walks);
-        for (size_t q = start; q < i; q++) {
-            size_t k = q / (size_t)w * ZA_MAX_W + q % (size_t)w;
+        for (size_t q = start; q < i; q++, next_px(&x0, &y0, w)) {
+            size_t k = (size_t)y0 * ZA_MAX_W + (size_t)x0;
             if (L->lit[k] == WAITING)
                 izb_read(L, k, &j);
         }
