@@ -30,13 +30,21 @@
 /* Per cell the end of its receivers in `order` (after binning) and their
  * least code (ZA_CODE_MAX when none), per slot a receiver index; 3 bytes
  * each (indices < 2^24). */
-static uint8_t cell_end[3 * GRID * GRID], cell_min[3 * GRID * GRID];
-static uint8_t order[3 * ZA_IZB_SLOTS];
+static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
+static uint8_t order[3 * ZA_IZB_SLOTS + 1];
 static uint32_t n_rcv;
 
+/* Element i, little-endian; on a little-endian target one 4-byte load
+ * (memcpy: any alignment) of which the upper byte is dropped. */
 static uint32_t get3(const uint8_t *a, uint32_t i)
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint32_t v;
+    memcpy(&v, a + 3 * (size_t)i, sizeof v);
+    return v & 0xFFFFFF;
+#else
     return (uint32_t)a[3 * i] | (uint32_t)a[3 * i + 1] << 8 | (uint32_t)a[3 * i + 2] << 16;
+#endif
 }
 
 static void put3(uint8_t *a, uint32_t i, uint32_t v)
@@ -203,7 +211,7 @@ static void tri_prep(tri_test *t, const int32_t *x, const int32_t *y, const int3
 
 /* Whether receiver (px, py) lies inside t (edges inclusive) and its plane
  * there is nearer than code `lim` (the receiver's plus its tolerance). */
-static int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t lim)
+static inline int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t lim)
 {
     int64_t dx, dy, e1, e2;
     if (!t->area || px < t->box[0] || px > t->box[1] || py < t->box[2] || py > t->box[3])
