@@ -17,7 +17,7 @@ CORE_CFLAGS := -std=c99 $(OPT) $(WARN) -Iinclude $(EXTRA_CFLAGS)
 HOST_CFLAGS := -std=c99 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
 # OpenEXRCore's headers use an anonymous union: its users are built as C11.
 C11_CFLAGS  := -std=c11 $(OPT) $(WARN) -D_POSIX_C_SOURCE=200809L -Iinclude $(EXTRA_CFLAGS)
-LDLIBS_EXR  := -lOpenEXRCore-3_1
+LDLIBS_EXR  := -lOpenEXRCore-3_1 -lisal
 LDLIBS_PNG  := -lpng
 LDLIBS_TEST := -lcmocka
 

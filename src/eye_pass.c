@@ -444,18 +444,31 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
             int32_t af = za_min32(eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
             int32_t bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
-            size_t j = bw ? back_source(i) : i;
+            size_t j;
             r[x] = eye_rgb[0][i];
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
             a[x] = (za_q1_15)alpha;
+            if (alpha == 0) { /* both layers empty (bw = ab when af = 0) */
+                z[x] = 0;
+                for (int l = 0; l < n_lights; l++)
+                    vis[l][x] = 0;
+                continue;
+            }
             z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i]) /* the front surface at the centre */
-                             : eye_ab[i] ? depth_q16(eye, (uint64_t)eye_zb[i] << 16) : 0;
+                             : depth_q16(eye, (uint64_t)eye_zb[i] << 16);
             /* visibility of the surfaces seen, weighted as their colours, not
-             * premultiplied */
+             * premultiplied; with the front layer alone that weighted mean
+             * (af v + af / 2) / af is v itself */
+            if (bw == 0) {
+                for (int l = 0; l < n_lights; l++)
+                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[i], ONE15);
+                continue;
+            }
+            j = back_source(i);
             for (int l = 0; l < n_lights; l++) {
                 int64_t num = (int64_t)af * lights[l].vis[i] + (int64_t)bw * lights[l].vis[j];
-                vis[l][x] = alpha ? (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15) : 0;
+                vis[l][x] = (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15);
             }
         }
         line.y = y;

@@ -6,8 +6,9 @@
 #                             otherwise print the command and stop), probe
 #   tools/setup.sh --probe    probe again even when nothing changed
 #
-#   host:   compiler, OpenEXR (+ Imath's half.h), cmocka, libpng, libgpiod,
-#           Embree 3 (the ray-traced oracle)
+#   host:   compiler, OpenEXR (+ Imath's half.h), ISA-L (igzip: the EXR
+#           writer's ZIP), cmocka, libpng, libgpiod, Embree 3 (the ray-traced
+#           oracle)
 #   cross:  aarch64 / armhf Linux compilers, their C library headers (the
 #           compilers only *recommend* them, and --no-install-recommends
 #           skips recommendations), libgpiod and cmocka for those
@@ -22,8 +23,8 @@
 # probe names the package that provides what it lacks and stops.
 set -eu
 foreign="arm64 armhf"
-host_pkgs="build-essential pkg-config libopenexr-dev libimath-dev libcmocka-dev libpng-dev
-libgpiod-dev libembree-dev"
+host_pkgs="build-essential pkg-config libopenexr-dev libimath-dev libisal-dev libcmocka-dev
+libpng-dev libgpiod-dev libembree-dev"
 cross_pkgs="gcc-aarch64-linux-gnu libc6-dev-arm64-cross gcc-arm-linux-gnueabihf
 libc6-dev-armhf-cross gcc-arm-none-eabi gcc-riscv64-unknown-elf libnewlib-arm-none-eabi
 qemu-user libgpiod-dev:arm64 libcmocka-dev:arm64 libgpiod-dev:armhf libcmocka-dev:armhf"
@@ -91,11 +92,14 @@ cat >"$dir/host.c" <<'EOF'
 #include <png.h>
 #include <half.h>
 #include <embree3/rtcore.h>
+#include <isa-l/igzip_lib.h>
 int main(void)
 {
+    struct isal_zstream z;
     int major, minor, patch;
     const char *extra;
     RTCDevice d = rtcNewDevice(NULL);
+    isal_deflate_stateless_init(&z);
     exr_get_library_version(&major, &minor, &patch, &extra);
     int ok = d != NULL && imath_half_to_float(imath_float_to_half(1.5f)) == 1.5f &&
              png_access_version_number() > 0 && major == 3;
@@ -128,10 +132,10 @@ c11="-std=c11 -D_POSIX_C_SOURCE=200809L"
 probe "host C (stdio, gpiod, cmocka)" "build-essential libgpiod-dev libcmocka-dev" \
     gcc $c11 "$dir/linux.c" -o "$dir/linux-host" -lgpiod -lcmocka
 probe "host C runs" "build-essential libgpiod-dev libcmocka-dev" "$dir/linux-host"
-probe "host OpenEXR, libpng, Imath half, Embree 3" \
-    "libopenexr-dev libimath-dev libpng-dev libembree-dev" \
+probe "host OpenEXR, ISA-L, libpng, Imath half, Embree 3" \
+    "libopenexr-dev libisal-dev libimath-dev libpng-dev libembree-dev" \
     gcc $c11 $(pkg-config --cflags OpenEXR Imath) "$dir/host.c" -o "$dir/host" \
-    -lOpenEXRCore-3_1 $(pkg-config --libs Imath) -lpng -lembree3
+    -lOpenEXRCore-3_1 -lisal $(pkg-config --libs Imath) -lpng -lembree3
 probe "host OpenEXR, libpng, Imath half, Embree 3 run" "libembree-dev" "$dir/host"
 for t in aarch64-linux-gnu:arm64:aarch64 arm-linux-gnueabihf:armhf:arm; do
     triplet=${t%%:*} rest=${t#*:}

@@ -1,11 +1,17 @@
 /* exr_writer.c - scanline OpenEXR output through OpenEXRCore (see the header).
  *
  * The write sequence (OpenEXRCore 3.1): start_write -> add_part ->
- * initialize_required_attr_simple -> add_channel ... -> write_header; then per
- * chunk write_scanline_chunk_info, encoding_initialize (first) or
- * encoding_update, point every channel at its buffer, choose_default_routines
- * (first), encoding_run; at the end encoding_destroy and finish.  The library
- * lists the channels sorted by name, so they are matched by name.
+ * initialize_required_attr_simple -> add_channel ... -> write_header; then
+ * one chunk at a time; at the end finish.  The library lists the channels
+ * sorted by name, as the file stores them: they are matched by name.
+ *
+ * The sinks convert every sample straight into the chunk as the file lays it
+ * out (per scanline, each channel's samples in the file's channel order),
+ * so that NONE is written as it stands and ZIP / ZIPS are encoded here:
+ * OpenEXR's byte reordering and predictor (below), then ISA-L's igzip
+ * (zlib format), a tenth of the instructions of OpenEXRCore 3.1's own ZIP
+ * encoder (zlib) for smaller files (README).  RLE and PIZ go through OpenEXRCore's
+ * encode pipeline, its channels pointed into the same chunk.
  *
  * Built as C11: OpenEXRCore's headers use an anonymous union.
  */
@@ -14,6 +20,7 @@
 
 #include <errno.h>
 #include <Imath/half.h>
+#include <isa-l/igzip_lib.h>
 #include <OpenEXR/openexr.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,17 +29,24 @@
 
 #define EXRW_MAX_CH (5 + 2 * ZA_MAX_LIGHTS) /* the oracle's files add ndl.NAME */
 #define EXRW_NAME_MAX (4 + ZA_NAME_MAX) /* "vis." + light name + NUL */
-/* zlib's fastest level: on testbed half the instructions of OpenEXR's
- * default level for files 15 % larger (make bench, README). */
+/* igzip's level for ZIP and ZIPS (README: sizes and instructions of each
+ * level on the shipped scenes), and the work space it asks for. */
 #define EXRW_ZIP_LEVEL 1
+#define EXRW_ZIP_LEVEL_BUF ISAL_DEF_LVL1_DEFAULT
+
+/* Samples are stored into the chunk in memory order, and EXR files are
+ * little-endian. */
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "exr_writer.c needs a little-endian host"
+#endif
 /* Channel order of an image file as the sink fills it. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_VIS0 };
 
 typedef struct {
     char name[EXRW_NAME_MAX];
     exr_pixel_type_t type;
-    int bytes;    /* per sample: 2 (HALF) or 4 (FLOAT) */
-    uint8_t *buf; /* one chunk: lines * width * bytes */
+    int bytes;  /* per sample: 2 (HALF) or 4 (FLOAT) */
+    size_t off; /* where its samples start in a packed scanline */
 } exrw_chan;
 
 struct exrw {
@@ -44,7 +58,12 @@ struct exrw {
     int chunk_y; /* first line of the buffered chunk */
     int nch;
     exrw_chan ch[EXRW_MAX_CH];
-    exr_encode_pipeline_t pipe;
+    exrw_compression codec;
+    size_t line_bytes; /* one scanline of every channel */
+    uint8_t *pack;     /* the buffered chunk as the file lays it out: lines * line_bytes */
+    struct isal_zstream *zip;          /* ZIP, ZIPS: the encoder, */
+    uint8_t *zlevel, *zin, *zout;      /* its work space, the chunk predicted, deflated */
+    exr_encode_pipeline_t pipe;        /* RLE, PIZ */
     int pipe_live;
     exr_result_t (*compress_fn)(exr_encode_pipeline_t *);
     int failed; /* something went wrong: the file will not be committed */
@@ -124,9 +143,11 @@ void exrw_set_compression(exrw_compression c) { exrw_codec = c; }
 
 static void exrw_free(exrw *w)
 {
-    int c;
-    for (c = 0; c < w->nch; c++)
-        free(w->ch[c].buf);
+    free(w->zip);
+    free(w->zlevel);
+    free(w->pack);
+    free(w->zin);
+    free(w->zout);
     free(w->path);
     free(w->tmp);
     free(w);
@@ -148,6 +169,27 @@ static void exrw_end_ctx(exrw *w)
     }
 }
 
+/* Each channel's place in a packed scanline, in the file's channel order. */
+static int exrw_layout(exrw *w)
+{
+    const exr_attr_chlist_t *list = NULL;
+    size_t off = 0;
+    int c, k;
+    if (exr_get_channels(w->ctx, 0, &list) != EXR_ERR_SUCCESS || list->num_channels != w->nch)
+        return -1;
+    for (k = 0; k < list->num_channels; k++) {
+        for (c = 0; c < w->nch; c++)
+            if (strcmp(list->entries[k].name.str, w->ch[c].name) == 0)
+                break;
+        if (c == w->nch || list->entries[k].pixel_type != w->ch[c].type)
+            return -1;
+        w->ch[c].off = off;
+        off += (size_t)w->ch[c].bytes * (size_t)w->width;
+    }
+    w->line_bytes = off;
+    return 0;
+}
+
 /* Create PATH.tmp.PID with these channels and write its header. */
 static exrw *exrw_create(const char *path, int width, int height, int nch,
                          const char *const names[], const exr_pixel_type_t types[])
@@ -156,7 +198,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     exr_result_t rv = EXR_ERR_SUCCESS;
     int32_t lines = 0;
     int part = 0, c, longnames = 0;
-    size_t tmplen;
+    size_t tmplen, size;
     exrw *w;
 
     if (width < 1 || height < 1 || nch < 1 || nch > EXRW_MAX_CH) {
@@ -184,6 +226,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     w->width = width;
     w->height = height;
     w->nch = nch;
+    w->codec = exrw_codec;
     for (c = 0; c < nch; c++) {
         if (strlen(names[c]) >= sizeof w->ch[c].name) {
             fprintf(stderr, "zalpha: %s: channel name too long: %s\n", path, names[c]);
@@ -210,9 +253,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     rv = exr_add_part(w->ctx, NULL, EXR_STORAGE_SCANLINE, &part);
     if (rv == EXR_ERR_SUCCESS)
         rv = exr_initialize_required_attr_simple(w->ctx, part, width, height,
-                                                 exrw_codecs[exrw_codec].exr);
-    if (rv == EXR_ERR_SUCCESS && (exrw_codec == EXRW_ZIP || exrw_codec == EXRW_ZIPS))
-        rv = exr_set_zip_compression_level(w->ctx, part, EXRW_ZIP_LEVEL);
+                                                 exrw_codecs[w->codec].exr);
     if (rv == EXR_ERR_SUCCESS && longnames)
         rv = exr_set_longname_support(w->ctx, 1);
     /* pLinear only steers lossy codecs; 0 is what OpenEXR's C++ API writes. */
@@ -230,22 +271,34 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
         return NULL;
     }
     w->lines = lines;
-    for (c = 0; c < nch; c++) {
-        w->ch[c].buf = calloc((size_t)lines * (size_t)width, (size_t)w->ch[c].bytes);
-        if (!w->ch[c].buf) {
-            fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
-            w->failed = 1;
-            exrw_discard(w);
-            return NULL;
-        }
+    if (exrw_layout(w) != 0) {
+        exrw_fail(w, "cannot lay out the channels", EXR_ERR_INVALID_ARGUMENT);
+        exrw_discard(w);
+        return NULL;
+    }
+    size = (size_t)lines * w->line_bytes;
+    w->pack = calloc(1, size);
+    if (w->pack && (w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS)) {
+        w->zin = malloc(size);
+        w->zout = malloc(size);
+        w->zip = malloc(sizeof *w->zip);
+        w->zlevel = malloc(EXRW_ZIP_LEVEL_BUF);
+    }
+    if (!w->pack || ((w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS) &&
+                     (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
+        fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
+        w->failed = 1;
+        exrw_discard(w);
+        return NULL;
     }
     return w;
 }
 
 /* OpenEXRCore 3.1's ZIP encoder keeps the deflated bytes when they are
  * exactly as long as the raw ones, and its decoder then takes them for raw
- * data (OpenEXR issue #2306, fixed upstream after 3.4).  Store such chunks
- * raw: sizes equal means "not compressed" to every reader. */
+ * data (OpenEXR issue #2306, fixed upstream after 3.4).  Its RLE and PIZ
+ * encoders are held to the same rule: such chunks are stored raw (sizes
+ * equal means "not compressed" to every reader). */
 static exr_result_t exrw_compress_guard(exr_encode_pipeline_t *p)
 {
     exrw *w = p->encoding_user_data;
@@ -269,8 +322,63 @@ static void exrw_hook_compress(exrw *w)
     }
 }
 
-/* Encode and write the buffered lines chunk_y .. next_y-1. */
-static int exrw_flush(exrw *w)
+/* The loops below work in blocks of this many bytes: a fixed trip count
+ * lets the compiler vectorize them at -O2. */
+#define EXRW_BLOCK 16
+
+/* OpenEXR's ZIP pre-pass, first half: the even bytes of in (2h bytes) into
+ * lo, the odd ones into hi. */
+static void exrw_zip_split(const uint8_t *restrict in, size_t h, uint8_t *restrict lo,
+                           uint8_t *restrict hi)
+{
+    size_t k = 0, j;
+    for (; k + EXRW_BLOCK <= h; k += EXRW_BLOCK)
+        for (j = 0; j < EXRW_BLOCK; j++) {
+            lo[k + j] = in[2 * (k + j)];
+            hi[k + j] = in[2 * (k + j) + 1];
+        }
+    for (; k < h; k++) {
+        lo[k] = in[2 * k];
+        hi[k] = in[2 * k + 1];
+    }
+}
+
+/* Second half: every byte but the first replaced by its difference from
+ * the one before it plus 128, mod 256 (adding 128 flips the top bit). */
+static void exrw_zip_delta(const uint8_t *restrict in, size_t n, uint8_t *restrict out)
+{
+    size_t k = 1, j;
+    out[0] = in[0];
+    for (; k + EXRW_BLOCK <= n; k += EXRW_BLOCK)
+        for (j = 0; j < EXRW_BLOCK; j++)
+            out[k + j] = (uint8_t)((in[k + j] - in[k + j - 1]) ^ 128);
+    for (; k < n; k++)
+        out[k] = (uint8_t)((in[k] - in[k - 1]) ^ 128);
+}
+
+/* The packed chunk (n bytes) deflated into zout: its length, or 0 when
+ * that is not shorter than n.  zout holds the split bytes meanwhile. */
+static size_t exrw_zip(exrw *w, size_t n)
+{
+    struct isal_zstream *z = w->zip;
+    exrw_zip_split(w->pack, n / 2, w->zout, w->zout + n / 2); /* n is even: samples are 2 or 4 bytes */
+    exrw_zip_delta(w->zout, n, w->zin);
+    isal_deflate_stateless_init(z);
+    z->level = EXRW_ZIP_LEVEL;
+    z->level_buf = w->zlevel;
+    z->level_buf_size = EXRW_ZIP_LEVEL_BUF;
+    z->gzip_flag = IGZIP_ZLIB;
+    z->end_of_stream = 1;
+    z->flush = NO_FLUSH;
+    z->next_in = w->zin;
+    z->avail_in = (uint32_t)n;
+    z->next_out = w->zout;
+    z->avail_out = (uint32_t)(n - 1);
+    return isal_deflate_stateless(z) == COMP_OK ? z->total_out : 0;
+}
+
+/* RLE and PIZ: OpenEXRCore's encode pipeline, reading the packed chunk. */
+static exr_result_t exrw_encode_pipeline(exrw *w)
 {
     exr_chunk_info_t cinfo;
     exr_result_t rv;
@@ -297,8 +405,8 @@ static int exrw_flush(exrw *w)
         ci->user_bytes_per_element = (int16_t)w->ch[c].bytes;
         ci->user_data_type = (uint16_t)w->ch[c].type;
         ci->user_pixel_stride = w->ch[c].bytes;
-        ci->user_line_stride = w->ch[c].bytes * w->width;
-        ci->encode_from_ptr = w->ch[c].buf;
+        ci->user_line_stride = (int32_t)w->line_bytes;
+        ci->encode_from_ptr = w->pack + w->ch[c].off;
     }
     if (rv == EXR_ERR_SUCCESS && w->pipe.channel_count != w->nch)
         rv = EXR_ERR_INVALID_ARGUMENT;
@@ -307,6 +415,28 @@ static int exrw_flush(exrw *w)
     if (rv == EXR_ERR_SUCCESS) {
         exrw_hook_compress(w);
         rv = exr_encoding_run(w->ctx, 0, &w->pipe);
+    }
+    return rv;
+}
+
+/* Encode and write the buffered lines chunk_y .. next_y-1.  A deflated
+ * chunk must be shorter than the raw one (a reader takes a chunk as long
+ * as the raw data for raw data): otherwise the raw bytes are written. */
+static int exrw_flush(exrw *w)
+{
+    size_t n = (size_t)(w->next_y - w->chunk_y) * w->line_bytes, len = n;
+    const uint8_t *data = w->pack;
+    exr_result_t rv;
+
+    if (w->codec == EXRW_RLE || w->codec == EXRW_PIZ) {
+        rv = exrw_encode_pipeline(w);
+    } else {
+        size_t z = w->zip ? exrw_zip(w, n) : 0;
+        if (z > 0) {
+            data = w->zout;
+            len = z;
+        }
+        rv = exr_write_scanline_chunk(w->ctx, 0, w->chunk_y, data, len);
     }
     if (rv != EXR_ERR_SUCCESS) {
         exrw_fail(w, "cannot write scanlines", rv);
@@ -319,9 +449,8 @@ static int exrw_flush(exrw *w)
 /* Where line y of channel c goes in the chunk buffer. */
 static void *exrw_row(exrw *w, int c, int y)
 {
-    return w->ch[c].buf + (size_t)(y - w->chunk_y) * (size_t)w->width * (size_t)w->ch[c].bytes;
+    return w->pack + (size_t)(y - w->chunk_y) * w->line_bytes + w->ch[c].off;
 }
-
 /* After a line was stored: flush when the chunk or the image is complete. */
 static int exrw_line_done(exrw *w)
 {

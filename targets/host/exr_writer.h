@@ -7,9 +7,9 @@
  *   vis.NAME  HALF   per light, visibility in [0,1]
  * Light maps (exrw_light_map) have their own channels, described there.
  * Compression: one of OpenEXR's lossless codecs (exrw_set_compression),
- * by default ZIP (16 scanlines per chunk) at zlib level 1; lines are
- * buffered one chunk at a time and then encoded, so memory is one chunk,
- * not one image.
+ * by default ZIP (16 scanlines per chunk, deflated by ISA-L's igzip at its
+ * level 1); lines are buffered one chunk at a time and then encoded, so
+ * memory is one chunk, not one image.
  *
  * Fixed point becomes half through float: Q3.13 and Q1.15 are exact in
  * float, then rounded to the nearest half, ties to even (Imath's
@@ -32,7 +32,7 @@ typedef struct exrw exrw; /* an image file being written (opaque) */
 
 /* OpenEXR's lossless codecs, as `zalpha render --compression` names them:
  * none, rle, zips (ZIP, one scanline a chunk), zip (16 scanlines a chunk),
- * piz (wavelet + Huffman, 32 scanlines); zip and zips at zlib level 1. */
+ * piz (wavelet + Huffman, 32 scanlines); zip and zips deflated by igzip. */
 typedef enum { EXRW_NONE, EXRW_RLE, EXRW_ZIPS, EXRW_ZIP, EXRW_PIZ } exrw_compression;
 #define EXRW_COMPRESSION_DEFAULT EXRW_ZIP
 

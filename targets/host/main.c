@@ -74,7 +74,7 @@ static void help(void)
            "                        shadows are computed); upper = the closest surface,\n"
            "                        lower = the next one\n"
            "  --compression C       the EXR files' lossless codec: zip (default: 16\n"
-           "                        scanlines a chunk, zlib level 1), zips (one scanline\n"
+           "                        scanlines a chunk, igzip level 1), zips (one scanline\n"
            "                        a chunk), rle, piz or none\n"
            "  --preview OUT.png     also write an 8-bit sRGB preview over black\n"
            "  --quiet               no progress bar, no \"wrote\" lines\n"
