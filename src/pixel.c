@@ -9,16 +9,15 @@ const za_pixel_format za_format_xrgb8888 = {4, {16, 8}, {8, 8}, {0, 8}, {0, 0}};
 
 uint8_t za_srgb8(za_q3_13 linear)
 {
-    /* the number of thresholds <= linear, by binary search: 8 steps */
-    unsigned lo = 0, hi = 255;
-    while (lo < hi) {
-        unsigned mid = (lo + hi) / 2;
-        if (za_srgb_threshold_q3_13[mid] <= linear)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return (uint8_t)lo;
+    /* the number of thresholds <= linear: a binary search by steps of 128,
+     * 64, ..., 1, which sum to the table's 255 entries, so every probe lies
+     * inside it and each step is a compare and an add, no branch */
+    unsigned n = 0;
+    if (linear < za_srgb_threshold_q3_13[0])
+        return 0; /* black: where nothing is seen */
+    for (unsigned step = 128; step > 0; step >>= 1)
+        n += za_srgb_threshold_q3_13[n + step - 1] <= linear ? step : 0;
+    return (uint8_t)n;
 }
 
 /* The classic recursive Bayer matrix: every 2x2, 4x4 and 8x8 block spreads

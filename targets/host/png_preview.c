@@ -2,6 +2,11 @@
  *
  * libpng reports errors by longjmp to the setjmp in the function that
  * called it; every entry point below sets its own.
+ *
+ * A preview is for a quick look: every row takes the "sub" filter and zlib
+ * level 3 instead of libpng's default choice among the five filters per row
+ * and level 6, a third of the instructions for files about 1.3 times as
+ * large (README).
  */
 #include "png_preview.h"
 #include "out_file.h"
@@ -16,6 +21,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#define PNGP_ZLIB_LEVEL 3
+
 struct pngp {
     char *path, *tmp;
     FILE *f;
@@ -25,6 +32,20 @@ struct pngp {
     uint8_t *row; /* width * 3 bytes */
     int failed, closed;
 };
+
+/* Every Q3.13 value's sRGB code, by za_srgb8 once (a frame encodes
+ * three per pixel). */
+static uint8_t srgb_of[65536];
+static int srgb_ready;
+
+static void srgb_table(void)
+{
+    if (srgb_ready)
+        return;
+    for (uint32_t v = 0; v < 65536; v++)
+        srgb_of[v] = za_srgb8((za_q3_13)v);
+    srgb_ready = 1;
+}
 
 /* ------------------------------------------------------------ libpng */
 
@@ -77,6 +98,8 @@ static int pngp_start(pngp *p)
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB_gAMA_and_cHRM(p->png, p->info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_set_filter(p->png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_compression_level(p->png, PNGP_ZLIB_LEVEL);
     png_write_info(p->png, p->info);
     return 0;
 }
@@ -104,6 +127,7 @@ pngp *pngp_open(const char *path, int width, int height)
     }
     strcpy(p->path, path);
     snprintf(p->tmp, n, "%s.tmp.%ld", path, (long)getpid());
+    srgb_table();
     p->width = width;
     p->height = height;
     p->f = fopen(p->tmp, "wb");
@@ -147,7 +171,11 @@ int pngp_sink(void *ctx, const za_scanline *line)
         p->failed = 1;
         return 1;
     }
-    za_scanline_srgb8(line, p->row);
+    for (int x = 0; x < line->width; x++) { /* za_scanline_srgb8's bytes */
+        p->row[3 * x] = srgb_of[line->r[x]];
+        p->row[3 * x + 1] = srgb_of[line->g[x]];
+        p->row[3 * x + 2] = srgb_of[line->b[x]];
+    }
     if (pngp_write_row(p) != 0)
         return 1;
     p->next_y++;
