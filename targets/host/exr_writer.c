@@ -5,13 +5,13 @@
  * one chunk at a time; at the end finish.  The library lists the channels
  * sorted by name, as the file stores them: they are matched by name.
  *
- * The sinks convert every sample straight into the chunk as the file lays it
- * out (per scanline, each channel's samples in the file's channel order),
- * so that NONE is written as it stands and ZIP / ZIPS are encoded here:
- * OpenEXR's byte reordering and predictor (below), then ISA-L's igzip
+ * The sinks convert every sample straight into the chunk as the file lays
+ * it out (per scanline, each channel's samples in the file's channel
+ * order), so that NONE is written as it stands and ZIP / ZIPS are encoded
+ * here: OpenEXR's byte reordering and predictor (below), then ISA-L's igzip
  * (zlib format), a tenth of the instructions of OpenEXRCore 3.1's own ZIP
- * encoder (zlib) for smaller files (README).  RLE and PIZ go through OpenEXRCore's
- * encode pipeline, its channels pointed into the same chunk.
+ * encoder (zlib) for smaller files (README).  RLE and PIZ go through
+ * OpenEXRCore's encode pipeline, its channels pointed into the same chunk.
  *
  * Built as C11: OpenEXRCore's headers use an anonymous union.
  */
@@ -39,6 +39,7 @@
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "exr_writer.c needs a little-endian host"
 #endif
+
 /* Channel order of an image file as the sink fills it. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_VIS0 };
 
@@ -61,9 +62,9 @@ struct exrw {
     exrw_compression codec;
     size_t line_bytes; /* one scanline of every channel */
     uint8_t *pack;     /* the buffered chunk as the file lays it out: lines * line_bytes */
-    struct isal_zstream *zip;          /* ZIP, ZIPS: the encoder, */
-    uint8_t *zlevel, *zin, *zout;      /* its work space, the chunk predicted, deflated */
-    exr_encode_pipeline_t pipe;        /* RLE, PIZ */
+    struct isal_zstream *zip;     /* ZIP, ZIPS: the encoder, */
+    uint8_t *zlevel, *zin, *zout; /* its work space, the chunk predicted, deflated */
+    exr_encode_pipeline_t pipe;   /* RLE, PIZ */
     int pipe_live;
     exr_result_t (*compress_fn)(exr_encode_pipeline_t *);
     int failed; /* something went wrong: the file will not be committed */
@@ -197,7 +198,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_result_t rv = EXR_ERR_SUCCESS;
     int32_t lines = 0;
-    int part = 0, c, longnames = 0;
+    int part = 0, c, longnames = 0, zip;
     size_t tmplen, size;
     exrw *w;
 
@@ -277,15 +278,15 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
         return NULL;
     }
     size = (size_t)lines * w->line_bytes;
+    zip = w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS;
     w->pack = calloc(1, size);
-    if (w->pack && (w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS)) {
+    if (zip) {
         w->zin = malloc(size);
         w->zout = malloc(size);
         w->zip = malloc(sizeof *w->zip);
         w->zlevel = malloc(EXRW_ZIP_LEVEL_BUF);
     }
-    if (!w->pack || ((w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS) &&
-                     (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
+    if (!w->pack || (zip && (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
         w->failed = 1;
         exrw_discard(w);
@@ -356,10 +357,12 @@ static void exrw_zip_delta(const uint8_t *restrict in, size_t n, uint8_t *restri
         out[k] = (uint8_t)((in[k] - in[k - 1]) ^ 128);
 }
 
-/* The packed chunk (n bytes) deflated into zout: its length, or 0 when
- * that is not shorter than n.  zout holds the split bytes meanwhile. */
-static size_t exrw_zip(exrw *w, size_t n)
+/* The packed chunk (n bytes) deflated into zout: *len its length, or 0
+ * when that is not shorter than n.  zout holds the split bytes meanwhile.
+ * 0, or -1 when igzip fails otherwise. */
+static int exrw_zip(exrw *w, size_t n, size_t *len)
 {
+    int rc;
     struct isal_zstream *z = w->zip;
     exrw_zip_split(w->pack, n / 2, w->zout, w->zout + n / 2); /* n is even: samples are 2 or 4 bytes */
     exrw_zip_delta(w->zout, n, w->zin);
@@ -374,7 +377,9 @@ static size_t exrw_zip(exrw *w, size_t n)
     z->avail_in = (uint32_t)n;
     z->next_out = w->zout;
     z->avail_out = (uint32_t)(n - 1);
-    return isal_deflate_stateless(z) == COMP_OK ? z->total_out : 0;
+    rc = isal_deflate_stateless(z);
+    *len = rc == COMP_OK ? z->total_out : 0;
+    return rc == COMP_OK || rc == STATELESS_OVERFLOW ? 0 : -1;
 }
 
 /* RLE and PIZ: OpenEXRCore's encode pipeline, reading the packed chunk. */
@@ -431,7 +436,12 @@ static int exrw_flush(exrw *w)
     if (w->codec == EXRW_RLE || w->codec == EXRW_PIZ) {
         rv = exrw_encode_pipeline(w);
     } else {
-        size_t z = w->zip ? exrw_zip(w, n) : 0;
+        size_t z = 0;
+        if (w->zip && exrw_zip(w, n, &z) != 0) {
+            fprintf(stderr, "zalpha: %s: igzip cannot compress\n", w->path);
+            w->failed = 1;
+            return -1;
+        }
         if (z > 0) {
             data = w->zout;
             len = z;
@@ -451,6 +461,7 @@ static void *exrw_row(exrw *w, int c, int y)
 {
     return w->pack + (size_t)(y - w->chunk_y) * w->line_bytes + w->ch[c].off;
 }
+
 /* After a line was stored: flush when the chunk or the image is complete. */
 static int exrw_line_done(exrw *w)
 {
