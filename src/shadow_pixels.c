@@ -199,10 +199,13 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
 
 /* A silhouette pixel's front surface is a piece that does not hold its
  * centre, its point on the pixel's ray off that piece, its normal often a
- * sliver's (or a fold's far side): it takes vis and lit from the
+ * sliver's, a fold's far side, or a hidden face's that meets the visible
+ * one at an edge (eye_pass.h's known limit: the box's back face behind its
+ * top's far edge, facing the other way): it takes vis and lit from the
  * 8-neighbour of the same patch whose front layer holds its centre and is
  * nearest in depth, when there is one (those are never changed here, so
- * one pass in place). */
+ * one pass in place).  Every method's pass ends with it (the soft mask's
+ * after its smoothing: contact_rect.scn's acne 10 -> 0). */
 static void borrow_silhouettes(za_light_obj *L, int w, int h)
 {
     for (int y = 0; y < h; y++)
@@ -241,6 +244,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_SOFT) {
         za_soft_pixels(L, eye, from, bias);
         smooth_penumbra(L, w, h);
+        borrow_silhouettes(L, w, h);
         return;
     }
     for (int y = 0; y < h; y++)

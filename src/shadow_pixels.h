@@ -1,7 +1,9 @@
 /* shadow_pixels.h - the shadow pass: after the eye's visibility pass, the
  * front surface of every pixel (eye_pass.h) gets its visibility of a light
  * once, by the light's method (hard, soft or fossum), and its lit value
- * (shade.h), both kept in the light object for the paint and the resolve.
+ * (shade.h), both kept in the light object for the paint and the resolve;
+ * a silhouette pixel (no piece of its front layer holds its centre) takes
+ * them from a neighbour of the same patch that holds its own.
  */
 #ifndef ZA_SHADOW_PIXELS_H
 #define ZA_SHADOW_PIXELS_H
