@@ -206,7 +206,10 @@ static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t cod
         za_q2_30 n[3];
         *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
     }
-    eye_sd[i] = (code & ~1u) | (uint32_t)held; /* bit 0: the piece holds the centre (2^-32 of the range lost) */
+    /* the code truncated to 24 bits (2^-24 of the range, far under the
+     * same-surface tolerance), the piece's own patch, whether it holds the
+     * centre */
+    eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
     eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
@@ -255,7 +258,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & ZA_SD_HELD) || sd < (eye_sd[i] & ZA_SD_CODE)))
                     record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -315,7 +318,7 @@ void za_eye_back_sources(void)
         }
 }
 
-int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & 1u); }
+int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & ZA_SD_HELD); }
 
 uint32_t za_eye_front_code(int x, int y) { return eye_zf[(size_t)y * ZA_MAX_W + (size_t)x] & ~TAG_BITS; }
 
@@ -323,6 +326,13 @@ uint32_t za_eye_patch_tag(int x, int y)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     return eye_af[i] ? eye_zf[i] & ZA_TAG_PATCH : UINT32_MAX;
+}
+
+/* View depth (Q16.16) of a depth code (Q0.32 of [w_lo, w_hi]). */
+static za_q16 depth_q16(const za_view *v, uint64_t code)
+{
+    int64_t w = v->w_lo + (int64_t)((code * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32);
+    return za_view_h_to_q16(v, w);
 }
 
 /* t (Q16.16) that moves the eye-space point e along its ray onto the
@@ -348,7 +358,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
     if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)eye_sd[i] * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    c[2] = depth_q16(v, eye_sd[i] & ZA_SD_CODE);
     c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
     c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
     if (ox || oy) {
@@ -367,7 +377,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
             c[k] = (za_q16)(((int64_t)e[k] * t) >> 16); /* truncated: well under the depth tolerance */
     }
     za_view_world_q16(v, c, &s->p);
-    s->patch = (int)((eye_zf[i] & TAG_BITS) >> 1);
+    s->patch = (int)((eye_sd[i] & ZA_SD_PATCH) >> 1);
     return 1;
 }
 
@@ -417,12 +427,6 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     e->leaves += any; /* painted pieces: those not hidden */
 }
 
-static za_q16 depth_q16(const za_view *v, uint64_t code)
-{
-    int64_t w = v->w_lo + (int64_t)((code * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32);
-    return za_view_h_to_q16(v, w);
-}
-
 za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
                          void *ctx)
 {
@@ -449,7 +453,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
             a[x] = (za_q1_15)alpha;
-            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i]) /* the front surface at the centre */
+            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i] & ZA_SD_CODE) /* the front surface at the centre */
                              : eye_ab[i] ? depth_q16(eye, (uint64_t)eye_zb[i] << 16) : 0;
             /* visibility of the surfaces seen, weighted as their colours, not
              * premultiplied */

@@ -13,7 +13,9 @@
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
  * and the front layer's surface at the pixel centre, for the shadow pass
  * (8 bytes, 2 MiB at 512x512; formats.h):
- *   sd  uint32  its depth code, Q0.32 of [w_lo, w_hi]
+ *   sd  uint32  its depth code (Q0.32 of [w_lo, w_hi], 24 bits kept), its own
+ *               patch (the front tag's is the layer's first piece's) and whether
+ *               its piece holds the centre
  *   sn  uint32  its normal (octahedral) and the pixel's back source
  * The surface is the front layer's piece that holds the pixel centre (its
  * triangle's plane there), or, when none does (the surface covers only part

@@ -19,7 +19,11 @@
  *
  * A pixel's surface (the front layer's point nearest the pixel centre, for
  * the shadow pass)
- *   depth                    uint32, Q0.32 depth code at the pixel centre
+ *   depth word               uint32: the Q0.32 depth code at the pixel
+ *                            centre, its top 24 bits << 8 | the surface's
+ *                            patch (7 bits; the front tag's is its layer's
+ *                            first piece's) << 1 | whether its piece holds
+ *                            the centre (1 bit)
  *   normal word              uint32: octahedral x (14 bits) << 18 |
  *                            octahedral y (14 bits) << 4 | back source (4 bits)
  *       octahedral: Q1.13 + 8192 (offset binary) of the unit normal's
@@ -46,6 +50,10 @@
 static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 8); }
 static inline uint32_t za_texel(int32_t code, uint32_t tag) { return (uint32_t)code << 8 | tag; }
 static inline uint32_t za_tag(int patch, int orient) { return (uint32_t)(patch & 0x7F) << 1 | (orient != 0); }
+
+#define ZA_SD_CODE 0xFFFFFF00u /* a surface depth word's code */
+#define ZA_SD_PATCH 0xFEu      /* its patch bits */
+#define ZA_SD_HELD 1u          /* its piece holds the pixel centre */
 
 #define ZA_OCT_BITS 14
 #define ZA_OCT_ONE (1 << (ZA_OCT_BITS - 1)) /* 1.0 in the octahedral Q1.13 */

@@ -1,16 +1,17 @@
 /* test_silhouette.c - no acne at silhouettes: a closed box on a floor, a
  * light behind it and above, the eye in front and above, so that the box's
  * far top edge is seen against the floor behind it, both fully lit, while
- * the box's back face (lit too, but hidden) and its front face (facing away
- * from the light) meet the top at its edges.  The answer is computed here
- * in double, independently of the core: per pixel 4 x 4 rays find the
- * nearest face; a pixel is truly lit when every ray's point sees every
- * sample of the light (in front of its tangent plane, no box face between)
- * with N.L > 0.1 towards the light's centre.  Each such pixel must have
- * vis >= 0.5 (what make oracle-check counts as acne otherwise), for a
- * point light (the alias-free test) and for a sphere, a rectangle and a
- * segment (the soft mask); the far edge's pixels, where the rays meet both
- * the top and the floor, must be among them.
+ * the box's hidden back face (its normal turned towards the eye faces away
+ * from the light) and its front face (facing away from the light) meet the
+ * top at its edges.  The answer is computed here in double, independently
+ * of the core: per pixel 4 x 4 rays find the nearest face; a pixel is truly
+ * lit when every ray's point sees every sample of the light (in front of
+ * its tangent plane, no box face between) with N.L > 0.1 towards the
+ * light's centre.  Each such pixel must have vis >= 0.5 (what make
+ * oracle-check counts as acne otherwise) and none below 0.7, for a point
+ * light (the alias-free test) and for a sphere, a rectangle and a segment
+ * (the soft mask); the far edge's pixels, where the rays meet both the top
+ * and the floor, must be among them.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -29,6 +30,7 @@
 #define SUB 4 /* rays per pixel side */
 #define ACNE_NDL 0.1
 #define ACNE_VIS 0.5
+#define WORST_VIS 0.7
 #define PI 3.14159265358979323846
 
 /* binary fractions, exact in Q16.16 */
@@ -242,6 +244,10 @@ static void check_light(za_light_kind kind, const char *what)
            what, g.lit, g.edge, g.acne, ACNE_VIS, g.edge_acne, g.worst);
     assert_true(g.lit > 10000 && g.edge >= 40);
     assert_int_equal(g.acne, 0);
+    /* nor half dark: at worst one of the hard test's 2x2 sub-positions, or
+     * the soft mask's rounding (a box top seen with its side face's patch
+     * as its own came to 0.5) */
+    assert_true(g.worst >= WORST_VIS);
 }
 
 typedef struct {
