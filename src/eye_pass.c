@@ -257,8 +257,12 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(eye_af[i], cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
-                 * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & ZA_SD_HELD) || sd < (eye_sd[i] & ZA_SD_CODE)))
+                 * there, the nearer (the far side's normal is the wrong way);
+                 * the fold's far side never behind a nearer piece that
+                 * misses the centre (a silhouette pixel: it borrows,
+                 * shadow_pixels.c) */
+                if (centre_depth(e->eye, l, x, y, &sd) &&
+                    (sd < (eye_sd[i] & ZA_SD_CODE) || (!(eye_sd[i] & ZA_SD_HELD) && !fold_far_side(eye_zf[i], tag))))
                     record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;

@@ -88,8 +88,10 @@ int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int
         za_q16 e[3];
         int64_t px, py;
         za_view_eye_q16(v, &seen[i], e);
-        if (e[2] <= ZA_Q16_ONE / 64)
-            return 0;
+        if (e[2] <= ZA_Q16_ONE / 64) { /* at or behind the light: the buffer's edges bound the box */
+            ex0 = ey0 = INT64_MIN, ex1 = ey1 = INT64_MAX;
+            continue;
+        }
         screen(v, e, &px, &py);
         ex0 = za_min64(ex0, px), ex1 = za_max64(ex1, px), ey0 = za_min64(ey0, py), ey1 = za_max64(ey1, py);
         ew1 = za_max64(ew1, e[2]);
@@ -97,7 +99,7 @@ int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int
     /* the buffer holds no more of it (its field of view may be capped) */
     ex0 = za_max64(ex0, 0), ex1 = za_min64(ex1, (int64_t)v->width << 16);
     ey0 = za_max64(ey0, 0), ey1 = za_min64(ey1, (int64_t)v->height << 16);
-    if (ex0 > ex1 || ey0 > ey1)
+    if (ex0 > ex1 || ey0 > ey1 || ew1 == 0)
         return 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
@@ -149,9 +151,9 @@ int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int
      * grid (a square buffer: its wider side sets the texel) */
     if (10 * za_max64(wx1 - wx0, wy1 - wy0) >= 9 * za_max64(ex1 - ex0, ey1 - ey0))
         return 0;
-    /* and never below 1/ZA_FIT_FINEST of it, grown about its middle (the
-     * bound on the soft search, shadow_fit.h) */
-    {
+    /* and, for an area light, never below 1/ZA_FIT_FINEST of it, grown
+     * about its middle (the bound on the soft search, shadow_fit.h) */
+    if (reach_q16 > 0) {
         int64_t least = za_max64(ex1 - ex0, ey1 - ey0) / ZA_FIT_FINEST;
         if (za_max64(wx1 - wx0, wy1 - wy0) < least) {
             int64_t gx = (least - (wx1 - wx0) + 1) / 2, gy = (least - (wy1 - wy0) + 1) / 2;

@@ -14,13 +14,21 @@
  * bound their patch (convex hull), so nothing that can be shadowed is
  * left out.
  *
- * The window is never narrower than 1/ZA_FIT_FINEST of the eye's box (it
- * grows about its middle): texels at most ZA_FIT_FINEST times finer, so a
- * soft receiver's search, its light image through a blocker in texels,
- * reads at most ZA_FIT_FINEST^2 times the texels of the eye's box.  At 2
- * soft_sphere keeps penumbra RMSE 0.0128 (0.0120 unbounded, 0.0342 unfitted)
- * at 172 texels a receiver (383 unbounded, 95 unfitted); the contact scenes
- * give back some of the unbounded fit's gain (README, issue 12).
+ * A corner of the eye's box at or behind the light's centre (a low light
+ * over a wide floor) leaves the box unbounded on the light's screen: the
+ * buffer's edges bound it, and the window is fitted all the same.
+ *
+ * An area light's window is never narrower than 1/ZA_FIT_FINEST of the
+ * eye's box (it grows about its middle): texels at most ZA_FIT_FINEST times
+ * finer, so a soft receiver's search, its light image through a blocker in
+ * texels, reads at most ZA_FIT_FINEST^2 times the texels of the eye's box.
+ * At 2 soft_sphere keeps penumbra RMSE 0.0128 (0.0120 unbounded, 0.0342
+ * unfitted) at 172 texels a receiver (383 unbounded, 95 unfitted); the
+ * contact scenes give back some of the unbounded fit's gain (README, issue
+ * 12).  A point light's is not bounded: it has no search, and its
+ * alias-free test (izb.h) cuts its pieces within 2x2 texels of the window,
+ * so a narrower window makes them flatter against the shadow they cast
+ * (a chord of a curved blocker strays from it by its length^2 / 8R).
  */
 #ifndef ZA_SHADOW_FIT_H
 #define ZA_SHADOW_FIT_H
@@ -37,7 +45,7 @@
  * Writes four world points
  * whose frustum from the light's centre holds every receiver that can be
  * shadowed (and its blockers) and returns 4; returns 0 (keep `seen`) when
- * there is no window or a control point is not in front of the light. */
+ * there is no window. */
 int za_shadow_fit(const za_view *v, const za_scene *s, const za_vec3 *light, int64_t reach_q16, int centred,
                   const za_vec3 seen[8], za_vec3 out[4]);
 

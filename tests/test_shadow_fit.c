@@ -8,7 +8,8 @@
  * l + (e - l) * 4 / 3).  The fitted view must hold those points and the
  * plate (its blockers) inside its buffer, and be ZA_FIT_FINEST times
  * finer than the view of the whole floor (the shadow's window alone would
- * be over 3 times: the bound sets it); the floor alone casts on nothing. */
+ * be over 3 times: the bound sets it); the floor alone casts on nothing;
+ * the eye's box reaching behind a point light still gives a window. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -76,6 +77,36 @@ static void test_plate_window(void **state)
     assert_true(f.focal_q16 < (ZA_FIT_FINEST + 0.01) * v.focal_q16);
 }
 
+/* The eye's box reaching above a point light at (0, 4, 0) (a corner behind
+ * it, as a low light over a wide floor has): the window is still fitted,
+ * to the plate's shadow, |x|, |z| <= 0.5 * 4 / 3 on the floor, and, a point
+ * light having no soft search to bound, finer than ZA_FIT_FINEST times the
+ * unfitted view. */
+static void test_light_in_box(void **state)
+{
+    static za_scene s;
+    za_view v, f;
+    za_vec3 seen[8], out[4];
+    const double r = 0.5 * 4 / 3;
+    (void)state;
+    scene(&s, 1);
+    s.lights[0].kind = ZA_LIGHT_POINT;
+    s.lights[0].radius = 0;
+    box_corners(seen);
+    for (int i = 0; i < 8; i++)
+        if (i & 2)
+            seen[i].y = kit_q(5);
+    assert_int_equal(za_view_light(&v, &s, &s.lights[0].pos, 512, seen, 8, NULL, NULL), ZA_OK);
+    assert_int_equal(za_shadow_fit(&v, &s, &s.lights[0].pos, 0, 0, seen, out), 4);
+    assert_int_equal(za_view_light(&f, &s, &s.lights[0].pos, 512, out, 4, NULL, NULL), ZA_OK);
+    for (int i = 0; i < 4; i++) {
+        double sx = i & 1 ? 1 : -1, sz = i & 2 ? 1 : -1;
+        assert_true(inside(&f, sx * r, 0, sz * r));     /* the shadow's corners */
+        assert_true(inside(&f, sx * 0.5, 1, sz * 0.5)); /* the blocker */
+    }
+    assert_true(f.focal_q16 > (ZA_FIT_FINEST + 0.5) * v.focal_q16);
+}
+
 static void test_floor_alone(void **state)
 {
     static za_scene s;
@@ -92,6 +123,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_plate_window),
+        cmocka_unit_test(test_light_in_box),
         cmocka_unit_test(test_floor_alone),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
