@@ -332,13 +332,6 @@ uint32_t za_eye_patch_tag(int x, int y)
     return eye_af[i] ? eye_zf[i] & ZA_TAG_PATCH : UINT32_MAX;
 }
 
-/* View depth (Q16.16) of a depth code (Q0.32 of [w_lo, w_hi]). */
-static za_q16 depth_q16(const za_view *v, uint64_t code)
-{
-    int64_t w = v->w_lo + (int64_t)((code * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32);
-    return za_view_h_to_q16(v, w);
-}
-
 /* t (Q16.16) that moves the eye-space point e along its ray onto the
  * plane through c with eye-space normal ne (Q2.30): 1 + ne.(c - e) / ne.e,
  * clamped to [3/4, 4/3] (a plane that grazing is no better than the centre's
@@ -362,7 +355,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
     if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    c[2] = depth_q16(v, eye_sd[i] & ZA_SD_CODE);
+    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)(eye_sd[i] & ZA_SD_CODE) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
     c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
     c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
     if (ox || oy) {
@@ -429,6 +422,12 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
                 eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
         }
     e->leaves += any; /* painted pieces: those not hidden */
+}
+
+static za_q16 depth_q16(const za_view *v, uint64_t code)
+{
+    int64_t w = v->w_lo + (int64_t)((code * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32);
+    return za_view_h_to_q16(v, w);
 }
 
 za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
