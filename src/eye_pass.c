@@ -206,7 +206,10 @@ static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t cod
         za_q2_30 n[3];
         *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
     }
-    eye_sd[i] = (code & ~1u) | (uint32_t)held; /* bit 0: the piece holds the centre (2^-32 of the range lost) */
+    /* the code truncated to 24 bits (2^-24 of the range, far under the
+     * same-surface tolerance), the piece's own patch, whether it holds the
+     * centre */
+    eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
     eye_sn[i] = *nw == 1u ? 0 : *nw;
 }
 
@@ -254,8 +257,12 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(eye_af[i], cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
-                 * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                 * there, the nearer (the far side's normal is the wrong way);
+                 * the fold's far side never behind a nearer piece that
+                 * misses the centre (a silhouette pixel: it borrows,
+                 * shadow_pixels.c) */
+                if (centre_depth(e->eye, l, x, y, &sd) &&
+                    (sd < (eye_sd[i] & ZA_SD_CODE) || (!(eye_sd[i] & ZA_SD_HELD) && !fold_far_side(eye_zf[i], tag))))
                     record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -315,7 +322,7 @@ void za_eye_back_sources(void)
         }
 }
 
-int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & 1u); }
+int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & ZA_SD_HELD); }
 
 uint32_t za_eye_front_code(int x, int y) { return eye_zf[(size_t)y * ZA_MAX_W + (size_t)x] & ~TAG_BITS; }
 
@@ -348,7 +355,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
     if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)eye_sd[i] * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)(eye_sd[i] & ZA_SD_CODE) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
     c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
     c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
     if (ox || oy) {
@@ -367,7 +374,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
             c[k] = (za_q16)(((int64_t)e[k] * t) >> 16); /* truncated: well under the depth tolerance */
     }
     za_view_world_q16(v, c, &s->p);
-    s->patch = (int)((eye_zf[i] & TAG_BITS) >> 1);
+    s->patch = (int)((eye_sd[i] & ZA_SD_PATCH) >> 1);
     return 1;
 }
 
@@ -455,7 +462,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                     vis[l][x] = 0;
                 continue;
             }
-            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i]) /* the front surface at the centre */
+            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i] & ZA_SD_CODE) /* the front surface at the centre */
                              : depth_q16(eye, (uint64_t)eye_zb[i] << 16);
             /* visibility of the surfaces seen, weighted as their colours, not
              * premultiplied; with the front layer alone that weighted mean
