@@ -97,22 +97,27 @@ static void edge(accum *a, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
     }
 }
 
-int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
+int za_cover_box(const int32_t *sx, const int32_t *sy, int n, int32_t *x0, int32_t *y0, int *nx, int *ny)
 {
-    accum a;
     int32_t xmin = sx[0], xmax = sx[0], ymin = sy[0], ymax = sy[0];
-    int64_t total = 0;
     for (int i = 1; i < n; i++) {
         xmin = za_min32(xmin, sx[i]);
         xmax = za_max32(xmax, sx[i]);
         ymin = za_min32(ymin, sy[i]);
         ymax = za_max32(ymax, sy[i]);
     }
-    a.gx = floor_cell(xmin);
-    a.gy = floor_cell(ymin);
-    a.nx = (int)(floor_cell(xmax) - a.gx + 1);
-    a.ny = (int)(floor_cell(ymax) - a.gy + 1);
-    if (a.nx > N || a.ny > N)
+    *x0 = floor_cell(xmin);
+    *y0 = floor_cell(ymin);
+    *nx = (int)(floor_cell(xmax) - *x0 + 1);
+    *ny = (int)(floor_cell(ymax) - *y0 + 1);
+    return *nx <= N && *ny <= N;
+}
+
+int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
+{
+    accum a;
+    int64_t total = 0;
+    if (!za_cover_box(sx, sy, n, &a.gx, &a.gy, &a.nx, &a.ny))
         return 0;
     memset(a.cover, 0, sizeof a.cover);
     memset(a.area, 0, sizeof a.area);

@@ -35,4 +35,9 @@ typedef struct {
  * (zero area) or larger than ZA_COVER_CELLS. */
 int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out);
 
+/* The cells za_cover_polygon would use for that polygon: pixel x0, y0 of
+ * cell [0][0], nx by ny of them; returns 0 when they exceed
+ * ZA_COVER_CELLS either way (za_cover_polygon returns 0 then too). */
+int za_cover_box(const int32_t *sx, const int32_t *sy, int n, int32_t *x0, int32_t *y0, int *nx, int *ny);
+
 #endif

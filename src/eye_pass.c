@@ -104,21 +104,37 @@ static za_q1_15 add_sat(za_q1_15 a, int32_t b)
 
 static uint32_t piece_tag(const za_eye_ctx *e, const za_cover *cv) { return za_tag(e->patch, cv->orient > 0); }
 
-/* Screen barycentric weights (Q.14, scaled by twice the area) of point
- * (px, py) in the piece's triangle of corners a, b, c, oriented so that the
- * area is >= 0; returns the smallest weight (>= 0: inside). */
-static int64_t tri_weights(const za_leaf *l, int a, int b, int c, int32_t px, int32_t py, int64_t e[3])
+/* What centre_depth needs of a leaf at every pixel, set up once a leaf
+ * (on its first pixel): its two triangles (P00 P03 P33, P00 P33 P30), each
+ * one's doubled area's sign and its corners' 2^30 wmin / w_i (w >= wmin > 0:
+ * in (0, 2^30]), and the depth code of the corners' mean. */
+typedef struct {
+    int ready;
+    int sign[2];           /* +1, -1, or 0 for a degenerate triangle */
+    int64_t wmin[2];       /* the least w of each triangle's corners */
+    int64_t ratio[2][3];   /* 2^30 wmin / w per corner, in tri's order */
+    uint32_t mean_code;    /* depth_code of the corners' mean w */
+} centre_setup;
+
+static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+
+static void centre_setup_leaf(const za_view *v, const za_leaf *l, centre_setup *cs)
 {
-    int64_t area = za_edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], l->sx[c], l->sy[c]);
-    e[0] = za_edge_fn(l->sx[b], l->sy[b], l->sx[c], l->sy[c], px, py);
-    e[1] = za_edge_fn(l->sx[c], l->sy[c], l->sx[a], l->sy[a], px, py);
-    e[2] = za_edge_fn(l->sx[a], l->sy[a], l->sx[b], l->sy[b], px, py);
-    if (area < 0)
-        for (int k = 0; k < 3; k++)
-            e[k] = -e[k];
-    if (area == 0)
-        return INT64_MIN;
-    return za_min64(e[0], za_min64(e[1], e[2]));
+    int64_t m = 0;
+    for (int t = 0; t < 2; t++) {
+        const int *k = tri[t];
+        int64_t area = za_edge_fn(l->sx[k[0]], l->sy[k[0]], l->sx[k[1]], l->sy[k[1]], l->sx[k[2]], l->sy[k[2]]);
+        cs->sign[t] = area > 0 ? 1 : area < 0 ? -1 : 0;
+        cs->wmin[t] = INT32_MAX;
+        for (int j = 0; j < 3; j++)
+            cs->wmin[t] = za_min64(cs->wmin[t], l->hp->c[2][za_corner_index[k[j]]]);
+        for (int j = 0; j < 3; j++)
+            cs->ratio[t][j] = (cs->wmin[t] << 30) / l->hp->c[2][za_corner_index[k[j]]];
+    }
+    for (int k = 0; k < 4; k++)
+        m += l->hp->c[2][za_corner_index[k]];
+    cs->mean_code = depth_code(v, m / 4);
+    cs->ready = 1;
 }
 
 /* Whether point (px, py) (Q24.7) lies inside the leaf's outline: the
@@ -140,31 +156,44 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
 /* The piece's depth code (Q0.32) at pixel (x, y)'s centre: 1/w is affine on
  * screen across a triangle, so w = 1 / sum(weight_i / w_i), in the triangle
  * of the corners' quad that holds the centre (else the nearer one, its
- * weights clamped at 0: the triangle's nearest point, roughly).  Returns
- * whether the centre lies inside the piece's outline. */
-static int centre_depth(const za_view *v, const za_leaf *l, int32_t x, int32_t y, uint32_t *code)
+ * weights clamped at 0: the triangle's nearest point, roughly).  The
+ * weights are the screen barycentric ones (Q.14, scaled by twice the area),
+ * oriented so that the area is >= 0; a triangle's least weight >= 0 when it
+ * holds the centre.  Returns whether the centre lies inside the piece's
+ * outline. */
+static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int32_t x, int32_t y, uint32_t *code)
 {
-    static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    int64_t e[2][3], m0 = tri_weights(l, 0, 1, 2, px, py, e[0]), m1 = tri_weights(l, 0, 2, 3, px, py, e[1]);
-    int t = m1 > m0, inside = l->n == 4 ? (t ? m1 : m0) >= 0 : outline_holds(l, px, py);
-    int64_t sum = 0, s = 0, wmin = INT32_MAX;
-    for (int k = 0; k < 3; k++)
-        wmin = za_min64(wmin, l->hp->c[2][za_corner_index[tri[t][k]]]);
+    /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
+     * 3-0, 0-2 (triangle 1), the diagonal's shared with a sign */
+    int64_t d = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], px, py), e[2][3], m[2], sum = 0, s = 0;
+    int t, inside;
+    if (!cs->ready)
+        centre_setup_leaf(v, l, cs);
+    e[0][0] = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
+    e[0][1] = -d;
+    e[0][2] = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
+    e[1][0] = za_edge_fn(l->sx[2], l->sy[2], l->sx[3], l->sy[3], px, py);
+    e[1][1] = za_edge_fn(l->sx[3], l->sy[3], l->sx[0], l->sy[0], px, py);
+    e[1][2] = d;
+    for (t = 0; t < 2; t++) {
+        for (int k = 0; k < 3; k++)
+            e[t][k] *= cs->sign[t] < 0 ? -1 : 1;
+        m[t] = cs->sign[t] ? za_min64(e[t][0], za_min64(e[t][1], e[t][2])) : INT64_MIN;
+    }
+    t = m[1] > m[0];
+    inside = l->n == 4 ? m[t] >= 0 : outline_holds(l, px, py);
     for (int k = 0; k < 3; k++) {
-        int64_t ek = za_max64(e[t][k], 0), w = l->hp->c[2][za_corner_index[tri[t][k]]];
+        int64_t ek = za_max64(e[t][k], 0);
         sum += ek;
-        s += ek * ((wmin << 30) / w); /* w >= wmin > 0: the ratio is in (0, 2^30] */
+        s += ek * cs->ratio[t][k];
     }
     if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
-        int64_t m = 0;
-        for (int k = 0; k < 4; k++)
-            m += l->hp->c[2][za_corner_index[k]];
-        *code = depth_code(v, m / 4);
+        *code = cs->mean_code;
         return inside;
     }
     /* s / sum = 2^30 wmin / w, the weights' mean of 2^30 wmin / w_i */
-    *code = depth_code(v, (wmin << 30) / (s / sum));
+    *code = depth_code(v, (cs->wmin[t] << 30) / (s / sum));
     return inside;
 }
 
@@ -222,6 +251,8 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol, tag, nw = 0;
     uint16_t code16, tol16;
+    centre_setup cs;
+    cs.ready = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
@@ -247,7 +278,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, x, y, &sd);
+                int held = centre_depth(e->eye, l, &cs, x, y, &sd);
                 record(e, l, i, sd, held, &nw);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
@@ -255,7 +286,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                if (centre_depth(e->eye, l, &cs, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
                     record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -265,7 +296,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, x, y, &sd);
+                int held = centre_depth(e->eye, l, &cs, x, y, &sd);
                 record(e, l, i, sd, held, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
@@ -373,34 +404,62 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
+/* The layer of each pixel of the piece's cells (za_cover_box) that a piece
+ * of depth code (tol) matches: 1 front, 2 back, 0 none or off the image;
+ * returns whether any does.  Done before the coverage: a piece that
+ * matches no layer (hidden) costs no coverage. */
+static int paint_layers(const za_leaf *l, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16,
+                        uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
+{
+    int32_t x0, y0;
+    int nx, ny, any = 0;
+    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny))
+        return 0;
+    for (int r = 0; r < ny; r++)
+        for (int c = 0; c < nx; c++) {
+            int32_t x = x0 + c, y = y0 + r;
+            size_t i;
+            m[r][c] = 0;
+            if (x < 0 || x >= eye_w || y < 0 || y >= eye_h)
+                continue;
+            i = (size_t)y * ZA_MAX_W + (size_t)x;
+            if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+                m[r][c] = 1;
+            else if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
+                m[r][c] = 2;
+            any |= m[r][c];
+        }
+    return any;
+}
+
 void za_eye_paint_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
     za_cover cv;
     uint32_t code, tol;
     uint16_t code16, tol16;
+    uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
     int any = 0;
-    if (!za_cover_polygon(l->px, l->py, l->n, &cv))
-        return;
     piece_depth(e->eye, l, &code, &tol);
     code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
+    if (!paint_layers(l, code, tol, code16, tol16, layer) || !za_cover_polygon(l->px, l->py, l->n, &cv))
+        return;
     for (int r = 0; r < cv.ny; r++)
         for (int c = 0; c < cv.nx; c++) {
             int32_t x = cv.x0 + c, y = cv.y0 + r, cov = cv.c[r][c], w = 0, col[3];
-            size_t i, src = 0;
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, src = 0;
             int32_t af, ab;
             za_q1_15 lit[ZA_MAX_LIGHTS];
-            if (x < 0 || x >= eye_w || y < 0 || y >= eye_h || cov == 0)
+            if (layer[r][c] == 0 || cov == 0)
                 continue;
-            i = (size_t)y * ZA_MAX_W + (size_t)x;
             af = eye_af[i];
             ab = eye_ab[i];
-            if (af > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i))) {
+            if (layer[r][c] == 1) {
                 w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
                 src = i;
-            } else if (ab > 0 && near32(code16, eye_zb[i], back_tol(tol16, i))) {
+            } else {
                 w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
                 src = back_source(i);
             }

@@ -9,6 +9,8 @@
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
 #define EYE_BENT_DEV ((int64_t)1 << 10)  /* bent: an inner point 1/64 pixel (Q16.16) off the chord */
 
+#define ROUND_LSB (3 * ZA_SUBDIV_MAX_DEPTH) /* floor error of a point below a piece, homogeneous LSB */
+
 static int64_t abs64(int64_t a) { return a < 0 ? -a : a; }
 
 /* A boundary curve: x, y, w of its 4 control points. */
@@ -91,14 +93,17 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 }
 
 /* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v;
- * splits[s]: whether side s is halved (its tessellation's first step). */
+ * splits[s]: whether side s is halved (its tessellation's first step),
+ * in and out: a side already known (>= 0, from the parent or a sibling
+ * sharing the curve, see walk_rec) is not evaluated again. */
 static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
     int collapsed[4], w = 0;
     for (int s = 0; s < 4; s++) {
         curve e;
         side_curve(p, s, &e);
-        splits[s] = curve_splits(v, &e, s & 1 ? lv : lu);
+        if (splits[s] < 0)
+            splits[s] = curve_splits(v, &e, s & 1 ? lv : lu);
         collapsed[s] = !splits[s] && curve_collapsed(&e);
     }
     for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
@@ -195,27 +200,87 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
 
 /* ------------------------------------------------------------- walks */
 
-static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, za_leaf_fn fn, void *ctx,
-                     uint32_t *dropped)
+/* Whether no piece below p can be culled: every control point inside the
+ * view's four planes and in front of the near plane by more than the
+ * midpoints' rounding below it (ROUND_LSB, each coordinate) can move the
+ * planes' linear forms, so za_piece_culled holds 0 for every descendant
+ * and need not run.  The forms' least value over the hull's box (a linear
+ * form is least at a corner); |a|, |b| <= 2^32 and coordinates <= 2^29 as
+ * in za_piece_culled. */
+static int inside_form(const int32_t lo[3], const int32_t hi[3], int k, int64_t a, int64_t b)
+{
+    int64_t least = a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]);
+    return least > (abs64(a) + abs64(b)) * ROUND_LSB;
+}
+
+static int stays_inside(const za_view *v, const za_hpatch *p)
+{
+    const int64_t f = v->focal_q16;
+    int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
+    int32_t lo[3], hi[3];
+    for (int k = 0; k < 3; k++) {
+        lo[k] = hi[k] = p->c[k][0];
+        for (int i = 1; i < 16; i++) {
+            lo[k] = za_min32(lo[k], p->c[k][i]);
+            hi[k] = za_max32(hi[k], p->c[k][i]);
+        }
+    }
+    return lo[2] > v->w_near + ROUND_LSB && inside_form(lo, hi, 0, f, v->cx_q16) &&
+           inside_form(lo, hi, 0, -f, -right) && inside_form(lo, hi, 1, -f, v->cy_q16) &&
+           inside_form(lo, hi, 1, f, -bottom);
+}
+
+/* A piece at levels lu, lv; inside: no culling below (stays_inside);
+ * splits: its sides' curve_splits where known, else -1, filled in (see
+ * wants_split).  Children share their parent's curves where a split
+ * leaves a side whole (the same control points at the same level) and
+ * each other's on the split lines: the later child takes the earlier
+ * one's answer for their common curve, read in either direction. */
+static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, int inside, int splits[4],
+                     za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
     za_hpatch q[4];
-    int way, n, splits[4];
-    if (za_piece_culled(v, p))
-        return;
+    int way, n, ks[4][4];
+    if (!inside) {
+        if (za_piece_culled(v, p))
+            return;
+        inside = stays_inside(v, p);
+    }
     way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
         leaf(v, p, lu, lv, splits, fn, ctx, dropped);
         return;
     }
     n = split_piece(p, way, q);
-    for (int i = 0; i < n; i++)
-        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, fn, ctx, dropped);
+    for (int i = 0; i < 4; i++)
+        ks[i][0] = ks[i][1] = ks[i][2] = ks[i][3] = -1;
+    if (way == 1) { /* columns 0 and 3 stay whole */
+        ks[0][3] = splits[3];
+        ks[1][1] = splits[1];
+    } else if (way == 2) { /* rows 0 and 3 stay whole */
+        ks[0][0] = splits[0];
+        ks[1][2] = splits[2];
+    }
+    for (int i = 0; i < n; i++) {
+        if (way == 1 && i == 1)
+            ks[1][3] = ks[0][1];
+        if (way == 2 && i == 1)
+            ks[1][0] = ks[0][2];
+        if (way == 3 && i > 0) { /* q[0] | q[1] over q[2] | q[3] */
+            ks[1][3] = ks[0][1];
+            ks[2][0] = ks[0][2];
+            ks[3][3] = ks[2][1];
+            ks[3][0] = ks[1][2];
+        }
+        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, inside, ks[i], fn, ctx, dropped);
+    }
 }
 
 void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
+    int splits[4] = {-1, -1, -1, -1};
     if (cap >= 0)
-        walk_rec(v, p, 0, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), fn, ctx, dropped);
+        walk_rec(v, p, 0, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), 0, splits, fn, ctx, dropped);
 }
 
 
@@ -223,7 +288,6 @@ void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn
 
 #define BOUND_LEAVES_LOG2 6 /* refine the bound down to pieces of at most 2^6 leaves */
 #define BOUND_LEVELS 8      /* or this deep */
-#define ROUND_LSB (3 * ZA_SUBDIV_MAX_DEPTH) /* floor error of a point below a piece, homogeneous LSB */
 #define SPAN_MAX ((int64_t)1 << 28)         /* a piece's projected box, 2^12 pixels (Q16.16): keeps g in 2^57 */
 #define CORNER_MAX ((int64_t)1 << 36)       /* projections within 2^20 pixels (Q16.16) */
 
