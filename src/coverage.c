@@ -15,7 +15,7 @@ typedef struct {
 
 static int32_t floor_cell(int32_t x) { return za_asr32(x, ZA_SUBPX_BITS); }
 
-static void add(accum *a, int32_t row, int32_t col, int32_t dy, int32_t fsum)
+static inline void add(accum *a, int32_t row, int32_t col, int32_t dy, int32_t fsum)
 {
     int r = (int)(row - a->gy), c = (int)(col - a->gx);
     /* columns right of the box only carry cover that cancels there */
@@ -116,11 +116,20 @@ int za_cover_box(const int32_t *sx, const int32_t *sy, int n, int32_t *x0, int32
 int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
 {
     accum a;
-    int64_t total = 0;
+    int64_t total = 0, twice = 0;
     if (!za_cover_box(sx, sy, n, &a.gx, &a.gy, &a.nx, &a.ny))
         return 0;
-    memset(a.cover, 0, sizeof a.cover);
-    memset(a.area, 0, sizeof a.area);
+    /* orientation from the exact area of the corners (shoelace), not from
+     * the rounded cells, so that slivers agree with their neighbours */
+    for (int i = 0; i < n; i++) {
+        int j = i + 1 == n ? 0 : i + 1;
+        twice += (int64_t)sx[i] * sy[j] - (int64_t)sx[j] * sy[i];
+    }
+    if (twice == 0)
+        return 0;
+    out->orient = twice > 0 ? -1 : 1; /* the cells count the other way round */
+    memset(a.cover, 0, (size_t)a.ny * sizeof a.cover[0]);
+    memset(a.area, 0, (size_t)a.ny * sizeof a.area[0]);
     for (int i = 0; i < n; i++) {
         int j = i + 1 == n ? 0 : i + 1;
         edge(&a, sx[i], sy[i], sx[j], sy[j]);
@@ -129,30 +138,18 @@ int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
     out->y0 = a.gy;
     out->nx = a.nx;
     out->ny = a.ny;
+    /* cells where a folded piece cancels itself are clamped at 0; an empty
+     * piece (the signed cells summing to 0) has no coverage */
     for (int r = 0; r < a.ny; r++) {
         int32_t run = 0;
         for (int c = 0; c < a.nx; c++) {
+            int32_t v;
             run += a.cover[r][c];
-            out->c[r][c] = 2 * ONE * run - a.area[r][c];
-            total += out->c[r][c];
-        }
-    }
-    /* orientation from the exact area of the corners (shoelace), not from
-     * the rounded cells, so that slivers agree with their neighbours */
-    {
-        int64_t twice = 0;
-        for (int i = 0; i < n; i++) {
-            int j = i + 1 == n ? 0 : i + 1;
-            twice += (int64_t)sx[i] * sy[j] - (int64_t)sx[j] * sy[i];
-        }
-        if (twice == 0 || total == 0)
-            return 0;
-        out->orient = twice > 0 ? -1 : 1; /* the cells count the other way round */
-    }
-    for (int r = 0; r < a.ny; r++)
-        for (int c = 0; c < a.nx; c++) {
-            int32_t v = out->orient * out->c[r][c];
+            v = 2 * ONE * run - a.area[r][c];
+            total += v;
+            v *= out->orient;
             out->c[r][c] = v > 0 ? v : 0;
         }
-    return 1;
+    }
+    return total != 0;
 }

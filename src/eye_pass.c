@@ -114,6 +114,7 @@ typedef struct {
     int64_t wmin[2];       /* the least w of each triangle's corners */
     int64_t ratio[2][3];   /* 2^30 wmin / w per corner, in tri's order */
     uint32_t mean_code;    /* depth_code of the corners' mean w */
+    int32_t x0, x1, y0, y1; /* box of the outline (Q24.7): no centre outside it lies inside */
 } centre_setup;
 
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
@@ -134,6 +135,14 @@ static void centre_setup_leaf(const za_view *v, const za_leaf *l, centre_setup *
     for (int k = 0; k < 4; k++)
         m += l->hp->c[2][za_corner_index[k]];
     cs->mean_code = depth_code(v, m / 4);
+    cs->x0 = cs->x1 = l->px[0];
+    cs->y0 = cs->y1 = l->py[0];
+    for (int i = 1; i < l->n; i++) {
+        cs->x0 = za_min32(cs->x0, l->px[i]);
+        cs->x1 = za_max32(cs->x1, l->px[i]);
+        cs->y0 = za_min32(cs->y0, l->py[i]);
+        cs->y1 = za_max32(cs->y1, l->py[i]);
+    }
     cs->ready = 1;
 }
 
@@ -160,8 +169,11 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
  * weights are the screen barycentric ones (Q.14, scaled by twice the area),
  * oriented so that the area is >= 0; a triangle's least weight >= 0 when it
  * holds the centre.  Returns whether the centre lies inside the piece's
- * outline. */
-static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int32_t x, int32_t y, uint32_t *code)
+ * outline; *code is left alone when it does not and `always` is 0.  The
+ * outline's triangles and edges lie within its box: a centre strictly
+ * outside it is not inside. */
+static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int always, int32_t x, int32_t y,
+                        uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
@@ -170,6 +182,8 @@ static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, in
     int t, inside;
     if (!cs->ready)
         centre_setup_leaf(v, l, cs);
+    if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
+        return 0;
     e[0][0] = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
     e[0][1] = -d;
     e[0][2] = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
@@ -183,6 +197,8 @@ static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, in
     }
     t = m[1] > m[0];
     inside = l->n == 4 ? m[t] >= 0 : outline_holds(l, px, py);
+    if (!always && !inside)
+        return 0;
     for (int k = 0; k < 3; k++) {
         int64_t ek = za_max64(e[t][k], 0);
         sum += ek;
@@ -278,7 +294,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, &cs, x, y, &sd);
+                int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, i, sd, held, &nw);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
@@ -286,7 +302,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way) */
-                if (centre_depth(e->eye, l, &cs, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
+                if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) && (!(eye_sd[i] & 1u) || sd < eye_sd[i]))
                     record(e, l, i, sd, 1, &nw);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -296,7 +312,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
-                int held = centre_depth(e->eye, l, &cs, x, y, &sd);
+                int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, i, sd, held, &nw);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;

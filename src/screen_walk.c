@@ -22,6 +22,7 @@ typedef struct {
  * row 0 forward, column 3 forward, row 3 and column 0 backward.  Sides 0
  * and 2 run along u (halved by a split in u), 1 and 3 along v. */
 static const int side_index[4][4] = {{0, 1, 2, 3}, {3, 7, 11, 15}, {15, 14, 13, 12}, {12, 8, 4, 0}};
+static const int in_order[4] = {0, 1, 2, 3};
 
 static void side_curve(const za_hpatch *p, int s, curve *e)
 {
@@ -37,15 +38,15 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * itself and its outline says little of what it covers), or a point not in
  * front of the near plane (it cannot be projected: pieces there are split
  * to the cap and dropped).  Symmetric in the curve's direction. */
-static int curve_splits(const za_view *v, const curve *e, int level)
+static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level)
 {
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
     for (int i = 0; i < 4; i++) {
-        if (e->c[2][i] <= v->w_near)
+        if (c[2][at[i]] <= v->w_near)
             return 1;
-        za_view_project(v, e->c[0][i], e->c[1][i], e->c[2][i], &px[i], &py[i]);
+        za_view_project(v, c[0][at[i]], c[1][at[i]], c[2][at[i]], &px[i], &py[i]);
         x0 = za_min64(x0, px[i]);
         x1 = za_max64(x1, px[i]);
         y0 = za_min64(y0, py[i]);
@@ -70,12 +71,19 @@ static int curve_splits(const za_view *v, const curve *e, int level)
 }
 
 /* All four control points the same: a pole, whose halves are that point. */
-static int curve_collapsed(const curve *e)
+static int curve_collapsed(const int32_t *const c[3], const int at[4])
 {
     for (int k = 0; k < 3; k++)
-        if (e->c[k][1] != e->c[k][0] || e->c[k][2] != e->c[k][0] || e->c[k][3] != e->c[k][0])
+        if (c[k][at[1]] != c[k][at[0]] || c[k][at[2]] != c[k][at[0]] || c[k][at[3]] != c[k][at[0]])
             return 0;
     return 1;
+}
+
+/* The same of a curve's own copy (the halves a tessellation cuts). */
+static int copy_splits(const za_view *v, const curve *e, int level)
+{
+    const int32_t *const c[3] = {e->c[0], e->c[1], e->c[2]};
+    return curve_splits(v, c, in_order, level);
 }
 
 static void split_curve(const curve *e, curve *lo, curve *hi)
@@ -98,13 +106,12 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
  * sharing the curve, see walk_rec) is not evaluated again. */
 static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
+    const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
     int collapsed[4], w = 0;
     for (int s = 0; s < 4; s++) {
-        curve e;
-        side_curve(p, s, &e);
         if (splits[s] < 0)
-            splits[s] = curve_splits(v, &e, s & 1 ? lv : lu);
-        collapsed[s] = !splits[s] && curve_collapsed(&e);
+            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
+        collapsed[s] = !splits[s] && curve_collapsed(c, side_index[s]);
     }
     for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
         if ((splits[a] || collapsed[a]) && (splits[a + 2] || collapsed[a + 2]) && (splits[a] || splits[a + 2]))
@@ -133,11 +140,11 @@ typedef struct {
     int n, bad;             /* bad: a vertex dropped, or too many */
 } outline;
 
-static void emit(outline *o, const curve *e)
+/* Vertex (x, y, w) of the outline. */
+static void emit(outline *o, int32_t x, int32_t y, int32_t w)
 {
     int64_t px, py;
-    if (o->n == ZA_LEAF_MAX_VERTS ||
-        !za_piece_vertex(o->v, e->c[0][0], e->c[1][0], e->c[2][0], &px, &py, &o->sx[o->n], &o->sy[o->n])) {
+    if (o->n == ZA_LEAF_MAX_VERTS || !za_piece_vertex(o->v, x, y, w, &px, &py, &o->sx[o->n], &o->sy[o->n])) {
         o->bad = 1;
         return;
     }
@@ -156,12 +163,12 @@ static void tessellate(outline *o, const curve *e, int level, int splits)
     if (o->bad)
         return;
     if (!splits) {
-        emit(o, e);
+        emit(o, e->c[0][0], e->c[1][0], e->c[2][0]);
         return;
     }
     split_curve(e, &lo, &hi);
-    tessellate(o, &lo, level + 1, curve_splits(o->v, &lo, level + 1));
-    tessellate(o, &hi, level + 1, curve_splits(o->v, &hi, level + 1));
+    tessellate(o, &lo, level + 1, copy_splits(o->v, &lo, level + 1));
+    tessellate(o, &hi, level + 1, copy_splits(o->v, &hi, level + 1));
 }
 
 static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int splits[4], za_leaf_fn fn,
@@ -174,10 +181,16 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
     o.x0 = o.y0 = INT64_MAX;
     o.x1 = o.y1 = INT64_MIN;
     for (int s = 0; s < 4; s++) {
-        curve e;
-        side_curve(p, s, &e);
+        int j = side_index[s][0];
         l.sx[s] = o.n; /* the corner's vertex, filled in below */
-        tessellate(&o, &e, s & 1 ? lv : lu, splits[s]);
+        if (!splits[s]) { /* the side is one segment from its corner */
+            if (!o.bad)
+                emit(&o, p->c[0][j], p->c[1][j], p->c[2][j]);
+        } else {
+            curve e;
+            side_curve(p, s, &e);
+            tessellate(&o, &e, s & 1 ? lv : lu, 1);
+        }
     }
     if (o.bad) {
         ++*dropped;
