@@ -515,6 +515,7 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
     ec.n_lights = s->n_lights;
     ec.lights = light_objs;
     ec.leaves = 0;
+    za_screen_memo(ZA_WALK_MEMO_RECORD); /* the paint replays the visibility pass's walk */
     st = paint_pass(s, &ec, za_eye_visibility_leaf, stats, progress, pctx, &done, total);
     if (st != ZA_OK)
         return st;
@@ -527,8 +528,10 @@ za_status za_render(const za_scene *s, const za_options *opt, za_progress_fn pro
             stats->leaves_planned += light_objs[l].buf.planned;
         }
     ec.leaves = 0;
+    za_screen_memo(ZA_WALK_MEMO_REPLAY);
     if (st == ZA_OK)
         st = paint_pass(s, &ec, za_eye_paint_leaf, stats, progress, pctx, &done, total);
+    za_screen_memo(ZA_WALK_MEMO_OFF);
     if (st != ZA_OK)
         return st;
     stats->leaves_eye = ec.leaves;

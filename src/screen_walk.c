@@ -243,27 +243,103 @@ static int stays_inside(const za_view *v, const za_hpatch *p)
            inside_form(lo, hi, 1, f, -bottom);
 }
 
+/* ------------------------------------------------------------- memo */
+
+/* The recorded walks, bit by bit in the walk's order (see screen_walk.h):
+ * per patch a 32-bit key, then per piece a 3-bit symbol, and per leaf
+ * whether a side splits (1 bit) and if so which (4 bits). */
+enum { SYM_CULLED, SYM_LEAF, SYM_WAY }; /* SYM_WAY + way - 1: split that way */
+#define SYM_BITS 3
+#define MEMO_BITS ((size_t)ZA_WALK_MEMO_BYTES * 8)
+
+static uint8_t memo_buf[ZA_WALK_MEMO_BYTES];
+static int memo_mode;   /* ZA_WALK_MEMO_OFF, _RECORD or _REPLAY */
+static size_t memo_at;  /* the next bit read or written */
+static size_t memo_end; /* the bits of the whole patches recorded */
+static int memo_full;   /* a patch did not fit: no more are recorded */
+
+void za_screen_memo(int mode)
+{
+    memo_mode = mode;
+    memo_at = 0;
+    if (mode == ZA_WALK_MEMO_RECORD) {
+        memo_end = 0;
+        memo_full = 0;
+    }
+}
+
+/* Append the n low bits of x; 0 (and nothing written) when they do not fit. */
+static int memo_put(uint32_t x, int n)
+{
+    if (memo_full || memo_at + (size_t)n > MEMO_BITS) {
+        memo_full = 1;
+        return 0;
+    }
+    for (int i = 0; i < n; i++, memo_at++) {
+        uint8_t bit = (uint8_t)(1u << (memo_at & 7));
+        memo_buf[memo_at >> 3] = (uint8_t)(x >> i & 1u ? memo_buf[memo_at >> 3] | bit : memo_buf[memo_at >> 3] & ~bit);
+    }
+    return 1;
+}
+
+/* The next n bits (within the buffer whatever it holds). */
+static uint32_t memo_get(int n)
+{
+    uint32_t x = 0;
+    for (int i = 0; i < n && memo_at < MEMO_BITS; i++, memo_at++)
+        x |= (uint32_t)(memo_buf[memo_at >> 3] >> (memo_at & 7) & 1u) << i;
+    return x;
+}
+
+/* A patch's key: FNV-1a over its control points and the cap, so that a
+ * replay out of step with its recording is noticed (and walked instead). */
+static uint32_t patch_key(const za_hpatch *p, int cap)
+{
+    uint32_t h = 2166136261u ^ (uint32_t)cap;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 16; i++)
+            h = (h ^ (uint32_t)p->c[k][i]) * 16777619u;
+    return h;
+}
+
+static void memo_leaf(const int splits[4])
+{
+    uint32_t bits = (uint32_t)(splits[0] | splits[1] << 1 | splits[2] << 2 | splits[3] << 3);
+    if (memo_put(SYM_LEAF, SYM_BITS) && memo_put(bits != 0, 1) && bits)
+        memo_put(bits, 4);
+}
+
+/* ------------------------------------------------------------- walks */
+
 /* A piece at levels lu, lv; inside: no culling below (stays_inside);
  * splits: its sides' curve_splits where known, else -1, filled in (see
- * wants_split).  Children share their parent's curves where a split
- * leaves a side whole (the same control points at the same level) and
- * each other's on the split lines: the later child takes the earlier
- * one's answer for their common curve, read in either direction. */
+ * wants_split); rec: its decisions appended to the memo.  Children share
+ * their parent's curves where a split leaves a side whole (the same
+ * control points at the same level) and each other's on the split lines:
+ * the later child takes the earlier one's answer for their common curve,
+ * read in either direction. */
 static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, int inside, int splits[4],
-                     za_leaf_fn fn, void *ctx, uint32_t *dropped)
+                     int rec, za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
     za_hpatch q[4];
     int way, n, ks[4][4];
     if (!inside) {
-        if (za_piece_culled(v, p))
+        if (za_piece_culled(v, p)) {
+            if (rec)
+                memo_put(SYM_CULLED, SYM_BITS);
             return;
+        }
         inside = stays_inside(v, p);
     }
     way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
+        if (rec)
+            memo_leaf(splits);
         leaf(v, p, lu, lv, splits, fn, ctx, dropped);
         return;
     }
+    if (rec)
+        memo_put((uint32_t)(SYM_WAY + way - 1), SYM_BITS);
     n = split_piece(p, way, q);
     for (int i = 0; i < 4; i++)
         ks[i][0] = ks[i][1] = ks[i][2] = ks[i][3] = -1;
@@ -285,15 +361,53 @@ static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int c
             ks[3][3] = ks[2][1];
             ks[3][0] = ks[1][2];
         }
-        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, inside, ks[i], fn, ctx, dropped);
+        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, inside, ks[i], rec, fn, ctx, dropped);
     }
+}
+
+/* The same walk from its recorded decisions. */
+static void replay_rec(const za_view *v, const za_hpatch *p, int lu, int lv, za_leaf_fn fn, void *ctx,
+                       uint32_t *dropped)
+{
+    za_hpatch q[4];
+    int sym = (int)memo_get(SYM_BITS), way = sym - SYM_WAY + 1, n;
+    if (sym == SYM_CULLED)
+        return;
+    if (sym == SYM_LEAF) {
+        uint32_t bits = memo_get(1) ? memo_get(4) : 0;
+        int splits[4] = {(int)(bits & 1u), (int)(bits >> 1 & 1u), (int)(bits >> 2 & 1u), (int)(bits >> 3 & 1u)};
+        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        return;
+    }
+    if (way < 1 || way > 3) /* not a recording: nothing more */
+        return;
+    n = split_piece(p, way, q);
+    for (int i = 0; i < n; i++)
+        replay_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), fn, ctx, dropped);
 }
 
 void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
-    int splits[4] = {-1, -1, -1, -1};
-    if (cap >= 0)
-        walk_rec(v, p, 0, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), 0, splits, fn, ctx, dropped);
+    int splits[4] = {-1, -1, -1, -1}, rec;
+    uint32_t key;
+    size_t start = memo_at;
+    if (cap < 0)
+        return;
+    cap = za_min32(cap, ZA_SUBDIV_MAX_DEPTH);
+    key = memo_mode == ZA_WALK_MEMO_OFF ? 0 : patch_key(p, cap);
+    if (memo_mode == ZA_WALK_MEMO_REPLAY && memo_at < memo_end) {
+        if (memo_get(32) == key) {
+            replay_rec(v, p, 0, 0, fn, ctx, dropped);
+            return;
+        }
+        memo_mode = ZA_WALK_MEMO_OFF; /* out of step: walked from here on */
+    }
+    rec = memo_mode == ZA_WALK_MEMO_RECORD && memo_put(key, 32);
+    walk_rec(v, p, 0, 0, cap, 0, splits, rec, fn, ctx, dropped);
+    if (rec && !memo_full)
+        memo_end = memo_at;
+    else if (rec)
+        memo_at = start; /* the part of a patch that did not fit */
 }
 
 

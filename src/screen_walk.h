@@ -56,6 +56,25 @@
  * when cap < 0), calling fn for each leaf that touches the view. */
 void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx, uint32_t *dropped);
 
+/* The memo: a frame walks its patches twice alike (visibility, then
+ * paint), so the first walk may record its decisions (which pieces are
+ * culled, which split which way, which leaf sides split: 3 to 8 bits a
+ * piece) and the second replay them instead of deciding again, with the
+ * same leaves bit for bit.  za_screen_memo(ZA_WALK_MEMO_RECORD) before the
+ * first walk's patches, (ZA_WALK_MEMO_REPLAY) before the second's, the
+ * same patches with the same caps in the same order, and (OFF) after.
+ * Patches that do not fit in ZA_WALK_MEMO_BYTES, and every patch after
+ * them, are walked again in full; so is every patch from one whose key
+ * (its control points and cap) differs from the recording's. */
+enum { ZA_WALK_MEMO_OFF, ZA_WALK_MEMO_RECORD, ZA_WALK_MEMO_REPLAY };
+#ifndef ZA_WALK_MEMO_BYTES
+#define ZA_WALK_MEMO_BYTES (256 * 1024) /* static; any size >= 64 (a patch needs its 4-byte key and more) */
+#endif
+#if ZA_WALK_MEMO_BYTES < 64
+#error "ZA_WALK_MEMO_BYTES must be at least 64"
+#endif
+void za_screen_memo(int mode);
+
 /* A priori bound on za_screen_walk's leaves for patch p. */
 typedef struct {
     uint64_t leaves[ZA_SUBDIV_MAX_DEPTH + 1]; /* at most this many leaves with cap c (<= 4^c) */
