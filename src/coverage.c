@@ -15,12 +15,14 @@ typedef struct {
 
 static int32_t floor_cell(int32_t x) { return za_asr32(x, ZA_SUBPX_BITS); }
 
+/* Every cell an edge reaches lies in the box: its rows run from its upper
+ * end's to its lower end's, its row cuts lie between its ends' x (floors
+ * of values there), and a row segment's columns from the one holding its
+ * left end (the left end exclusive when walking leftwards) to its right
+ * end's. */
 static inline void add(accum *a, int32_t row, int32_t col, int32_t dy, int32_t fsum)
 {
     int r = (int)(row - a->gy), c = (int)(col - a->gx);
-    /* columns right of the box only carry cover that cancels there */
-    if (r < 0 || r >= a->ny || c < 0 || c >= a->nx)
-        return;
     a->cover[r][c] += dy;
     a->area[r][c] += dy * fsum;
 }
