@@ -191,8 +191,9 @@ static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, in
     e[1][1] = za_edge_fn(l->sx[3], l->sy[3], l->sx[0], l->sy[0], px, py);
     e[1][2] = d;
     for (t = 0; t < 2; t++) {
-        for (int k = 0; k < 3; k++)
-            e[t][k] *= cs->sign[t] < 0 ? -1 : 1;
+        if (cs->sign[t] < 0)
+            for (int k = 0; k < 3; k++)
+                e[t][k] = -e[t][k];
         m[t] = cs->sign[t] ? za_min64(e[t][0], za_min64(e[t][1], e[t][2])) : INT64_MIN;
     }
     t = m[1] > m[0];
