@@ -15,12 +15,14 @@ typedef struct {
 
 static int32_t floor_cell(int32_t x) { return za_asr32(x, ZA_SUBPX_BITS); }
 
-static void add(accum *a, int32_t row, int32_t col, int32_t dy, int32_t fsum)
+/* Every cell an edge reaches lies in the box: its rows run from its upper
+ * end's to its lower end's, its row cuts lie between its ends' x (floors
+ * of values there), and a row segment's columns from the one holding its
+ * left end (the left end exclusive when walking leftwards) to its right
+ * end's. */
+static inline void add(accum *a, int32_t row, int32_t col, int32_t dy, int32_t fsum)
 {
     int r = (int)(row - a->gy), c = (int)(col - a->gx);
-    /* columns right of the box only carry cover that cancels there */
-    if (r < 0 || r >= a->ny || c < 0 || c >= a->nx)
-        return;
     a->cover[r][c] += dy;
     a->area[r][c] += dy * fsum;
 }
@@ -97,25 +99,39 @@ static void edge(accum *a, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
     }
 }
 
-int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
+int za_cover_box(const int32_t *sx, const int32_t *sy, int n, int32_t *x0, int32_t *y0, int *nx, int *ny)
 {
-    accum a;
     int32_t xmin = sx[0], xmax = sx[0], ymin = sy[0], ymax = sy[0];
-    int64_t total = 0;
     for (int i = 1; i < n; i++) {
         xmin = za_min32(xmin, sx[i]);
         xmax = za_max32(xmax, sx[i]);
         ymin = za_min32(ymin, sy[i]);
         ymax = za_max32(ymax, sy[i]);
     }
-    a.gx = floor_cell(xmin);
-    a.gy = floor_cell(ymin);
-    a.nx = (int)(floor_cell(xmax) - a.gx + 1);
-    a.ny = (int)(floor_cell(ymax) - a.gy + 1);
-    if (a.nx > N || a.ny > N)
+    *x0 = floor_cell(xmin);
+    *y0 = floor_cell(ymin);
+    *nx = (int)(floor_cell(xmax) - *x0 + 1);
+    *ny = (int)(floor_cell(ymax) - *y0 + 1);
+    return *nx <= N && *ny <= N;
+}
+
+int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
+{
+    accum a;
+    int64_t total = 0, twice = 0;
+    if (!za_cover_box(sx, sy, n, &a.gx, &a.gy, &a.nx, &a.ny))
         return 0;
-    memset(a.cover, 0, sizeof a.cover);
-    memset(a.area, 0, sizeof a.area);
+    /* orientation from the exact area of the corners (shoelace), not from
+     * the rounded cells, so that slivers agree with their neighbours */
+    for (int i = 0; i < n; i++) {
+        int j = i + 1 == n ? 0 : i + 1;
+        twice += (int64_t)sx[i] * sy[j] - (int64_t)sx[j] * sy[i];
+    }
+    if (twice == 0)
+        return 0;
+    out->orient = twice > 0 ? -1 : 1; /* the cells count the other way round */
+    memset(a.cover, 0, (size_t)a.ny * sizeof a.cover[0]);
+    memset(a.area, 0, (size_t)a.ny * sizeof a.area[0]);
     for (int i = 0; i < n; i++) {
         int j = i + 1 == n ? 0 : i + 1;
         edge(&a, sx[i], sy[i], sx[j], sy[j]);
@@ -124,30 +140,18 @@ int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out)
     out->y0 = a.gy;
     out->nx = a.nx;
     out->ny = a.ny;
+    /* cells where a folded piece cancels itself are clamped at 0; an empty
+     * piece (the signed cells summing to 0) has no coverage */
     for (int r = 0; r < a.ny; r++) {
         int32_t run = 0;
         for (int c = 0; c < a.nx; c++) {
+            int32_t v;
             run += a.cover[r][c];
-            out->c[r][c] = 2 * ONE * run - a.area[r][c];
-            total += out->c[r][c];
-        }
-    }
-    /* orientation from the exact area of the corners (shoelace), not from
-     * the rounded cells, so that slivers agree with their neighbours */
-    {
-        int64_t twice = 0;
-        for (int i = 0; i < n; i++) {
-            int j = i + 1 == n ? 0 : i + 1;
-            twice += (int64_t)sx[i] * sy[j] - (int64_t)sx[j] * sy[i];
-        }
-        if (twice == 0 || total == 0)
-            return 0;
-        out->orient = twice > 0 ? -1 : 1; /* the cells count the other way round */
-    }
-    for (int r = 0; r < a.ny; r++)
-        for (int c = 0; c < a.nx; c++) {
-            int32_t v = out->orient * out->c[r][c];
+            v = 2 * ONE * run - a.area[r][c];
+            total += v;
+            v *= out->orient;
             out->c[r][c] = v > 0 ? v : 0;
         }
-    return 1;
+    }
+    return total != 0;
 }

@@ -9,6 +9,8 @@
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
 #define EYE_BENT_DEV ((int64_t)1 << 10)  /* bent: an inner point 1/64 pixel (Q16.16) off the chord */
 
+#define ROUND_LSB (3 * ZA_SUBDIV_MAX_DEPTH) /* floor error of a point below a piece, homogeneous LSB */
+
 static int64_t abs64(int64_t a) { return a < 0 ? -a : a; }
 
 /* A boundary curve: x, y, w of its 4 control points. */
@@ -20,6 +22,7 @@ typedef struct {
  * row 0 forward, column 3 forward, row 3 and column 0 backward.  Sides 0
  * and 2 run along u (halved by a split in u), 1 and 3 along v. */
 static const int side_index[4][4] = {{0, 1, 2, 3}, {3, 7, 11, 15}, {15, 14, 13, 12}, {12, 8, 4, 0}};
+static const int in_order[4] = {0, 1, 2, 3};
 
 static void side_curve(const za_hpatch *p, int s, curve *e)
 {
@@ -35,15 +38,15 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * itself and its outline says little of what it covers), or a point not in
  * front of the near plane (it cannot be projected: pieces there are split
  * to the cap and dropped).  Symmetric in the curve's direction. */
-static int curve_splits(const za_view *v, const curve *e, int level)
+static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level)
 {
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
     for (int i = 0; i < 4; i++) {
-        if (e->c[2][i] <= v->w_near)
+        if (c[2][at[i]] <= v->w_near)
             return 1;
-        za_view_project(v, e->c[0][i], e->c[1][i], e->c[2][i], &px[i], &py[i]);
+        za_view_project(v, c[0][at[i]], c[1][at[i]], c[2][at[i]], &px[i], &py[i]);
         x0 = za_min64(x0, px[i]);
         x1 = za_max64(x1, px[i]);
         y0 = za_min64(y0, py[i]);
@@ -68,12 +71,19 @@ static int curve_splits(const za_view *v, const curve *e, int level)
 }
 
 /* All four control points the same: a pole, whose halves are that point. */
-static int curve_collapsed(const curve *e)
+static int curve_collapsed(const int32_t *const c[3], const int at[4])
 {
     for (int k = 0; k < 3; k++)
-        if (e->c[k][1] != e->c[k][0] || e->c[k][2] != e->c[k][0] || e->c[k][3] != e->c[k][0])
+        if (c[k][at[1]] != c[k][at[0]] || c[k][at[2]] != c[k][at[0]] || c[k][at[3]] != c[k][at[0]])
             return 0;
     return 1;
+}
+
+/* The same of a curve's own copy (the halves a tessellation cuts). */
+static int copy_splits(const za_view *v, const curve *e, int level)
+{
+    const int32_t *const c[3] = {e->c[0], e->c[1], e->c[2]};
+    return curve_splits(v, c, in_order, level);
 }
 
 static void split_curve(const curve *e, curve *lo, curve *hi)
@@ -91,15 +101,17 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 }
 
 /* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v;
- * splits[s]: whether side s is halved (its tessellation's first step). */
+ * splits[s]: whether side s is halved (its tessellation's first step),
+ * in and out: a side already known (>= 0, from the parent or a sibling
+ * sharing the curve, see walk_rec) is not evaluated again. */
 static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
+    const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
     int collapsed[4], w = 0;
     for (int s = 0; s < 4; s++) {
-        curve e;
-        side_curve(p, s, &e);
-        splits[s] = curve_splits(v, &e, s & 1 ? lv : lu);
-        collapsed[s] = !splits[s] && curve_collapsed(&e);
+        if (splits[s] < 0)
+            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
+        collapsed[s] = !splits[s] && curve_collapsed(c, side_index[s]);
     }
     for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
         if ((splits[a] || collapsed[a]) && (splits[a + 2] || collapsed[a + 2]) && (splits[a] || splits[a + 2]))
@@ -128,11 +140,11 @@ typedef struct {
     int n, bad;             /* bad: a vertex dropped, or too many */
 } outline;
 
-static void emit(outline *o, const curve *e)
+/* Vertex (x, y, w) of the outline. */
+static void emit(outline *o, int32_t x, int32_t y, int32_t w)
 {
     int64_t px, py;
-    if (o->n == ZA_LEAF_MAX_VERTS ||
-        !za_piece_vertex(o->v, e->c[0][0], e->c[1][0], e->c[2][0], &px, &py, &o->sx[o->n], &o->sy[o->n])) {
+    if (o->n == ZA_LEAF_MAX_VERTS || !za_piece_vertex(o->v, x, y, w, &px, &py, &o->sx[o->n], &o->sy[o->n])) {
         o->bad = 1;
         return;
     }
@@ -151,12 +163,12 @@ static void tessellate(outline *o, const curve *e, int level, int splits)
     if (o->bad)
         return;
     if (!splits) {
-        emit(o, e);
+        emit(o, e->c[0][0], e->c[1][0], e->c[2][0]);
         return;
     }
     split_curve(e, &lo, &hi);
-    tessellate(o, &lo, level + 1, curve_splits(o->v, &lo, level + 1));
-    tessellate(o, &hi, level + 1, curve_splits(o->v, &hi, level + 1));
+    tessellate(o, &lo, level + 1, copy_splits(o->v, &lo, level + 1));
+    tessellate(o, &hi, level + 1, copy_splits(o->v, &hi, level + 1));
 }
 
 static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int splits[4], za_leaf_fn fn,
@@ -169,10 +181,16 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
     o.x0 = o.y0 = INT64_MAX;
     o.x1 = o.y1 = INT64_MIN;
     for (int s = 0; s < 4; s++) {
-        curve e;
-        side_curve(p, s, &e);
+        int j = side_index[s][0];
         l.sx[s] = o.n; /* the corner's vertex, filled in below */
-        tessellate(&o, &e, s & 1 ? lv : lu, splits[s]);
+        if (!splits[s]) { /* the side is one segment from its corner */
+            if (!o.bad)
+                emit(&o, p->c[0][j], p->c[1][j], p->c[2][j]);
+        } else {
+            curve e;
+            side_curve(p, s, &e);
+            tessellate(&o, &e, s & 1 ? lv : lu, 1);
+        }
     }
     if (o.bad) {
         ++*dropped;
@@ -195,27 +213,201 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
 
 /* ------------------------------------------------------------- walks */
 
-static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, za_leaf_fn fn, void *ctx,
-                     uint32_t *dropped)
+/* Whether no piece below p can be culled: every control point inside the
+ * view's four planes and in front of the near plane by more than the
+ * midpoints' rounding below it (ROUND_LSB, each coordinate) can move the
+ * planes' linear forms, so za_piece_culled holds 0 for every descendant
+ * and need not run.  The forms' least value over the hull's box (a linear
+ * form is least at a corner); |a|, |b| <= 2^32 and coordinates <= 2^29 as
+ * in za_piece_culled. */
+static int inside_form(const int32_t lo[3], const int32_t hi[3], int k, int64_t a, int64_t b)
+{
+    int64_t least = a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]);
+    return least > (abs64(a) + abs64(b)) * ROUND_LSB;
+}
+
+static int stays_inside(const za_view *v, const za_hpatch *p)
+{
+    const int64_t f = v->focal_q16;
+    int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
+    int32_t lo[3], hi[3];
+    for (int k = 0; k < 3; k++) {
+        lo[k] = hi[k] = p->c[k][0];
+        for (int i = 1; i < 16; i++) {
+            lo[k] = za_min32(lo[k], p->c[k][i]);
+            hi[k] = za_max32(hi[k], p->c[k][i]);
+        }
+    }
+    return lo[2] > v->w_near + ROUND_LSB && inside_form(lo, hi, 0, f, v->cx_q16) &&
+           inside_form(lo, hi, 0, -f, -right) && inside_form(lo, hi, 1, -f, v->cy_q16) &&
+           inside_form(lo, hi, 1, f, -bottom);
+}
+
+/* ------------------------------------------------------------- memo */
+
+/* The recorded walks, bit by bit in the walk's order (see screen_walk.h):
+ * per patch a 32-bit key, then per piece a 3-bit symbol, and per leaf
+ * whether a side splits (1 bit) and if so which (4 bits). */
+enum { SYM_CULLED, SYM_LEAF, SYM_WAY }; /* SYM_WAY + way - 1: split that way */
+#define SYM_BITS 3
+#define MEMO_BITS ((size_t)ZA_WALK_MEMO_BYTES * 8)
+
+static uint8_t memo_buf[ZA_WALK_MEMO_BYTES];
+static int memo_mode;   /* ZA_WALK_MEMO_OFF, _RECORD or _REPLAY */
+static size_t memo_at;  /* the next bit read or written */
+static size_t memo_end; /* the bits of the whole patches recorded */
+static int memo_full;   /* a patch did not fit: no more are recorded */
+
+void za_screen_memo(int mode)
+{
+    memo_mode = mode;
+    memo_at = 0;
+    if (mode == ZA_WALK_MEMO_RECORD) {
+        memo_end = 0;
+        memo_full = 0;
+    }
+}
+
+/* Append the n low bits of x; 0 (and nothing written) when they do not fit. */
+static int memo_put(uint32_t x, int n)
+{
+    if (memo_full || memo_at + (size_t)n > MEMO_BITS) {
+        memo_full = 1;
+        return 0;
+    }
+    for (int i = 0; i < n; i++, memo_at++) {
+        uint8_t bit = (uint8_t)(1u << (memo_at & 7));
+        memo_buf[memo_at >> 3] = (uint8_t)(x >> i & 1u ? memo_buf[memo_at >> 3] | bit : memo_buf[memo_at >> 3] & ~bit);
+    }
+    return 1;
+}
+
+/* The next n bits (within the buffer whatever it holds). */
+static uint32_t memo_get(int n)
+{
+    uint32_t x = 0;
+    for (int i = 0; i < n && memo_at < MEMO_BITS; i++, memo_at++)
+        x |= (uint32_t)(memo_buf[memo_at >> 3] >> (memo_at & 7) & 1u) << i;
+    return x;
+}
+
+/* A patch's key: FNV-1a over its control points and the cap, so that a
+ * replay out of step with its recording is noticed (and walked instead). */
+static uint32_t patch_key(const za_hpatch *p, int cap)
+{
+    uint32_t h = 2166136261u ^ (uint32_t)cap;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 16; i++)
+            h = (h ^ (uint32_t)p->c[k][i]) * 16777619u;
+    return h;
+}
+
+static void memo_leaf(const int splits[4])
+{
+    uint32_t bits = (uint32_t)(splits[0] | splits[1] << 1 | splits[2] << 2 | splits[3] << 3);
+    if (memo_put(SYM_LEAF, SYM_BITS) && memo_put(bits != 0, 1) && bits)
+        memo_put(bits, 4);
+}
+
+/* ------------------------------------------------------------- walks */
+
+/* A piece at levels lu, lv; inside: no culling below (stays_inside);
+ * splits: its sides' curve_splits where known, else -1, filled in (see
+ * wants_split); rec: its decisions appended to the memo.  Children share
+ * their parent's curves where a split leaves a side whole (the same
+ * control points at the same level) and each other's on the split lines:
+ * the later child takes the earlier one's answer for their common curve,
+ * read in either direction. */
+static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int cap, int inside, int splits[4],
+                     int rec, za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
     za_hpatch q[4];
-    int way, n, splits[4];
-    if (za_piece_culled(v, p))
-        return;
+    int way, n, ks[4][4];
+    if (!inside) {
+        if (za_piece_culled(v, p)) {
+            if (rec)
+                memo_put(SYM_CULLED, SYM_BITS);
+            return;
+        }
+        inside = stays_inside(v, p);
+    }
     way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
+        if (rec)
+            memo_leaf(splits);
         leaf(v, p, lu, lv, splits, fn, ctx, dropped);
         return;
     }
+    if (rec)
+        memo_put((uint32_t)(SYM_WAY + way - 1), SYM_BITS);
+    n = split_piece(p, way, q);
+    for (int i = 0; i < 4; i++)
+        ks[i][0] = ks[i][1] = ks[i][2] = ks[i][3] = -1;
+    if (way == 1) { /* columns 0 and 3 stay whole */
+        ks[0][3] = splits[3];
+        ks[1][1] = splits[1];
+    } else if (way == 2) { /* rows 0 and 3 stay whole */
+        ks[0][0] = splits[0];
+        ks[1][2] = splits[2];
+    }
+    for (int i = 0; i < n; i++) {
+        if (way == 1 && i == 1)
+            ks[1][3] = ks[0][1];
+        if (way == 2 && i == 1)
+            ks[1][0] = ks[0][2];
+        if (way == 3 && i > 0) { /* q[0] | q[1] over q[2] | q[3] */
+            ks[1][3] = ks[0][1];
+            ks[2][0] = ks[0][2];
+            ks[3][3] = ks[2][1];
+            ks[3][0] = ks[1][2];
+        }
+        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, inside, ks[i], rec, fn, ctx, dropped);
+    }
+}
+
+/* The same walk from its recorded decisions. */
+static void replay_rec(const za_view *v, const za_hpatch *p, int lu, int lv, za_leaf_fn fn, void *ctx,
+                       uint32_t *dropped)
+{
+    za_hpatch q[4];
+    int sym = (int)memo_get(SYM_BITS), way = sym - SYM_WAY + 1, n;
+    if (sym == SYM_CULLED)
+        return;
+    if (sym == SYM_LEAF) {
+        uint32_t bits = memo_get(1) ? memo_get(4) : 0;
+        int splits[4] = {(int)(bits & 1u), (int)(bits >> 1 & 1u), (int)(bits >> 2 & 1u), (int)(bits >> 3 & 1u)};
+        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        return;
+    }
+    if (way < 1 || way > 3) /* not a recording: nothing more */
+        return;
     n = split_piece(p, way, q);
     for (int i = 0; i < n; i++)
-        walk_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), cap, fn, ctx, dropped);
+        replay_rec(v, &q[i], lu + (way & 1), lv + (way >> 1), fn, ctx, dropped);
 }
 
 void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
-    if (cap >= 0)
-        walk_rec(v, p, 0, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), fn, ctx, dropped);
+    int splits[4] = {-1, -1, -1, -1}, rec;
+    uint32_t key;
+    size_t start = memo_at;
+    if (cap < 0)
+        return;
+    cap = za_min32(cap, ZA_SUBDIV_MAX_DEPTH);
+    key = memo_mode == ZA_WALK_MEMO_OFF ? 0 : patch_key(p, cap);
+    if (memo_mode == ZA_WALK_MEMO_REPLAY && memo_at < memo_end) {
+        if (memo_get(32) == key) {
+            replay_rec(v, p, 0, 0, fn, ctx, dropped);
+            return;
+        }
+        memo_mode = ZA_WALK_MEMO_OFF; /* out of step: walked from here on */
+    }
+    rec = memo_mode == ZA_WALK_MEMO_RECORD && memo_put(key, 32);
+    walk_rec(v, p, 0, 0, cap, 0, splits, rec, fn, ctx, dropped);
+    if (rec && !memo_full)
+        memo_end = memo_at;
+    else if (rec)
+        memo_at = start; /* the part of a patch that did not fit */
 }
 
 
@@ -223,7 +415,6 @@ void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn
 
 #define BOUND_LEAVES_LOG2 6 /* refine the bound down to pieces of at most 2^6 leaves */
 #define BOUND_LEVELS 8      /* or this deep */
-#define ROUND_LSB (3 * ZA_SUBDIV_MAX_DEPTH) /* floor error of a point below a piece, homogeneous LSB */
 #define SPAN_MAX ((int64_t)1 << 28)         /* a piece's projected box, 2^12 pixels (Q16.16): keeps g in 2^57 */
 #define CORNER_MAX ((int64_t)1 << 36)       /* projections within 2^20 pixels (Q16.16) */
 
