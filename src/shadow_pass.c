@@ -62,7 +62,7 @@ static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint3
     }
 }
 
-/* One edge a->b of a triangle, stepped over the texel centres of its box:
+/* One edge a->b of a triangle, stepped over the texel centres of a box:
  * e = za_edge_fn(a, b, sample) now, and its changes one texel right and one
  * down.  A sample is inside when e >= bias: e > 0, or e == 0 on an edge
  * the fill rule gives this triangle. */
@@ -80,30 +80,39 @@ static void edge_setup(edge *g, int32_t ax, int32_t ay, int32_t bx, int32_t by, 
 
 /* Triangles wider or taller than this (Q.7: 2048 texels, four times the
  * buffer) are not drawn: below it, every edge value in the box is under
- * 2 * 2^36 and the depth numerator under 3 * 2^37 * 2^24 < 2^63. */
+ * 2 * 2^36 and, inside, the depth numerator under 2^37 * 2^24 < 2^63. */
 #define RASTER_EXTENT_MAX ((int32_t)1 << 18)
 
-/* Set up once per triangle, then stepped: the edge values by adds, and the
- * depth, round((e0 z0 + e1 z1 + e2 z2) / area) (1/z is affine on screen, so
- * barycentric interpolation is exact; inside, the numerator is >= 0 and
- * this is za_div_round64's rounding), as a quotient and remainder of
- * numerator + area / 2 by area, stepped without dividing (one division a
- * row). */
+/* The texels whose centres (at + 1/2) lie in [lo, hi] (Q.7), clipped to
+ * the buffer: only they can be inside a triangle of that box. */
+static int32_t first_centre(int32_t lo)
+{
+    return za_max32(za_asr32(lo + ZA_SUBPX_ONE / 2 - 1, ZA_SUBPX_BITS), 0);
+}
+static int32_t last_centre(int32_t hi)
+{
+    return za_min32(za_asr32(hi - ZA_SUBPX_ONE / 2, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
+}
+
+/* Point-sampled at the texel centres in its box: the edge values stepped
+ * by adds, the depth round((e0 z0 + e1 z1 + e2 z2) / area) divided out
+ * where a sample falls inside (1/z is affine on screen, so barycentric
+ * interpolation is exact; inside, the numerator is >= 0 and this is
+ * za_div_round64's rounding).  A piece within 2x2 texels holds one or two
+ * samples, so stepping the depth too would cost more than it saves. */
 static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
                             int32_t tol, uint32_t tag, int i0, int i1, int i2)
 {
-    int32_t box[4], lo_x, hi_x, lo_y, hi_y, xmin, xmax, ymin, ymax, px, py;
-    int64_t step, qx, rx;
+    int32_t box[4], xmin, xmax, ymin, ymax, px, py;
     edge g[3];
     /* positive, so the fill rule sees one orientation */
     int64_t area = za_tri_setup(x, y, i0, &i1, &i2, RASTER_EXTENT_MAX, box);
     if (area == 0)
         return;
-    lo_x = box[0], hi_x = box[1], lo_y = box[2], hi_y = box[3];
-    xmin = za_max32(za_asr32(lo_x, ZA_SUBPX_BITS), 0);
-    xmax = za_min32(za_asr32(hi_x, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
-    ymin = za_max32(za_asr32(lo_y, ZA_SUBPX_BITS), 0);
-    ymax = za_min32(za_asr32(hi_y, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
+    xmin = first_centre(box[0]);
+    xmax = last_centre(box[1]);
+    ymin = first_centre(box[2]);
+    ymax = last_centre(box[3]);
     if (xmin > xmax || ymin > ymax)
         return;
     px = xmin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
@@ -111,26 +120,17 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
     edge_setup(&g[0], x[i1], y[i1], x[i2], y[i2], px, py);
     edge_setup(&g[1], x[i2], y[i2], x[i0], y[i0], px, py);
     edge_setup(&g[2], x[i0], y[i0], x[i1], y[i1], px, py);
-    step = g[0].dx * z[i0] + g[1].dx * z[i1] + g[2].dx * z[i2];
-    qx = za_div_floor64(step, area);
-    rx = step - qx * area; /* [0, area) */
     for (int32_t ty = ymin; ty <= ymax; ty++) {
         int64_t e0 = g[0].e, e1 = g[1].e, e2 = g[2].e;
-        int64_t num = e0 * z[i0] + e1 * z[i1] + e2 * z[i2] + area / 2;
-        int64_t q = za_div_floor64(num, area), r = num - q * area;
         uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
         for (int32_t tx = xmin; tx <= xmax; tx++) {
-            if (e0 >= g[0].bias && e1 >= g[1].bias && e2 >= g[2].bias)
-                deposit(&up[tx], &lo[tx], za_max32((int32_t)q, 1), tol, tag);
+            if (e0 >= g[0].bias && e1 >= g[1].bias && e2 >= g[2].bias) {
+                uint64_t num = (uint64_t)(e0 * z[i0] + e1 * z[i1] + e2 * z[i2] + area / 2);
+                deposit(&up[tx], &lo[tx], za_max32((int32_t)(num / (uint64_t)area), 1), tol, tag);
+            }
             e0 += g[0].dx;
             e1 += g[1].dx;
             e2 += g[2].dx;
-            q += qx;
-            r += rx;
-            if (r >= area) {
-                r -= area;
-                q++;
-            }
         }
         for (int k = 0; k < 3; k++)
             g[k].e += g[k].dy;

@@ -75,13 +75,14 @@ static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
  * corner) agree, else point by point.  |a|, |b| <= 2^32 (the focal
  * length, principal point and image size, Q16.16 pixels) and coordinates
  * <= 2^29 keep every sum below 2^62. */
-static int all_negative(const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int k, int64_t a,
+static inline int all_negative(const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int k, int64_t a,
                         int64_t b)
 {
-    int64_t top = a * (a > 0 ? hi[k] : lo[k]) + b * (b > 0 ? hi[2] : lo[2]);
-    int64_t bot = a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]);
-    if (top < 0 || bot >= 0)
-        return top < 0;
+    /* the least first: most pieces lie inside every plane */
+    if (a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]) >= 0)
+        return 0;
+    if (a * (a > 0 ? hi[k] : lo[k]) + b * (b > 0 ? hi[2] : lo[2]) < 0)
+        return 1;
     for (int i = 0; i < 16; i++)
         if (a * p->c[k][i] + b * p->c[2][i] >= 0)
             return 0;
