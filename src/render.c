@@ -275,7 +275,7 @@ static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const 
     za_status st = za_shadow_plan(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
                                   f && f->has_normal ? f->normal : NULL,
                                   light_objs[l].method == ZA_METHOD_IZB ? ZA_IZB_VIEW : ZA_LIGHT_SIZE,
-                                  b->light_left / b->builds, &pl);
+                                  b->light_left / b->builds, light_objs[l].method != ZA_METHOD_IZB, &pl);
     if (st == ZA_OK)
         note_plan(stats, &pl, l, 1);
     return st;

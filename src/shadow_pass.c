@@ -172,13 +172,60 @@ static void build_leaf(void *ctx, const za_leaf *l)
     c->leaves++;
 }
 
+static void clear_layers(build_ctx *c, za_light_buf *b)
+{
+    c->b = b;
+    c->upper = b->upper;
+    c->lower = b->lower;
+    c->leaves = 0;
+    c->max_depth = 0;
+    for (int i = 0; i < TEXELS; i++)
+        c->upper[i] = c->lower[i] = 0;
+}
+
+/* The plan and the layers in one walk at budget.h's first level (the
+ * deepest at which every patch fits whatever it asks), as za_plan_depths
+ * walks it: 0 (the layers to be drawn again) as soon as a patch is left
+ * open there, when that plan would go on. */
+static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, za_plan *plan)
+{
+    build_ctx c;
+    uint64_t leaves = 0;
+    uint32_t dropped = 0;
+    int level = 0;
+    if ((uint64_t)s->n_patches > allowance) /* za_plan_depths says why */
+        return 0;
+    while (level < ZA_SUBDIV_MAX_DEPTH && (uint64_t)s->n_patches << (2 * (level + 1)) <= allowance)
+        level++;
+    clear_layers(&c, b);
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        za_sizing z;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        c.patch = p;
+        za_subdiv_walk_sized(&b->view, &hp, level, build_leaf, &c, &dropped, NULL, &z);
+        if (z.open)
+            return 0;
+        b->cap[p] = (int8_t)(z.leaves ? level : -1);
+        leaves += z.leaves;
+    }
+    plan->leaves = leaves;
+    plan->coarser = 0;
+    plan->first = -1;
+    plan->depth = 0;
+    b->drawn_leaves = c.leaves;
+    b->drawn_dropped = dropped;
+    b->drawn_depth = c.max_depth;
+    return 1;
+}
+
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan)
+                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, int draw,
+                         za_plan *plan)
 {
     za_status st = za_view_light(&b->view, s, pos, size, fit, n, axis_u, normal);
     int64_t near, far;
-    if (st == ZA_OK)
-        st = za_plan_depths(&b->view, s, 0, allowance, b->cap, NULL, plan);
+    b->drawn = 0;
     if (st != ZA_OK)
         return st;
     /* depth codes span the scene's depth range from the light, a little
@@ -189,6 +236,12 @@ za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos,
     b->inv_near = ((int64_t)1 << 48) / near;
     b->inv_far = ((int64_t)1 << 48) / far;
     b->has_cover = 0;
+    b->drawn = draw && plan_drawing(b, s, allowance, plan);
+    if (!b->drawn) {
+        st = za_plan_depths(&b->view, s, 0, allowance, b->cap, NULL, plan);
+        if (st != ZA_OK)
+            return st;
+    }
     b->planned = plan->leaves;
     return ZA_OK;
 }
@@ -197,18 +250,22 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
                          int *done, int total)
 {
     build_ctx c;
-    c.b = b;
-    c.upper = b->upper;
-    c.lower = b->lower;
-    c.leaves = 0;
-    c.max_depth = 0;
-    for (int i = 0; i < TEXELS; i++)
-        c.upper[i] = c.lower[i] = 0;
+    int walk = !b->drawn;
+    if (walk) {
+        clear_layers(&c, b);
+    } else { /* drawn by the plan: its figures; a second draw draws again */
+        c.leaves = b->drawn_leaves;
+        c.max_depth = b->drawn_depth;
+        stats->dropped += b->drawn_dropped;
+        b->drawn = 0;
+    }
     for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        za_view_patch(&b->view, &s->patches[p], &hp);
-        c.patch = p;
-        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], build_leaf, &c, &stats->dropped);
+        if (walk) {
+            za_hpatch hp;
+            za_view_patch(&b->view, &s->patches[p], &hp);
+            c.patch = p;
+            za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], build_leaf, &c, &stats->dropped);
+        }
         if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
             return ZA_ERR_STOPPED;
     }

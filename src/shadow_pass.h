@@ -54,6 +54,9 @@ typedef struct {
     int has_cover;                     /* cover holds this frame's coverage */
     int8_t cap[ZA_MAX_PATCHES];        /* each patch's depth cap in the last build (the coverage walk's too) */
     uint64_t planned;                  /* the leaves of one walk with those caps */
+    int drawn;                         /* the plan drew the layers: za_shadow_draw need not walk again */
+    uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
+    int drawn_depth;                   /* its deepest leaf */
 } za_light_buf;
 
 /* Light b's view from `pos` (size x size texels, <= ZA_LIGHT_SIZE), its
@@ -63,9 +66,17 @@ typedef struct {
  * aligned with; `normal`, when not NULL, is the view axis (a rectangle's
  * normal, towards the scene).  Then, where the layers are needed (not the
  * alias-free test, izb.h, which walks the pieces itself), za_shadow_draw
- * renders them (progress per patch). */
+ * renders them (progress per patch).
+ *
+ * `draw` says that they will be: then the plan's sizing walk at the first
+ * level (budget.h) cuts and draws its leaves as it counts them, and when
+ * no patch is left open there (the budget is not reached: every patch's
+ * depth is that walk's) that is the plan and the layers, bit for bit those
+ * of a plan and a draw, in one walk instead of two; else the layers are
+ * drawn again by za_shadow_draw after za_plan_depths. */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
-                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, za_plan *plan);
+                         const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, int draw,
+                         za_plan *plan);
 za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,
                          int *done, int total);
 

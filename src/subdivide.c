@@ -54,20 +54,20 @@ void za_split4(const za_hpatch *p, za_hpatch q[4])
 
 enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
-/* The box of the 16 control points' homogeneous coordinates. */
+/* The box of the 16 control points' homogeneous coordinates: four lanes
+ * of four points each first (vector min / max where the target has them). */
 static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
 {
-    int32_t x0 = p->c[0][0], x1 = x0, y0 = p->c[1][0], y1 = y0, w0 = p->c[2][0], w1 = w0;
-    for (int i = 1; i < 16; i++) {
-        x0 = za_min32(x0, p->c[0][i]);
-        x1 = za_max32(x1, p->c[0][i]);
-        y0 = za_min32(y0, p->c[1][i]);
-        y1 = za_max32(y1, p->c[1][i]);
-        w0 = za_min32(w0, p->c[2][i]);
-        w1 = za_max32(w1, p->c[2][i]);
+    for (int k = 0; k < 3; k++) {
+        const int32_t *c = p->c[k];
+        int32_t l[4], h[4];
+        for (int j = 0; j < 4; j++) {
+            l[j] = za_min32(za_min32(c[j], c[4 + j]), za_min32(c[8 + j], c[12 + j]));
+            h[j] = za_max32(za_max32(c[j], c[4 + j]), za_max32(c[8 + j], c[12 + j]));
+        }
+        lo[k] = za_min32(za_min32(l[0], l[1]), za_min32(l[2], l[3]));
+        hi[k] = za_max32(za_max32(h[0], h[1]), za_max32(h[2], h[3]));
     }
-    lo[0] = x0, lo[1] = y0, lo[2] = w0;
-    hi[0] = x1, hi[1] = y1, hi[2] = w1;
 }
 
 /* Whether every control point has a * c[k] + b * w < 0: decided by the
@@ -202,38 +202,6 @@ void za_hbox_add(za_hbox *b, const za_hpatch *p)
     b->empty = 0;
 }
 
-/* The sizing walk down to `limit`: terminal nodes are those that fit and
- * those at the limit (see za_sizing). */
-static void size_rec(const za_view *v, const za_hpatch *p, int d, int limit, za_hbox *box, za_sizing *out)
-{
-    za_hpatch q[4];
-    int k = classify(v, p);
-    if (k == NODE_CULL)
-        return;
-    if (k == NODE_FITS || d == limit) {
-        out->leaves++;
-        if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
-            out->open += d < ZA_SUBDIV_MAX_DEPTH;
-            return;
-        }
-        out->open += k == NODE_BIG && d < ZA_SUBDIV_MAX_DEPTH;
-        za_hbox_add(box, p);
-        out->depth = za_max32(out->depth, d);
-        return;
-    }
-    za_split4(p, q);
-    for (int i = 0; i < 4; i++)
-        size_rec(v, &q[i], d + 1, limit, box, out);
-}
-
-void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)
-{
-    out->depth = -1;
-    out->leaves = 0;
-    out->open = 0;
-    size_rec(v, p, 0, limit, box, out);
-}
-
 /* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
 #define CORNER_MAX ((int64_t)1 << 36)
 
@@ -287,27 +255,72 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
     fn(ctx, &l);
 }
 
-static void adaptive_rec(const za_view *v, const za_hpatch *p, int d, int cap, za_leaf_fn fn, void *ctx,
-                         uint32_t *dropped)
+/* One walk for sizing and for cutting: terminal nodes are those that fit
+ * and those at the cap; each is counted as a leaf (out) and, when fn is
+ * not NULL, cut (see za_sizing). */
+typedef struct {
+    const za_view *v;
+    int cap;
+    za_leaf_fn fn;
+    void *ctx;
+    uint32_t *dropped;
+    za_hbox *box;
+    za_sizing *out;
+} walk;
+
+static void walk_rec(const walk *w, const za_hpatch *p, int d)
 {
     za_hpatch q[4];
-    int k = classify(v, p);
+    int k = classify(w->v, p);
     if (k == NODE_CULL)
         return;
-    if (k == NODE_FITS || d == cap) {
-        leaf(v, p, d, fn, ctx, dropped);
+    if (k == NODE_FITS || d == w->cap) {
+        za_sizing *out = w->out;
+        if (w->fn)
+            leaf(w->v, p, d, w->fn, w->ctx, w->dropped);
+        out->leaves++;
+        if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
+            out->open += d < ZA_SUBDIV_MAX_DEPTH;
+            return;
+        }
+        out->open += k == NODE_BIG && d < ZA_SUBDIV_MAX_DEPTH;
+        za_hbox_add(w->box, p);
+        out->depth = za_max32(out->depth, d);
         return;
     }
     za_split4(p, q);
     for (int i = 0; i < 4; i++)
-        adaptive_rec(v, &q[i], d + 1, cap, fn, ctx, dropped);
+        walk_rec(w, &q[i], d + 1);
+}
+
+void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
+                          uint32_t *dropped, za_hbox *box, za_sizing *out)
+{
+    walk w;
+    w.v = v;
+    w.cap = za_min32(cap, ZA_SUBDIV_MAX_DEPTH);
+    w.fn = fn;
+    w.ctx = ctx;
+    w.dropped = dropped;
+    w.box = box;
+    w.out = out;
+    out->depth = -1;
+    out->leaves = 0;
+    out->open = 0;
+    if (cap >= 0)
+        walk_rec(&w, p, 0);
+}
+
+void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)
+{
+    za_subdiv_walk_sized(v, p, limit, NULL, NULL, NULL, box, out);
 }
 
 void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped)
 {
-    if (cap >= 0)
-        adaptive_rec(v, p, 0, za_min32(cap, ZA_SUBDIV_MAX_DEPTH), fn, ctx, dropped);
+    za_sizing z;
+    za_subdiv_walk_sized(v, p, cap, fn, ctx, dropped, NULL, &z);
 }
 
 static int64_t plane_slope(const za_leaf *l, const int32_t *z, int i, int j, int k)

@@ -25,15 +25,6 @@
 
 #ifndef ZA_SUBDIV_MAX_DEPTH
 #define ZA_SUBDIV_MAX_DEPTH 16
-/* Whether the hull of p's control points lies outside view v. */
-int za_piece_culled(const za_view *v, const za_hpatch *p);
-
-/* A point of a piece in Q24.7 pixels (rounded to nearest), its Q16.16
- * projection in *px, *py; 0 when it is not in front of the near plane or
- * lies beyond 2^20 pixels (where Q24.7 arithmetic would not fit). */
-int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
-                    int32_t *sy);
-
 #endif
 #define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */
 
@@ -96,6 +87,11 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
  * pixel: harmless for point-sampled depth buffers, not for exact coverage. */
 void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped);
+
+/* Both in one walk: za_subdiv_walk_adaptive's leaves cut (fn may be NULL)
+ * and, in *out (and box), za_subdiv_size's sizing with limit `cap`. */
+void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
+                          uint32_t *dropped, za_hbox *box, za_sizing *out);
 
 /* Whether the hull of p's control points lies outside view v. */
 int za_piece_culled(const za_view *v, const za_hpatch *p);
