@@ -70,17 +70,27 @@ static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
     }
 }
 
+/* What a node's box has shown of its descendants: a plane (or the near
+ * plane) with the whole box inside shows it for every descendant, whose
+ * control points lie in that box (each is a floored midpoint of the
+ * node's: never below their least nor above their greatest). */
+enum { IN_LEFT = 1, IN_RIGHT = 2, IN_TOP = 4, IN_BOTTOM = 8, IN_FRONT = 16 };
+
 /* Whether every control point has a * c[k] + b * w < 0: decided by the
  * box when the form's extremes over it (a linear form is extreme at a
- * corner) agree, else point by point.  |a|, |b| <= 2^32 (the focal
- * length, principal point and image size, Q16.16 pixels) and coordinates
- * <= 2^29 keep every sum below 2^62. */
+ * corner) agree, else point by point; its least >= 0 sets `bit` in *in.
+ * |a|, |b| <= 2^32 (the focal length, principal point and image size,
+ * Q16.16 pixels) and coordinates <= 2^29 keep every sum below 2^62. */
 static inline int all_negative(const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int k, int64_t a,
-                        int64_t b)
+                               int64_t b, int bit, int *in)
 {
-    /* the least first: most pieces lie inside every plane */
-    if (a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]) >= 0)
+    if (*in & bit)
         return 0;
+    /* the least first: most pieces lie inside every plane */
+    if (a * (a > 0 ? lo[k] : hi[k]) + b * (b > 0 ? lo[2] : hi[2]) >= 0) {
+        *in |= bit;
+        return 0;
+    }
     if (a * (a > 0 ? hi[k] : lo[k]) + b * (b > 0 ? hi[2] : lo[2]) < 0)
         return 1;
     for (int i = 0; i < 16; i++)
@@ -137,32 +147,38 @@ static int64_t corner_extent(const za_view *v, const za_hpatch *p, int k)
     return hi - lo;
 }
 
-/* Whether the hull lies outside the view (box lo, hi of its points).
+/* Whether the hull lies outside the view (box lo, hi of its points), *in
+ * what its ancestors' boxes showed (grown by what this one shows).
  * Clip-space culling: the planes px = 0, px = width, py = 0, py = height
  * are linear in (x, y, w), so when every control point is outside one of
  * them the whole hull is, whatever the sign of w. */
-static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3])
+static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int *in)
 {
     const int64_t f = v->focal_q16;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
-    return hi[2] <= v->w_near || all_negative(p, lo, hi, 0, f, v->cx_q16) ||
-           all_negative(p, lo, hi, 0, -f, -right) || all_negative(p, lo, hi, 1, -f, v->cy_q16) ||
-           all_negative(p, lo, hi, 1, f, -bottom);
+    return (!(*in & IN_FRONT) && hi[2] <= v->w_near) || all_negative(p, lo, hi, 0, f, v->cx_q16, IN_LEFT, in) ||
+           all_negative(p, lo, hi, 0, -f, -right, IN_RIGHT, in) ||
+           all_negative(p, lo, hi, 1, -f, v->cy_q16, IN_TOP, in) ||
+           all_negative(p, lo, hi, 1, f, -bottom, IN_BOTTOM, in);
 }
 
 /* Classify by the convex hull of the control points (any piece lies inside
  * the hull of its control points, in homogeneous space as in the image).
  * Decisions are those of projecting all 16 points, bit for bit; the box of
- * the points settles most nodes with a handful of products and divisions. */
-static int classify(const za_view *v, const za_hpatch *p)
+ * the points settles most nodes with a handful of products and divisions,
+ * and its ancestors' (*in, as outside) most of the culling. */
+static int classify(const za_view *v, const za_hpatch *p, int *in)
 {
     const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int32_t lo[3], hi[3];
     hull_box(p, lo, hi);
-    if (outside(v, p, lo, hi))
+    if (outside(v, p, lo, hi, in))
         return NODE_CULL;
-    if (lo[2] <= v->w_near)
-        return NODE_STRADDLE;
+    if (!(*in & IN_FRONT)) {
+        if (lo[2] <= v->w_near)
+            return NODE_STRADDLE;
+        *in |= IN_FRONT;
+    }
     if (box_extent(v, lo, hi, 0) <= fits && box_extent(v, lo, hi, 1) <= fits)
         return NODE_FITS;
     if (corner_extent(v, p, 0) > fits || corner_extent(v, p, 1) > fits)
@@ -210,8 +226,9 @@ const int za_corner_index[4] = {0, 3, 15, 12};
 int za_piece_culled(const za_view *v, const za_hpatch *p)
 {
     int32_t lo[3], hi[3];
+    int in = 0;
     hull_box(p, lo, hi);
-    return outside(v, p, lo, hi);
+    return outside(v, p, lo, hi, &in);
 }
 
 int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
@@ -268,10 +285,10 @@ typedef struct {
     za_sizing *out;
 } walk;
 
-static void walk_rec(const walk *w, const za_hpatch *p, int d)
+static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
 {
     za_hpatch q[4];
-    int k = classify(w->v, p);
+    int k = classify(w->v, p, &in);
     if (k == NODE_CULL)
         return;
     if (k == NODE_FITS || d == w->cap) {
@@ -290,7 +307,7 @@ static void walk_rec(const walk *w, const za_hpatch *p, int d)
     }
     za_split4(p, q);
     for (int i = 0; i < 4; i++)
-        walk_rec(w, &q[i], d + 1);
+        walk_rec(w, &q[i], d + 1, in);
 }
 
 void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
@@ -308,7 +325,7 @@ void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf
     out->leaves = 0;
     out->open = 0;
     if (cap >= 0)
-        walk_rec(&w, p, 0);
+        walk_rec(&w, p, 0, 0);
 }
 
 void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)
