@@ -3,6 +3,9 @@
 
 #define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
 #define AGREE_COS (ZA_Q2_30_ONE / 10 * 9) /* normals within ~25 degrees */
+#ifndef ZA_SOFT_SPREAD
+#define ZA_SOFT_SPREAD (ZA_Q1_15_ONE / 16) /* the widest spread of visibilities interpolated (soft_pixels.h) */
+#endif
 
 void za_soft_pixel(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, za_q1_15 *vis,
                    za_q1_15 *lit, za_vec3 *aim)
@@ -29,6 +32,7 @@ typedef struct {
     uint32_t tag;   /* its patch (za_eye_patch_tag) */
     za_q1_15 vis;
     int ok;         /* it has a surface that holds its centre */
+    za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
 } corner;
 
 /* Evaluate pixel (x, y) with the mask; c (when not NULL) records it. */
@@ -45,6 +49,7 @@ static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from
         return;
     za_soft_pixel(L, &sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
+        c->seen = L->soft.seen;
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf.n[j];
@@ -54,81 +59,180 @@ static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from
     }
 }
 
+/* The mean of the n (2 or 4) pixels' positions in the light's buffer,
+ * and their smallest reach. */
+static za_soft_seen mean_seen(const corner *const *cs, int n)
+{
+    za_soft_seen m = {0, 0, INT64_MAX};
+    for (int j = 0; j < n; j++)
+        m.pos_x += cs[j]->seen.pos_x, m.pos_y += cs[j]->seen.pos_y, m.reach_q8 = za_min64(m.reach_q8, cs[j]->seen.reach_q8);
+    m.pos_x = za_asr64(m.pos_x, n == 4 ? 2 : 1), m.pos_y = za_asr64(m.pos_y, n == 4 ? 2 : 1);
+    return m;
+}
+
 /* Whether the n evaluated pixels cs around (x, y), whose surface is sf,
- * agree with it and with each other: all fully lit or all fully hidden
- * (soft_pixels.h). */
-static int agree(const corner *const *cs, int n, int x, int y, const za_surface *sf)
+ * agree with it and with each other: one smooth surface, visibilities
+ * within ZA_SOFT_SPREAD of each other, and at the coarse level (4 pixels
+ * apart) every fully lit one's reach at least twice its distance in the
+ * light's buffer from their mean (soft_pixels.h). */
+static int agree(const corner *const *cs, int n, int x, int y, const za_surface *sf, int coarse)
 {
     uint32_t tag = za_eye_patch_tag(x, y);
-    za_q1_15 v = cs[0]->vis;
+    za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
+    za_soft_seen m = mean_seen(cs, n);
     if (!za_eye_centre_held(x, y))
         return 0;
     for (int j = 0; j < n; j++) {
-        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS || cs[j]->vis != v)
+        int64_t dx = cs[j]->seen.pos_x - m.pos_x, dy = cs[j]->seen.pos_y - m.pos_y;
+        int64_t d = za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy); /* Q.8 texels */
+        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS ||
+            (coarse && cs[j]->vis == ZA_Q1_15_ONE && cs[j]->seen.reach_q8 / 2 < d))
             return 0;
+        lo = cs[j]->vis < lo ? cs[j]->vis : lo, hi = cs[j]->vis > hi ? cs[j]->vis : hi;
     }
-    return v == 0 || v == ZA_Q1_15_ONE;
+    return hi - lo <= ZA_SOFT_SPREAD;
 }
 
-/* Pixel (x, y) from the n (2 or 4) evaluated pixels cs around it: their
- * visibility and mean aim where they agree, else evaluated. */
+/* Pixel (x, y) from the n (2 or 4) pixels cs around it: their mean
+ * visibility and mean aim where they agree, else evaluated; c, at the
+ * coarse level only (else NULL), records it for the next level. */
 static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                 const corner *const *cs, int n)
+                 const corner *const *cs, int n, corner *c)
 {
     const int sh = n == 4 ? 2 : 1;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface sf;
-    int64_t a[3] = {0, 0, 0};
+    int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    L->vis[i] = L->lit[i] = 0;
-    if (!za_eye_surface(eye, x, y, &sf))
-        return;
-    if (!agree(cs, n, x, y, &sf)) {
-        za_soft_pixel(L, &sf, from, bias, &L->vis[i], &L->lit[i], NULL);
+    if (!za_eye_surface(eye, x, y, &sf) || !agree(cs, n, x, y, &sf, c != NULL)) {
+        evaluate_at(L, eye, from, bias, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)
-        a[0] += cs[j]->aim.x, a[1] += cs[j]->aim.y, a[2] += cs[j]->aim.z;
-    /* the mean aim, rounded to nearest, halves up */
+        a[0] += cs[j]->aim.x, a[1] += cs[j]->aim.y, a[2] += cs[j]->aim.z, v += cs[j]->vis;
+    /* the means, rounded to nearest, halves up */
     aim.x = (za_q16)za_asr64(a[0] + n / 2, sh);
     aim.y = (za_q16)za_asr64(a[1] + n / 2, sh);
     aim.z = (za_q16)za_asr64(a[2] + n / 2, sh);
-    L->vis[i] = cs[0]->vis;
+    L->vis[i] = (za_q1_15)((v + n / 2) >> sh);
     L->lit[i] = za_shade_lit(&sf.p, sf.n, &aim, L->vis[i]);
+    if (c) {
+        c->aim = aim;
+        for (int j = 0; j < 3; j++)
+            c->n[j] = sf.n[j];
+        c->tag = za_eye_patch_tag(x, y);
+        c->vis = L->vis[i];
+        c->ok = 1; /* agree: its centre is held */
+        c->seen = mean_seen(cs, n);
+    }
+}
+
+/* One pass over a frame: its light, eye, point of view and bias. */
+typedef struct {
+    za_light_obj *L;
+    const za_view *eye;
+    const za_vec3 *from;
+    za_bias_mode bias;
+    int w;
+} pass;
+
+/* Row y's pixels of even x (records r, pixel x at [x / 2]) from the
+ * lattice: x % 4 == 0 evaluated, x % 4 == 2 filled from those at x +- 2. */
+static void lattice_row(const pass *p, int y, corner *r)
+{
+    for (int x = 0; x < p->w; x += 4)
+        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
+    for (int x = 2; x < p->w; x += 4) {
+        const corner *ch[2] = {&r[x / 2 - 1], &r[x / 2 + 1]};
+        if (x + 2 < p->w)
+            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, &r[x / 2]);
+        else
+            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
+    }
+}
+
+/* Row y's pixels of even x (records r) between rows y - 2 and y + 2 (up,
+ * dn): x % 4 == 0 from the two above and below, x % 4 == 2 from the four
+ * diagonal ones (at the last column, the two above and below). */
+static void between_row(const pass *p, int y, const corner *up, const corner *dn, corner *r)
+{
+    for (int x = 0; x < p->w; x += 2) {
+        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
+        if (x % 4 == 2 && x + 2 < p->w) {
+            const corner *cs[4] = {&up[x / 2 - 1], &up[x / 2 + 1], &dn[x / 2 - 1], &dn[x / 2 + 1]};
+            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, &r[x / 2]);
+        } else {
+            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, &r[x / 2]);
+        }
+    }
+}
+
+/* Row y's pixels of odd x from those at x +- 1 (records r). */
+static void odd_columns(const pass *p, int y, const corner *r)
+{
+    for (int x = 1; x < p->w; x += 2) {
+        const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
+        if (x + 1 < p->w)
+            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, NULL);
+        else
+            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL); /* the last column, none to its right */
+    }
+}
+
+/* Row y, between rows y - 1 and y + 1 whose even pixels are recorded (up,
+ * dn): even x from the two above and below, odd x from the four diagonal
+ * ones. */
+static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
+{
+    for (int x = 0; x < p->w; x++) {
+        const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
+        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
+        if (x % 2 == 0)
+            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, NULL);
+        else if (x + 1 < p->w)
+            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, NULL);
+        else
+            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+    }
+}
+
+/* Every pixel of row y evaluated (the last rows, none below them). */
+static void evaluated_row(const pass *p, int y)
+{
+    for (int x = 0; x < p->w; x++)
+        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
 }
 
 void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias)
 {
-    /* the evaluated pixels of rows y - 2 and y, pixel x at [x / 2] */
-    static corner rows[2][ZA_MAX_W / 2 + 1];
-    int w, h;
-    za_eye_size(&w, &h);
-    for (int y = 0; y < h; y += 2) {
-        corner *cur = rows[(y / 2) & 1], *up = rows[(y / 2 + 1) & 1];
-        for (int x = 0; x < w; x += 2)
-            evaluate_at(L, eye, from, bias, x, y, &cur[x / 2]);
-        for (int x = 1; x < w; x += 2) {
-            const corner *ch[2] = {&cur[x / 2], &cur[x / 2 + 1]}; /* its left and right */
-            if (x + 1 < w)
-                fill(L, eye, from, bias, x, y, ch, 2);
-            else
-                evaluate_at(L, eye, from, bias, x, y, NULL); /* the last column, none to its right */
-        }
-        if (y == 0)
-            continue;
-        for (int x = 0; x < w; x++) {
-            /* row y - 1, between rows y - 2 and y */
-            const corner *cs[4] = {&cur[x / 2], &cur[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
-            const corner *cv[2] = {&up[x / 2], &cur[x / 2]};
-            if (x % 2 == 0)
-                fill(L, eye, from, bias, x, y - 1, cv, 2);
-            else if (x + 1 < w)
-                fill(L, eye, from, bias, x, y - 1, cs, 4);
-            else
-                evaluate_at(L, eye, from, bias, x, y - 1, NULL);
-        }
+    /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
+     * at [(y / 2) % 3] */
+    static corner rows[3][ZA_MAX_W / 2 + 1];
+    pass p = {L, eye, from, bias, 0};
+    int h, y0;
+    za_eye_size(&p.w, &h);
+    if (h == 0)
+        return;
+    lattice_row(&p, 0, rows[0]);
+    odd_columns(&p, 0, rows[0]);
+    for (y0 = 0; y0 + 4 < h; y0 += 4) {
+        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3], *r4 = rows[(y0 / 2 + 2) % 3];
+        lattice_row(&p, y0 + 4, r4);
+        between_row(&p, y0 + 2, r0, r4, r2);
+        odd_columns(&p, y0 + 2, r2);
+        odd_columns(&p, y0 + 4, r4);
+        odd_row(&p, y0 + 1, r0, r2);
+        odd_row(&p, y0 + 3, r2, r4);
     }
-    if (h % 2 == 0) /* the last row, none below it */
-        for (int x = 0; x < w; x++)
-            evaluate_at(L, eye, from, bias, x, h - 1, NULL);
+    /* the last 1 to 3 rows below the last lattice row y0 */
+    if (y0 + 2 < h) {
+        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3];
+        lattice_row(&p, y0 + 2, r2);
+        odd_columns(&p, y0 + 2, r2);
+        odd_row(&p, y0 + 1, r0, r2);
+        if (y0 + 3 < h)
+            evaluated_row(&p, y0 + 3);
+    } else if (y0 + 1 < h) {
+        evaluated_row(&p, y0 + 1);
+    }
 }

@@ -2,19 +2,31 @@
  * (soft_shadow.c), adaptive on screen.
  *
  * Most pixels of a frame are fully lit or fully hidden from an area light,
- * and a smooth surface stays so between neighbouring pixels: the pixels of
- * even x and even y are evaluated with the mask; every other pixel takes
- * the result of the evaluated pixels around it (the two or four at
- * distance 1 in x and/or y) when they all agree: the same patch as it,
- * every one holding its pixel centre (no silhouette), normals within ~25
- * degrees of its own, and all fully lit or all fully hidden.  It is then
- * shaded towards the mean of their aims (the centre of the part of the
- * light each sees) from its own point and normal.  Every other pixel, and
- * every penumbra pixel, is evaluated: interpolating across a penumbra too
- * (spread <= 1/8) cost soft_panel's penumbra RMSE 0.0156 -> 0.0174, since
- * the mask's dithered steps no longer average out in smooth_penumbra.
- * A shadow narrower than 2 pixels that none of the evaluated pixels sees
- * is missed; the oracle's figures include it.
+ * and a smooth surface's visibility changes smoothly between neighbouring
+ * pixels.  Two levels: the pixels of x and y multiples of 4 are evaluated
+ * with the mask; those of even x and y between them take the mean of the
+ * two or four lattice pixels around them (at distance 2 along x, along y,
+ * or diagonally), and then every other pixel the mean of the two or four
+ * even pixels around it (distance 1), when they all agree: the same patch
+ * as it, every one holding its pixel centre (no silhouette), normals
+ * within ~25 degrees of its own, and visibilities within ZA_SOFT_SPREAD
+ * (1/16) of each other; at the coarse level a fully lit one's reach
+ * (za_soft_seen: the light's half-size at the farthest blocker texel of
+ * another patch it examined) must be at least twice its distance in the
+ * light's buffer from their mean, so that no blocker the pixel between
+ * them could see escapes them all (a contact shadow between lit lattice
+ * pixels: near_touch's penumbra RMSE 0.267 -> 0.339 without it).  It is
+ * then shaded towards the mean of their aims (the centre of the part of
+ * the light each sees) from its own point and normal; every other pixel is
+ * evaluated.
+ * The spread's cost on the oracle (docs/truth.md, penumbra RMSE, with the
+ * Hammersley samples of soft_shadow.c before or_rect's widening; one
+ * level, spreads 0 / 1/32 / 1/16 / 1/8): soft_panel 0.0133 throughout,
+ * soft_tube 0.0242 / 0.0243 / 0.0244 / 0.0247, test_soft_sphere 0.0208 /
+ * 0.0212 / 0.0216 / 0.0226; two levels, 1/16 -> 1/8, test_soft_tube
+ * 0.0229 -> 0.0235 (main 0.0223), hence 1/16.
+ * A shadow that none of the evaluated pixels sees is missed; the oracle's
+ * figures include it.
  */
 #ifndef ZA_SOFT_PIXELS_H
 #define ZA_SOFT_PIXELS_H

@@ -7,6 +7,16 @@
 #define SEG_N 64        /* a segment's samples along it ... */
 #define SEG_ROWS 4      /* ... times rows across it */
 #define SEG_BAND 128    /* half-width of those rows, Q.8 texels */
+#define FINE (N * N)    /* a disc's or a rectangle's fine columns (rows) of the light: one sample each */
+#define HALF_Q24 ((int64_t)1 << 24) /* half the light, in half fine columns Q16.16 (behind_plane, the aim) */
+
+/* The 4-bit reversal: the sample of cell (c, r) of a disc or a rectangle
+ * lies in fine column 16 c + (rev4[r] ^ hx) and fine row 16 r + (rev4[c] ^
+ * hy) (r along the buffer's y): the 256-point Hammersley set, a (0, 8, 2)-net
+ * in base 2, digitally shifted per receiver by (hx, hy).  Each of the 256
+ * fine columns and rows holds one sample, so an edge parallel to an axis
+ * hides 1/256 of the light per fine column instead of 1/16 per column. */
+static const uint8_t rev4[N] = {0, 8, 4, 12, 2, 10, 6, 14, 1, 9, 5, 13, 3, 11, 7, 15};
 
 /* a * b >> n for a, b >= 0, dropping low bits first where the product
  * would not fit; saturates. */
@@ -81,15 +91,25 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
     sl->fx_q8 = mul_shr(f8, hx_q16, 16);
     sl->fy_q8 = kind == ZA_LIGHT_SEGMENT ? 0 : mul_shr(f8, hy_q16, 16);
     sl->da_q16 = ((b->inv_near - b->inv_far) << 16) / ZA_CODE_MAX;
-    sl->n_shape = 0;
-    for (int r = 0; r < N; r++) {
-        sl->shape[r] = 0;
-        for (int c = 0; c < N; c++) {
-            /* sample centres at (2i + 1 - N) / N; a disc keeps those inside */
-            int a = 2 * c + 1 - N, bb = 2 * r + 1 - N;
-            if (kind != ZA_LIGHT_SPHERE || a * a + bb * bb <= N * N) {
-                sl->shape[r] |= (uint16_t)(1u << c);
-                sl->n_shape++;
+    for (int hy = 0; hy < N; hy++) {
+        sl->fine_ge[hy][N] = 0;
+        for (int f = N - 1; f >= 0; f--) /* cell column rev4[f ^ hy] has its sample in fine row f */
+            sl->fine_ge[hy][f] = (uint16_t)(sl->fine_ge[hy][f + 1] | 1u << rev4[f ^ hy]);
+    }
+    for (int h = 0; h < N * N; h++) {
+        int hx = h % N, hy = h / N;
+        sl->n_shape[h] = 0;
+        for (int m = 0; m < N; m++) {
+            int r = N - 1 - m;
+            sl->shape[h][m] = 0;
+            for (int c = 0; c < N; c++) {
+                /* a disc keeps the samples whose fine cell's centre is inside
+                 * (rev4; doubled: 2 X + 1 - 256 in [-255, 255]) */
+                int a = 32 * c + 2 * (rev4[r] ^ hx) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ hy) + 1 - FINE;
+                if (kind != ZA_LIGHT_SPHERE || a * a + bb * bb <= FINE * FINE) {
+                    sl->shape[h][m] = (uint16_t)(sl->shape[h][m] | 1u << c);
+                    sl->n_shape[h]++;
+                }
             }
         }
     }
@@ -134,7 +154,8 @@ static int64_t on_light(int64_t e, int64_t s) { return (e * 65536) / s; }
 /* Sample index range [lo, hi] of light coordinates [a0, a1] (Q16.16). */
 /* Samples i of n sit at (2i + 1 - n + j) / n, j in [-1, 1) a per-receiver
  * shift of the grid (Q16.16) that dithers the steps of 1/n between
- * neighbouring receivers into noise. */
+ * neighbouring receivers into noise (a disc or a rectangle: n = FINE, i a
+ * fine column or row, rev4). */
 static void sample_range(int64_t a0, int64_t a1, int n, int64_t j, int *lo, int *hi)
 {
     int64_t t0 = (int64_t)n * a0 + (int64_t)(n - 1) * 65536 - j, t1 = (int64_t)n * a1 + (int64_t)(n - 1) * 65536 - j;
@@ -153,6 +174,9 @@ typedef struct {
     int has_plane;        /* texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
+    int hx, hy;           /* a disc's or a rectangle's digital shift (rev4) */
+    const uint16_t *shape; /* the samples of the light (rows of the mask), n_shape of them */
+    int n_shape;
     int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
 } receiver;
 
@@ -292,16 +316,34 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
     *hi = za_max64(*hi, a);
 }
 
-/* OR the samples [c0, c1] x [r0, r1] into a 16x16 mask (buffer y grows
- * downwards, light samples upwards: rows flip). */
-static void or_rect(uint16_t *mask, int c0, int c1, int r0, int r1)
+/* OR the samples in fine columns [k0, k1] and fine rows [l0, l1] (rev4),
+ * widened by one each side, into a 16x16 mask (buffer y grows downwards,
+ * light samples upwards: rows flip).  Row r's samples: columns c with
+ * k0 <= 16 c + s <= k1, s its column shift; at the first and last row,
+ * only the columns whose fine row is in range.  The widening closes the
+ * gaps of a few fine columns between the images of neighbouring blocker
+ * squares at different depths, through which the fine pattern leaks light
+ * into umbrae as faint streaks (soft_sphere's sheet); it costs an edge
+ * 1/256 of the light (oracle, penumbra RMSE: soft_panel 0.0133 -> 0.0141,
+ * soft_sphere 0.0109 -> 0.0116, testbed_soft 0.1009 -> 0.0976). */
+static void or_rect(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1)
 {
-    uint16_t bits;
-    if (c0 > c1)
+    const uint16_t *ge = rc->sl->fine_ge[rc->hy];
+    if (k0 > k1 || l0 > l1)
         return;
-    bits = (uint16_t)(((1u << (c1 - c0 + 1)) - 1) << c0);
-    for (int r = r0; r <= r1; r++)
-        mask[N - 1 - r] |= bits;
+    k0 = za_max32(k0 - 1, 0), k1 = za_min32(k1 + 1, FINE - 1), l0 = za_max32(l0 - 1, 0), l1 = za_min32(l1 + 1, FINE - 1);
+    for (int r = l0 >> 4; r <= l1 >> 4; r++) {
+        int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
+        uint32_t bits;
+        if (lo > hi)
+            continue;
+        bits = (2u << hi) - (1u << lo);
+        if (r == l0 >> 4)
+            bits &= ge[l0 & 15];
+        if (r == l1 >> 4)
+            bits &= ~(uint32_t)ge[(l1 & 15) + 1];
+        mask[N - 1 - r] |= (uint16_t)bits;
+    }
 }
 
 /* OR the samples [c0, c1] of a segment's mask into the rows whose offset
@@ -356,10 +398,10 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         return;
     {
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &c_lo, &c_hi);
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : FINE, rc->jx, &c_lo, &c_hi);
         bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
         bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N, rc->jx, &cb_lo, &cb_hi);
+        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : FINE, rc->jx, &cb_lo, &cb_hi);
     }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         /* the rows (or_segment) reach on to the centre of a neighbouring row's texel of
@@ -375,16 +417,16 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     }
     {
         int64_t lo = on_light(ey0, sy), hi = on_light(ey1, sy), cy = (ey0 + ey1) / 2;
-        sample_range(lo, hi, N, rc->jy, &r_lo, &r_hi);
+        sample_range(lo, hi, FINE, rc->jy, &r_lo, &r_hi);
         bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &lo, &hi);
         bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &lo, &hi);
-        sample_range(lo, hi, N, rc->jy, &rb_lo, &rb_hi);
+        sample_range(lo, hi, FINE, rc->jy, &rb_lo, &rb_hi);
     }
     /* the square's image, and its bridges along x and along y separately
      * (not their product, which would fill the corners) */
-    or_rect(mask, c_lo, c_hi, r_lo, r_hi);
-    or_rect(mask, cb_lo, cb_hi, r_lo, r_hi);
-    or_rect(mask, c_lo, c_hi, rb_lo, rb_hi);
+    or_rect(rc, mask, c_lo, c_hi, r_lo, r_hi);
+    or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
+    or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
 }
 
 /* Overlap of [e0, e1] with [-s, s], Q.8. */
@@ -420,11 +462,10 @@ static void block_fossum(const receiver *rc, int x, int y, uint32_t texel, int c
 }
 
 /* Whether every sample of the light is hidden already. */
-static int mask_full(const za_soft_state *sl, const uint16_t *mask)
+static int mask_full(const receiver *rc, const uint16_t *mask)
 {
     for (int r = 0; r < N; r++)
-        if ((mask[r] & (sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[r])) !=
-            (sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[r]))
+        if ((mask[r] & rc->shape[r]) != rc->shape[r])
             return 0;
     return 1;
 }
@@ -524,6 +565,7 @@ static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int 
         return 0;
     lo = za_min64(a0, a1), hi = za_max64(b0, b1);
     rc->sl->texels += 2;
+    rc->sl->seen_code = za_min32(rc->sl->seen_code, cf);
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         if (lo > 65536 || hi < -65536 || ey0 > SEG_BAND || ey1 < -SEG_BAND)
             return 1;
@@ -538,9 +580,9 @@ static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int 
     a0 = on_light(ey0, sn_y), a1 = on_light(ey0, sf_y), b0 = on_light(ey1, sn_y), b1 = on_light(ey1, sf_y);
     if (za_max64(edge_spread(a0, a1), edge_spread(b0, b1)) > spread)
         return 0;
-    sample_range(lo, hi, N, rc->jx, &c_lo, &c_hi);
-    sample_range(za_min64(a0, a1), za_max64(b0, b1), N, rc->jy, &r_lo, &r_hi);
-    or_rect(mask, c_lo, c_hi, r_lo, r_hi);
+    sample_range(lo, hi, FINE, rc->jx, &c_lo, &c_hi);
+    sample_range(za_min64(a0, a1), za_max64(b0, b1), FINE, rc->jy, &r_lo, &r_hi);
+    or_rect(rc, mask, c_lo, c_hi, r_lo, r_hi);
     return 1;
 }
 
@@ -615,6 +657,8 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
                     continue;
                 int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
+                if ((t & ZA_TAG_PATCH) != rc->patch_tag) /* a smooth surface's own blockers stay near it */
+                    rc->sl->seen_code = za_min32(rc->sl->seen_code, za_layer_code(t));
                 if (mask)
                     block_soft(rc, x, y, d, t, cover, mask);
                 else
@@ -662,7 +706,7 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
     const int per = ZA_SOFT_TILE / ZA_SOFT_CELL;
     if (mask && block_cell(rc, &sl->tile[ty * ZA_SOFT_TILES + tx], tx * ZA_SOFT_TILE, ty * ZA_SOFT_TILE, ZA_SOFT_TILE,
                            mask))
-        return mask_full(sl, mask);
+        return mask_full(rc, mask);
     if (rc->side > 1) {
         /* blocks of side texels on a grid from (x0, y0), one texel each:
          * the first block starting in the tile, and on */
@@ -671,7 +715,7 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
         gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
         return scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
                            za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
-               mask && mask_full(sl, mask);
+               mask && mask_full(rc, mask);
     }
     for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
         for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL); cx++) {
@@ -680,11 +724,11 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
             if (!may_block(rc, bd, gx, gy, ZA_SOFT_CELL))
                 continue;
             if (mask && block_cell(rc, bd, gx, gy, ZA_SOFT_CELL, mask)) {
-                if (mask_full(sl, mask))
+                if (mask_full(rc, mask))
                     return 1;
                 continue;
             }
-            if (scan_cell(rc, bd, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(sl, mask))
+            if (scan_cell(rc, bd, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(rc, mask))
                 return 1;
         }
     return 0;
@@ -724,7 +768,7 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
     int64_t rx, ry;
     int x0, x1, y0, y1;
     rc->sl->receivers++;
-    if (cmax <= rc->c0 || (mask && mask_full(sl, mask)))
+    if (cmax <= rc->c0 || (mask && mask_full(rc, mask)))
         return;
     rx = scale_x(sl, cmax - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cmax - rc->cr)) + TEXEL;
@@ -767,6 +811,15 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
         h ^= h >> 13;
         rc->jx = (int64_t)(h & 0x1FFFF) - 65536;
         rc->jy = (int64_t)((h >> 15) & 0x1FFFF) - 65536;
+        h *= 0x9E3779B1u;
+        rc->hx = (int)(h >> 28), rc->hy = (int)(h >> 24 & 15);
+    }
+    {
+        static const uint16_t whole[N] = {0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu,
+                                          0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu};
+        int seg = sl->kind == ZA_LIGHT_SEGMENT;
+        rc->shape = seg ? whole : sl->shape[rc->hy * N + rc->hx];
+        rc->n_shape = seg ? N * N : sl->n_shape[rc->hy * N + rc->hx];
     }
 }
 
@@ -831,10 +884,22 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
                 mask[4 * r + w] |= (uint16_t)(bits >> (16 * w));
         return;
     }
-    for (int m = 0; m < N; m++)
-        mask[m] |= (uint16_t)at_or_below(k0 * N * 65536 + k1 * ((int64_t)(1 - N) * 65536 + rc->jx) +
-                                             k2 * ((int64_t)(2 * m + 1 - N) * 65536 - rc->jy),
-                                         k1 * 2 * 65536, N);
+    {
+        /* sample (c, r) at light (a, b) = (X / 128 - 1, 1 - Y / 128), X, Y its
+         * fine column and row plus (1 + j) / 2 (rev4, sample_range); times
+         * 2^24, in half fine units Q16.16 */
+        int64_t col[N];
+        for (int c = 0; c < N; c++)
+            col[c] = k1 * ((int64_t)c << 21) - k2 * ((int64_t)(rev4[c] ^ rc->hy) << 17);
+        for (int r = 0; r < N; r++) {
+            int64_t base = k0 * HALF_Q24 + k1 * (((int64_t)(rev4[r] ^ rc->hx) << 17) + 65536 + rc->jx - HALF_Q24) +
+                           k2 * (HALF_Q24 - ((int64_t)r << 21) - 65536 - rc->jy);
+            uint32_t bits = 0;
+            for (int c = 0; c < N; c++)
+                bits |= (uint32_t)(base + col[c] <= 0) << c;
+            mask[N - 1 - r] |= (uint16_t)bits;
+        }
+    }
 }
 
 /* The sum of the indices of the bits set in x (16 bits). */
@@ -853,31 +918,52 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
     receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
+    sl->seen_code = ZA_CODE_MAX + 1;
     scan(&rc, mask, NULL);
+    sl->seen.pos_x = pos_x, sl->seen.pos_y = pos_y;
+    /* a segment's reach across it is a fraction of a texel: none */
+    sl->seen.reach_q8 = sl->seen_code > ZA_CODE_MAX ? INT64_MAX
+                        : sl->kind == ZA_LIGHT_SEGMENT
+                            ? 0
+                            : za_min64(scale_x(sl, sl->seen_code - rc.cr), scale_y(sl, sl->seen_code - rc.cr));
     for (int r = 0; r < N; r++)
-        blocked += popcount16(mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]));
+        blocked += popcount16(mask[r] & rc.shape[r]);
     /* the centre of the part of the light that is seen, as fractions of the
      * half extents (Q16.16), for the shading's direction to the light */
     {
         int64_t sa = 0, sb = 0, seen = 0;
-        for (int r = 0; r < N; r++) {
-            uint32_t u = ~(uint32_t)mask[r] & (rc.sl->kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : rc.sl->shape[r]);
-            int n = popcount16(u);
-            /* word r of a segment's mask: samples 16 (r & 3) + c (row r / 4) */
-            int64_t first = rc.sl->kind == ZA_LIGHT_SEGMENT ? (int64_t)(32 * (r & 3) + 1 - SEG_N) : (int64_t)(1 - N);
-            seen += n;
-            sa += n * (first * 65536 + rc.jx) + (int64_t)index_sum16(u) * 2 * 65536;
-            if (rc.sl->kind != ZA_LIGHT_SEGMENT)
-                sb += n * ((int64_t)(2 * r + 1 - N) * 65536 - rc.jy);
-        }
-        {
-            int n_samp = rc.sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : N;
-            aim[0] = seen ? sa / (seen * n_samp) : 0;
-            aim[1] = seen ? sb / (seen * n_samp) : 0;
+        if (rc.sl->kind == ZA_LIGHT_SEGMENT) {
+            for (int r = 0; r < N; r++) {
+                uint32_t u = ~(uint32_t)mask[r] & 0xFFFFu;
+                int n = popcount16(u);
+                /* word r of a segment's mask: samples 16 (r & 3) + c (row r / 4) */
+                seen += n;
+                sa += n * ((int64_t)(32 * (r & 3) + 1 - SEG_N) * 65536 + rc.jx) + (int64_t)index_sum16(u) * 2 * 65536;
+            }
+            aim[0] = seen ? sa / (seen * SEG_N) : 0;
+            aim[1] = 0;
+        } else {
+            /* the columns whose fine row has bit k set (rev4[c] ^ hy) */
+            static const uint16_t rev_bits[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
+            uint32_t tb[4];
+            for (int k = 0; k < 4; k++)
+                tb[k] = rev_bits[k] ^ (rc.hy >> k & 1 ? 0xFFFFu : 0);
+            /* sums of the seen samples' X and Y (behind_plane's units) */
+            for (int m = 0; m < N; m++) {
+                uint32_t u = ~(uint32_t)mask[m] & rc.shape[m];
+                int n = popcount16(u), r = N - 1 - m;
+                int64_t ty = popcount16(u & tb[0]) + 2 * popcount16(u & tb[1]) + 4 * popcount16(u & tb[2]) +
+                             8 * popcount16(u & tb[3]);
+                seen += n;
+                sa += n * (((int64_t)(rev4[r] ^ rc.hx) << 17) + 65536 + rc.jx) + ((int64_t)index_sum16(u) << 21);
+                sb += n * (((int64_t)r << 21) + 65536 + rc.jy) + (ty << 17);
+            }
+            aim[0] = seen ? (sa - seen * HALF_Q24) / (seen * 256) : 0;
+            aim[1] = seen ? (seen * HALF_Q24 - sb) / (seen * 256) : 0;
         }
     }
     {
-        int total = rc.sl->kind == ZA_LIGHT_SEGMENT ? N * N : rc.sl->n_shape;
+        int total = rc.n_shape;
         return (za_q1_15)(((int64_t)(total - blocked) * ZA_Q1_15_ONE + total / 2) / total);
     }
 }
@@ -960,6 +1046,7 @@ za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const
     za_q16 e[3];
     int64_t pos_x, pos_y, bias, nl[3], plane[3];
     za_view_eye_q16(v, p, e);
+    sl->seen.reach_q8 = 0; /* until soft_direct has seen it */
     if (e[2] <= 0)
         return ZA_Q1_15_ONE;
     pos_x = (v->cx_q16 + v->focal_q16 * e[0] / e[2]) >> 8;

@@ -12,6 +12,12 @@
  * layers within the neighbourhood that can reach the light) is a square
  * whose image on the light is ORed into a 16x16 (256 along a segment) mask
  * of light samples; the visibility is the unmasked fraction of the light.
+ * A disc's or a rectangle's 256 samples are the Hammersley set (one in
+ * each of 16x16 cells and in each of the 256 fine columns and rows),
+ * digitally shifted per receiver: an edge's steps are 1/256 of the light
+ * where a regular 16x16 grid's were 1/16 (oracle, penumbra RMSE, with
+ * the images widened by a fine column (or_rect): soft_panel 0.0156 ->
+ * 0.0141, soft_sphere 0.0130 -> 0.0116, stacked 0.0146 -> 0.0112).
  * A blocker texel's image reaches to the images of its neighbours' centres
  * when they are blockers of the same patch, so a surface seen nearly edge-on
  * leaves no gaps between its texels' images.
@@ -69,6 +75,18 @@ typedef struct {
     int32_t far;
 } za_soft_bound;
 
+/* What the last receiver of za_soft_test (soft) saw, for the screen's
+ * adaptivity (soft_pixels.c): its position in the buffer (Q.8 texels) and
+ * its reach, the light's smaller half-size in texels (Q.8) at the farthest
+ * blocker texel it examined (INT64_MAX when none was in reach; 0 when
+ * unknown, and along a segment, whose image across it is a fraction of a
+ * texel): a blocker hides part of the light from a receiver only within
+ * that half-size of it, so a fully lit receiver's neighbours well inside
+ * its reach see the same blockers. */
+typedef struct {
+    int64_t pos_x, pos_y, reach_q8;
+} za_soft_seen;
+
 /* One light's soft-shadow state (after its buffers are built). */
 typedef struct {
     int active;
@@ -82,10 +100,15 @@ typedef struct {
     za_soft_bound sq64[ZA_SOFT_NODES(2) * ZA_SOFT_NODES(2)];   /* level 2, 768 B */
     za_soft_bound sq256[ZA_SOFT_NODES(3) * ZA_SOFT_NODES(3)];  /* level 3, 48 B */
     int32_t max_code;       /* the nearest code of all */
-    uint16_t shape[ZA_SOFT_N]; /* which samples belong to the light */
-    int n_shape;
+    /* [hy 16 + hx][row]: which samples belong to the light under each
+     * digital shift of the sample pattern (soft_shadow.c), 8 KiB */
+    uint16_t shape[ZA_SOFT_N * ZA_SOFT_N][ZA_SOFT_N];
+    uint16_t fine_ge[ZA_SOFT_N][ZA_SOFT_N + 1]; /* [hy][f]: the cells whose sample's fine row is >= f (soft_shadow.c) */
+    int16_t n_shape[ZA_SOFT_N * ZA_SOFT_N]; /* their counts */
     int flat;           /* for the tests: search from the tiles, without the pyramid's upper levels */
     int fine;           /* for the tests: every blocker texel by itself, no square taken whole */
+    za_soft_seen seen;  /* of the last receiver */
+    int32_t seen_code;  /* its farthest blocker code examined so far (ZA_CODE_MAX + 1: none) */
     uint32_t receivers; /* points evaluated this frame */
     uint64_t texels;    /* layer texels examined for them */
 } za_soft_state;

@@ -595,8 +595,8 @@ static void width_ratio(int sphere)
                "50%% at x %.4f (edge's shadow from the centre %.4f)\n",
                name, hs[i], wd[i].w1090, part * predicted(hs[i]), part, predicted(hs[i]), wd[i].x50, edge50);
         assert_true(fabs(wd[i].x50 - edge50) < 0.25 * predicted(hs[i]));
-        /* and the width itself (measured: panel within 0.5%, sphere 4.6%
-         * and 5.3% wider than the flat disc's chord model) */
+        /* and the width itself (measured: panel within 0.1%, sphere 3.3%
+         * and 6.8% wider than the flat disc's chord model) */
         assert_true(fabs(wd[i].w1090 / (part * predicted(hs[i])) - 1) <= (sphere ? 0.08 : 0.03));
     }
     image_free(&im);
@@ -662,9 +662,10 @@ static void test_zero_size(void **state)
         render(ZA_SHADOW_FOSSUM, &p);
         build_sphere_scene(0.002, 0);
         render(ZA_SHADOW_SOFT, &s);
-        /* the soft path was taken: at least every pixel of even x and y
-         * (soft_pixels.h), most of the image showing the floor */
-        assert_true(last_stats.soft_receivers > n / 8);
+        /* the soft path was taken: at least every pixel of x and y
+         * multiples of 4 (soft_pixels.h), most of the image showing the
+         * floor */
+        assert_true(last_stats.soft_receivers > n / 32);
         for (size_t i = 0; i < n; i++) {
             double d = fabs((double)s.vis[i] - p.vis[i]) / ONE;
             sum += d;

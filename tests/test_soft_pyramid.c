@@ -146,15 +146,19 @@ static void pyramid_agrees(za_light_kind k, const char *name, int coarse, int co
     assert_true(part >= RECEIVERS / 20);
 }
 
-/* Every pixel of the frame that the adaptive pass left fully lit or fully
- * hidden, evaluated with the mask (from a copy of the light, so that the
- * frame's values stay as they were). */
+/* Every pixel of the frame evaluated with the mask (from a copy of the
+ * light, so that the frame's values stay as they were): those the
+ * adaptive pass left fully lit or fully hidden, and its penumbra pixels
+ * (interpolated within ZA_SOFT_SPREAD or evaluated, then smoothed by the
+ * 3x3 tent: against one unsmoothed evaluation they differ by the mask's
+ * noise too). */
 static void screen_agrees(za_light_kind k, const char *name)
 {
     kit_image im = {0};
     za_view eye;
     const za_light_obj *frame;
-    int w, h, n = 0, lit = 0, hidden = 0, off = 0;
+    int w, h, n = 0, lit = 0, hidden = 0, off = 0, np = 0, offp = 0;
+    double sq = 0;
     build(k);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
     kit_free(&im);
@@ -166,9 +170,16 @@ static void screen_agrees(za_light_kind k, const char *name)
         for (int x = 0; x < w; x++) {
             za_surface sf;
             za_q1_15 v = frame->vis[(size_t)y * ZA_MAX_W + (size_t)x], vis, litv;
-            if ((v != 0 && v != ZA_Q1_15_ONE) || !za_eye_surface(&eye, x, y, &sf))
+            if (!za_eye_surface(&eye, x, y, &sf))
                 continue;
             za_soft_pixel(&L, &sf, &frame->centre, ZA_BIAS_TAN, &vis, &litv, NULL);
+            if (v != 0 && v != ZA_Q1_15_ONE) {
+                double e = (double)(vis - v) / ZA_Q1_15_ONE;
+                np++;
+                sq += e * e;
+                offp += fabs(e) > 0.25;
+                continue;
+            }
             n++;
             lit += v == ZA_Q1_15_ONE, hidden += v == 0;
             off += (vis > v ? vis - v : v - vis) > ZA_Q1_15_ONE / 4;
@@ -179,6 +190,12 @@ static void screen_agrees(za_light_kind k, const char *name)
     assert_true(lit >= w * h / 10);
     assert_true(hidden >= w * h / 50);
     assert_true(off <= n / 500);
+    printf("%s: %d penumbra pixels against the mask: RMS %.4f, %d off by > 1/4\n", name, np,
+           np ? sqrt(sq / np) : 0.0, offp);
+    assert_true(np >= w * h / 50);
+    /* measured: rect 0.0144, segment 0.0368 (its 64 samples along, no Hammersley set) */
+    assert_true(sqrt(sq / np) <= 1.0 / 16);
+    assert_true(offp <= np / 500);
 }
 
 static void test_screen_rect(void **state)
