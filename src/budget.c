@@ -32,6 +32,14 @@ static void plan_eye(const za_view *v, const za_scene *s, uint64_t allowance, in
     out->leaves = sum[c];
 }
 
+int za_plan_first_level(int n_patches, uint64_t allowance)
+{
+    int c = 0;
+    while (c < ZA_SUBDIV_MAX_DEPTH && (uint64_t)n_patches * pow4(c + 1) <= allowance)
+        c++;
+    return c;
+}
+
 za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
                          za_hbox *box, za_plan *out)
 {
@@ -46,9 +54,7 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t 
         plan_eye(v, s, allowance, depth, box, out);
         return ZA_OK;
     }
-    /* the first level: every patch may reach it whatever it asks */
-    while (c < ZA_SUBDIV_MAX_DEPTH && (uint64_t)s->n_patches * pow4(c + 1) <= allowance)
-        c++;
+    c = za_plan_first_level(s->n_patches, allowance);
     for (int p = 0; p < s->n_patches; p++)
         depth[p] = OPEN;
     for (;; c++) {

@@ -31,6 +31,11 @@ typedef struct {
     int depth;        /* the depth they were given */
 } za_plan;
 
+/* A light build's first level: the deepest at which every one of n_patches
+ * patches may cut 4^level leaves within `allowance`, whatever it asks
+ * (0 when the allowance is below 4 leaves a patch). */
+int za_plan_first_level(int n_patches, uint64_t allowance);
+
 /* Depths of every patch of s in view v for passes of at most `allowance`
  * leaves each.  eye: the eye's passes (za_screen_walk with cap depth[p]);
  * otherwise a light build (za_subdiv_walk_adaptive with cap depth[p]).

@@ -192,11 +192,9 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
     build_ctx c;
     uint64_t leaves = 0;
     uint32_t dropped = 0;
-    int level = 0;
+    int level = za_plan_first_level(s->n_patches, allowance);
     if ((uint64_t)s->n_patches > allowance) /* za_plan_depths says why */
         return 0;
-    while (level < ZA_SUBDIV_MAX_DEPTH && (uint64_t)s->n_patches << (2 * (level + 1)) <= allowance)
-        level++;
     clear_layers(&c, b);
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
