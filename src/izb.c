@@ -317,11 +317,11 @@ static int node_box(const za_light_buf *b, const za_hpatch *p, int levels, int32
 {
     const za_view *v = &b->view;
     int64_t lo[3], hi[3], f = v->focal_q16, q[4];
+    int32_t lo32[3], hi32[3];
+    za_hull_box(p, lo32, hi32);
     for (int k = 0; k < 3; k++) {
-        lo[k] = hi[k] = p->c[k][0];
-        for (int i = 1; i < 16; i++)
-            lo[k] = za_min64(lo[k], p->c[k][i]), hi[k] = za_max64(hi[k], p->c[k][i]);
-        lo[k] -= 3 * levels;
+        lo[k] = (int64_t)lo32[k] - 3 * levels;
+        hi[k] = hi32[k];
     }
     if (lo[2] <= v->w_near || lo[2] <= 0)
         return 0;

@@ -231,13 +231,7 @@ static int stays_inside(const za_view *v, const za_hpatch *p)
     const int64_t f = v->focal_q16;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
     int32_t lo[3], hi[3];
-    for (int k = 0; k < 3; k++) {
-        lo[k] = hi[k] = p->c[k][0];
-        for (int i = 1; i < 16; i++) {
-            lo[k] = za_min32(lo[k], p->c[k][i]);
-            hi[k] = za_max32(hi[k], p->c[k][i]);
-        }
-    }
+    za_hull_box(p, lo, hi);
     return lo[2] > v->w_near + ROUND_LSB && inside_form(lo, hi, 0, f, v->cx_q16) &&
            inside_form(lo, hi, 0, -f, -right) && inside_form(lo, hi, 1, -f, v->cy_q16) &&
            inside_form(lo, hi, 1, f, -bottom);

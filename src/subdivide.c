@@ -56,7 +56,7 @@ enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
 /* The box of the 16 control points' homogeneous coordinates: four lanes
  * of four points each first (vector min / max where the target has them). */
-static void hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
+void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
 {
     for (int k = 0; k < 3; k++) {
         const int32_t *c = p->c[k];
@@ -171,7 +171,7 @@ static int classify(const za_view *v, const za_hpatch *p, int *in)
 {
     const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int32_t lo[3], hi[3];
-    hull_box(p, lo, hi);
+    za_hull_box(p, lo, hi);
     if (outside(v, p, lo, hi, in))
         return NODE_CULL;
     if (!(*in & IN_FRONT)) {
@@ -227,7 +227,7 @@ int za_piece_culled(const za_view *v, const za_hpatch *p)
 {
     int32_t lo[3], hi[3];
     int in = 0;
-    hull_box(p, lo, hi);
+    za_hull_box(p, lo, hi);
     return outside(v, p, lo, hi, &in);
 }
 

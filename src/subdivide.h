@@ -35,6 +35,8 @@ void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
 /* Quadrants: q[0] = (u low, v low), q[1] = (u high, v low),
  *            q[2] = (u low, v high), q[3] = (u high, v high). */
 void za_split4(const za_hpatch *p, za_hpatch q[4]);
+/* The box of p's 16 control points (its convex hull's), per coordinate. */
+void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3]);
 
 /* Control-point indices of a piece's corners P00, P03, P33, P30 (the
  * corners lie on the surface), in the order of za_leaf's quad. */
