@@ -43,6 +43,21 @@ int za_plan_first_level(int n_patches, uint64_t allowance)
 za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
                          za_hbox *box, za_plan *out)
 {
+    if (eye) {
+        out->coarser = 0;
+        out->first = -1;
+        out->depth = 0;
+        if ((uint64_t)s->n_patches > allowance)
+            return ZA_ERR_BUDGET;
+        plan_eye(v, s, allowance, depth, box, out);
+        return ZA_OK;
+    }
+    return za_plan_light(v, s, ZA_LEAF_PX, allowance, depth, box, out);
+}
+
+za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
+                        za_hbox *box, za_plan *out)
+{
     uint64_t done = 0; /* leaves of the patches already sized */
     int c = 0;
     out->coarser = 0;
@@ -50,10 +65,6 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t 
     out->depth = 0;
     if ((uint64_t)s->n_patches > allowance)
         return ZA_ERR_BUDGET;
-    if (eye) {
-        plan_eye(v, s, allowance, depth, box, out);
-        return ZA_OK;
-    }
     c = za_plan_first_level(s->n_patches, allowance);
     for (int p = 0; p < s->n_patches; p++)
         depth[p] = OPEN;
@@ -71,7 +82,7 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t 
                 continue;
             za_view_patch(v, &s->patches[p], &hp);
             za_hbox_clear(&pb);
-            za_subdiv_size(v, &hp, c, box ? &pb : 0, &z);
+            za_subdiv_walk_px(v, &hp, c, piece_px, NULL, NULL, NULL, box ? &pb : 0, &z);
             if (!z.open) { /* done: its leaves, at any cap >= c */
                 depth[p] = (int8_t)(z.leaves ? c : -1);
                 done += z.leaves;

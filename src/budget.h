@@ -45,4 +45,10 @@ int za_plan_first_level(int n_patches, uint64_t allowance);
 za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
                          za_hbox *box, za_plan *out);
 
+/* A light build's depths as za_plan_depths plans them (eye = 0, pieces
+ * within ZA_LEAF_PX texels), its pieces within piece_px texels
+ * (za_subdiv_walk_px with cap depth[p]). */
+za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
+                        za_hbox *box, za_plan *out);
+
 #endif

@@ -98,7 +98,7 @@ static int32_t last_centre(int32_t hi)
  * by adds, the depth round((e0 z0 + e1 z1 + e2 z2) / area) divided out
  * where a sample falls inside (1/z is affine on screen, so barycentric
  * interpolation is exact; inside, the numerator is >= 0 and this is
- * za_div_round64's rounding).  A piece within 2x2 texels holds one or two
+ * za_div_round64's rounding).  A piece within 3x3 texels holds a few
  * samples, so stepping the depth too would cost more than it saves. */
 static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
                             int32_t tol, uint32_t tag, int i0, int i1, int i2)
@@ -157,6 +157,19 @@ static int32_t leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
     return (int32_t)za_min64(tol + 16, ZA_CODE_MAX);
 }
 
+/* Whether the box of a piece's corners holds a texel centre of the
+ * buffer: else neither triangle samples one (raster_triangle), and its
+ * depth codes need not be found. */
+static int holds_centre(const za_leaf *l)
+{
+    int32_t x0 = l->sx[0], x1 = l->sx[0], y0 = l->sy[0], y1 = l->sy[0];
+    for (int i = 1; i < 4; i++) {
+        x0 = za_min32(x0, l->sx[i]), x1 = za_max32(x1, l->sx[i]);
+        y0 = za_min32(y0, l->sy[i]), y1 = za_max32(y1, l->sy[i]);
+    }
+    return first_centre(x0) <= last_centre(x1) && first_centre(y0) <= last_centre(y1);
+}
+
 static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
@@ -165,11 +178,13 @@ static void build_leaf(void *ctx, const za_leaf *l)
     uint32_t tag;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
+    c->leaves++;
+    if (!holds_centre(l))
+        return;
     tol = leaf_codes(c->b, l, z);
     tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
-    c->leaves++;
 }
 
 static void clear_layers(build_ctx *c, za_light_buf *b)
@@ -201,7 +216,7 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
         za_sizing z;
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p;
-        za_subdiv_walk_sized(&b->view, &hp, level, build_leaf, &c, &dropped, NULL, &z);
+        za_subdiv_walk_px(&b->view, &hp, level, b->piece_px, build_leaf, &c, &dropped, NULL, &z);
         if (z.open)
             return 0;
         b->cap[p] = (int8_t)(z.leaves ? level : -1);
@@ -234,9 +249,10 @@ za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos,
     b->inv_near = ((int64_t)1 << 48) / near;
     b->inv_far = ((int64_t)1 << 48) / far;
     b->has_cover = 0;
+    b->piece_px = draw ? ZA_DRAWN_PIECE_TEXELS : ZA_LEAF_PX;
     b->drawn = draw && plan_drawing(b, s, allowance, plan);
     if (!b->drawn) {
-        st = za_plan_depths(&b->view, s, 0, allowance, b->cap, NULL, plan);
+        st = za_plan_light(&b->view, s, b->piece_px, allowance, b->cap, NULL, plan);
         if (st != ZA_OK)
             return st;
     }
@@ -260,9 +276,10 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
     for (int p = 0; p < s->n_patches; p++) {
         if (walk) {
             za_hpatch hp;
+            za_sizing z;
             za_view_patch(&b->view, &s->patches[p], &hp);
             c.patch = p;
-            za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], build_leaf, &c, &stats->dropped);
+            za_subdiv_walk_px(&b->view, &hp, b->cap[p], b->piece_px, build_leaf, &c, &stats->dropped, NULL, &z);
         }
         if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
             return ZA_ERR_STOPPED;
@@ -319,8 +336,9 @@ void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats)
         c.cover[0][i] = c.cover[1][i] = 0;
     for (int p = 0; p < s->n_patches; p++) {
         za_hpatch hp;
+        za_sizing z;
         za_view_patch(&b->view, &s->patches[p], &hp);
-        za_subdiv_walk_adaptive(&b->view, &hp, b->cap[p], cover_leaf, &c, &stats->dropped);
+        za_subdiv_walk_px(&b->view, &hp, b->cap[p], b->piece_px, cover_leaf, &c, &stats->dropped, NULL, &z);
     }
     stats->leaves_walked += c.leaves;
     b->has_cover = 1;

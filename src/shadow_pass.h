@@ -20,8 +20,14 @@
  * lost, and texels go where they are looked up.  A rectangle light looks along its normal with its edges
  * as axes, a segment light has its segment along the buffer's x axis, so
  * that each light is axis-aligned in its own buffer.  Patches are split
- * adaptively to pieces within 2x2 texels, point-sampled at texel centres as
- * two triangles with a top-left rule.
+ * adaptively to pieces within ZA_DRAWN_PIECE_TEXELS (3x3) texels,
+ * point-sampled at texel centres as two triangles with a top-left rule.
+ * Within 3 texels a piece's chord strays from a surface of radius R by
+ * (3 t)^2 / 8R, under a tenth of a texel t for R > 11 t; against 2x2
+ * pieces the light walks cut 2.8 times fewer (testbed_soft 92,411 ->
+ * 32,768 leaves) and the oracle's figures move by at most 0.0002 (4x4:
+ * testbed_soft's green penumbra RMSE 0.0976 -> 0.0990).  The alias-free
+ * test's pieces (izb.h) stay within ZA_LEAF_PX.
  *
  * The hard test: a point at light depth w, looked up around texel t, is lit
  * when w - bias <= depth[t]; the four texels around the point are tested and
@@ -42,6 +48,7 @@
 #define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
 #define ZA_BIAS_TAN_MAX_Q16 (16 * ZA_Q16_ONE)         /* tan cut-off: theta ~ 86.4 degrees */
 #define ZA_BIAS_CONST_TEXELS_Q16 (3 * ZA_Q16_ONE / 2) /* 1.5 texels */
+#define ZA_DRAWN_PIECE_TEXELS 3 /* a drawn buffer's pieces fall within 3x3 texels */
 
 #define ZA_LIGHT_TEXELS (ZA_LIGHT_SIZE * ZA_LIGHT_SIZE)
 
@@ -53,6 +60,7 @@ typedef struct {
     uint8_t cover[2][ZA_LIGHT_TEXELS]; /* six-buffer variant: the layers' area coverage (255 = 1) */
     int has_cover;                     /* cover holds this frame's coverage */
     int8_t cap[ZA_MAX_PATCHES];        /* each patch's depth cap in the last build (the coverage walk's too) */
+    int piece_px;                      /* its pieces' size: ZA_DRAWN_PIECE_TEXELS drawn, else ZA_LEAF_PX */
     uint64_t planned;                  /* the leaves of one walk with those caps */
     int drawn;                         /* the plan drew the layers: za_shadow_draw need not walk again */
     uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
@@ -68,12 +76,13 @@ typedef struct {
  * alias-free test, izb.h, which walks the pieces itself), za_shadow_draw
  * renders them (progress per patch).
  *
- * `draw` says that they will be: then the plan's sizing walk at the first
+ * `draw` says that they will be (pieces within ZA_DRAWN_PIECE_TEXELS, else
+ * ZA_LEAF_PX): then the plan's sizing walk at the first
  * level (budget.h) cuts and draws its leaves as it counts them, and when
  * no patch is left open there (the budget is not reached: every patch's
  * depth is that walk's) that is the plan and the layers, bit for bit those
  * of a plan and a draw, in one walk instead of two; else the layers are
- * drawn again by za_shadow_draw after za_plan_depths. */
+ * drawn again by za_shadow_draw after za_plan_light. */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                          const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, int draw,
                          za_plan *plan);

@@ -35,28 +35,36 @@ typedef struct {
     za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
 } corner;
 
-/* Evaluate pixel (x, y) with the mask; c (when not NULL) records it. */
-static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                        corner *c)
+/* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
+ * mask; c (when not NULL) records it. */
+static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, int x,
+                             int y, corner *c)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    za_surface sf;
     za_vec3 aim;
     L->vis[i] = L->lit[i] = 0;
     if (c)
         c->ok = 0;
-    if (!za_eye_surface(eye, x, y, &sf))
+    if (!sf)
         return;
-    za_soft_pixel(L, &sf, from, bias, &L->vis[i], &L->lit[i], &aim);
+    za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
         c->seen = L->soft.seen;
         c->aim = aim;
         for (int j = 0; j < 3; j++)
-            c->n[j] = sf.n[j];
+            c->n[j] = sf->n[j];
         c->tag = za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
         c->ok = za_eye_centre_held(x, y);
     }
+}
+
+/* Evaluate pixel (x, y) with the mask; c (when not NULL) records it. */
+static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
+                        corner *c)
+{
+    za_surface sf;
+    evaluate_surface(L, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
 }
 
 /* The mean of the n (2 or 4) pixels' positions in the light's buffer,
@@ -104,8 +112,12 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
     za_surface sf;
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!za_eye_surface(eye, x, y, &sf) || !agree(cs, n, x, y, &sf, c != NULL)) {
-        evaluate_at(L, eye, from, bias, x, y, c);
+    if (!za_eye_surface(eye, x, y, &sf)) {
+        evaluate_surface(L, NULL, from, bias, x, y, c);
+        return;
+    }
+    if (!agree(cs, n, x, y, &sf, c != NULL)) {
+        evaluate_surface(L, &sf, from, bias, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)
@@ -133,16 +145,16 @@ typedef struct {
     const za_view *eye;
     const za_vec3 *from;
     za_bias_mode bias;
-    int w;
+    int x0, w; /* its columns [x0, w) (covered_box) */
 } pass;
 
 /* Row y's pixels of even x (records r, pixel x at [x / 2]) from the
  * lattice: x % 4 == 0 evaluated, x % 4 == 2 filled from those at x +- 2. */
 static void lattice_row(const pass *p, int y, corner *r)
 {
-    for (int x = 0; x < p->w; x += 4)
+    for (int x = p->x0; x < p->w; x += 4)
         evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
-    for (int x = 2; x < p->w; x += 4) {
+    for (int x = p->x0 + 2; x < p->w; x += 4) {
         const corner *ch[2] = {&r[x / 2 - 1], &r[x / 2 + 1]};
         if (x + 2 < p->w)
             fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, &r[x / 2]);
@@ -156,7 +168,7 @@ static void lattice_row(const pass *p, int y, corner *r)
  * diagonal ones (at the last column, the two above and below). */
 static void between_row(const pass *p, int y, const corner *up, const corner *dn, corner *r)
 {
-    for (int x = 0; x < p->w; x += 2) {
+    for (int x = p->x0; x < p->w; x += 2) {
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (x % 4 == 2 && x + 2 < p->w) {
             const corner *cs[4] = {&up[x / 2 - 1], &up[x / 2 + 1], &dn[x / 2 - 1], &dn[x / 2 + 1]};
@@ -170,7 +182,7 @@ static void between_row(const pass *p, int y, const corner *up, const corner *dn
 /* Row y's pixels of odd x from those at x +- 1 (records r). */
 static void odd_columns(const pass *p, int y, const corner *r)
 {
-    for (int x = 1; x < p->w; x += 2) {
+    for (int x = p->x0 + 1; x < p->w; x += 2) {
         const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
         if (x + 1 < p->w)
             fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, NULL);
@@ -184,7 +196,7 @@ static void odd_columns(const pass *p, int y, const corner *r)
  * ones. */
 static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
 {
-    for (int x = 0; x < p->w; x++) {
+    for (int x = p->x0; x < p->w; x++) {
         const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (x % 2 == 0)
@@ -199,8 +211,31 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
 /* Every pixel of row y evaluated (the last rows, none below them). */
 static void evaluated_row(const pass *p, int y)
 {
-    for (int x = 0; x < p->w; x++)
+    for (int x = p->x0; x < p->w; x++)
         evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+}
+
+/* The part of the w x h image the pass walks: columns [*x0, *x1) and
+ * rows [*y0, *y1) holding every pixel that shows a surface, from lattice
+ * columns and rows (multiples of 4) to the first lattice column and row
+ * past them (or the image's edge).  The pass outside it would evaluate
+ * empty pixels only, and its edges see empty lattice pixels beyond them
+ * as the whole image's do: the same results, bit for bit.  Returns 0 when
+ * nothing is seen. */
+static int covered_box(int w, int h, int *x0, int *x1, int *y0, int *y1)
+{
+    int lx = w, hx = -1, ly = h, hy = -1;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            if (za_eye_patch_tag(x, y) != UINT32_MAX) {
+                lx = za_min32(lx, x), hx = za_max32(hx, x);
+                ly = za_min32(ly, y), hy = y;
+            }
+    if (hx < 0)
+        return 0;
+    *x0 = lx & ~3, *x1 = za_min32(w, (hx & ~3) + 5);
+    *y0 = ly & ~3, *y1 = za_min32(h, (hy & ~3) + 5);
+    return 1;
 }
 
 void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias)
@@ -208,14 +243,14 @@ void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za
     /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
      * at [(y / 2) % 3] */
     static corner rows[3][ZA_MAX_W / 2 + 1];
-    pass p = {L, eye, from, bias, 0};
-    int h, y0;
-    za_eye_size(&p.w, &h);
-    if (h == 0)
+    pass p = {L, eye, from, bias, 0, 0};
+    int w, h, y0;
+    za_eye_size(&w, &h);
+    if (!covered_box(w, h, &p.x0, &p.w, &y0, &h))
         return;
-    lattice_row(&p, 0, rows[0]);
-    odd_columns(&p, 0, rows[0]);
-    for (y0 = 0; y0 + 4 < h; y0 += 4) {
+    lattice_row(&p, y0, rows[(y0 / 2) % 3]);
+    odd_columns(&p, y0, rows[(y0 / 2) % 3]);
+    for (; y0 + 4 < h; y0 += 4) {
         corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3], *r4 = rows[(y0 / 2 + 2) % 3];
         lattice_row(&p, y0 + 4, r4);
         between_row(&p, y0 + 2, r0, r4, r2);

@@ -167,9 +167,8 @@ static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], co
  * Decisions are those of projecting all 16 points, bit for bit; the box of
  * the points settles most nodes with a handful of products and divisions,
  * and its ancestors' (*in, as outside) most of the culling. */
-static int classify(const za_view *v, const za_hpatch *p, int *in)
+static int classify(const za_view *v, const za_hpatch *p, int64_t fits, int *in)
 {
-    const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int32_t lo[3], hi[3];
     za_hull_box(p, lo, hi);
     if (outside(v, p, lo, hi, in))
@@ -278,6 +277,7 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
 typedef struct {
     const za_view *v;
     int cap;
+    int64_t fits; /* a piece's largest width and height, Q16.16 pixels */
     za_leaf_fn fn;
     void *ctx;
     uint32_t *dropped;
@@ -288,7 +288,7 @@ typedef struct {
 static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
 {
     za_hpatch q[4];
-    int k = classify(w->v, p, &in);
+    int k = classify(w->v, p, w->fits, &in);
     if (k == NODE_CULL)
         return;
     if (k == NODE_FITS || d == w->cap) {
@@ -310,12 +310,13 @@ static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
         walk_rec(w, &q[i], d + 1, in);
 }
 
-void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
-                          uint32_t *dropped, za_hbox *box, za_sizing *out)
+void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_px, za_leaf_fn fn, void *ctx,
+                       uint32_t *dropped, za_hbox *box, za_sizing *out)
 {
     walk w;
     w.v = v;
     w.cap = za_min32(cap, ZA_SUBDIV_MAX_DEPTH);
+    w.fits = (int64_t)piece_px << 16;
     w.fn = fn;
     w.ctx = ctx;
     w.dropped = dropped;
@@ -330,14 +331,14 @@ void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf
 
 void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)
 {
-    za_subdiv_walk_sized(v, p, limit, NULL, NULL, NULL, box, out);
+    za_subdiv_walk_px(v, p, limit, ZA_LEAF_PX, NULL, NULL, NULL, box, out);
 }
 
 void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped)
 {
     za_sizing z;
-    za_subdiv_walk_sized(v, p, cap, fn, ctx, dropped, NULL, &z);
+    za_subdiv_walk_px(v, p, cap, ZA_LEAF_PX, fn, ctx, dropped, NULL, &z);
 }
 
 static int64_t plane_slope(const za_leaf *l, const int32_t *z, int i, int j, int k)

@@ -90,10 +90,13 @@ void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *bo
 void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
                              uint32_t *dropped);
 
-/* Both in one walk: za_subdiv_walk_adaptive's leaves cut (fn may be NULL)
- * and, in *out (and box), za_subdiv_size's sizing with limit `cap`. */
-void za_subdiv_walk_sized(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn, void *ctx,
-                          uint32_t *dropped, za_hbox *box, za_sizing *out);
+/* Both in one walk, its pieces within piece_px pixels instead of
+ * ZA_LEAF_PX: za_subdiv_walk_adaptive's leaves cut (fn may be NULL) and,
+ * in *out (and box), za_subdiv_size's sizing with limit `cap` (the two
+ * above are it with ZA_LEAF_PX; the drawn light buffers' pieces are
+ * within ZA_DRAWN_PIECE_TEXELS, shadow_pass.h). */
+void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_px, za_leaf_fn fn, void *ctx,
+                       uint32_t *dropped, za_hbox *box, za_sizing *out);
 
 /* Whether the hull of p's control points lies outside view v. */
 int za_piece_culled(const za_view *v, const za_hpatch *p);
