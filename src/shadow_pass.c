@@ -115,6 +115,8 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
     ymax = last_centre(box[3]);
     if (xmin > xmax || ymin > ymax)
         return;
+    c->b->drawn_box[0] = za_min32(c->b->drawn_box[0], xmin), c->b->drawn_box[1] = za_max32(c->b->drawn_box[1], xmax);
+    c->b->drawn_box[2] = za_min32(c->b->drawn_box[2], ymin), c->b->drawn_box[3] = za_max32(c->b->drawn_box[3], ymax);
     px = xmin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     py = ymin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     edge_setup(&g[0], x[i1], y[i1], x[i2], y[i2], px, py);
@@ -194,6 +196,7 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
     c->lower = b->lower;
     c->leaves = 0;
     c->max_depth = 0;
+    b->drawn_box[0] = b->drawn_box[2] = ZA_LIGHT_SIZE, b->drawn_box[1] = b->drawn_box[3] = -1;
     for (int i = 0; i < TEXELS; i++)
         c->upper[i] = c->lower[i] = 0;
 }

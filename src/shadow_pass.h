@@ -65,6 +65,7 @@ typedef struct {
     int drawn;                         /* the plan drew the layers: za_shadow_draw need not walk again */
     uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
     int drawn_depth;                   /* its deepest leaf */
+    int32_t drawn_box[4];              /* x0, x1, y0, y1: the layers' texels outside are empty (x0 > x1: all) */
 } za_light_buf;
 
 /* Light b's view from `pos` (size x size texels, <= ZA_LIGHT_SIZE), its

@@ -35,12 +35,43 @@ static int64_t mul_shr(int64_t a, int64_t b, int n)
     return (a * b) >> n;
 }
 
-static int popcount16(uint32_t x)
+/* The bits set in each byte value: two lookups a 16-bit mask row. */
+#define POP2(n) n, n + 1, n + 1, n + 2
+#define POP4(n) POP2(n), POP2(n + 1), POP2(n + 1), POP2(n + 2)
+#define POP6(n) POP4(n), POP4(n + 1), POP4(n + 1), POP4(n + 2)
+static const uint8_t pop8[256] = {POP6(0), POP6(1), POP6(1), POP6(2)};
+
+static int popcount16(uint32_t x) { return pop8[x & 0xFFu] + pop8[x >> 8 & 0xFFu]; }
+
+/* The sum of the indices of the bits set in x (16 bits). */
+static int index_sum16(uint32_t x)
 {
-    x = x - ((x >> 1) & 0x5555u);
-    x = (x & 0x3333u) + ((x >> 2) & 0x3333u);
-    x = (x + (x >> 4)) & 0x0F0Fu;
-    return (int)((x + (x >> 8)) & 0x1Fu);
+    return popcount16(x & 0xAAAAu) + 2 * popcount16(x & 0xCCCCu) + 4 * popcount16(x & 0xF0F0u) +
+           8 * popcount16(x & 0xFF00u);
+}
+
+/* The samples u of row m of the mask (buffer y downwards, so light row
+ * r = N - 1 - m) of a disc or a rectangle under digital shift (hx, hy),
+ * or of word m of a segment's: how many, and the sums of their X and Y
+ * without the per-receiver shifts jx, jy (in behind_plane's units; the
+ * shifts add seen * jx, seen * jy).  Additive over disjoint u, so the
+ * sums of the samples seen are those of the whole light less those of
+ * the samples hidden. */
+static int row_sums(int segment, int hx, int hy, int m, uint32_t u, int64_t *sa, int64_t *sb)
+{
+    /* the columns whose fine row has bit k set (rev4[c] ^ hy) */
+    static const uint16_t rev_bits[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
+    int n = popcount16(u), r = N - 1 - m;
+    int64_t ty = 0;
+    if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
+        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum16(u) * 2 * 65536;
+        return n;
+    }
+    for (int k = 0; k < 4; k++)
+        ty += (int64_t)popcount16(u & (rev_bits[k] ^ (hy >> k & 1 ? 0xFFFFu : 0))) << k;
+    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum16(u) << 21);
+    *sb += n * (((int64_t)r << 21) + 65536) + (ty << 17);
+    return n;
 }
 
 /* The bound of a square that holds nothing yet, for merge_bound to grow. */
@@ -99,6 +130,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
     for (int h = 0; h < N * N; h++) {
         int hx = h % N, hy = h / N;
         sl->n_shape[h] = 0;
+        sl->full_sa[h] = sl->full_sb[h] = 0;
         for (int m = 0; m < N; m++) {
             int r = N - 1 - m;
             sl->shape[h][m] = 0;
@@ -111,6 +143,8 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                     sl->n_shape[h]++;
                 }
             }
+            row_sums(kind == ZA_LIGHT_SEGMENT, hx, hy, m, kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[h][m],
+                     &sl->full_sa[h], &sl->full_sb[h]);
         }
     }
     sl->max_code = 0;
@@ -118,6 +152,9 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
         *d = bound_empty;
+        if (x0 > b->drawn_box[1] || x0 + ZA_SOFT_CELL <= b->drawn_box[0] || y0 > b->drawn_box[3] ||
+            y0 + ZA_SOFT_CELL <= b->drawn_box[2])
+            continue; /* empty texels only */
         for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
             for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
                 za_soft_bound t;
@@ -902,13 +939,6 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
     }
 }
 
-/* The sum of the indices of the bits set in x (16 bits). */
-static int index_sum16(uint32_t x)
-{
-    return popcount16(x & 0xAAAAu) + 2 * popcount16(x & 0xCCCCu) + 4 * popcount16(x & 0xF0F0u) +
-           8 * popcount16(x & 0xFF00u);
-}
-
 static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
                             int64_t slope, const int64_t nl[3], const int64_t plane[3], int64_t aim[2])
 {
@@ -926,38 +956,24 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
                         : sl->kind == ZA_LIGHT_SEGMENT
                             ? 0
                             : za_min64(scale_x(sl, sl->seen_code - rc.cr), scale_y(sl, sl->seen_code - rc.cr));
-    for (int r = 0; r < N; r++)
-        blocked += popcount16(mask[r] & rc.shape[r]);
     /* the centre of the part of the light that is seen, as fractions of the
-     * half extents (Q16.16), for the shading's direction to the light */
+     * half extents (Q16.16), for the shading's direction to the light: the
+     * whole light's sums less those of the rows' hidden samples */
     {
-        int64_t sa = 0, sb = 0, seen = 0;
-        if (rc.sl->kind == ZA_LIGHT_SEGMENT) {
-            for (int r = 0; r < N; r++) {
-                uint32_t u = ~(uint32_t)mask[r] & 0xFFFFu;
-                int n = popcount16(u);
-                /* word r of a segment's mask: samples 16 (r & 3) + c (row r / 4) */
-                seen += n;
-                sa += n * ((int64_t)(32 * (r & 3) + 1 - SEG_N) * 65536 + rc.jx) + (int64_t)index_sum16(u) * 2 * 65536;
-            }
+        const int h = rc.hy * N + rc.hx, segment = sl->kind == ZA_LIGHT_SEGMENT;
+        int64_t sa = 0, sb = 0, seen;
+        for (int m = 0; m < N; m++) {
+            uint32_t u = mask[m] & rc.shape[m];
+            if (u)
+                blocked += row_sums(segment, rc.hx, rc.hy, m, u, &sa, &sb);
+        }
+        seen = rc.n_shape - blocked;
+        sa = sl->full_sa[segment ? 0 : h] - sa + seen * rc.jx;
+        sb = sl->full_sb[segment ? 0 : h] - sb + seen * rc.jy;
+        if (segment) {
             aim[0] = seen ? sa / (seen * SEG_N) : 0;
             aim[1] = 0;
         } else {
-            /* the columns whose fine row has bit k set (rev4[c] ^ hy) */
-            static const uint16_t rev_bits[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
-            uint32_t tb[4];
-            for (int k = 0; k < 4; k++)
-                tb[k] = rev_bits[k] ^ (rc.hy >> k & 1 ? 0xFFFFu : 0);
-            /* sums of the seen samples' X and Y (behind_plane's units) */
-            for (int m = 0; m < N; m++) {
-                uint32_t u = ~(uint32_t)mask[m] & rc.shape[m];
-                int n = popcount16(u), r = N - 1 - m;
-                int64_t ty = popcount16(u & tb[0]) + 2 * popcount16(u & tb[1]) + 4 * popcount16(u & tb[2]) +
-                             8 * popcount16(u & tb[3]);
-                seen += n;
-                sa += n * (((int64_t)(rev4[r] ^ rc.hx) << 17) + 65536 + rc.jx) + ((int64_t)index_sum16(u) << 21);
-                sb += n * (((int64_t)r << 21) + 65536 + rc.jy) + (ty << 17);
-            }
             aim[0] = seen ? (sa - seen * HALF_Q24) / (seen * 256) : 0;
             aim[1] = seen ? (seen * HALF_Q24 - sb) / (seen * 256) : 0;
         }
