@@ -45,7 +45,9 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * the same patch takes most of it out; only penumbra pixels (0 < vis < 1)
  * are filtered, so umbrae, lit surfaces and every hard shadow stay exact
  * (a 5x5 tent over-blurred the 160x120 oracle scenes: test_soft_panel
- * penumbra RMSE 0.0263 -> 0.0377). */
+ * penumbra RMSE 0.0263 -> 0.0377).  Silhouette neighbours (no piece holds
+ * their centre: borrow_silhouettes gives them a neighbour's values after)
+ * are left out (contact_rect penumbra RMSE 0.0607 -> 0.0597). */
 #define SMOOTH_R 1
 static void smooth_penumbra(za_light_obj *L, int w, int h)
 {
@@ -65,7 +67,8 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
                     int nx = x + dx, ny = y + dy;
                     int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
                     za_q1_15 v, l;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag)
+                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
+                        ((dx || dy) && !za_eye_centre_held(nx, ny)))
                         continue;
                     if (dy <= 0)
                         v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
