@@ -47,17 +47,18 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * (a 5x5 tent over-blurred the 160x120 oracle scenes: test_soft_panel
  * penumbra RMSE 0.0263 -> 0.0377).  Silhouette neighbours (no piece holds
  * their centre: borrow_silhouettes gives them a neighbour's values after)
- * are left out (contact_rect penumbra RMSE 0.0607 -> 0.0597). */
+ * are left out (contact_rect penumbra RMSE 0.0607 -> 0.0597).  Only the
+ * pixels in box (x0, x1, y0, y1: za_soft_pixels', all it sees). */
 #define SMOOTH_R 1
-static void smooth_penumbra(za_light_obj *L, int w, int h)
+static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
 {
     /* the unfiltered rows y - SMOOTH_R .. y, row r in [r % (SMOOTH_R + 1)] */
     static za_q1_15 row_vis[SMOOTH_R + 1][ZA_MAX_W], row_lit[SMOOTH_R + 1][ZA_MAX_W];
-    for (int y = 0; y < h; y++) {
+    for (int y = box[2]; y < box[3]; y++) {
         za_q1_15 *cv = row_vis[y % (SMOOTH_R + 1)], *cl = row_lit[y % (SMOOTH_R + 1)];
-        memcpy(cv, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cv);
-        memcpy(cl, &L->lit[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cl);
-        for (int x = 0; x < w; x++) {
+        memcpy(cv + box[0], &L->vis[(size_t)y * ZA_MAX_W + (size_t)box[0]], (size_t)(box[1] - box[0]) * sizeof *cv);
+        memcpy(cl + box[0], &L->lit[(size_t)y * ZA_MAX_W + (size_t)box[0]], (size_t)(box[1] - box[0]) * sizeof *cl);
+        for (int x = box[0]; x < box[1]; x++) {
             uint32_t tag = za_eye_patch_tag(x, y);
             int64_t sv = 0, sl = 0, sw = 0;
             if (cv[x] == 0 || cv[x] >= ZA_Q1_15_ONE || tag == UINT32_MAX)
@@ -208,11 +209,12 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
  * 8-neighbour of the same patch whose front layer holds its centre and is
  * nearest in depth, when there is one (those are never changed here, so
  * one pass in place).  Every method's pass ends with it (the soft mask's
- * after its smoothing: contact_rect.scn's acne 10 -> 0). */
-static void borrow_silhouettes(za_light_obj *L, int w, int h)
+ * after its smoothing: contact_rect.scn's acne 10 -> 0).  The pixels in
+ * box (x0, x1, y0, y1) of the w x h image. */
+static void borrow_box(za_light_obj *L, const int box[4], int w, int h)
 {
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
+    for (int y = box[2]; y < box[3]; y++)
+        for (int x = box[0]; x < box[1]; x++) {
             uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
             if (tag == UINT32_MAX || za_eye_centre_held(x, y))
@@ -235,6 +237,12 @@ static void borrow_silhouettes(za_light_obj *L, int w, int h)
         }
 }
 
+static void borrow_silhouettes(za_light_obj *L, int w, int h)
+{
+    const int box[4] = {0, w, 0, h};
+    borrow_box(L, box, w, h);
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
@@ -245,9 +253,10 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->lit, 0, sizeof L->lit);
     }
     if (L->method == ZA_METHOD_SOFT) {
-        za_soft_pixels(L, eye, from, bias);
-        smooth_penumbra(L, w, h);
-        borrow_silhouettes(L, w, h);
+        int box[4];
+        za_soft_pixels(L, eye, from, bias, box);
+        smooth_penumbra(L, box, w, h);
+        borrow_box(L, box, w, h);
         return;
     }
     for (int y = 0; y < h; y++)

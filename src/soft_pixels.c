@@ -238,7 +238,7 @@ static int covered_box(int w, int h, int *x0, int *x1, int *y0, int *y1)
     return 1;
 }
 
-void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias)
+void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int box[4])
 {
     /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
      * at [(y / 2) % 3] */
@@ -246,8 +246,10 @@ void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za
     pass p = {L, eye, from, bias, 0, 0};
     int w, h, y0;
     za_eye_size(&w, &h);
+    box[0] = box[1] = box[2] = box[3] = 0;
     if (!covered_box(w, h, &p.x0, &p.w, &y0, &h))
         return;
+    box[0] = p.x0, box[1] = p.w, box[2] = y0, box[3] = h;
     lattice_row(&p, y0, rows[(y0 / 2) % 3]);
     odd_columns(&p, y0, rows[(y0 / 2) % 3]);
     for (; y0 + 4 < h; y0 += 4) {
