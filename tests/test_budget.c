@@ -17,6 +17,9 @@
  *    the budget; the ones that would exceed it report the first coarser
  *    patch, whose line is its line in the scene text.  (At 2^21 the
  *    floors' pieces are all over 8x8 pixels: the eye draws none of them.)
+ *  - An area light's drawn buffer (pieces within ZA_DRAWN_PIECE_TEXELS):
+ *    under budgets from 2^22 down to 4096, the leaves its draw cuts are
+ *    exactly those its plan counted, where the plan binds too.
  *  - Shipped scenes are unaffected: the default budget gives the same
  *    scanlines, bit for bit, and the same leaf counts as an unlimited one
  *    (2^31), nothing coarser; the zalpha binary (ZALPHA_BIN) prints the same
@@ -40,6 +43,7 @@
 #include <unistd.h>
 
 #include "budget.h"
+#include "light.h"
 #include "screen_walk.h"
 #include "scene_file.h"
 #include "select.h"
@@ -423,6 +427,41 @@ static void test_shipped_unaffected(void **state)
     }
 }
 
+/* An area light's buffer, drawn with pieces within ZA_DRAWN_PIECE_TEXELS:
+ * under every budget from the unlimited one down to a few leaves a patch,
+ * the leaves its draw cuts (and drops) are exactly those its plan counted,
+ * also where the plan binds and goes on level by level (za_plan_light)
+ * instead of drawing as it sizes; a plan and a draw of different pieces
+ * would part here. */
+static void bump_pt(int r, int c, double p[3])
+{
+    p[0] = -2 + 4.0 * c / 3, p[2] = -2 + 4.0 * r / 3, p[1] = (r == 1 || r == 2) && (c == 1 || c == 2) ? 2.5 : 0;
+}
+static void test_area_light_plan(void **state)
+{
+    uint32_t budget = 1u << 22;
+    int bound = 0;
+    (void)state;
+    text_len = 0;
+    put("size 64 64\ncamera eye 0 5 6 look 0 0 0 up 0 1 0 fov 50\nambient 0.1 0.1 0.1\n"
+        "light key sphere 1 3 0.5 radius 0.4\n");
+    put_patch(bump_pt);
+    put_patch(floor_pt);
+    parse();
+    for (; budget >= 4096; budget /= 2) {
+        za_stats st;
+        const za_light_buf *b = &za_frame_light(0)->buf;
+        assert_int_equal(render_counted(budget, &st), ZA_OK);
+        assert_int_equal(b->piece_px, ZA_DRAWN_PIECE_TEXELS);
+        print_message("budget %lu: light planned %llu, cut %lu, dropped %lu, coarser light %d\n", (unsigned long)budget,
+                      (unsigned long long)b->planned, (unsigned long)st.leaves_light, (unsigned long)st.dropped,
+                      st.coarser_light);
+        assert_true((uint64_t)st.leaves_light + st.dropped == b->planned);
+        bound |= st.coarser_light == 0;
+    }
+    assert_true(bound); /* some budget bound the light's plan */
+}
+
 static void test_binary_warning(void **state)
 {
     char dir[] = "/tmp/test_budget.XXXXXX", scn[4200], out[4200], args[9000], err[4096], want[4400];
@@ -463,6 +502,7 @@ int main(void)
         cmocka_unit_test(test_degenerate),
         cmocka_unit_test(test_below_one_leaf),
         cmocka_unit_test(test_shipped_unaffected),
+        cmocka_unit_test(test_area_light_plan),
         cmocka_unit_test(test_binary_warning),
     };
     return zt_run_group_tests("test_budget", tests);
