@@ -40,19 +40,16 @@ int za_plan_first_level(int n_patches, uint64_t allowance)
     return c;
 }
 
-za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
-                         za_hbox *box, za_plan *out)
+za_status za_plan_depths(const za_view *v, const za_scene *s, uint64_t allowance, int8_t *depth, za_hbox *box,
+                         za_plan *out)
 {
-    if (eye) {
-        out->coarser = 0;
-        out->first = -1;
-        out->depth = 0;
-        if ((uint64_t)s->n_patches > allowance)
-            return ZA_ERR_BUDGET;
-        plan_eye(v, s, allowance, depth, box, out);
-        return ZA_OK;
-    }
-    return za_plan_light(v, s, ZA_LEAF_PX, allowance, depth, box, out);
+    out->coarser = 0;
+    out->first = -1;
+    out->depth = 0;
+    if ((uint64_t)s->n_patches > allowance)
+        return ZA_ERR_BUDGET;
+    plan_eye(v, s, allowance, depth, box, out);
+    return ZA_OK;
 }
 
 za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,

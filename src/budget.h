@@ -36,18 +36,17 @@ typedef struct {
  * (0 when the allowance is below 4 leaves a patch). */
 int za_plan_first_level(int n_patches, uint64_t allowance);
 
-/* Depths of every patch of s in view v for passes of at most `allowance`
- * leaves each.  eye: the eye's passes (za_screen_walk with cap depth[p]);
- * otherwise a light build (za_subdiv_walk_adaptive with cap depth[p]).
+/* Depths of every patch of s in view v for the eye's passes
+ * (za_screen_walk with cap depth[p]) of at most `allowance` leaves each.
  * depth[p] is -1 where nothing is visible.  When box is not NULL it grows
  * as the sizing walks' boxes do.  ZA_ERR_BUDGET when the allowance is below
  * one leaf a patch. */
-za_status za_plan_depths(const za_view *v, const za_scene *s, int eye, uint64_t allowance, int8_t *depth,
-                         za_hbox *box, za_plan *out);
+za_status za_plan_depths(const za_view *v, const za_scene *s, uint64_t allowance, int8_t *depth, za_hbox *box,
+                         za_plan *out);
 
-/* A light build's depths as za_plan_depths plans them (eye = 0, pieces
- * within ZA_LEAF_PX texels), its pieces within piece_px texels
- * (za_subdiv_walk_px with cap depth[p]). */
+/* A light build's depths for passes of at most `allowance` leaves, its
+ * pieces within piece_px texels (za_subdiv_walk_px with cap depth[p]);
+ * depth[p], box and ZA_ERR_BUDGET as for za_plan_depths. */
 za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
                         za_hbox *box, za_plan *out);
 

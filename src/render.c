@@ -337,7 +337,7 @@ static za_status eye_depths(const za_scene *s, const za_options *opt, za_hbox *b
     za_hbox_clear(box);
     if (least >= stats->budget)
         return ZA_ERR_BUDGET;
-    st = za_plan_depths(&frame_eye, s, 1,
+    st = za_plan_depths(&frame_eye, s,
                         za_min64(stats->budget - stats->budget / 4, stats->budget - least) / EYE_PASSES,
                         patch_depth, box, &pl);
     if (st != ZA_OK)

@@ -202,7 +202,7 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
 }
 
 /* The plan and the layers in one walk at budget.h's first level (the
- * deepest at which every patch fits whatever it asks), as za_plan_depths
+ * deepest at which every patch fits whatever it asks), as za_plan_light
  * walks it: 0 (the layers to be drawn again) as soon as a patch is left
  * open there, when that plan would go on. */
 static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, za_plan *plan)
@@ -211,7 +211,7 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
     uint64_t leaves = 0;
     uint32_t dropped = 0;
     int level = za_plan_first_level(s->n_patches, allowance);
-    if ((uint64_t)s->n_patches > allowance) /* za_plan_depths says why */
+    if ((uint64_t)s->n_patches > allowance) /* za_plan_light says why */
         return 0;
     clear_layers(&c, b);
     for (int p = 0; p < s->n_patches; p++) {

@@ -201,7 +201,7 @@ static void test_planner(void **state)
         full += b[p].leaves[b[p].depth];
     assert_true(b[1].depth >= 1 && b[1].depth <= 6);
     /* room for the bounds: the depths asked */
-    assert_int_equal(za_plan_depths(&v, &scene, 1, full, depth, NULL, &pl), ZA_OK);
+    assert_int_equal(za_plan_depths(&v, &scene, full, depth, NULL, &pl), ZA_OK);
     assert_int_equal(pl.coarser, 0);
     for (int p = 0; p < scene.n_patches; p++)
         assert_int_equal(depth[p], b[p].depth);
@@ -215,7 +215,7 @@ static void test_planner(void **state)
         int cut;
         uint32_t deeper = 0;
         uint64_t next = 0;
-        assert_int_equal(za_plan_depths(&v, &scene, 1, allow, depth, NULL, &pl), ZA_OK);
+        assert_int_equal(za_plan_depths(&v, &scene, allow, depth, NULL, &pl), ZA_OK);
         assert_int_equal(pl.first, 0);
         cut = pl.depth;
         for (int p = 0; p < scene.n_patches; p++) {
@@ -230,7 +230,7 @@ static void test_planner(void **state)
         assert_true(cut <= last_cut);
         last_cut = cut;
     }
-    assert_int_equal(za_plan_depths(&v, &scene, 1, 2, depth, NULL, &pl), ZA_ERR_BUDGET);
+    assert_int_equal(za_plan_depths(&v, &scene, 2, depth, NULL, &pl), ZA_ERR_BUDGET);
 }
 
 /* ------------------------------------------------------------ renders */
