@@ -197,6 +197,23 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
     }
 }
 
+/* Row y's pixels that show a surface lie in [row_lo[y], row_hi[y]) (both
+ * 0: none), found once a pass: the loops after it skip the empty rest
+ * (most of the image on a small object). */
+static uint16_t row_lo[ZA_MAX_H], row_hi[ZA_MAX_H];
+static void find_spans(int w, int h)
+{
+    for (int y = 0; y < h; y++) {
+        int lo = 0, hi = 0;
+        for (int x = 0; x < w; x++)
+            if (za_eye_patch_tag(x, y) != UINT32_MAX) {
+                lo = lo < hi ? lo : x;
+                hi = x + 1;
+            }
+        row_lo[y] = (uint16_t)lo, row_hi[y] = (uint16_t)hi;
+    }
+}
+
 /* A silhouette pixel's front surface is a piece that does not hold its
  * centre, its point on the pixel's ray off that piece, its normal often a
  * sliver's, a fold's far side, or a hidden face's that meets the visible
@@ -209,7 +226,7 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
 static void borrow_silhouettes(za_light_obj *L, int w, int h)
 {
     for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
             uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
             if (tag == UINT32_MAX || za_eye_centre_held(x, y))
@@ -244,6 +261,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_SOFT) {
         za_soft_pixels(L, eye, from, bias);
         smooth_penumbra(L, w, h);
+        find_spans(w, h);
         borrow_silhouettes(L, w, h);
         return;
     }
@@ -260,8 +278,10 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         }
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
-    if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
+    if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
+        find_spans(w, h);
         borrow_silhouettes(L, w, h);
+    }
 }
 
 /* The alias-free test's first pass, 2 bits a pixel (row stride ZA_MAX_W):
@@ -360,37 +380,54 @@ static void izb_read(za_light_obj *L, size_t i, uint32_t *j)
     sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
 }
 
-/* The next pixel in row order. */
-static void next_px(int *x, int *y, int w)
+/* A position in row order over the rows' spans (find_spans); y == h past
+ * the last. */
+typedef struct {
+    int x, y;
+} cursor;
+
+static void skip_empty(cursor *c, int h)
 {
-    if (++*x == w)
-        *x = 0, ++*y;
+    while (c->y < h && row_lo[c->y] == row_hi[c->y])
+        c->y++;
+    if (c->y < h)
+        c->x = row_lo[c->y];
 }
+
+static void next_px(cursor *c, int h)
+{
+    if (++c->x < row_hi[c->y])
+        return;
+    c->y++;
+    skip_empty(c, h);
+}
+
+static int same_px(const cursor *a, const cursor *b) { return a->x == b->x && a->y == b->y; }
 
 void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
                           za_stats *stats)
 {
     int w, h, walks = 0;
-    size_t n;
+    cursor c = {0, 0}, q;
     za_eye_size(&w, &h);
-    n = (size_t)w * (size_t)h;
     memset(L->vis, 0, sizeof L->vis);
     memset(L->lit, 0, sizeof L->lit);
     memset(state, 0, sizeof state);
+    find_spans(w, h);
+    skip_empty(&c, h);
     /* first pass: every pixel's centre that faces the light, in batches
      * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
-    for (size_t start = 0, i; start < n; start = i) {
+    for (cursor start = c; start.y < h; start = c) {
         uint32_t j = 0;
-        int x0 = (int)(start % (size_t)w), y0 = (int)(start / (size_t)w), x = x0, y = y0;
         za_izb_begin(&L->buf, s);
-        for (i = start; i < n && za_izb_room() > 0; i++, next_px(&x, &y, w)) {
-            size_t k = (size_t)y * ZA_MAX_W + (size_t)x;
+        for (; c.y < h && za_izb_room() > 0; next_px(&c, h)) {
+            size_t k = (size_t)c.y * ZA_MAX_W + (size_t)c.x;
             za_surface sf;
             za_q2_30 cs;
-            if (za_eye_patch_tag(x, y) == UINT32_MAX)
+            if (za_eye_patch_tag(c.x, c.y) == UINT32_MAX)
                 continue; /* nothing seen */
             st_set(k, ST_AWAY);
-            if (!za_eye_surface(eye, x, y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
+            if (!za_eye_surface(eye, c.x, c.y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
                 continue;
             za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias, 0);
             st_set(k, ST_LIT);
@@ -400,8 +437,8 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
         if (za_izb_room() == ZA_IZB_SLOTS)
             continue;
         izb_walk(L, s, stats, &walks);
-        for (size_t q = start; q < i; q++, next_px(&x0, &y0, w)) {
-            size_t k = (size_t)y0 * ZA_MAX_W + (size_t)x0;
+        for (q = start; !same_px(&q, &c); next_px(&q, h)) {
+            size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
             if (L->vis[k] && za_izb_shadowed(&L->buf, j++)) {
                 st_set(k, ST_DARK);
                 L->vis[k] = L->lit[k] = 0;
@@ -410,19 +447,20 @@ void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye
     }
     /* second pass: the 2x2 sub-positions of the edges, in batches of
      * whole pixels (at most 8 receivers each) */
-    for (size_t start = 0, i; start < n; start = i) {
+    c.x = c.y = 0;
+    skip_empty(&c, h);
+    for (cursor start = c; start.y < h; start = c) {
         uint32_t j = 0;
-        int x0 = (int)(start % (size_t)w), y0 = (int)(start / (size_t)w), x = x0, y = y0;
         za_izb_begin(&L->buf, s);
-        for (i = start; i < n && za_izb_room() >= 8; i++, next_px(&x, &y, w)) {
-            int kind = edge_kind(x, y, w, h);
+        for (; c.y < h && za_izb_room() >= 8; next_px(&c, h)) {
+            int kind = edge_kind(c.x, c.y, w, h);
             if (kind)
-                izb_sub(L, eye, bias, x, y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
+                izb_sub(L, eye, bias, c.x, c.y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
         }
         if (za_izb_room() < ZA_IZB_SLOTS)
             izb_walk(L, s, stats, &walks);
-        for (size_t q = start; q < i; q++, next_px(&x0, &y0, w)) {
-            size_t k = (size_t)y0 * ZA_MAX_W + (size_t)x0;
+        for (q = start; !same_px(&q, &c); next_px(&q, h)) {
+            size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
             if (L->lit[k] == WAITING)
                 izb_read(L, k, &j);
         }
