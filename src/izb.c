@@ -303,7 +303,7 @@ static void izb_leaf(void *ctx, const za_leaf *l)
 /* Nodes whose light-image box is wider or taller than this (Q.7: 8
  * texels) are split here, so that a branch over no receiver is dropped
  * before the walk sets up its pieces; smaller ones go to the walk whole. */
-#define SPLIT_EXTENT ((int32_t)8 << ZA_SUBPX_BITS)
+#define SPLIT_EXTENT ((int32_t)4 << ZA_SUBPX_BITS)
 
 /* A box (Q.7 light texels) holding the corners of every piece the adaptive
  * walk of p down `levels` more levels would give: each level's midpoints
@@ -341,13 +341,107 @@ static int node_box(const za_light_buf *b, const za_hpatch *p, int levels, int32
     return 1;
 }
 
+/* The slack the bound of plane_clears allows (see there), from a node's
+ * hull box lo, hi and the levels below it; 0 when it does not apply (too
+ * near the eye of the light for the shifts to be small). */
+#define SLACK_POS_MAX 1024
+static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t hi[3], int levels, int64_t *pos,
+                       int64_t *code)
+{
+    int64_t l3 = 3 * (int64_t)levels, wlo = (int64_t)lo[2] - l3, zlo, zhi, big, r, a;
+    if (wlo < ((int64_t)1 << 16))
+        return 0;
+    big = za_max64(za_max64(-(int64_t)lo[0], hi[0]), za_max64(-(int64_t)lo[1], hi[1]));
+    /* |x'/w' - x/w| <= 3L (|x| / w + 1) / w' for x' in [x - 3L, x], w' in [w - 3L, w] */
+    r = big / wlo + 2;
+    a = b->view.focal_q16 * l3 / wlo + 1;
+    *pos = (a * r >> (16 - ZA_SUBPX_BITS)) + 3; /* + the corners' and vertices' rounding, Q.7 */
+    if (*pos > SLACK_POS_MAX)
+        return 0;
+    /* codes fall as w grows, fastest at the least w: the floor shifts and
+     * the q16 rounding, twice (vertices and corners), and a's truncation */
+    zlo = za_view_h_to_q16(&b->view, wlo);
+    zhi = za_view_h_to_q16(&b->view, lo[2]);
+    *code = 2 * ((int64_t)za_shadow_code(b, zlo - 1) - za_shadow_code(b, zhi + 1)) + 4 +
+            2 * (ZA_CODE_MAX / (b->inv_near - b->inv_far) + 1);
+    return *code <= ZA_CODE_MAX;
+}
+
+/* Whether no piece the walk of p (bounded, within box, Q.7) down `levels`
+ * more levels gives can hide a receiver of the cells of box.  The map
+ * (x, y, w) -> (x / w, y / w, 1 / w) is projective, so the surface's image
+ * in (light x, light y, code) lies in the hull of its control points'
+ * images (codes are affine in 1 / w), below a plane through three of them
+ * raised to the highest of the 16; a piece's corners lie there within the
+ * split's and the rounding's slack, and so does its triangles' plane,
+ * which hides a receiver only above its code + TOL_MIN.  Skipping the
+ * branch then changes no receiver: the same results. */
+#define CLEAR_EXTENT ((int32_t)1 << 14) /* Q.7: 128 texels, the products below 2^57 */
+static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const int32_t box[4])
+{
+    const za_light_buf *b = c->b;
+    int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs;
+    int32_t lo[3], hi[3];
+    if (box[1] - box[0] > CLEAR_EXTENT || box[3] - box[2] > CLEAR_EXTENT)
+        return 0;
+    za_hull_box(p, lo, hi);
+    if (!clear_slack(b, lo, hi, levels, &ps, &cs))
+        return 0;
+    for (int i = 0; i < 16; i++) {
+        int64_t px, py;
+        za_view_project(&b->view, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
+        X[i] = za_round_shift64(px, 16 - ZA_SUBPX_BITS);
+        Y[i] = za_round_shift64(py, 16 - ZA_SUBPX_BITS);
+        C[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, p->c[2][i]));
+        if (C[i] <= 1 || C[i] >= ZA_CODE_MAX)
+            return 0; /* clamped: not affine */
+    }
+    /* the plane through P00, P03, P30: normal (nx, ny, nz), nz > 0 */
+    {
+        int64_t ux = X[3] - X[0], uy = Y[3] - Y[0], uc = C[3] - C[0];
+        int64_t vx = X[12] - X[0], vy = Y[12] - Y[0], vc = C[12] - C[0];
+        nx = uy * vc - uc * vy;
+        ny = uc * vx - ux * vc;
+        nz = ux * vy - uy * vx;
+    }
+    if (nz == 0)
+        return 0;
+    if (nz < 0)
+        nx = -nx, ny = -ny, nz = -nz;
+    for (int i = 0; i < 16; i++)
+        top = za_max64(top, nx * (X[i] - X[0]) + ny * (Y[i] - Y[0]) + nz * (C[i] - C[0]));
+    top += ((nx < 0 ? -nx : nx) + (ny < 0 ? -ny : ny)) * ps + nz * cs;
+    {
+        int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
+        if (x0 > x1)
+            return 1;
+        for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0);
+             cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1); cy++) {
+            uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0, end = get3(cell_end, first + (uint32_t)(x1 - x0));
+            for (uint32_t k = first ? get3(cell_end, first - 1) : 0; k < end; k++) {
+                uint32_t j = get3(order, k), lw = b->lower[j], pos;
+                int64_t rx, ry;
+                if (lw & SHADOWED)
+                    continue;
+                pos = b->upper[j];
+                rx = (int64_t)(pos >> 16) << POS_UP, ry = (int64_t)(pos & 0xFFFF) << POS_UP;
+                if (nx * (rx - X[0]) + ny * (ry - Y[0]) + nz * ((int64_t)za_layer_code(lw) + TOL_MIN - C[0]) < top)
+                    return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 /* za_subdiv_walk_adaptive of p down to `cap` levels, the same pieces
  * (bit for bit: the same splits), less the branches over no receiver. */
-static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, uint32_t *dropped)
+static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, int depth, uint32_t *dropped)
 {
-    int32_t box[4], zmax;
-    int bounded = node_box(c->b, p, cap, box, &zmax);
-    if (bounded && !box_may_hide(box, zmax))
+    /* bounds for every level left to the deepest, not to the cap: the same
+     * branches kept whatever the frame's budget */
+    int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth;
+    int bounded = node_box(c->b, p, left, box, &zmax);
+    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, left, box)))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;
@@ -356,7 +450,7 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
             za_hpatch q[4];
             za_split4(p, q);
             for (int i = 0; i < 4; i++)
-                walk_node(c, v, &q[i], cap - 1, dropped);
+                walk_node(c, v, &q[i], cap - 1, depth + 1, dropped);
             return;
         }
     }
@@ -374,7 +468,7 @@ void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p & 0x7F;
         if (b->cap[p] >= 0)
-            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), &stats->dropped);
+            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
     }
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;
