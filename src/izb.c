@@ -33,6 +33,11 @@
 static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
 static uint8_t order[3 * ZA_IZB_SLOTS + 1];
 static uint32_t n_rcv;
+/* The rows of cells that hold receivers, rows_lo..rows_hi (none when
+ * rows_lo > rows_hi), kept as they are added: bin sets up only those (and
+ * the cell before them, the start of the first), and the readers clamp to
+ * them. */
+static int32_t rows_lo, rows_hi;
 
 /* Element i, little-endian; on a little-endian target one 4-byte load
  * (memcpy: any alignment) of which the upper byte is dropped. */
@@ -87,6 +92,7 @@ void za_izb_begin(za_light_buf *b, const za_scene *s)
 {
     (void)b;
     n_rcv = 0;
+    rows_lo = GRID, rows_hi = -1;
     for (int t = 0; t < 128; t++)
         tag_planar[t] = 1;
     for (int p = 0; p < s->n_patches; p++)
@@ -115,6 +121,8 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
     if (px < 0 || py < 0 || px >= lim || py >= lim)
         return;
     b->upper[j] = (uint32_t)px << 16 | (uint32_t)py;
+    rows_lo = za_min32(rows_lo, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
+    rows_hi = za_max32(rows_hi, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
     b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) /
                                                                  (tag_planar[patch & 0x7F] ? ZA_IZB_BIAS_DIV_PLANAR
                                                                                            : ZA_IZB_BIAS_DIV)),
@@ -131,12 +139,16 @@ static uint32_t cell_of(uint32_t pos)
     return ((pos & 0xFFFF) >> (POS_FRAC + ZA_IZB_CELL_BITS)) * GRID + (pos >> 16 >> (POS_FRAC + ZA_IZB_CELL_BITS));
 }
 
+
 /* Counting sort of the binned receivers by cell. */
 static void bin(const za_light_buf *b)
 {
-    uint32_t sum = 0;
-    memset(cell_end, 0, sizeof cell_end);
-    memset(cell_min, 0xFF, sizeof cell_min); /* ZA_CODE_MAX in every cell */
+    uint32_t sum = 0, c0, c1;
+    if (rows_lo > rows_hi)
+        return;
+    c0 = (uint32_t)rows_lo * GRID, c1 = (uint32_t)(rows_hi + 1) * GRID;
+    memset(cell_end + 3 * (c0 ? c0 - 1 : 0), 0, 3 * (size_t)(c1 - c0 + (c0 ? 1 : 0)));
+    memset(cell_min + 3 * c0, 0xFF, 3 * (size_t)(c1 - c0)); /* ZA_CODE_MAX in every cell */
     for (uint32_t j = 0; j < n_rcv; j++)
         if (b->lower[j]) {
             uint32_t c = cell_of(b->upper[j]);
@@ -144,7 +156,7 @@ static void bin(const za_light_buf *b)
             if ((uint32_t)za_layer_code(b->lower[j]) < get3(cell_min, c))
                 put3(cell_min, c, (uint32_t)za_layer_code(b->lower[j]));
         }
-    for (uint32_t c = 0; c < GRID * GRID; c++) { /* each cell's start */
+    for (uint32_t c = c0; c < c1; c++) { /* each cell's start */
         uint32_t k = get3(cell_end, c);
         put3(cell_end, c, sum);
         sum += k;
@@ -155,6 +167,26 @@ static void bin(const za_light_buf *b)
             put3(order, k, j);
             put3(cell_end, c, k + 1); /* now the cell's end */
         }
+}
+
+/* The cells of box lo_x, hi_x, lo_y, hi_y (Q.7 light texels) that may
+ * hold receivers: columns cell[0]..cell[1], rows cell[2]..cell[3]; 0 when
+ * none. */
+static int box_cells(const int32_t box[4], int32_t cell[4])
+{
+    cell[0] = za_max32(za_asr32(box[0], CELL_SHIFT), 0);
+    cell[1] = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
+    cell[2] = za_max32(za_asr32(box[2], CELL_SHIFT), rows_lo);
+    cell[3] = za_min32(za_asr32(box[3], CELL_SHIFT), rows_hi);
+    return cell[0] <= cell[1] && cell[2] <= cell[3];
+}
+
+/* The receivers of row cy's cells cell[0]..cell[1]: order[*k .. *end). */
+static void row_receivers(const int32_t cell[4], int32_t cy, uint32_t *k, uint32_t *end)
+{
+    uint32_t first = (uint32_t)cy * GRID + (uint32_t)cell[0];
+    *k = first ? get3(cell_end, first - 1) : 0;
+    *end = get3(cell_end, first + (uint32_t)(cell[1] - cell[0]));
 }
 
 typedef struct {
@@ -233,13 +265,12 @@ static inline int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t l
 static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], int32_t zmax, const int32_t tol[2])
 {
     za_light_buf *b = c->b;
-    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-    if (x0 > x1)
+    int32_t cell[4];
+    if (!box_cells(box, cell))
         return;
-    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
-         cy++) {
-        uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0, end = get3(cell_end, first + (uint32_t)(x1 - x0));
-        for (uint32_t k = first ? get3(cell_end, first - 1) : 0; k < end; k++) {
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
+        uint32_t k, end;
+        for (row_receivers(cell, cy, &k, &end); k < end; k++) {
             uint32_t j = get3(order, k), lw = b->lower[j], pos;
             int64_t lim;
             int32_t px, py;
@@ -263,10 +294,11 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
 #define TOL_MIN 16
 static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
-    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
-         cy++)
-        for (int32_t cx = x0; cx <= x1; cx++)
+    int32_t cell[4];
+    if (!box_cells(box, cell))
+        return 0;
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++)
+        for (int32_t cx = cell[0]; cx <= cell[1]; cx++)
             if ((int32_t)get3(cell_min, (uint32_t)cy * GRID + (uint32_t)cx) + TOL_MIN < zmax)
                 return 1;
     return 0;
@@ -380,21 +412,28 @@ static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t
 static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const int32_t box[4])
 {
     const za_light_buf *b = c->b;
-    int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs;
-    int32_t lo[3], hi[3];
+    int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs, cn, cf;
+    int32_t lo[3], hi[3], cell[4];
     if (box[1] - box[0] > CLEAR_EXTENT || box[3] - box[2] > CLEAR_EXTENT)
         return 0;
+    if (!box_cells(box, cell))
+        return 1;
     za_hull_box(p, lo, hi);
     if (!clear_slack(b, lo, hi, levels, &ps, &cs))
         return 0;
+    /* the code is a convex function of w (alpha / w + beta): below its
+     * chord over [wlo, whi], which bounds every vertex's from above
+     * (truncation towards zero of a non-positive quotient: rounded up) */
+    cn = za_shadow_code(b, za_view_h_to_q16(&b->view, lo[2]));
+    cf = za_shadow_code(b, za_view_h_to_q16(&b->view, hi[2]));
+    if (cf <= 1 || cn >= ZA_CODE_MAX)
+        return 0; /* clamped: not affine */
     for (int i = 0; i < 16; i++) {
         int64_t px, py;
         za_view_project(&b->view, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
         X[i] = za_round_shift64(px, 16 - ZA_SUBPX_BITS);
         Y[i] = za_round_shift64(py, 16 - ZA_SUBPX_BITS);
-        C[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, p->c[2][i]));
-        if (C[i] <= 1 || C[i] >= ZA_CODE_MAX)
-            return 0; /* clamped: not affine */
+        C[i] = hi[2] > lo[2] ? cn + (cf - cn) * ((int64_t)p->c[2][i] - lo[2]) / ((int64_t)hi[2] - lo[2]) : cn;
     }
     /* the plane through P00, P03, P30: normal (nx, ny, nz), nz > 0 */
     {
@@ -411,23 +450,17 @@ static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const
     for (int i = 0; i < 16; i++)
         top = za_max64(top, nx * (X[i] - X[0]) + ny * (Y[i] - Y[0]) + nz * (C[i] - C[0]));
     top += ((nx < 0 ? -nx : nx) + (ny < 0 ? -ny : ny)) * ps + nz * cs;
-    {
-        int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-        if (x0 > x1)
-            return 1;
-        for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0);
-             cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1); cy++) {
-            uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0, end = get3(cell_end, first + (uint32_t)(x1 - x0));
-            for (uint32_t k = first ? get3(cell_end, first - 1) : 0; k < end; k++) {
-                uint32_t j = get3(order, k), lw = b->lower[j], pos;
-                int64_t rx, ry;
-                if (lw & SHADOWED)
-                    continue;
-                pos = b->upper[j];
-                rx = (int64_t)(pos >> 16) << POS_UP, ry = (int64_t)(pos & 0xFFFF) << POS_UP;
-                if (nx * (rx - X[0]) + ny * (ry - Y[0]) + nz * ((int64_t)za_layer_code(lw) + TOL_MIN - C[0]) < top)
-                    return 0;
-            }
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
+        uint32_t k, end;
+        for (row_receivers(cell, cy, &k, &end); k < end; k++) {
+            uint32_t j = get3(order, k), lw = b->lower[j], pos;
+            int64_t rx, ry;
+            if (lw & SHADOWED)
+                continue;
+            pos = b->upper[j];
+            rx = (int64_t)(pos >> 16) << POS_UP, ry = (int64_t)(pos & 0xFFFF) << POS_UP;
+            if (nx * (rx - X[0]) + ny * (ry - Y[0]) + nz * ((int64_t)za_layer_code(lw) + TOL_MIN - C[0]) < top)
+                return 0;
         }
     }
     return 1;

@@ -204,12 +204,13 @@ static uint16_t row_lo[ZA_MAX_H], row_hi[ZA_MAX_H];
 static void find_spans(int w, int h)
 {
     for (int y = 0; y < h; y++) {
-        int lo = 0, hi = 0;
-        for (int x = 0; x < w; x++)
-            if (za_eye_patch_tag(x, y) != UINT32_MAX) {
-                lo = lo < hi ? lo : x;
-                hi = x + 1;
-            }
+        int lo = 0, hi = w;
+        while (lo < w && za_eye_patch_tag(lo, y) == UINT32_MAX)
+            lo++;
+        while (hi > lo && za_eye_patch_tag(hi - 1, y) == UINT32_MAX)
+            hi--;
+        if (lo == hi)
+            lo = hi = 0;
         row_lo[y] = (uint16_t)lo, row_hi[y] = (uint16_t)hi;
     }
 }
