@@ -408,11 +408,13 @@ static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t
  * split's and the rounding's slack, and so does its triangles' plane,
  * which hides a receiver only above its code + TOL_MIN.  Skipping the
  * branch then changes no receiver: the same results. */
+#define CHORD_GAP 1 /* codes */
 #define CLEAR_EXTENT ((int32_t)1 << 14) /* Q.7: 128 texels, the products below 2^57 */
 static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const int32_t box[4])
 {
     const za_light_buf *b = c->b;
     int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs, cn, cf;
+    int chord;
     int32_t lo[3], hi[3], cell[4];
     if (box[1] - box[0] > CLEAR_EXTENT || box[3] - box[2] > CLEAR_EXTENT)
         return 0;
@@ -423,17 +425,22 @@ static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const
         return 0;
     /* the code is a convex function of w (alpha / w + beta): below its
      * chord over [wlo, whi], which bounds every vertex's from above
-     * (truncation towards zero of a non-positive quotient: rounded up) */
+     * (truncation towards zero of a non-positive quotient: rounded up),
+     * by at most (cn - cf) (whi - wlo) / (4 wlo); the codes themselves
+     * where that is more than CHORD_GAP */
     cn = za_shadow_code(b, za_view_h_to_q16(&b->view, lo[2]));
     cf = za_shadow_code(b, za_view_h_to_q16(&b->view, hi[2]));
     if (cf <= 1 || cn >= ZA_CODE_MAX)
-        return 0; /* clamped: not affine */
+        return 0; /* clamped (monotonic in w: none between): not affine */
+    chord = (cn - cf) * ((int64_t)hi[2] - lo[2]) <= za_max64(CHORD_GAP, cs) * 4 * (int64_t)lo[2];
     for (int i = 0; i < 16; i++) {
         int64_t px, py;
         za_view_project(&b->view, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
         X[i] = za_round_shift64(px, 16 - ZA_SUBPX_BITS);
         Y[i] = za_round_shift64(py, 16 - ZA_SUBPX_BITS);
-        C[i] = hi[2] > lo[2] ? cn + (cf - cn) * ((int64_t)p->c[2][i] - lo[2]) / ((int64_t)hi[2] - lo[2]) : cn;
+        C[i] = !chord            ? za_shadow_code(b, za_view_h_to_q16(&b->view, p->c[2][i]))
+               : hi[2] > lo[2] ? cn + (cf - cn) * ((int64_t)p->c[2][i] - lo[2]) / ((int64_t)hi[2] - lo[2])
+                               : cn;
     }
     /* the plane through P00, P03, P30: normal (nx, ny, nz), nz > 0 */
     {
