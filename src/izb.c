@@ -32,11 +32,10 @@
  * each (indices < 2^24). */
 static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
 static uint8_t order[3 * ZA_IZB_SLOTS + 1];
+/* The list being walked: its receivers, and the rows of cells that hold
+ * them (kept as they are added): bin sets up only those (and the cell
+ * before them, the start of the first), and the readers clamp to them. */
 static uint32_t n_rcv;
-/* The rows of cells that hold receivers, rows_lo..rows_hi (none when
- * rows_lo > rows_hi), kept as they are added: bin sets up only those (and
- * the cell before them, the start of the first), and the readers clamp to
- * them. */
 static int32_t rows_lo, rows_hi;
 
 /* Element i, little-endian; on a little-endian target one 4-byte load
@@ -88,11 +87,10 @@ static int planar(const za_patch *pt)
     return 1;
 }
 
-void za_izb_begin(za_light_buf *b, const za_scene *s)
+void za_izb_begin(za_izb_list *r, const za_scene *s)
 {
-    (void)b;
-    n_rcv = 0;
-    rows_lo = GRID, rows_hi = -1;
+    r->n = 0;
+    r->rows_lo = GRID, r->rows_hi = -1;
     for (int t = 0; t < 128; t++)
         tag_planar[t] = 1;
     for (int p = 0; p < s->n_patches; p++)
@@ -100,12 +98,13 @@ void za_izb_begin(za_light_buf *b, const za_scene *s)
             tag_planar[p & 0x7F] = 0;
 }
 
-uint32_t za_izb_room(void) { return ZA_IZB_SLOTS - n_rcv; }
+uint32_t za_izb_room(const za_izb_list *r) { return ZA_IZB_SLOTS - r->n; }
 
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note)
+void za_izb_add(za_izb_list *r, za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias,
+                uint16_t note)
 {
     const za_view *v = &b->view;
-    uint32_t j = n_rcv++;
+    uint32_t j = r->n++;
     za_q16 e[3];
     int64_t px, py, lim = (int64_t)ZA_IZB_VIEW << POS_FRAC;
     za_view_eye_q16(v, p, e);
@@ -121,8 +120,8 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
     if (px < 0 || py < 0 || px >= lim || py >= lim)
         return;
     b->upper[j] = (uint32_t)px << 16 | (uint32_t)py;
-    rows_lo = za_min32(rows_lo, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
-    rows_hi = za_max32(rows_hi, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
+    r->rows_lo = za_min32(r->rows_lo, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
+    r->rows_hi = za_max32(r->rows_hi, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
     b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) /
                                                                  (tag_planar[patch & 0x7F] ? ZA_IZB_BIAS_DIV_PLANAR
                                                                                            : ZA_IZB_BIAS_DIV)),
@@ -497,9 +496,10 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
     za_subdiv_walk_adaptive(v, p, cap, izb_leaf, c, dropped);
 }
 
-void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
+void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats)
 {
     walk_ctx c;
+    n_rcv = r->n, rows_lo = r->rows_lo, rows_hi = r->rows_hi;
     bin(b);
     c.b = b;
     c.leaves = 0;

@@ -61,16 +61,26 @@
 #define ZA_IZB_BIAS_DIV_PLANAR 32
 #endif
 
-/* Empty the receiver list of light buffer b (for scene s). */
-void za_izb_begin(za_light_buf *b, const za_scene *s);
-/* Receivers left before the list is full. */
-uint32_t za_izb_room(void);
+/* A light's receiver list (the receivers themselves in its buffer): how
+ * many, and the rows of cells they lie in (none when rows_lo > rows_hi).
+ * One per light, so that the lights' lists fill together. */
+typedef struct {
+    uint32_t n;
+    int32_t rows_lo, rows_hi;
+} za_izb_list;
+
+/* Empty receiver list r (for scene s). */
+void za_izb_begin(za_izb_list *r, const za_scene *s);
+/* Receivers left before r is full. */
+uint32_t za_izb_room(const za_izb_list *r);
 /* Add world point p of patch `patch` (cos_nl = N.L > 0, Q2.30) as the next
- * receiver (the list must have room), with 16 bits of the caller's, `note`. */
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note);
-/* Bin the receivers and walk the scene's pieces in b's view (b's last
+ * receiver of r, kept in light buffer b (r must have room), with 16 bits
+ * of the caller's, `note`. */
+void za_izb_add(za_izb_list *r, za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias,
+                uint16_t note);
+/* Bin r's receivers and walk the scene's pieces in b's view (b's last
  * plan), marking every shadowed receiver. */
-void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats);
+void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats);
 /* Whether receiver j (in the order added) is shadowed. */
 int za_izb_shadowed(const za_light_buf *b, uint32_t j);
 /* Receiver j's note. */

@@ -285,16 +285,34 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     }
 }
 
-/* The alias-free test's first pass, 2 bits a pixel (row stride ZA_MAX_W):
- * what its centre showed. */
-enum { ST_NONE, ST_AWAY, ST_DARK, ST_LIT }; /* nothing; a surface not facing the light; shadowed; lit */
-static uint8_t state[(ZA_PIXELS + 3) / 4];
-
-static int st_at(size_t i) { return state[i >> 2] >> (2 * (i & 3)) & 3; }
-static void st_set(size_t i, int v)
+/* What a pixel's centre showed in the alias-free test's first pass, read
+ * back from the light's vis and lit as that pass leaves them: vis 1 lit,
+ * else lit DARK shadowed (set by the first pass, cleared at the end), else
+ * a surface not facing the light or nothing seen. */
+enum { ST_NONE, ST_AWAY, ST_DARK, ST_LIT };
+#define DARK 0xFFFEu    /* above any lit value (<= 1 + a rounding) */
+#define WAITING 0xFFFFu /* likewise */
+static int st_of(const za_light_obj *L, int x, int y)
 {
-    unsigned sh = 2 * (unsigned)(i & 3);
-    state[i >> 2] = (uint8_t)((state[i >> 2] & ~(3u << sh)) | (unsigned)v << sh);
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    if (L->vis[i])
+        return ST_LIT;
+    if (L->lit[i] == DARK)
+        return ST_DARK;
+    return za_eye_patch_tag(x, y) != UINT32_MAX ? ST_AWAY : ST_NONE;
+}
+
+/* The first pass's states of rows y - 1 and y ([y & 1], ST_NONE off the
+ * row's span), taken as the second pass enters row y, before it changes
+ * any of them (it changes only pixels it has passed; row y + 1 is read as
+ * it stands). */
+static uint8_t row_st[2][ZA_MAX_W];
+static void take_row(const za_light_obj *L, int y, int w)
+{
+    uint8_t *r = row_st[y & 1];
+    memset(r, ST_NONE, (size_t)w);
+    for (int x = row_lo[y]; x < row_hi[y]; x++)
+        r[x] = (uint8_t)st_of(L, x, y);
 }
 
 /* Pixel (x, y) as an edge for the second pass: 0 none (as refine_edges:
@@ -302,16 +320,16 @@ static void st_set(size_t i, int v)
  * 4-neighbour's that shows one); 1 at the terminator alone (no shadowed
  * centre in or beside it: its sub-positions are taken as lit); 2 at a
  * shadow's edge (they are tested). */
-static int edge_kind(int x, int y, int w, int h)
+static int edge_kind(const za_light_obj *L, int x, int y, int w, int h)
 {
-    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    int sc = st_at(i), nb[4], edge = 0, dark = sc == ST_DARK;
+    const uint8_t *cur = row_st[y & 1], *up = row_st[(y + 1) & 1];
+    int sc = cur[x], nb[4], edge = 0, dark = sc == ST_DARK;
     if (sc == ST_NONE)
         return 0;
-    nb[0] = x > 0 ? st_at(i - 1) : ST_NONE;
-    nb[1] = x + 1 < w ? st_at(i + 1) : ST_NONE;
-    nb[2] = y > 0 ? st_at(i - ZA_MAX_W) : ST_NONE;
-    nb[3] = y + 1 < h ? st_at(i + ZA_MAX_W) : ST_NONE;
+    nb[0] = x > 0 ? cur[x - 1] : ST_NONE;
+    nb[1] = x + 1 < w ? cur[x + 1] : ST_NONE;
+    nb[2] = y > 0 ? up[x] : ST_NONE;
+    nb[3] = y + 1 < h ? st_of(L, x, y + 1) : ST_NONE;
     for (int k = 0; k < 4; k++)
         if (nb[k] != ST_NONE) {
             edge |= (nb[k] == ST_LIT) != (sc == ST_LIT);
@@ -320,23 +338,23 @@ static int edge_kind(int x, int y, int w, int h)
     return !edge ? 0 : dark ? 2 : 1;
 }
 
-/* One walk of L's pieces over the receivers added; every walk after the
- * first is counted into the plan, as the coverage walk is. */
-static void izb_walk(za_light_obj *L, const za_scene *s, za_stats *stats, int *walks)
+/* One walk of L's pieces over list r; every walk after the first is
+ * counted into the plan, as the coverage walk is. */
+static void izb_walk(za_light_obj *L, const za_izb_list *r, const za_scene *s, za_stats *stats, int *walks)
 {
-    za_izb_run(&L->buf, s, stats);
+    za_izb_run(r, &L->buf, s, stats);
     if ((*walks)++)
         stats->leaves_planned += L->buf.planned;
 }
 
 /* The sub-positions of pixel (x, y) that face the light.  SUB_LIT takes
- * them as lit, into the pixel's vis and lit.  SUB_ADD adds them as
- * receivers, each noting its lit value, and keeps in the pixel's vis which
- * sub_points gave (nk[k] in bits 2k, 2k + 1) and which of those face the
- * light (point q: bit 8 + q), its lit WAITING, for izb_read. */
+ * them as lit, into the pixel's vis and lit.  SUB_ADD adds them to r, each
+ * noting its lit value, and keeps in the pixel's vis which sub_points gave
+ * (nk[k] in bits 2k, 2k + 1) and which of those face the light (point q:
+ * bit 8 + q), its lit WAITING, for izb_read. */
 enum { SUB_ADD, SUB_LIT };
-#define WAITING 0xFFFFu /* above any lit value (<= 1 + a rounding) */
-static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int x, int y, int w, int h, int how)
+static void izb_sub(za_light_obj *L, za_izb_list *r, const za_view *eye, za_bias_mode bias, int x, int y, int w,
+                    int h, int how)
 {
     za_surface pts[8];
     za_q1_15 pv[8], pl[8];
@@ -351,7 +369,7 @@ static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int 
         pv[q] = ZA_Q1_15_ONE;
         pl[q] = lit_of(cs, ZA_Q1_15_ONE);
         if (how == SUB_ADD) {
-            za_izb_add(&L->buf, &pts[q].p, pts[q].patch, cs, bias, pl[q]);
+            za_izb_add(r, &L->buf, &pts[q].p, pts[q].patch, cs, bias, pl[q]);
             shape |= 1u << (8 + q);
         }
     }
@@ -395,6 +413,13 @@ static void skip_empty(cursor *c, int h)
         c->x = row_lo[c->y];
 }
 
+static cursor first_px(int h)
+{
+    cursor c = {0, 0};
+    skip_empty(&c, h);
+    return c;
+}
+
 static void next_px(cursor *c, int h)
 {
     if (++c->x < row_hi[c->y])
@@ -405,66 +430,117 @@ static void next_px(cursor *c, int h)
 
 static int same_px(const cursor *a, const cursor *b) { return a->x == b->x && a->y == b->y; }
 
-void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
-                          za_stats *stats)
+/* Whether every list of r[0..n) has room for `need` more. */
+static int room_all(const za_izb_list *r, int n, uint32_t need)
 {
-    int w, h, walks = 0;
-    cursor c = {0, 0}, q;
+    for (int i = 0; i < n; i++)
+        if (za_izb_room(&r[i]) < need)
+            return 0;
+    return 1;
+}
+
+/* The first pass of lights L[0..n): every pixel's centre, its surface
+ * found once for all of them, added to the list of each light it faces,
+ * in batches of the receivers a list holds (one batch up to
+ * ZA_IZB_SLOTS); each light then walked and its results read back. */
+static void izb_centres(za_light_obj *const *L, int n, const za_scene *s, const za_view *eye, za_bias_mode bias,
+                        za_stats *stats, int *walks)
+{
+    za_izb_list r[ZA_MAX_LIGHTS];
+    int h, w;
+    cursor c;
     za_eye_size(&w, &h);
-    memset(L->vis, 0, sizeof L->vis);
-    memset(L->lit, 0, sizeof L->lit);
-    memset(state, 0, sizeof state);
-    find_spans(w, h);
-    skip_empty(&c, h);
-    /* first pass: every pixel's centre that faces the light, in batches
-     * of the receivers the list holds (one batch up to ZA_IZB_SLOTS) */
+    c = first_px(h);
     for (cursor start = c; start.y < h; start = c) {
-        uint32_t j = 0;
-        za_izb_begin(&L->buf, s);
-        for (; c.y < h && za_izb_room() > 0; next_px(&c, h)) {
+        for (int l = 0; l < n; l++)
+            za_izb_begin(&r[l], s);
+        for (; c.y < h && room_all(r, n, 1); next_px(&c, h)) {
             size_t k = (size_t)c.y * ZA_MAX_W + (size_t)c.x;
             za_surface sf;
-            za_q2_30 cs;
-            if (za_eye_patch_tag(c.x, c.y) == UINT32_MAX)
-                continue; /* nothing seen */
-            st_set(k, ST_AWAY);
-            if (!za_eye_surface(eye, c.x, c.y, &sf) || !light_cos(&sf, &L->centre, &cs) || cs <= 0)
-                continue;
-            za_izb_add(&L->buf, &sf.p, sf.patch, cs, bias, 0);
-            st_set(k, ST_LIT);
-            L->vis[k] = ZA_Q1_15_ONE;
-            L->lit[k] = lit_of(cs, ZA_Q1_15_ONE);
+            if (!za_eye_surface(eye, c.x, c.y, &sf))
+                continue; /* nothing seen, or no normal */
+            for (int l = 0; l < n; l++) {
+                za_q2_30 cs;
+                if (!light_cos(&sf, &L[l]->centre, &cs) || cs <= 0)
+                    continue;
+                za_izb_add(&r[l], &L[l]->buf, &sf.p, sf.patch, cs, bias, 0);
+                L[l]->vis[k] = ZA_Q1_15_ONE;
+                L[l]->lit[k] = lit_of(cs, ZA_Q1_15_ONE);
+            }
         }
-        if (za_izb_room() == ZA_IZB_SLOTS)
-            continue;
-        izb_walk(L, s, stats, &walks);
-        for (q = start; !same_px(&q, &c); next_px(&q, h)) {
-            size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
-            if (L->vis[k] && za_izb_shadowed(&L->buf, j++)) {
-                st_set(k, ST_DARK);
-                L->vis[k] = L->lit[k] = 0;
+        for (int l = 0; l < n; l++) {
+            uint32_t j = 0;
+            if (!r[l].n)
+                continue;
+            izb_walk(L[l], &r[l], s, stats, &walks[l]);
+            for (cursor q = start; !same_px(&q, &c); next_px(&q, h)) {
+                size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
+                if (L[l]->vis[k] && za_izb_shadowed(&L[l]->buf, j++))
+                    L[l]->vis[k] = 0, L[l]->lit[k] = (za_q1_15)DARK;
             }
         }
     }
-    /* second pass: the 2x2 sub-positions of the edges, in batches of
-     * whole pixels (at most 8 receivers each) */
-    c.x = c.y = 0;
-    skip_empty(&c, h);
+}
+
+/* The second pass of light L: the 2x2 sub-positions of the edges, in
+ * batches of whole pixels (at most 8 receivers each); then no pixel is
+ * left DARK. */
+static void izb_edges(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias, za_stats *stats,
+                      int *walks)
+{
+    za_izb_list r;
+    int h, w, taken = -1; /* the last row whose states row_st holds */
+    cursor c;
+    za_eye_size(&w, &h);
+    c = first_px(h);
     for (cursor start = c; start.y < h; start = c) {
         uint32_t j = 0;
-        za_izb_begin(&L->buf, s);
-        for (; c.y < h && za_izb_room() >= 8; next_px(&c, h)) {
-            int kind = edge_kind(c.x, c.y, w, h);
+        za_izb_begin(&r, s);
+        for (; c.y < h && za_izb_room(&r) >= 8; next_px(&c, h)) {
+            int kind;
+            if (taken != c.y) {
+                if (taken != c.y - 1 && c.y > 0)
+                    memset(row_st[(c.y + 1) & 1], ST_NONE, (size_t)w); /* row y - 1 shows nothing */
+                take_row(L, c.y, w);
+                taken = c.y;
+            }
+            kind = edge_kind(L, c.x, c.y, w, h);
             if (kind)
-                izb_sub(L, eye, bias, c.x, c.y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
+                izb_sub(L, &r, eye, bias, c.x, c.y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
         }
-        if (za_izb_room() < ZA_IZB_SLOTS)
-            izb_walk(L, s, stats, &walks);
-        for (q = start; !same_px(&q, &c); next_px(&q, h)) {
+        if (r.n)
+            izb_walk(L, &r, s, stats, walks);
+        for (cursor q = start; !same_px(&q, &c); next_px(&q, h)) {
             size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
             if (L->lit[k] == WAITING)
                 izb_read(L, k, &j);
         }
     }
-    borrow_silhouettes(L, w, h);
+    for (cursor q = first_px(h); q.y < h; next_px(&q, h)) {
+        size_t k = (size_t)q.y * ZA_MAX_W + (size_t)q.x;
+        if (L->lit[k] == DARK)
+            L->lit[k] = 0;
+    }
+}
+
+void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s, const za_view *eye,
+                          za_bias_mode bias, za_stats *stats)
+{
+    za_light_obj *L[ZA_MAX_LIGHTS];
+    int w, h, n = 0, walks[ZA_MAX_LIGHTS] = {0};
+    za_eye_size(&w, &h);
+    for (int l = 0; l < n_lights; l++)
+        if (lights[l].method == ZA_METHOD_IZB) {
+            L[n++] = &lights[l];
+            memset(lights[l].vis, 0, sizeof lights[l].vis);
+            memset(lights[l].lit, 0, sizeof lights[l].lit);
+        }
+    if (!n)
+        return;
+    find_spans(w, h);
+    izb_centres(L, n, s, eye, bias, stats, walks);
+    for (int l = 0; l < n; l++) {
+        izb_edges(L[l], s, eye, bias, stats, &walks[l]);
+        borrow_silhouettes(L[l], w, h);
+    }
 }

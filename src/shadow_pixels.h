@@ -17,12 +17,13 @@
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first);
 
-/* Light L (method ZA_METHOD_IZB) for every pixel by the alias-free test
- * (izb.h): each pixel's centre, then the 2x2 sub-positions (+-1/4 pixel)
- * of the pixels whose centre's result differs from a 4-neighbour's, which
- * take their mean; silhouette pixels borrow a neighbour's, as the hard
- * method's do. */
-void za_shadow_pixels_izb(za_light_obj *L, const za_scene *s, const za_view *eye, za_bias_mode bias,
-                          za_stats *stats);
+/* Every light of lights[0..n_lights) whose method is ZA_METHOD_IZB, for
+ * every pixel, by the alias-free test (izb.h): each pixel's centre (its
+ * surface found once for all of them), then the 2x2 sub-positions (+-1/4
+ * pixel) of the pixels whose centre's result differs from a
+ * 4-neighbour's, which take their mean; silhouette pixels borrow a
+ * neighbour's, as the hard method's do. */
+void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s, const za_view *eye,
+                          za_bias_mode bias, za_stats *stats);
 
 #endif
