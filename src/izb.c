@@ -331,9 +331,11 @@ static void izb_leaf(void *ctx, const za_leaf *l)
     test_piece(c, t, box, zmax, tol);
 }
 
-/* Nodes whose light-image box is wider or taller than this (Q.7: 8
- * texels) are split here, so that a branch over no receiver is dropped
- * before the walk sets up its pieces; smaller ones go to the walk whole. */
+/* Nodes whose light-image box is wider or taller than this (Q.7: 4
+ * texels) are split here, so that a branch over no receiver, or cleared
+ * by the plane bound, is dropped before the walk sets up its pieces;
+ * smaller ones go to the walk whole (8 texels: testbed 31 % more
+ * instructions in the walk, 2 texels: 14 % more). */
 #define SPLIT_EXTENT ((int32_t)4 << ZA_SUBPX_BITS)
 
 /* A box (Q.7 light texels) holding the corners of every piece the adaptive

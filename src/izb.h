@@ -32,16 +32,21 @@
  * Storage: the receivers live in the light's own layers, which a point
  * light under this test never fills (upper[j]: position, lower[j]: biased
  * depth code, patch, result; its two coverage bytes, unused as well: the
- * caller's note); the cells and the receivers' order are static, shared by
- * the lights (one light at a time): per cell (one texel, ZA_IZB_CELL_BITS)
+ * caller's note), their count in the light's za_izb_list, so that every
+ * light's list fills in one pass over the pixels; the cells and the
+ * receivers' order are static, shared by the lights (one walk at a time):
+ * per cell (one texel, ZA_IZB_CELL_BITS)
  * the end of its receivers and their least code, 3 bytes each,
  * ZA_IZB_VIEW^2 cells; the order 3 bytes a receiver slot, ZA_LIGHT_TEXELS
  * slots (ZA_LIGHT_SIZE 512: 192 + 192 KiB + 768 KiB).
  *
  * Work: one walk of the light's pieces per batch of ZA_IZB_SLOTS
  * receivers; a branch over no receiver, or behind every receiver under it
- * (no code of it nearer than theirs by the least tolerance), is dropped
- * before the walk sets it up; each piece left tests the receivers of the
+ * (no code of it nearer than theirs by the least tolerance), or below
+ * every unshadowed receiver under it (the plane bound of its control
+ * points' images in light x, y and code: the surface lies in their hull,
+ * the map to x / w, y / w, 1 / w being projective), is dropped before the
+ * walk sets it up; each piece left tests the receivers of the
  * cells its box touches against its two triangles (pieces within about
  * 2x2 texels: a receiver meets a few pieces per surface over it). */
 #ifndef ZA_IZB_H
