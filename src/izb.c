@@ -391,12 +391,16 @@ static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t
     *pos = (a * r >> (16 - ZA_SUBPX_BITS)) + 3; /* + the corners' and vertices' rounding, Q.7 */
     if (*pos > SLACK_POS_MAX)
         return 0;
-    /* codes fall as w grows, fastest at the least w: the floor shifts and
-     * the q16 rounding, twice (vertices and corners), and a's truncation */
+    /* codes fall as w grows, fastest at the least w.  With E the exact
+     * code (affine in 1 / w), e = 1/2 + MAX / (inv_near - inv_far) (a's
+     * truncation, the code's rounding) and D = code(zlo - 1) -
+     * code(zhi + 1): E changes by at most D + 2e over [wlo, lo[2]] (the
+     * floor shifts), a computed code strays from E by at most D + 3e (its
+     * q16 rounding too): a vertex's by D + 3e, a corner's by 2D + 5e */
     zlo = za_view_h_to_q16(&b->view, wlo);
     zhi = za_view_h_to_q16(&b->view, lo[2]);
-    *code = 2 * ((int64_t)za_shadow_code(b, zlo - 1) - za_shadow_code(b, zhi + 1)) + 4 +
-            2 * (ZA_CODE_MAX / (b->inv_near - b->inv_far) + 1);
+    *code = 3 * ((int64_t)za_shadow_code(b, zlo - 1) - za_shadow_code(b, zhi + 1)) +
+            8 * (ZA_CODE_MAX / (b->inv_near - b->inv_far) + 1);
     return *code <= ZA_CODE_MAX;
 }
 
