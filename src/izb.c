@@ -32,7 +32,11 @@
  * each (indices < 2^24). */
 static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
 static uint8_t order[3 * ZA_IZB_SLOTS + 1];
+/* The list being walked: its receivers, and the rows of cells that hold
+ * them (kept as they are added): bin sets up only those (and the cell
+ * before them, the start of the first), and the readers clamp to them. */
 static uint32_t n_rcv;
+static int32_t rows_lo, rows_hi;
 
 /* Element i, little-endian; on a little-endian target one 4-byte load
  * (memcpy: any alignment) of which the upper byte is dropped. */
@@ -83,10 +87,10 @@ static int planar(const za_patch *pt)
     return 1;
 }
 
-void za_izb_begin(za_light_buf *b, const za_scene *s)
+void za_izb_begin(za_izb_list *r, const za_scene *s)
 {
-    (void)b;
-    n_rcv = 0;
+    r->n = 0;
+    r->rows_lo = GRID, r->rows_hi = -1;
     for (int t = 0; t < 128; t++)
         tag_planar[t] = 1;
     for (int p = 0; p < s->n_patches; p++)
@@ -94,12 +98,13 @@ void za_izb_begin(za_light_buf *b, const za_scene *s)
             tag_planar[p & 0x7F] = 0;
 }
 
-uint32_t za_izb_room(void) { return ZA_IZB_SLOTS - n_rcv; }
+uint32_t za_izb_room(const za_izb_list *r) { return ZA_IZB_SLOTS - r->n; }
 
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note)
+void za_izb_add(za_izb_list *r, za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias,
+                uint16_t note)
 {
     const za_view *v = &b->view;
-    uint32_t j = n_rcv++;
+    uint32_t j = r->n++;
     za_q16 e[3];
     int64_t px, py, lim = (int64_t)ZA_IZB_VIEW << POS_FRAC;
     za_view_eye_q16(v, p, e);
@@ -115,6 +120,8 @@ void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, z
     if (px < 0 || py < 0 || px >= lim || py >= lim)
         return;
     b->upper[j] = (uint32_t)px << 16 | (uint32_t)py;
+    r->rows_lo = za_min32(r->rows_lo, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
+    r->rows_hi = za_max32(r->rows_hi, (int32_t)(py >> (POS_FRAC + ZA_IZB_CELL_BITS)));
     b->lower[j] = za_texel(za_shadow_code(b, (int64_t)e[2] - za_shadow_bias(b, e[2], cos_nl, bias) /
                                                                  (tag_planar[patch & 0x7F] ? ZA_IZB_BIAS_DIV_PLANAR
                                                                                            : ZA_IZB_BIAS_DIV)),
@@ -131,12 +138,16 @@ static uint32_t cell_of(uint32_t pos)
     return ((pos & 0xFFFF) >> (POS_FRAC + ZA_IZB_CELL_BITS)) * GRID + (pos >> 16 >> (POS_FRAC + ZA_IZB_CELL_BITS));
 }
 
+
 /* Counting sort of the binned receivers by cell. */
 static void bin(const za_light_buf *b)
 {
-    uint32_t sum = 0;
-    memset(cell_end, 0, sizeof cell_end);
-    memset(cell_min, 0xFF, sizeof cell_min); /* ZA_CODE_MAX in every cell */
+    uint32_t sum = 0, c0, c1;
+    if (rows_lo > rows_hi)
+        return;
+    c0 = (uint32_t)rows_lo * GRID, c1 = (uint32_t)(rows_hi + 1) * GRID;
+    memset(cell_end + 3 * (c0 ? c0 - 1 : 0), 0, 3 * (size_t)(c1 - c0 + (c0 ? 1 : 0)));
+    memset(cell_min + 3 * c0, 0xFF, 3 * (size_t)(c1 - c0)); /* ZA_CODE_MAX in every cell */
     for (uint32_t j = 0; j < n_rcv; j++)
         if (b->lower[j]) {
             uint32_t c = cell_of(b->upper[j]);
@@ -144,7 +155,7 @@ static void bin(const za_light_buf *b)
             if ((uint32_t)za_layer_code(b->lower[j]) < get3(cell_min, c))
                 put3(cell_min, c, (uint32_t)za_layer_code(b->lower[j]));
         }
-    for (uint32_t c = 0; c < GRID * GRID; c++) { /* each cell's start */
+    for (uint32_t c = c0; c < c1; c++) { /* each cell's start */
         uint32_t k = get3(cell_end, c);
         put3(cell_end, c, sum);
         sum += k;
@@ -155,6 +166,26 @@ static void bin(const za_light_buf *b)
             put3(order, k, j);
             put3(cell_end, c, k + 1); /* now the cell's end */
         }
+}
+
+/* The cells of box lo_x, hi_x, lo_y, hi_y (Q.7 light texels) that may
+ * hold receivers: columns cell[0]..cell[1], rows cell[2]..cell[3]; 0 when
+ * none. */
+static int box_cells(const int32_t box[4], int32_t cell[4])
+{
+    cell[0] = za_max32(za_asr32(box[0], CELL_SHIFT), 0);
+    cell[1] = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
+    cell[2] = za_max32(za_asr32(box[2], CELL_SHIFT), rows_lo);
+    cell[3] = za_min32(za_asr32(box[3], CELL_SHIFT), rows_hi);
+    return cell[0] <= cell[1] && cell[2] <= cell[3];
+}
+
+/* The receivers of row cy's cells cell[0]..cell[1]: order[*k .. *end). */
+static void row_receivers(const int32_t cell[4], int32_t cy, uint32_t *k, uint32_t *end)
+{
+    uint32_t first = (uint32_t)cy * GRID + (uint32_t)cell[0];
+    *k = first ? get3(cell_end, first - 1) : 0;
+    *end = get3(cell_end, first + (uint32_t)(cell[1] - cell[0]));
 }
 
 typedef struct {
@@ -233,13 +264,12 @@ static inline int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t l
 static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], int32_t zmax, const int32_t tol[2])
 {
     za_light_buf *b = c->b;
-    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-    if (x0 > x1)
+    int32_t cell[4];
+    if (!box_cells(box, cell))
         return;
-    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
-         cy++) {
-        uint32_t first = (uint32_t)cy * GRID + (uint32_t)x0, end = get3(cell_end, first + (uint32_t)(x1 - x0));
-        for (uint32_t k = first ? get3(cell_end, first - 1) : 0; k < end; k++) {
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
+        uint32_t k, end;
+        for (row_receivers(cell, cy, &k, &end); k < end; k++) {
             uint32_t j = get3(order, k), lw = b->lower[j], pos;
             int64_t lim;
             int32_t px, py;
@@ -263,10 +293,11 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
 #define TOL_MIN 16
 static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
-    int32_t x0 = za_max32(za_asr32(box[0], CELL_SHIFT), 0), x1 = za_min32(za_asr32(box[1], CELL_SHIFT), GRID - 1);
-    for (int32_t cy = za_max32(za_asr32(box[2], CELL_SHIFT), 0); cy <= za_min32(za_asr32(box[3], CELL_SHIFT), GRID - 1);
-         cy++)
-        for (int32_t cx = x0; cx <= x1; cx++)
+    int32_t cell[4];
+    if (!box_cells(box, cell))
+        return 0;
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++)
+        for (int32_t cx = cell[0]; cx <= cell[1]; cx++)
             if ((int32_t)get3(cell_min, (uint32_t)cy * GRID + (uint32_t)cx) + TOL_MIN < zmax)
                 return 1;
     return 0;
@@ -300,10 +331,12 @@ static void izb_leaf(void *ctx, const za_leaf *l)
     test_piece(c, t, box, zmax, tol);
 }
 
-/* Nodes whose light-image box is wider or taller than this (Q.7: 8
- * texels) are split here, so that a branch over no receiver is dropped
- * before the walk sets up its pieces; smaller ones go to the walk whole. */
-#define SPLIT_EXTENT ((int32_t)8 << ZA_SUBPX_BITS)
+/* Nodes whose light-image box is wider or taller than this (Q.7: 4
+ * texels) are split here, so that a branch over no receiver, or cleared
+ * by the plane bound, is dropped before the walk sets up its pieces;
+ * smaller ones go to the walk whole (8 texels: testbed 31 % more
+ * instructions in the walk, 2 texels: 14 % more). */
+#define SPLIT_EXTENT ((int32_t)4 << ZA_SUBPX_BITS)
 
 /* A box (Q.7 light texels) holding the corners of every piece the adaptive
  * walk of p down `levels` more levels would give: each level's midpoints
@@ -341,13 +374,119 @@ static int node_box(const za_light_buf *b, const za_hpatch *p, int levels, int32
     return 1;
 }
 
+/* The slack the bound of plane_clears allows (see there), from a node's
+ * hull box lo, hi and the levels below it; 0 when it does not apply (too
+ * near the eye of the light for the shifts to be small). */
+#define SLACK_POS_MAX 1024
+static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t hi[3], int levels, int64_t *pos,
+                       int64_t *code)
+{
+    int64_t l3 = 3 * (int64_t)levels, wlo = (int64_t)lo[2] - l3, zlo, zhi, big, r, a;
+    if (wlo < ((int64_t)1 << 16))
+        return 0;
+    big = za_max64(za_max64(-(int64_t)lo[0], hi[0]), za_max64(-(int64_t)lo[1], hi[1]));
+    /* |x'/w' - x/w| <= 3L (|x| / w + 1) / w' for x' in [x - 3L, x], w' in [w - 3L, w] */
+    r = big / wlo + 2;
+    a = b->view.focal_q16 * l3 / wlo + 1;
+    *pos = (a * r >> (16 - ZA_SUBPX_BITS)) + 3; /* + the corners' and vertices' rounding, Q.7 */
+    if (*pos > SLACK_POS_MAX)
+        return 0;
+    /* codes fall as w grows, fastest at the least w.  With E the exact
+     * code (affine in 1 / w), e = 1/2 + MAX / (inv_near - inv_far) (a's
+     * truncation, the code's rounding) and D = code(zlo - 1) -
+     * code(zhi + 1): E changes by at most D + 2e over [wlo, lo[2]] (the
+     * floor shifts), a computed code strays from E by at most D + 3e (its
+     * q16 rounding too): a vertex's by D + 3e, a corner's by 2D + 5e */
+    zlo = za_view_h_to_q16(&b->view, wlo);
+    zhi = za_view_h_to_q16(&b->view, lo[2]);
+    *code = 3 * ((int64_t)za_shadow_code(b, zlo - 1) - za_shadow_code(b, zhi + 1)) +
+            8 * (ZA_CODE_MAX / (b->inv_near - b->inv_far) + 1);
+    return *code <= ZA_CODE_MAX;
+}
+
+/* Whether no piece the walk of p (bounded, within box, Q.7) down `levels`
+ * more levels gives can hide a receiver of the cells of box.  The map
+ * (x, y, w) -> (x / w, y / w, 1 / w) is projective, so the surface's image
+ * in (light x, light y, code) lies in the hull of its control points'
+ * images (codes are affine in 1 / w), below a plane through three of them
+ * raised to the highest of the 16; a piece's corners lie there within the
+ * split's and the rounding's slack, and so does its triangles' plane,
+ * which hides a receiver only above its code + TOL_MIN.  Skipping the
+ * branch then changes no receiver: the same results. */
+#define CHORD_GAP 1 /* codes */
+#define CLEAR_EXTENT ((int32_t)1 << 14) /* Q.7: 128 texels, the products below 2^57 */
+static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const int32_t box[4])
+{
+    const za_light_buf *b = c->b;
+    int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs, cn, cf;
+    int chord;
+    int32_t lo[3], hi[3], cell[4];
+    if (box[1] - box[0] > CLEAR_EXTENT || box[3] - box[2] > CLEAR_EXTENT)
+        return 0;
+    if (!box_cells(box, cell))
+        return 1;
+    za_hull_box(p, lo, hi);
+    if (!clear_slack(b, lo, hi, levels, &ps, &cs))
+        return 0;
+    /* the code is a convex function of w (alpha / w + beta): below its
+     * chord over [wlo, whi], which bounds every vertex's from above
+     * (truncation towards zero of a non-positive quotient: rounded up),
+     * by at most (cn - cf) (whi - wlo) / (4 wlo); the codes themselves
+     * where that is more than CHORD_GAP */
+    cn = za_shadow_code(b, za_view_h_to_q16(&b->view, lo[2]));
+    cf = za_shadow_code(b, za_view_h_to_q16(&b->view, hi[2]));
+    if (cf <= 1 || cn >= ZA_CODE_MAX)
+        return 0; /* clamped (monotonic in w: none between): not affine */
+    chord = (cn - cf) * ((int64_t)hi[2] - lo[2]) <= za_max64(CHORD_GAP, cs) * 4 * (int64_t)lo[2];
+    for (int i = 0; i < 16; i++) {
+        int64_t px, py;
+        za_view_project(&b->view, p->c[0][i], p->c[1][i], p->c[2][i], &px, &py);
+        X[i] = za_round_shift64(px, 16 - ZA_SUBPX_BITS);
+        Y[i] = za_round_shift64(py, 16 - ZA_SUBPX_BITS);
+        C[i] = !chord            ? za_shadow_code(b, za_view_h_to_q16(&b->view, p->c[2][i]))
+               : hi[2] > lo[2] ? cn + (cf - cn) * ((int64_t)p->c[2][i] - lo[2]) / ((int64_t)hi[2] - lo[2])
+                               : cn;
+    }
+    /* the plane through P00, P03, P30: normal (nx, ny, nz), nz > 0 */
+    {
+        int64_t ux = X[3] - X[0], uy = Y[3] - Y[0], uc = C[3] - C[0];
+        int64_t vx = X[12] - X[0], vy = Y[12] - Y[0], vc = C[12] - C[0];
+        nx = uy * vc - uc * vy;
+        ny = uc * vx - ux * vc;
+        nz = ux * vy - uy * vx;
+    }
+    if (nz == 0)
+        return 0;
+    if (nz < 0)
+        nx = -nx, ny = -ny, nz = -nz;
+    for (int i = 0; i < 16; i++)
+        top = za_max64(top, nx * (X[i] - X[0]) + ny * (Y[i] - Y[0]) + nz * (C[i] - C[0]));
+    top += ((nx < 0 ? -nx : nx) + (ny < 0 ? -ny : ny)) * ps + nz * cs;
+    for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
+        uint32_t k, end;
+        for (row_receivers(cell, cy, &k, &end); k < end; k++) {
+            uint32_t j = get3(order, k), lw = b->lower[j], pos;
+            int64_t rx, ry;
+            if (lw & SHADOWED)
+                continue;
+            pos = b->upper[j];
+            rx = (int64_t)(pos >> 16) << POS_UP, ry = (int64_t)(pos & 0xFFFF) << POS_UP;
+            if (nx * (rx - X[0]) + ny * (ry - Y[0]) + nz * ((int64_t)za_layer_code(lw) + TOL_MIN - C[0]) < top)
+                return 0;
+        }
+    }
+    return 1;
+}
+
 /* za_subdiv_walk_adaptive of p down to `cap` levels, the same pieces
  * (bit for bit: the same splits), less the branches over no receiver. */
-static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, uint32_t *dropped)
+static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, int depth, uint32_t *dropped)
 {
-    int32_t box[4], zmax;
-    int bounded = node_box(c->b, p, cap, box, &zmax);
-    if (bounded && !box_may_hide(box, zmax))
+    /* bounds for every level left to the deepest, not to the cap: the same
+     * branches kept whatever the frame's budget */
+    int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth;
+    int bounded = node_box(c->b, p, left, box, &zmax);
+    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, left, box)))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;
@@ -356,16 +495,17 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
             za_hpatch q[4];
             za_split4(p, q);
             for (int i = 0; i < 4; i++)
-                walk_node(c, v, &q[i], cap - 1, dropped);
+                walk_node(c, v, &q[i], cap - 1, depth + 1, dropped);
             return;
         }
     }
     za_subdiv_walk_adaptive(v, p, cap, izb_leaf, c, dropped);
 }
 
-void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
+void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats)
 {
     walk_ctx c;
+    n_rcv = r->n, rows_lo = r->rows_lo, rows_hi = r->rows_hi;
     bin(b);
     c.b = b;
     c.leaves = 0;
@@ -374,7 +514,7 @@ void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats)
         za_view_patch(&b->view, &s->patches[p], &hp);
         c.patch = p & 0x7F;
         if (b->cap[p] >= 0)
-            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), &stats->dropped);
+            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
     }
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;

@@ -32,16 +32,21 @@
  * Storage: the receivers live in the light's own layers, which a point
  * light under this test never fills (upper[j]: position, lower[j]: biased
  * depth code, patch, result; its two coverage bytes, unused as well: the
- * caller's note); the cells and the receivers' order are static, shared by
- * the lights (one light at a time): per cell (one texel, ZA_IZB_CELL_BITS)
+ * caller's note), their count in the light's za_izb_list, so that every
+ * light's list fills in one pass over the pixels; the cells and the
+ * receivers' order are static, shared by the lights (one walk at a time):
+ * per cell (one texel, ZA_IZB_CELL_BITS)
  * the end of its receivers and their least code, 3 bytes each,
  * ZA_IZB_VIEW^2 cells; the order 3 bytes a receiver slot, ZA_LIGHT_TEXELS
  * slots (ZA_LIGHT_SIZE 512: 192 + 192 KiB + 768 KiB).
  *
  * Work: one walk of the light's pieces per batch of ZA_IZB_SLOTS
  * receivers; a branch over no receiver, or behind every receiver under it
- * (no code of it nearer than theirs by the least tolerance), is dropped
- * before the walk sets it up; each piece left tests the receivers of the
+ * (no code of it nearer than theirs by the least tolerance), or below
+ * every unshadowed receiver under it (the plane bound of its control
+ * points' images in light x, y and code: the surface lies in their hull,
+ * the map to x / w, y / w, 1 / w being projective), is dropped before the
+ * walk sets it up; each piece left tests the receivers of the
  * cells its box touches against its two triangles (pieces within about
  * 2x2 texels: a receiver meets a few pieces per surface over it). */
 #ifndef ZA_IZB_H
@@ -61,16 +66,26 @@
 #define ZA_IZB_BIAS_DIV_PLANAR 32
 #endif
 
-/* Empty the receiver list of light buffer b (for scene s). */
-void za_izb_begin(za_light_buf *b, const za_scene *s);
-/* Receivers left before the list is full. */
-uint32_t za_izb_room(void);
+/* A light's receiver list (the receivers themselves in its buffer): how
+ * many, and the rows of cells they lie in (none when rows_lo > rows_hi).
+ * One per light, so that the lights' lists fill together. */
+typedef struct {
+    uint32_t n;
+    int32_t rows_lo, rows_hi;
+} za_izb_list;
+
+/* Empty receiver list r (for scene s). */
+void za_izb_begin(za_izb_list *r, const za_scene *s);
+/* Receivers left before r is full. */
+uint32_t za_izb_room(const za_izb_list *r);
 /* Add world point p of patch `patch` (cos_nl = N.L > 0, Q2.30) as the next
- * receiver (the list must have room), with 16 bits of the caller's, `note`. */
-void za_izb_add(za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias, uint16_t note);
-/* Bin the receivers and walk the scene's pieces in b's view (b's last
+ * receiver of r, kept in light buffer b (r must have room), with 16 bits
+ * of the caller's, `note`. */
+void za_izb_add(za_izb_list *r, za_light_buf *b, const za_vec3 *p, int patch, za_q2_30 cos_nl, za_bias_mode bias,
+                uint16_t note);
+/* Bin r's receivers and walk the scene's pieces in b's view (b's last
  * plan), marking every shadowed receiver. */
-void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats);
+void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats);
 /* Whether receiver j (in the order added) is shadowed. */
 int za_izb_shadowed(const za_light_buf *b, uint32_t j);
 /* Receiver j's note. */
