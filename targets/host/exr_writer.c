@@ -283,8 +283,11 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     if (zip) {
         w->zin = malloc(size);
         w->zout = malloc(size);
-        w->zip = malloc(sizeof *w->zip);
-        w->zlevel = malloc(EXRW_ZIP_LEVEL_BUF);
+        /* Cleared: isal_deflate_stateless_init leaves fields of the stream
+         * that igzip then reads (valgrind), and the bytes it writes must
+         * not depend on what the heap held before. */
+        w->zip = calloc(1, sizeof *w->zip);
+        w->zlevel = calloc(1, EXRW_ZIP_LEVEL_BUF);
     }
     if (!w->pack || (zip && (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
