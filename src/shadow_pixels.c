@@ -45,8 +45,15 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * the same patch takes most of it out; only penumbra pixels (0 < vis < 1)
  * are filtered, so umbrae, lit surfaces and every hard shadow stay exact
  * (a 5x5 tent over-blurred the 160x120 oracle scenes: test_soft_panel
- * penumbra RMSE 0.0263 -> 0.0377). */
+ * penumbra RMSE 0.0263 -> 0.0377).  Opposite neighbours count in pairs,
+ * both or neither: a tent that is one-sided at another patch's edge
+ * shifts a ramp towards the side it keeps (the floor by a panel's
+ * silhouette in test_soft_panel: penumbra RMSE 0.0255 -> 0.0213). */
 #define SMOOTH_R 1
+static int same_patch(int x, int y, int w, int h, uint32_t tag)
+{
+    return x >= 0 && y >= 0 && x < w && y < h && za_eye_patch_tag(x, y) == tag;
+}
 static void smooth_penumbra(za_light_obj *L, int w, int h)
 {
     /* the unfiltered rows y - SMOOTH_R .. y, row r in [r % (SMOOTH_R + 1)] */
@@ -65,8 +72,8 @@ static void smooth_penumbra(za_light_obj *L, int w, int h)
                     int nx = x + dx, ny = y + dy;
                     int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
                     za_q1_15 v, l;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag)
-                        continue;
+                    if (!same_patch(x + dx, y + dy, w, h, tag) || !same_patch(x - dx, y - dy, w, h, tag))
+                        continue; /* a pair of opposite neighbours, or neither */
                     if (dy <= 0)
                         v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
                     else
@@ -197,6 +204,88 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
     }
 }
 
+/* The soft mask's pixels at a crease (two faces of a box, or a wall and
+ * the floor it stands on, meeting within the pixel): the per-leaf path
+ * averaged both faces' results over the pixel, the pixel's one surface
+ * gives its own face's alone (contact_rect's penumbra RMSE 0.0511 at
+ * db85401, 0.0605 so).  Each of the pixel's 2x2 sub-positions (+-1/4
+ * pixel) takes the face it lies on: its own face's vis and lit are the
+ * pixel's, its diagonal neighbour's face's that neighbour's (a soft shadow
+ * changes little within a pixel; the faces are what differ), so no mask
+ * is evaluated again.  Only where that neighbour's vis or lit differs
+ * from the pixel's by more than CREASE_DIFF. */
+#define CREASE_DIFF (ZA_Q1_15_ONE / 32)
+#define CONTACT_PX 2 /* a diagonal neighbour at the edge lies within 1.5 pixels' footprint of it */
+
+static int far_apart(za_q1_15 a, za_q1_15 b) { return (a > b ? a - b : b - a) > CREASE_DIFF; }
+
+/* |a| * focal <= px * depth: a (Q16.16) within px pixels' footprint at
+ * that view depth (Q16.16). */
+static int within_px(const za_view *eye, int64_t a, za_q16 depth, int px)
+{
+    return (a < 0 ? -a : a) * eye->focal_q16 <= (int64_t)px * depth * ZA_Q16_ONE;
+}
+
+/* Whether the ray through sub-position (sx, sy) (+-1: a quarter pixel
+ * each way) of pixel (x, y) meets its diagonal neighbour's face rather
+ * than its own: normals over 60 degrees apart, the two planes met within
+ * CREASE_PX pixels' footprint of each other along the ray, the
+ * neighbour's centre within CONTACT_PX of the pixel's plane (the faces
+ * meet there: not a silhouette over a surface behind), and the
+ * neighbour's plane the one a solid shows there: at a convex crease (that
+ * centre behind the pixel's plane) the farther of the two, at a concave
+ * one the nearer. */
+static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
+{
+    za_surface own, nb, nc;
+    za_q16 eo[3], en[3];
+    int64_t side, d;
+    if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
+        !za_eye_surface_at(eye, x + sx, y + sy, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) ||
+        za_dot30(own.n, nb.n) >= CREASE_COS || !za_eye_surface(eye, x + sx, y + sy, &nc))
+        return 0;
+    za_view_eye_q16(eye, &own.p, eo);
+    za_view_eye_q16(eye, &nb.p, en);
+    d = (int64_t)en[2] - eo[2];
+    side = za_asr64(((int64_t)nc.p.x - own.p.x) * own.n[0], 30) + za_asr64(((int64_t)nc.p.y - own.p.y) * own.n[1], 30) +
+           za_asr64(((int64_t)nc.p.z - own.p.z) * own.n[2], 30); /* Q16.16 */
+    if (!within_px(eye, d, eo[2], CREASE_PX) || !within_px(eye, side, eo[2], CONTACT_PX))
+        return 0;
+    return side < 0 ? d > 0 : d < 0;
+}
+
+static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
+{
+    /* rows y - 1, y, y + 1 before this pass, row r at [r % 3] */
+    static za_q1_15 vr[3][ZA_MAX_W], lr[3][ZA_MAX_W];
+    for (int y = 0; y < h; y++) {
+        for (int r = y == 0 ? 0 : y + 1; r <= y + 1 && r < h; r++) {
+            memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
+            memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
+        }
+        for (int x = 0; x < w; x++) {
+            const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
+            int32_t sv = 0, sl = 0;
+            int moved = 0;
+            if (!za_eye_centre_held(x, y))
+                continue;
+            for (int k = 0; k < 4; k++) {
+                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy;
+                int in = nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_centre_held(nx, ny);
+                za_q1_15 nv = in ? vr[ny % 3][nx] : v, nl = in ? lr[ny % 3][nx] : l;
+                if (in && (far_apart(nv, v) || far_apart(nl, l)) && on_other_face(eye, x, y, sx, sy))
+                    sv += nv, sl += nl, moved = 1;
+                else
+                    sv += v, sl += l;
+            }
+            if (moved) { /* the mean, rounded to nearest */
+                L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + 2) >> 2);
+                L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + 2) >> 2);
+            }
+        }
+    }
+}
+
 /* A silhouette pixel's front surface is a piece that does not hold its
  * centre, its point on the pixel's ray off that piece, its normal often a
  * sliver's, a fold's far side, or a hidden face's that meets the visible
@@ -244,6 +333,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_SOFT) {
         za_soft_pixels(L, eye, from, bias);
         smooth_penumbra(L, w, h);
+        soft_creases(L, eye, w, h);
         borrow_silhouettes(L, w, h);
         return;
     }

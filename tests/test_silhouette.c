@@ -31,6 +31,7 @@
 #define ACNE_NDL 0.1
 #define ACNE_VIS 0.5
 #define WORST_VIS 0.7
+#define CREASE_ERR 0.15 /* mean |vis error| at the box's front top edge */
 #define PI 3.14159265358979323846
 
 /* binary fractions, exact in Q16.16 */
@@ -160,6 +161,68 @@ static int fully_lit(const za_light *l, const double p[3], const double n[3])
     return 1;
 }
 
+/* The part of light l that point p (normal n, towards the eye) sees: its
+ * samples in front of p's tangent plane with no box face between. */
+static double ray_vis(const za_light *l, const double p[3], const double n[3])
+{
+    static double s[17 * 17][3];
+    double d[3];
+    int ns = light_samples(l, p, s), seen = 0;
+    for (int j = 0; j < ns; j++) {
+        int open = 1;
+        for (int k = 0; k < 3; k++)
+            d[k] = s[j][k] - p[k];
+        for (int f = TOP; f < N_FACES && open; f++)
+            open = hit(&faces[f], p, d, 1e-9, 1) < 0;
+        seen += open && dot3(n, d) > 0;
+    }
+    return (double)seen / ns;
+}
+
+/* The face ray r (of SUB x SUB) of pixel (x, y) meets first, and its
+ * point and normal (turned towards the eye); -1 for none. */
+static int ray_face(const kit_camera *cam, int x, int y, int r, double p[3], double n[3])
+{
+    double d[3], best = 1e30;
+    int bf = -1;
+    kit_ray(cam, x + (r % SUB + 0.5) / SUB, y + (r / SUB + 0.5) / SUB, d);
+    for (int f = 0; f < N_FACES; f++) {
+        double t = hit(&faces[f], cam->o, d, 1e-9, 1e30);
+        if (t > 0 && t < best)
+            best = t, bf = f;
+    }
+    if (bf >= 0)
+        for (int k = 0; k < 3; k++)
+            p[k] = cam->o[k] + best * d[k], n[k] = dot3(faces[bf].n, d) < 0 ? faces[bf].n[k] : -faces[bf].n[k];
+    return bf;
+}
+
+/* The box's front top edge, where the lit top meets the front face that
+ * faces away from the light within a pixel: the mean over each such
+ * pixel's rays of what their points see of the light, against the image's
+ * vis (a pixel's one surface alone would give 0 or 1). */
+static double crease_error(const za_light *l, const kit_camera *cam, const kit_image *im, int *n)
+{
+    double sum = 0;
+    *n = 0;
+    for (int y = 0; y < W; y++)
+        for (int x = 0; x < W; x++) {
+            double t = 0, p[SUB * SUB][3], nr[SUB * SUB][3];
+            int seen = 0;
+            for (int r = 0; r < SUB * SUB; r++) {
+                int f = ray_face(cam, x, y, r, p[r], nr[r]);
+                seen |= f < 0 ? 1 << N_FACES : 1 << f;
+            }
+            if (seen != (1 << TOP | 1 << FRONT))
+                continue;
+            for (int r = 0; r < SUB * SUB; r++)
+                t += ray_vis(l, p[r], nr[r]) / (SUB * SUB);
+            sum += fabs(kit_vis(im, 0, x, y) - t);
+            ++*n;
+        }
+    return *n ? sum / *n : 0;
+}
+
 typedef struct {
     int lit;  /* truly lit pixels */
     int edge; /* of them, those whose rays meet both the top and the floor */
@@ -180,6 +243,8 @@ static void check_light(za_light_kind kind, const char *what)
     kit_image im = {0};
     za_light *l;
     score g = {0, 0, 0, 0, 1};
+    double crease;
+    int n_crease;
     kit_begin(&sc, W, W, eye, look, up, 30);
     l = kit_light(&sc, "key", kind, LIGHT_C[0], LIGHT_C[1], LIGHT_C[2]);
     if (kind == ZA_LIGHT_RECT) {
@@ -210,20 +275,12 @@ static void check_light(za_light_kind kind, const char *what)
             int lit = 1, seen = 0;
             double v = kit_vis(&im, 0, x, y);
             for (int r = 0; r < SUB * SUB && lit; r++) {
-                double d[3], p[3], n[3], best = 1e30;
-                int bf = -1;
-                kit_ray(&cam, x + (r % SUB + 0.5) / SUB, y + (r / SUB + 0.5) / SUB, d);
-                for (int f = 0; f < N_FACES; f++) {
-                    double t = hit(&faces[f], cam.o, d, 1e-9, 1e30);
-                    if (t > 0 && t < best)
-                        best = t, bf = f;
-                }
+                double p[3], n[3];
+                int bf = ray_face(&cam, x, y, r, p, n);
                 if (bf < 0) {
                     lit = 0;
                     break;
                 }
-                for (int k = 0; k < 3; k++)
-                    p[k] = cam.o[k] + best * d[k], n[k] = dot3(faces[bf].n, d) < 0 ? faces[bf].n[k] : -faces[bf].n[k];
                 lit = fully_lit(l, p, n);
                 seen |= 1 << bf;
             }
@@ -238,7 +295,9 @@ static void check_light(za_light_kind kind, const char *what)
                 printf("  %s: acne at (%d, %d): vis %.3f\n", what, x, y, v);
             }
         }
+    crease = crease_error(l, &cam, &im, &n_crease);
     kit_free(&im);
+    printf("%s: the front top edge's %d pixels: vis off by %.3f on average\n", what, n_crease, crease);
     printf("%s: %d truly lit pixels (%d on the top's far edge over the floor), %d with vis < %.1f (%d on that "
            "edge), lowest vis %.3f\n",
            what, g.lit, g.edge, g.acne, ACNE_VIS, g.edge_acne, g.worst);
@@ -248,6 +307,10 @@ static void check_light(za_light_kind kind, const char *what)
      * the soft mask's rounding (a box top seen with its side face's patch
      * as its own came to 0.5) */
     assert_true(g.worst >= WORST_VIS);
+    assert_true(n_crease >= 30);
+    /* an area light's soft pass (2x2 sub-positions: 0.31 with the pixel's
+     * one surface); the point light's alias-free test is not held to it */
+    assert_true(kind == ZA_LIGHT_POINT || crease <= CREASE_ERR);
 }
 
 typedef struct {
