@@ -902,6 +902,134 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
     }
 }
 
+/* The code step per texel of the surface tagged `tag` (a full tag) at
+ * texel (x, y) of `layer` along (ux, uy) (one texel): from the neighbour
+ * ahead, else from the one behind, of the same tag; *ok cleared when
+ * neither shows it. */
+static int64_t layer_step(const uint32_t *layer, int x, int y, int ux, int uy, uint32_t tag, int *ok)
+{
+    int32_t c = za_layer_code(layer[y * ZA_LIGHT_SIZE + x]);
+    for (int s = 1; s >= -1; s -= 2) {
+        int u = x + s * ux, v = y + s * uy;
+        uint32_t t;
+        if (u < 0 || v < 0 || u >= ZA_LIGHT_SIZE || v >= ZA_LIGHT_SIZE)
+            continue;
+        t = layer[v * ZA_LIGHT_SIZE + u];
+        if ((t & ZA_TAG_BITS) == tag && za_layer_code(t) != 0)
+            return s * ((int64_t)za_layer_code(t) - c);
+    }
+    *ok = 0;
+    return 0;
+}
+
+/* g codes a texel times the light's half-size in texels per code (f: fx
+ * or fy, Q.8), Q16.16: the slope of a blocker's plane against the
+ * light's image at its depth (signed). */
+static int64_t slope_on_light(const za_soft_state *sl, int64_t g, int64_t f_q8)
+{
+    int64_t m = mul_shr((g < 0 ? -g : g) * sl->da_q16 >> 16, f_q8, 24);
+    return g < 0 ? -m : m;
+}
+
+/* Whether code c at texel offset (dx, dy), Q.8, is in front of the
+ * receiver's tangent plane itself (pq is 256 times its slope's divisor,
+ * receiver_plane): a blocker wholly behind that plane hides only what the
+ * plane hides already. */
+static int in_front(const receiver *rc, int32_t c, int64_t dx, int64_t dy)
+{
+    if (rc->pq == 0)
+        return 1;
+    return c > rc->cr + plane_clamp((rc->pnx * dx - rc->pny * dy) * 256 / rc->pq);
+}
+
+/* Whether the surface of texel (x, y) (tag, code c, steps gx, gy a texel)
+ * reaches the receiver: each of the 2x2 texels whose centres surround the
+ * receiver, from (x0, y0), shows it too (either layer), or shows the
+ * receiver's own surface nearer than its plane there, which it then meets
+ * on its way (a wall's foot on the floor); a free rim between them (a
+ * plate's edge over the floor, a wall's end, a box's corner) ends it short
+ * of the receiver. */
+static int reaches(const receiver *rc, int x0, int y0, int x, int y, uint32_t tag, int32_t c, int64_t gx, int64_t gy)
+{
+    for (int k = 0; k < 4; k++) {
+        int u = x0 + (k & 1), v = y0 + (k >> 1);
+        int64_t pl = c + gx * (u - x) + gy * (v - y); /* the plane at its centre */
+        uint32_t up, lo;
+        if (u < 0 || v < 0 || u >= ZA_LIGHT_SIZE || v >= ZA_LIGHT_SIZE)
+            return 0;
+        up = rc->b->upper[v * ZA_LIGHT_SIZE + u], lo = rc->b->lower[v * ZA_LIGHT_SIZE + u];
+        if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag &&
+            !((up & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(up) > pl) &&
+            !((lo & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(lo) > pl))
+            return 0;
+    }
+    return 1;
+}
+
+/* Blockers at contact judged by their own geometry (a wall's foot on the
+ * floor): near the receiver a blocker's depth is close to its own, so
+ * close that its texel squares (is_blocker, within the bias or off by half
+ * a texel at a rim) leak light or miss it.  Instead, each of the 2x2
+ * texels nearest the receiver, of either layer and of another patch, is
+ * its surface's plane: 1/z is affine over the buffer on a plane, so its
+ * codes are c_p + g . e at texel offset e from the receiver, the slopes g
+ * from its neighbours of the same tag.  The ray from the receiver to light
+ * point (a, b) passes the offsets e = (a s_x, -b s_y) at dc codes nearer,
+ * s = dc * (half-size per code) (scale_x, scale_y); it meets the plane at
+ * dc (1 - G_x a - G_y b) = dc_p, G_x = g_x s_x / dc, G_y = -g_y s_y / dc.
+ * A sample is hidden where that dc is in (0, D]: nearer than the receiver,
+ * within D, the codes at which the light's half-size is a texel (the
+ * plane stands for its surface within the texel it was measured on;
+ * farther blockers are the texels' own).  Both bounds are linear in
+ * (a, b): one half-plane of the light (behind_plane). */
+static void contact_planes(const receiver *rc, uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    /* the light's smaller half-size at ZA_CODE_MAX codes (Q.8 texels), and D */
+    const int64_t s1 = za_max64(sl->kind == ZA_LIGHT_SEGMENT ? scale_x(sl, ZA_CODE_MAX)
+                                                             : za_min64(scale_x(sl, ZA_CODE_MAX), scale_y(sl, ZA_CODE_MAX)),
+                                1);
+    const int64_t d = za_max64((int64_t)ZA_CODE_MAX * TEXEL / s1, 1);
+    const int x0 = (int)za_asr64(rc->pos_x - HALF_TEXEL, 8), y0 = (int)za_asr64(rc->pos_y - HALF_TEXEL, 8);
+    for (int k = 0; k < 8; k++) {
+        const int x = x0 + (k & 1), y = y0 + (k >> 1 & 1);
+        const uint32_t *layer = layers[k >> 2];
+        uint32_t t, tag;
+        int ok = 1;
+        int64_t gx, gy, dcp, sg, kk[3], big;
+        if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
+            continue;
+        t = layer[y * ZA_LIGHT_SIZE + x];
+        tag = t & ZA_TAG_BITS;
+        if (za_layer_code(t) == 0 || (t & ZA_TAG_PATCH) == rc->patch_tag)
+            continue;
+        if (!in_front(rc, za_layer_code(t), (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                      (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y))
+            continue;
+        gx = layer_step(layer, x, y, 1, 0, tag, &ok);
+        gy = layer_step(layer, x, y, 0, 1, tag, &ok);
+        if (!ok)
+            continue;
+        if (!reaches(rc, x0, y0, x, y, tag, za_layer_code(t), gx, gy))
+            continue;
+        /* the plane at the receiver, codes nearer than it */
+        dcp = (int64_t)za_layer_code(t) - rc->cr +
+              za_asr64(gx * (rc->pos_x - (int64_t)x * TEXEL - HALF_TEXEL) +
+                           gy * (rc->pos_y - (int64_t)y * TEXEL - HALF_TEXEL),
+                       8);
+        sg = dcp > 0 ? 1 : -1;
+        /* hidden where sg (dcp / D - 1 + G_x a + G_y b) <= 0 */
+        kk[0] = sg * (dcp * 65536 / d - 65536);
+        kk[1] = sg * slope_on_light(sl, gx, sl->fx_q8);
+        kk[2] = sl->kind == ZA_LIGHT_SEGMENT ? 0 : -sg * slope_on_light(sl, gy, sl->fy_q8);
+        big = za_max64(za_max64(kk[0] < 0 ? -kk[0] : kk[0], kk[1] < 0 ? -kk[1] : kk[1]), kk[2] < 0 ? -kk[2] : kk[2]);
+        while (big >= ((int64_t)1 << 32)) /* within behind_plane's range: the same half-plane */
+            big >>= 1, kk[0] = za_asr64(kk[0], 1), kk[1] = za_asr64(kk[1], 1), kk[2] = za_asr64(kk[2], 1);
+        behind_plane(rc, kk[0], kk[1], kk[2], mask);
+    }
+}
+
 /* The sum of the indices of the bits set in x (16 bits). */
 static int index_sum16(uint32_t x)
 {
@@ -918,6 +1046,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
     receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
+    contact_planes(&rc, mask);
     sl->seen_code = ZA_CODE_MAX + 1;
     scan(&rc, mask, NULL);
     sl->seen.pos_x = pos_x, sl->seen.pos_y = pos_y;

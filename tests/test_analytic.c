@@ -33,6 +33,13 @@
  *     the polygon covers the pixel, 1 where it misses it (no acne, no leak,
  *     no stairs), within 0.3 of the uncovered fraction between (2x2
  *     sub-positions: 0.25 at a straight edge), RMS 0.12.
+ *  h. Soft shadow at contact: a wall standing on the floor, a rectangular
+ *     light up behind it; from each floor point in front of the wall the
+ *     exact visible fraction of the light (per row of the light, the
+ *     segment of it the wall hides, integrated along the other axis).  At
+ *     the wall's foot, where the wall hides the whole light, no pixel may
+ *     see more than a tenth of it (light leaking under the wall), and the
+ *     error's RMS over the floor by the wall is bounded.
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -687,12 +694,86 @@ static void test_hard_contact(void **state)
     hard_case("wall on the floor", (const double(*)[3])q);
 }
 
+/* ------------------------------------------------------------ h. soft contact */
+
+#define H_X0 -0.8 /* the wall: x in [H_X0, H_X1] at z = 0, H_HW high */
+#define H_X1 0.9
+#define H_HW 0.7
+#define H_LX 0.4 /* the light's centre (H_LX, H_LY, H_LZ), side H_LS */
+#define H_LY 3.5
+#define H_LZ -2.5
+#define H_LS 1.0
+#define H_ROWS 512 /* the light's rows along z, for the integral */
+#define H_LEAK 0.1 /* the most of the light a point at the foot may see */
+
+/* The fraction of the light seen from floor point (X, 0, Z), Z > 0: the
+ * segment from it to a light point (sx, H_LY, sz) crosses z = 0 at
+ * t = Z / (Z - sz), at height t H_LY and x = X + t (sx - X); so along
+ * each row sz of the light the wall hides sx in [X + (H_X0 - X) / t,
+ * X + (H_X1 - X) / t] where t H_LY <= H_HW. */
+static double wall_vis(double X, double Z)
+{
+    double hidden = 0;
+    for (int r = 0; r < H_ROWS; r++) {
+        double sz = H_LZ + ((r + 0.5) / H_ROWS - 0.5) * H_LS, t = Z / (Z - sz);
+        if (t * H_LY > H_HW)
+            continue;
+        hidden += overlap1(X + (H_X0 - X) / t, X + (H_X1 - X) / t, H_LX - H_LS / 2, H_LX + H_LS / 2) / H_LS;
+    }
+    return 1 - hidden / H_ROWS;
+}
+
+static void test_soft_contact(void **state)
+{
+    const double kd[3] = {0.6, 0.6, 0.6};
+    const double a[3] = {H_X0, 0, 0}, b[3] = {H_X1, 0, 0}, c[3] = {H_X0, H_HW, 0}, d[3] = {H_X1, H_HW, 0};
+    double se = 0, worst_foot = 0;
+    int n = 0, foot = 0, leaks = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    kit_begin_down(&sc, 160, 80, 0.05, 0.2, 6, 0.6, RIGHT_X);
+    l = kit_light(&sc, "key", ZA_LIGHT_RECT, H_LX, H_LY, H_LZ);
+    l->edge_u = kit_v3(H_LS, 0, 0);
+    l->edge_v = kit_v3(0, 0, H_LS);
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
+    kit_quad(&sc, a, b, c, d, kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double p[3], t = kit_hit_y(&cam, x + 0.5, y + 0.5, 0, p), want, got;
+            if (kit_a(&im, x, y) != 1.0 || fabs(kit_z(&im, x, y) - t) > 1e-3 * t || p[2] <= 0)
+                continue; /* not the floor in front of the wall (its top is seen edge-on) */
+            want = wall_vis(p[0], p[2]);
+            got = kit_vis(&im, 0, x, y);
+            n++;
+            se += (got - want) * (got - want);
+            /* the wall's foot in its umbra, clear of its ends (their rims
+             * are texel squares, a known limit) */
+            if (want <= 0.02 && p[2] < 0.1 && p[0] > H_X0 + 0.03 && p[0] < H_X1 - 0.03) {
+                foot++;
+                leaks += got > H_LEAK;
+                worst_foot = fmax(worst_foot, got);
+            }
+        }
+    kit_free(&im);
+    printf("soft contact: %d floor pixels in front of the wall, RMS %.4f; at its foot %d in the umbra, %d see more "
+           "than %.2f of the light (at most %.3f)\n",
+           n, sqrt(se / n), foot, leaks, H_LEAK, worst_foot);
+    assert_true(n > 8000 && foot > 400);
+    assert_int_equal(leaks, 0);
+    assert_true(sqrt(se / n) <= 0.05);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
+        cmocka_unit_test(test_soft_contact),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
