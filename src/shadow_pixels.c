@@ -263,18 +263,24 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
             memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
             memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
         }
+        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
+        const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
+        const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
         for (int x = 0; x < w; x++) {
             const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
             int32_t sv = 0, sl = 0;
-            int moved = 0;
-            if (!za_eye_centre_held(x, y))
+            int apart = 0, moved = 0;
+            for (int k = 0; k < 4; k++) { /* first the diagonal neighbours that differ */
+                int nx = x + (k & 1 ? 1 : -1);
+                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) || far_apart(nl[k >> 1][nx], l)))
+                    apart |= 1 << k;
+            }
+            if (!apart || !za_eye_centre_held(x, y))
                 continue;
             for (int k = 0; k < 4; k++) {
-                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy;
-                int in = nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_centre_held(nx, ny);
-                za_q1_15 nv = in ? vr[ny % 3][nx] : v, nl = in ? lr[ny % 3][nx] : l;
-                if (in && (far_apart(nv, v) || far_apart(nl, l)) && on_other_face(eye, x, y, sx, sy))
-                    sv += nv, sl += nl, moved = 1;
+                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
+                if (apart >> k & 1 && za_eye_centre_held(x + sx, y + sy) && on_other_face(eye, x, y, sx, sy))
+                    sv += nv[k >> 1][x + sx], sl += nl[k >> 1][x + sx], moved = 1;
                 else
                     sv += v, sl += l;
             }
