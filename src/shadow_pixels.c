@@ -178,27 +178,81 @@ static void sub_mean(const int nk[4], const za_q1_15 *v, const za_q1_15 *l, za_q
     *lit = (za_q1_15)((sl + 2) >> 2);
 }
 
-static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h)
+/* A soft shadow's edge narrower than a pixel (a plate just above the
+ * floor): the mask at the pixel centre gives one side of it, the truth the
+ * pixel's mean.  Where a pixel's vis differs from a 4-neighbour's of the
+ * same patch (its centre held) by more than half the light, the pixel is
+ * evaluated again at its 2x2 sub-positions on its own face (as
+ * refine_edges, without its crease rule: soft_creases does that after)
+ * and takes their mean (near_touch penumbra RMSE 0.267 -> 0.219). */
+#define SHARP (ZA_Q1_15_ONE / 2)
+static int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return (row[x] > v ? row[x] - v : v - row[x]) > SHARP && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
+}
+
+/* Pixel (x, y)'s 4-neighbour on row `row` as an edge of pixel value v:
+ * soft, sharp; else it differs. */
+static int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return soft ? sharp(row, x, y, tag, v) : differs(row, x, y, v);
+}
+
+/* The hard test's pixel (x, y) from sub_points: its crease's faces half each. */
+static void refine_hard(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
+                        int w, int h)
+{
+    za_q1_15 pv[8], pl[8];
+    za_surface pts[8];
+    int nk[4], n = sub_points(eye, x, y, w, h, pts, nk);
+    for (int q = 0; q < n; q++)
+        evaluate(L, &pts[q], from, bias, &pv[q], &pl[q]);
+    sub_mean(nk, pv, pl, &L->vis[(size_t)y * ZA_MAX_W + (size_t)x], &L->lit[(size_t)y * ZA_MAX_W + (size_t)x]);
+}
+
+/* The soft mask's pixel (x, y) at its sub-positions on its own face. */
+static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y)
+{
+    int32_t sv = 0, sl = 0, n = 0;
+    for (int k = 0; k < 4; k++) {
+        int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
+        za_surface pt;
+        za_q1_15 pv, pl;
+        if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pt))
+            continue;
+        sub_normal(eye, x, y, sx, sy, &pt);
+        za_soft_pixel(L, &pt, from, bias, &pv, &pl, NULL);
+        sv += pv, sl += pl, n++;
+    }
+    if (n) { /* the mean, rounded to nearest */
+        L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + n / 2) / n);
+        L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + n / 2) / n);
+    }
+}
+
+/* The edges' pixels evaluated again at their sub-positions: the hard
+ * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
+static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
+                         int soft)
 {
     static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
         memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
         for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            za_q1_15 v = cur[x], pv[8], pl[8];
-            za_surface pts[8];
-            int nk[4], n;
-            if (za_eye_patch_tag(x, y) == UINT32_MAX)
+            uint32_t tag = za_eye_patch_tag(x, y);
+            za_q1_15 v = cur[x];
+            if (tag == UINT32_MAX)
                 continue;
-            if (!((v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && differs(cur, x - 1, y, v)) ||
-                  (x + 1 < w && differs(cur, x + 1, y, v)) || (y > 0 && differs(prev, x, y - 1, v)) ||
-                  (y + 1 < h && differs(next, x, y + 1, v))))
+            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
+                  (x + 1 < w && edge_with(soft, cur, x + 1, y, tag, v)) ||
+                  (y > 0 && edge_with(soft, prev, x, y - 1, tag, v)) ||
+                  (y + 1 < h && edge_with(soft, next, x, y + 1, tag, v))))
                 continue;
-            n = sub_points(eye, x, y, w, h, pts, nk);
-            for (int q = 0; q < n; q++)
-                evaluate(L, &pts[q], from, bias, &pv[q], &pl[q]);
-            sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
+            if (!soft)
+                refine_hard(L, eye, from, bias, x, y, w, h);
+            else if (za_eye_centre_held(x, y))
+                refine_soft(L, eye, from, bias, x, y);
         }
         memcpy(prev, cur, (size_t)w * sizeof *prev);
     }
@@ -338,6 +392,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     }
     if (L->method == ZA_METHOD_SOFT) {
         za_soft_pixels(L, eye, from, bias);
+        refine_edges(L, eye, from, bias, w, h, 1);
         smooth_penumbra(L, w, h);
         soft_creases(L, eye, w, h);
         borrow_silhouettes(L, w, h);
@@ -355,7 +410,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
             L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
         }
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
-        refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
+        refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
         borrow_silhouettes(L, w, h);
 }

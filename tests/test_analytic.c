@@ -40,6 +40,12 @@
  *     the wall's foot, where the wall hides the whole light, no pixel may
  *     see more than a tenth of it (light leaking under the wall), and the
  *     error's RMS over the floor by the wall is bounded.
+ *  i. A penumbra narrower than a pixel: a plate 0.05 above the floor, a
+ *     rectangular light off to its side; its shadow's edge on the floor,
+ *     0.015 wide, lies in 0.03-unit pixels clear of the plate's rim.  Per
+ *     floor pixel the mean over 4 x 4 rays of the exact visible fraction;
+ *     the pixels the edge crosses against it (one sample at the pixel
+ *     centre gives 0 or 1: RMS over 0.3).
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -767,13 +773,65 @@ static void test_soft_contact(void **state)
     assert_true(sqrt(se / n) <= 0.05);
 }
 
+/* ------------------------------------------------------------ i. a sub-pixel penumbra */
+
+#define I_HP 0.05 /* the plate [-2, I_X1] x [-1, 1] at height I_HP */
+#define I_X1 0.5
+#define I_LX -2.5 /* the light's centre (I_LX, E_H, 0), edges E_LX x E_LZ */
+
+/* The fraction of the light seen from floor point (X, 0, Z) past the plate
+ * (its shadow on the light's plane scaled by E_H / I_HP about the point). */
+static double plate_vis(double X, double Z)
+{
+    double k = E_H / I_HP, x0 = X + (-2 - X) * k, x1 = X + (I_X1 - X) * k, z0 = Z + (-1 - Z) * k, z1 = Z + (1 - Z) * k;
+    return 1 - overlap1(x0, x1, I_LX - E_LX / 2, I_LX + E_LX / 2) * overlap1(z0, z1, -E_LZ / 2, E_LZ / 2) / (E_LX * E_LZ);
+}
+
+static void test_sub_pixel_penumbra(void **state)
+{
+    const double kd[3] = {0.6, 0.6, 0.6};
+    double se = 0;
+    int n = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    /* 0.6 units over 20 rows: 0.03 a pixel; the edge's shadow at x ~ 0.53 */
+    kit_begin_down(&sc, 80, 20, 0.6, 0, 6, 0.3, RIGHT_X);
+    l = kit_light(&sc, "panel", ZA_LIGHT_RECT, I_LX, E_H, 0);
+    l->edge_u = kit_v3(E_LX, 0, 0);
+    l->edge_v = kit_v3(0, 0, E_LZ);
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
+    kit_flat(&sc, -2, I_X1, -1, 1, I_HP, kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double want = 0, p[3];
+            int floor = 1;
+            for (int r = 0; r < 16 && floor; r++) {
+                kit_hit_y(&cam, x + (r % 4 + 0.5) / 4, y + (r / 4 + 0.5) / 4, 0, p);
+                floor = p[0] > I_X1 + 0.01; /* clear of the plate and its rim */
+                want += plate_vis(p[0], p[2]) / 16;
+            }
+            if (!floor || want <= 0.02 || want >= 0.98)
+                continue;
+            n++;
+            se += (kit_vis(&im, 0, x, y) - want) * (kit_vis(&im, 0, x, y) - want);
+        }
+    kit_free(&im);
+    printf("sub-pixel penumbra: %d floor pixels the edge crosses, RMS %.4f\n", n, sqrt(se / n));
+    assert_true(n >= 15);
+    assert_true(sqrt(se / n) <= 0.2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
-        cmocka_unit_test(test_soft_contact),
+        cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_sub_pixel_penumbra),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));

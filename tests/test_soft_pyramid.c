@@ -146,18 +146,39 @@ static void pyramid_agrees(za_light_kind k, const char *name, int coarse, int co
     assert_true(part >= RECEIVERS / 20);
 }
 
+/* Whether pixel i's evaluation differs from a 4-neighbour's of the same
+ * patch by more than half the light: a shadow's edge narrower than a
+ * pixel, which the pass takes at 2x2 sub-positions (their mean is not
+ * the centre's; test_analytic's sub-pixel penumbra checks it). */
+static int at_sharp_edge(const int32_t *ev, int x, int y, int w, int h)
+{
+    static const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
+    int32_t v = ev[(size_t)y * ZA_MAX_W + (size_t)x];
+    for (int k = 0; k < 4; k++) {
+        int nx = x + dx[k], ny = y + dy[k];
+        int32_t u;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != za_eye_patch_tag(x, y))
+            continue;
+        u = ev[(size_t)ny * ZA_MAX_W + (size_t)nx];
+        if (u >= 0 && (u > v ? u - v : v - u) > ZA_Q1_15_ONE / 2)
+            return 1;
+    }
+    return 0;
+}
+
 /* Every pixel of the frame evaluated with the mask (from a copy of the
  * light, so that the frame's values stay as they were): those the
  * adaptive pass left fully lit or fully hidden, and its penumbra pixels
  * (interpolated within ZA_SOFT_SPREAD or evaluated, then smoothed by the
  * 3x3 tent: against one unsmoothed evaluation they differ by the mask's
- * noise too). */
+ * noise too), but for those at an edge narrower than a pixel. */
 static void screen_agrees(za_light_kind k, const char *name)
 {
+    static int32_t ev[ZA_PIXELS]; /* each pixel's evaluation, -1 where nothing is seen */
     kit_image im = {0};
     za_view eye;
     const za_light_obj *frame;
-    int w, h, n = 0, lit = 0, hidden = 0, off = 0, np = 0, offp = 0;
+    int w, h, n = 0, lit = 0, hidden = 0, off = 0, np = 0, offp = 0, sharp = 0;
     double sq = 0;
     build(k);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
@@ -169,10 +190,23 @@ static void screen_agrees(za_light_kind k, const char *name)
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             za_surface sf;
-            za_q1_15 v = frame->vis[(size_t)y * ZA_MAX_W + (size_t)x], vis, litv;
+            za_q1_15 vis, litv;
+            ev[(size_t)y * ZA_MAX_W + (size_t)x] = -1;
             if (!za_eye_surface(&eye, x, y, &sf))
                 continue;
             za_soft_pixel(&L, &sf, &frame->centre, ZA_BIAS_TAN, &vis, &litv, NULL);
+            ev[(size_t)y * ZA_MAX_W + (size_t)x] = vis;
+        }
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            za_q1_15 v = frame->vis[(size_t)y * ZA_MAX_W + (size_t)x];
+            int32_t vis = ev[(size_t)y * ZA_MAX_W + (size_t)x];
+            if (vis < 0)
+                continue;
+            if (at_sharp_edge(ev, x, y, w, h)) {
+                sharp++;
+                continue;
+            }
             if (v != 0 && v != ZA_Q1_15_ONE) {
                 double e = (double)(vis - v) / ZA_Q1_15_ONE;
                 np++;
@@ -190,8 +224,8 @@ static void screen_agrees(za_light_kind k, const char *name)
     assert_true(lit >= w * h / 10);
     assert_true(hidden >= w * h / 50);
     assert_true(off <= n / 500);
-    printf("%s: %d penumbra pixels against the mask: RMS %.4f, %d off by > 1/4\n", name, np,
-           np ? sqrt(sq / np) : 0.0, offp);
+    printf("%s: %d penumbra pixels against the mask: RMS %.4f, %d off by > 1/4 (%d at sharp edges left out)\n",
+           name, np, np ? sqrt(sq / np) : 0.0, offp, sharp);
     assert_true(np >= w * h / 50);
     /* measured: rect 0.0144, segment 0.0368 (its 64 samples along, no Hammersley set) */
     assert_true(sqrt(sq / np) <= 1.0 / 16);
