@@ -47,9 +47,17 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * (a 5x5 tent over-blurred the 160x120 oracle scenes: test_soft_panel
  * penumbra RMSE 0.0263 -> 0.0377).  Silhouette neighbours (no piece holds
  * their centre: borrow_silhouettes gives them a neighbour's values after)
- * are left out (contact_rect penumbra RMSE 0.0607 -> 0.0597).  Only the
- * pixels in box (x0, x1, y0, y1: za_soft_pixels', all it sees). */
+ * are left out (contact_rect penumbra RMSE 0.0607 -> 0.0597), and opposite
+ * neighbours count in pairs, both or neither: a tent that is one-sided at
+ * another patch's edge shifts a ramp towards the side it keeps (the floor
+ * by a panel's silhouette in test_soft_panel: penumbra RMSE 0.0255 ->
+ * 0.0213).  Only the pixels in box (x0, x1, y0, y1: za_soft_pixels', all
+ * it sees). */
 #define SMOOTH_R 1
+static int tent_neighbour(int x, int y, int w, int h, uint32_t tag)
+{
+    return x >= 0 && y >= 0 && x < w && y < h && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
+}
 static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
 {
     /* the unfiltered rows y - SMOOTH_R .. y, row r in [r % (SMOOTH_R + 1)] */
@@ -68,9 +76,9 @@ static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
                     int nx = x + dx, ny = y + dy;
                     int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
                     za_q1_15 v, l;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
-                        ((dx || dy) && !za_eye_centre_held(nx, ny)))
-                        continue;
+                    if ((dx || dy) &&
+                        (!tent_neighbour(nx, ny, w, h, tag) || !tent_neighbour(x - dx, y - dy, w, h, tag)))
+                        continue; /* a pair of opposite neighbours, or neither */
                     if (dy <= 0)
                         v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
                     else
@@ -175,27 +183,81 @@ static void sub_mean(const int nk[4], const za_q1_15 *v, const za_q1_15 *l, za_q
     *lit = (za_q1_15)((sl + 2) >> 2);
 }
 
-static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h)
+/* A soft shadow's edge narrower than a pixel (a plate just above the
+ * floor): the mask at the pixel centre gives one side of it, the truth the
+ * pixel's mean.  Where a pixel's vis differs from a 4-neighbour's of the
+ * same patch (its centre held) by more than half the light, the pixel is
+ * evaluated again at its 2x2 sub-positions on its own face (as
+ * refine_edges, without its crease rule: soft_creases does that after)
+ * and takes their mean (near_touch penumbra RMSE 0.267 -> 0.219). */
+#define SHARP (ZA_Q1_15_ONE / 2)
+static int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return (row[x] > v ? row[x] - v : v - row[x]) > SHARP && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
+}
+
+/* Pixel (x, y)'s 4-neighbour on row `row` as an edge of pixel value v:
+ * soft, sharp; else it differs. */
+static int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return soft ? sharp(row, x, y, tag, v) : differs(row, x, y, v);
+}
+
+/* The hard test's pixel (x, y) from sub_points: its crease's faces half each. */
+static void refine_hard(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
+                        int w, int h)
+{
+    za_q1_15 pv[8], pl[8];
+    za_surface pts[8];
+    int nk[4], n = sub_points(eye, x, y, w, h, pts, nk);
+    for (int q = 0; q < n; q++)
+        evaluate(L, &pts[q], from, bias, &pv[q], &pl[q]);
+    sub_mean(nk, pv, pl, &L->vis[(size_t)y * ZA_MAX_W + (size_t)x], &L->lit[(size_t)y * ZA_MAX_W + (size_t)x]);
+}
+
+/* The soft mask's pixel (x, y) at its sub-positions on its own face. */
+static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y)
+{
+    int32_t sv = 0, sl = 0, n = 0;
+    for (int k = 0; k < 4; k++) {
+        int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
+        za_surface pt;
+        za_q1_15 pv, pl;
+        if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pt))
+            continue;
+        sub_normal(eye, x, y, sx, sy, &pt);
+        za_soft_pixel(L, &pt, from, bias, &pv, &pl, NULL);
+        sv += pv, sl += pl, n++;
+    }
+    if (n) { /* the mean, rounded to nearest */
+        L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + n / 2) / n);
+        L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + n / 2) / n);
+    }
+}
+
+/* The edges' pixels evaluated again at their sub-positions: the hard
+ * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
+static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
+                         int soft)
 {
     static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
         memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
         for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            za_q1_15 v = cur[x], pv[8], pl[8];
-            za_surface pts[8];
-            int nk[4], n;
-            if (za_eye_patch_tag(x, y) == UINT32_MAX)
+            uint32_t tag = za_eye_patch_tag(x, y);
+            za_q1_15 v = cur[x];
+            if (tag == UINT32_MAX)
                 continue;
-            if (!((v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && differs(cur, x - 1, y, v)) ||
-                  (x + 1 < w && differs(cur, x + 1, y, v)) || (y > 0 && differs(prev, x, y - 1, v)) ||
-                  (y + 1 < h && differs(next, x, y + 1, v))))
+            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
+                  (x + 1 < w && edge_with(soft, cur, x + 1, y, tag, v)) ||
+                  (y > 0 && edge_with(soft, prev, x, y - 1, tag, v)) ||
+                  (y + 1 < h && edge_with(soft, next, x, y + 1, tag, v))))
                 continue;
-            n = sub_points(eye, x, y, w, h, pts, nk);
-            for (int q = 0; q < n; q++)
-                evaluate(L, &pts[q], from, bias, &pv[q], &pl[q]);
-            sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
+            if (!soft)
+                refine_hard(L, eye, from, bias, x, y, w, h);
+            else if (za_eye_centre_held(x, y))
+                refine_soft(L, eye, from, bias, x, y);
         }
         memcpy(prev, cur, (size_t)w * sizeof *prev);
     }
@@ -216,6 +278,94 @@ static void find_spans(int w, int h)
         if (lo == hi)
             lo = hi = 0;
         row_lo[y] = (uint16_t)lo, row_hi[y] = (uint16_t)hi;
+    }
+}
+
+/* The soft mask's pixels at a crease (two faces of a box, or a wall and
+ * the floor it stands on, meeting within the pixel): the per-leaf path
+ * averaged both faces' results over the pixel, the pixel's one surface
+ * gives its own face's alone (contact_rect's penumbra RMSE 0.0511 at
+ * db85401, 0.0605 so).  Each of the pixel's 2x2 sub-positions (+-1/4
+ * pixel) takes the face it lies on: its own face's vis and lit are the
+ * pixel's, its diagonal neighbour's face's that neighbour's (a soft shadow
+ * changes little within a pixel; the faces are what differ), so no mask
+ * is evaluated again.  Only where that neighbour's vis or lit differs
+ * from the pixel's by more than CREASE_DIFF. */
+#define CREASE_DIFF (ZA_Q1_15_ONE / 32)
+#define CONTACT_PX 2 /* a diagonal neighbour at the edge lies within 1.5 pixels' footprint of it */
+
+static int far_apart(za_q1_15 a, za_q1_15 b) { return (a > b ? a - b : b - a) > CREASE_DIFF; }
+
+/* |a| * focal <= px * depth: a (Q16.16) within px pixels' footprint at
+ * that view depth (Q16.16). */
+static int within_px(const za_view *eye, int64_t a, za_q16 depth, int px)
+{
+    return (a < 0 ? -a : a) * eye->focal_q16 <= (int64_t)px * depth * ZA_Q16_ONE;
+}
+
+/* Whether the ray through sub-position (sx, sy) (+-1: a quarter pixel
+ * each way) of pixel (x, y) meets its diagonal neighbour's face rather
+ * than its own: normals over 60 degrees apart, the two planes met within
+ * CREASE_PX pixels' footprint of each other along the ray, the
+ * neighbour's centre within CONTACT_PX of the pixel's plane (the faces
+ * meet there: not a silhouette over a surface behind), and the
+ * neighbour's plane the one a solid shows there: at a convex crease (that
+ * centre behind the pixel's plane) the farther of the two, at a concave
+ * one the nearer. */
+static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
+{
+    za_surface own, nb, nc;
+    za_q16 eo[3], en[3];
+    int64_t side, d;
+    if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
+        !za_eye_surface_at(eye, x + sx, y + sy, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) ||
+        za_dot30(own.n, nb.n) >= CREASE_COS || !za_eye_surface(eye, x + sx, y + sy, &nc))
+        return 0;
+    za_view_eye_q16(eye, &own.p, eo);
+    za_view_eye_q16(eye, &nb.p, en);
+    d = (int64_t)en[2] - eo[2];
+    side = za_asr64(((int64_t)nc.p.x - own.p.x) * own.n[0], 30) + za_asr64(((int64_t)nc.p.y - own.p.y) * own.n[1], 30) +
+           za_asr64(((int64_t)nc.p.z - own.p.z) * own.n[2], 30); /* Q16.16 */
+    if (!within_px(eye, d, eo[2], CREASE_PX) || !within_px(eye, side, eo[2], CONTACT_PX))
+        return 0;
+    return side < 0 ? d > 0 : d < 0;
+}
+
+static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
+{
+    /* rows y - 1, y, y + 1 before this pass, row r at [r % 3] */
+    static za_q1_15 vr[3][ZA_MAX_W], lr[3][ZA_MAX_W];
+    for (int y = 0; y < h; y++) {
+        for (int r = y == 0 ? 0 : y + 1; r <= y + 1 && r < h; r++) {
+            memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
+            memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
+        }
+        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
+        const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
+        const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
+        for (int x = 0; x < w; x++) {
+            const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
+            int32_t sv = 0, sl = 0;
+            int apart = 0, moved = 0;
+            for (int k = 0; k < 4; k++) { /* first the diagonal neighbours that differ */
+                int nx = x + (k & 1 ? 1 : -1);
+                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) || far_apart(nl[k >> 1][nx], l)))
+                    apart |= 1 << k;
+            }
+            if (!apart || !za_eye_centre_held(x, y))
+                continue;
+            for (int k = 0; k < 4; k++) {
+                int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1;
+                if (apart >> k & 1 && za_eye_centre_held(x + sx, y + sy) && on_other_face(eye, x, y, sx, sy))
+                    sv += nv[k >> 1][x + sx], sl += nl[k >> 1][x + sx], moved = 1;
+                else
+                    sv += v, sl += l;
+            }
+            if (moved) { /* the mean, rounded to nearest */
+                L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + 2) >> 2);
+                L->lit[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sl + 2) >> 2);
+            }
+        }
     }
 }
 
@@ -266,7 +416,9 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_SOFT) {
         int box[4];
         za_soft_pixels(L, eye, from, bias, box);
+        refine_edges(L, eye, from, bias, w, h, 1);
         smooth_penumbra(L, box, w, h);
+        soft_creases(L, eye, w, h);
         find_spans(w, h);
         borrow_silhouettes(L, w, h);
         return;
@@ -283,7 +435,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
             L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
         }
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
-        refine_edges(L, eye, from, bias, w, h); /* not the reference's samples: their sum is the filter */
+        refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
         find_spans(w, h);
         borrow_silhouettes(L, w, h);
