@@ -93,22 +93,39 @@ static inline int32_t za_clamp32(int32_t x, int32_t lo, int32_t hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
+/* The number of significant bits of x (0 for 0): GCC's and clang's count
+ * of leading zeros where they have it (one instruction on most cores, a
+ * libgcc routine elsewhere), else halving steps; the same value either way. */
+static inline unsigned za_bit_length64(uint64_t x)
+{
+#if defined(__GNUC__)
+    return x ? 64u - (unsigned)__builtin_clzll(x) : 0u;
+#else
+    unsigned n = 0;
+    for (unsigned step = 32; step != 0; step >>= 1)
+        if (x >> step) {
+            x >>= step;
+            n += step;
+        }
+    return n + (unsigned)(x != 0);
+#endif
+}
+
 /* The right shift that brings every component of the 3-vectors a and b
  * (b may be NULL) below 2^bits in magnitude, so that their products fit:
  * shift by it (za_asr64) before a cross or dot product. */
 static inline unsigned za_fit_shift3(const int64_t a[3], const int64_t b[3], unsigned bits)
 {
     uint64_t m = 0;
-    unsigned sh = 0;
+    unsigned sh;
     for (int i = 0; i < 3; i++) {
         uint64_t x = a[i] < 0 ? (uint64_t)0 - (uint64_t)a[i] : (uint64_t)a[i];
         uint64_t y = !b ? 0 : b[i] < 0 ? (uint64_t)0 - (uint64_t)b[i] : (uint64_t)b[i];
         m = x > m ? x : m;
         m = y > m ? y : m;
     }
-    while ((m >> sh) >= ((uint64_t)1 << bits))
-        sh++;
-    return sh;
+    sh = za_bit_length64(m);
+    return sh > bits ? sh - bits : 0;
 }
 
 /* floor(sqrt(x)), exact for every uint64_t. */

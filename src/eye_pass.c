@@ -20,6 +20,22 @@ static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the front surface at the pixel centre (formats.h) */
 static int eye_w, eye_h;
 
+/* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
+ * cells' coverage row by row (uint16: a cell of 2.0 ends the store),
+ *   [0] code >> 16   [1] (code >> 8) & 0xFF | (nx - 1) << 8 | (ny - 1) << 11
+ *   [2] tol >> 16    [3] (tol >> 8) & 0xFF   [4] x0 + 2^15   [5] y0 + 2^15
+ * (code's low byte is the tag's, zero; tol's low byte cannot change a
+ * comparison with codes whose low byte is zero); store_start[p]: where
+ * patch p's pieces begin. */
+#define STORE_HEAD 6
+#define STORE_WORDS (ZA_EYE_STORE_BYTES / 2)
+#define STORE_OFFSET 32768 /* x0, y0 biased to stay unsigned */
+static uint16_t store[STORE_WORDS];
+static uint32_t store_start[ZA_MAX_PATCHES + 1];
+static uint32_t store_len;
+static int store_patches; /* patches whose start is set */
+static int store_full;    /* a piece did not fit: the paint walks again */
+
 /* Back sources: the pixel itself, then its 8 neighbours. */
 static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
 static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
@@ -31,6 +47,9 @@ void za_eye_clear(int width, int height)
     memset(eye_af, 0, sizeof eye_af);
     memset(eye_ab, 0, sizeof eye_ab);
     memset(eye_rgb, 0, sizeof eye_rgb);
+    store_len = 0;
+    store_patches = 0;
+    store_full = 0;
 }
 
 void za_eye_size(int *width, int *height)
@@ -265,6 +284,37 @@ static int fold_far_side(uint32_t zf, uint32_t tag)
     return (zf & TAG_BITS) == (tag ^ 1u);
 }
 
+/* Keep the piece (its code without the tag, tolerance and coverage) for
+ * the paint; once one does not fit, none is kept. */
+static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cover *cv)
+{
+    uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny);
+    uint16_t *w = store + store_len;
+    if (store_full || n > STORE_WORDS - store_len || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
+        cv->x0 >= STORE_OFFSET || cv->y0 >= STORE_OFFSET) {
+        store_full = 1;
+        return;
+    }
+    while (store_patches <= e->patch)
+        store_start[store_patches++] = store_len;
+    w[0] = (uint16_t)(code >> 16);
+    w[1] = (uint16_t)((code >> 8 & 0xFFu) | (uint32_t)(cv->nx - 1) << 8 | (uint32_t)(cv->ny - 1) << 11);
+    w[2] = (uint16_t)(tol >> 16);
+    w[3] = (uint16_t)(tol >> 8 & 0xFFu);
+    w[4] = (uint16_t)(cv->x0 + STORE_OFFSET);
+    w[5] = (uint16_t)(cv->y0 + STORE_OFFSET);
+    w += STORE_HEAD;
+    for (int r = 0; r < cv->ny; r++)
+        for (int c = 0; c < cv->nx; c++) {
+            if (cv->c[r][c] > 0xFFFF) {
+                store_full = 1;
+                return;
+            }
+            *w++ = (uint16_t)cv->c[r][c];
+        }
+    store_len += n;
+}
+
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
@@ -280,6 +330,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
+    keep(e, code, tol, &cv);
     e->leaves++;
     for (int r = 0; r < cv.ny; r++) {
         int32_t y = cv.y0 + r;
@@ -428,17 +479,15 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
-/* The layer of each pixel of the piece's cells (za_cover_box) that a piece
- * of depth code (tol) matches: 1 front, 2 back, 0 none or off the image;
- * returns whether any does.  Done before the coverage: a piece that
- * matches no layer (hidden) costs no coverage. */
-static int paint_layers(const za_leaf *l, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16,
+/* The layer of each pixel of the piece's cells (nx by ny from pixel x0,
+ * y0) that a piece of depth code (tol) matches: 1 front, 2 back, 0 none or
+ * off the image; returns whether any does.  Done before the coverage: a
+ * piece that matches no layer (hidden) costs no coverage. */
+static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol,
                         uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
-    int32_t x0, y0;
-    int nx, ny, any = 0;
-    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny))
-        return 0;
+    uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
+    int any = 0;
     for (int r = 0; r < ny; r++)
         for (int c = 0; c < nx; c++) {
             int32_t x = x0 + c, y = y0 + r;
@@ -456,23 +505,13 @@ static int paint_layers(const za_leaf *l, uint32_t code, uint32_t tol, uint16_t 
     return any;
 }
 
-void za_eye_paint_leaf(void *ctx, const za_leaf *l)
+/* Add the piece's colour to the pixels of its layers. */
+static void paint_cover(za_eye_ctx *e, const za_cover *cv, uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
-    za_eye_ctx *e = ctx;
-    za_cover cv;
-    uint32_t code, tol;
-    uint16_t code16, tol16;
-    uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
     int any = 0;
-    piece_depth(e->eye, l, &code, &tol);
-    code &= ~TAG_BITS;
-    code16 = (uint16_t)(code >> 16);
-    tol16 = (uint16_t)((tol >> 16) + 1);
-    if (!paint_layers(l, code, tol, code16, tol16, layer) || !za_cover_polygon(l->px, l->py, l->n, &cv))
-        return;
-    for (int r = 0; r < cv.ny; r++)
-        for (int c = 0; c < cv.nx; c++) {
-            int32_t x = cv.x0 + c, y = cv.y0 + r, cov = cv.c[r][c], w = 0, col[3];
+    for (int r = 0; r < cv->ny; r++)
+        for (int c = 0; c < cv->nx; c++) {
+            int32_t x = cv->x0 + c, y = cv->y0 + r, cov = cv->c[r][c], w = 0, col[3];
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x, src = 0;
             int32_t af, ab;
             za_q1_15 lit[ZA_MAX_LIGHTS];
@@ -498,6 +537,51 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
                 eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
         }
     e->leaves += any; /* painted pieces: those not hidden */
+}
+
+void za_eye_paint_leaf(void *ctx, const za_leaf *l)
+{
+    za_eye_ctx *e = ctx;
+    za_cover cv;
+    uint32_t code, tol;
+    int32_t x0, y0;
+    int nx, ny;
+    uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
+    piece_depth(e->eye, l, &code, &tol);
+    code &= ~TAG_BITS;
+    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) || !paint_layers(x0, y0, nx, ny, code, tol, layer) ||
+        !za_cover_polygon(l->px, l->py, l->n, &cv))
+        return;
+    paint_cover(e, &cv, layer);
+}
+
+int za_eye_paint_stored(za_eye_ctx *e)
+{
+    uint32_t at, end;
+    if (store_full)
+        return 0;
+    at = e->patch < store_patches ? store_start[e->patch] : store_len;
+    end = e->patch + 1 < store_patches ? store_start[e->patch + 1] : store_len;
+    while (at < end) {
+        const uint16_t *w = store + at;
+        uint32_t code = (uint32_t)w[0] << 16 | (uint32_t)(w[1] & 0xFFu) << 8;
+        uint32_t tol = (uint32_t)w[2] << 16 | (uint32_t)w[3] << 8;
+        uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
+        za_cover cv;
+        cv.nx = (w[1] >> 8 & 7) + 1;
+        cv.ny = (w[1] >> 11 & 7) + 1;
+        cv.x0 = (int32_t)w[4] - STORE_OFFSET;
+        cv.y0 = (int32_t)w[5] - STORE_OFFSET;
+        at += STORE_HEAD + (uint32_t)(cv.nx * cv.ny);
+        if (!paint_layers(cv.x0, cv.y0, cv.nx, cv.ny, code, tol, layer))
+            continue;
+        w += STORE_HEAD;
+        for (int r = 0; r < cv.ny; r++)
+            for (int c = 0; c < cv.nx; c++)
+                cv.c[r][c] = *w++;
+        paint_cover(e, &cv, layer);
+    }
+    return 1;
 }
 
 static za_q16 depth_q16(const za_view *v, uint64_t code)

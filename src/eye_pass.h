@@ -49,6 +49,14 @@
  * So a pixel resolves to front over back over nothing, with
  * alpha = af' + (1 - af') * ab' (af' = min(1, af)): silhouettes are
  * antialiased against the background and against other surfaces.
+ *
+ * The store: the visibility pass keeps each piece's depth code, tolerance
+ * and cells' coverage (12 bytes + 2 a cell of its box, in a static
+ * ZA_EYE_STORE_BYTES), and the paint reads them back per patch
+ * (za_eye_paint_stored) instead of walking the pieces again: the same
+ * numbers, so the same image.  When they do not all fit (or a cell's
+ * coverage is 2.0, a fold, beyond 16 bits) the paint walks every patch
+ * again as before.
  */
 #ifndef ZA_EYE_PASS_H
 #define ZA_EYE_PASS_H
@@ -56,6 +64,13 @@
 #include "light.h"
 #include "shade.h"
 #include "subdivide.h"
+
+#ifndef ZA_EYE_STORE_BYTES
+#define ZA_EYE_STORE_BYTES (6 * 1024 * 1024) /* static; too small costs the second walk only */
+#endif
+#if ZA_EYE_STORE_BYTES < 2 || ZA_EYE_STORE_BYTES > 0x7FFFFFFF
+#error "ZA_EYE_STORE_BYTES must be in [2, 2^31)"
+#endif
 
 /* Per-paint state shared with the leaf callbacks. */
 typedef struct {
@@ -79,6 +94,10 @@ void za_eye_clear(int width, int height);
 /* Leaf callbacks for za_screen_walk (ctx is a za_eye_ctx). */
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l);
 void za_eye_paint_leaf(void *ctx, const za_leaf *l);
+/* Paint patch ctx->patch's pieces from the store, when it holds every
+ * piece of the visibility pass; returns 0 (nothing painted) when not:
+ * then walk the patch with za_eye_paint_leaf. */
+int za_eye_paint_stored(za_eye_ctx *e);
 
 /* Coverage of the front layer at (x, y), Q1.15 (for the tests). */
 za_q1_15 za_eye_front_coverage(int x, int y);

@@ -11,17 +11,6 @@
 /* Integer square root                                                     */
 /* ---------------------------------------------------------------------- */
 
-static unsigned bit_length64(uint64_t x)
-{
-    unsigned n = 0;
-    for (unsigned step = 32; step != 0; step >>= 1)
-        if (x >> step) {
-            x >>= step;
-            n += step;
-        }
-    return n + (unsigned)(x != 0);
-}
-
 /* One Newton step for y = 1/sqrt(x): y (3 - x y^2) / 2, with y Q2.30 in
  * (1, 2] and x Q0.32 in [1/4, 1).  While y is within 40 % of the root,
  * x y^2 (Q.62) stays below 1.96 * 2^62, 3 - x y^2 above 0, and y (3 - x y^2)
@@ -59,7 +48,7 @@ uint64_t za_isqrt64(uint64_t x)
 
     if (x < 2)
         return x;
-    t = (64 - bit_length64(x)) / 2;
+    t = (64 - za_bit_length64(x)) / 2;
     x32 = (x << 2 * t) >> 32; /* [2^30, 2^32) */
     r = (x32 * rsqrt_q2_30(x32)) >> (30 + t);
     r = r < r_max ? r : r_max;
@@ -247,7 +236,7 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
         return 0;
     }
 
-    nbits = hi != 0 ? 64 + bit_length64(hi) : bit_length64(lo);
+    nbits = hi != 0 ? 64 + za_bit_length64(hi) : za_bit_length64(lo);
     if (nbits > 64) {
         unsigned n2;
         t = (int)(nbits - 63) / 2; /* 1..32: S' has 63 or 64 bits */
@@ -309,7 +298,7 @@ int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
         out[0] = out[1] = out[2] = 0;
         return 0;
     }
-    n = bit_length64(m);
+    n = za_bit_length64(m);
     for (i = 0; i < 3; i++) /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
         a[i] = n > 31 ? (a[i] + ((uint64_t)1 << (n - 32))) >> (n - 31) : a[i] << (31 - n);
     s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];

@@ -218,7 +218,8 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
                       (uint32_t)za_max64(1, za_min64(((int64_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH,
                                                      INT32_MAX));
-        za_screen_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
+        if (fn != za_eye_paint_leaf || !za_eye_paint_stored(ec)) /* the paint reads the visibility pass's pieces */
+            za_screen_walk(&frame_eye, &hp, patch_depth[p], ticked_leaf, &t, &st->dropped);
         st->leaves_walked += t.walked;
         t.walked = 0;
         while (*done < start + ZA_PROGRESS_PER_PATCH)
