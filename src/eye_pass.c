@@ -479,10 +479,21 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
+/* The layer of pixel i that a piece of depth code (tol; code16, tol16
+ * their upper halves) matches: 1 front, 2 back, 0 none. */
+static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16)
+{
+    if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+        return 1;
+    if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
+        return 2;
+    return 0;
+}
+
 /* The layer of each pixel of the piece's cells (nx by ny from pixel x0,
- * y0) that a piece of depth code (tol) matches: 1 front, 2 back, 0 none or
- * off the image; returns whether any does.  Done before the coverage: a
- * piece that matches no layer (hidden) costs no coverage. */
+ * y0) that the piece matches, 0 off the image; returns whether any does.
+ * Done before the coverage: a piece that matches no layer (hidden) costs
+ * no coverage. */
 static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol,
                         uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
@@ -491,52 +502,37 @@ static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, u
     for (int r = 0; r < ny; r++)
         for (int c = 0; c < nx; c++) {
             int32_t x = x0 + c, y = y0 + r;
-            size_t i;
             m[r][c] = 0;
             if (x < 0 || x >= eye_w || y < 0 || y >= eye_h)
                 continue;
-            i = (size_t)y * ZA_MAX_W + (size_t)x;
-            if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
-                m[r][c] = 1;
-            else if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
-                m[r][c] = 2;
+            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16);
             any |= m[r][c];
         }
     return any;
 }
 
-/* Add the piece's colour to the pixels of its layers. */
-static void paint_cover(za_eye_ctx *e, const za_cover *cv, uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS])
+/* Add a piece's colour at pixel i, in its layer (1 front, 2 back) with
+ * coverage cov; returns whether it added anything (a weight > 0). */
+static inline int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
 {
-    int any = 0;
-    for (int r = 0; r < cv->ny; r++)
-        for (int c = 0; c < cv->nx; c++) {
-            int32_t x = cv->x0 + c, y = cv->y0 + r, cov = cv->c[r][c], w = 0, col[3];
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, src = 0;
-            int32_t af, ab;
-            za_q1_15 lit[ZA_MAX_LIGHTS];
-            if (layer[r][c] == 0 || cov == 0)
-                continue;
-            af = eye_af[i];
-            ab = eye_ab[i];
-            if (layer[r][c] == 1) {
-                w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
-                src = i;
-            } else {
-                w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
-                src = back_source(i);
-            }
-            if (w == 0)
-                continue;
-            any = 1;
-            for (int li = 0; li < e->n_lights; li++)
-                lit[li] = e->lights[li].lit[src];
-            za_shade_colour(&e->shade, lit, col);
-            /* weight Q1.15 * value, rounded to nearest */
-            for (int k = 0; k < 3; k++)
-                eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
-        }
-    e->leaves += any; /* painted pieces: those not hidden */
+    int32_t af = eye_af[i], w, col[3];
+    size_t src = i;
+    za_q1_15 lit[ZA_MAX_LIGHTS];
+    if (layer == 1) {
+        w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
+    } else {
+        w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(eye_ab[i], ONE15));
+        src = back_source(i);
+    }
+    if (w == 0)
+        return 0;
+    for (int li = 0; li < e->n_lights; li++)
+        lit[li] = e->lights[li].lit[src];
+    za_shade_colour(&e->shade, lit, col);
+    /* weight Q1.15 * value, rounded to nearest */
+    for (int k = 0; k < 3; k++)
+        eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
+    return 1;
 }
 
 void za_eye_paint_leaf(void *ctx, const za_leaf *l)
@@ -545,14 +541,18 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol;
     int32_t x0, y0;
-    int nx, ny;
+    int nx, ny, any = 0;
     uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
     piece_depth(e->eye, l, &code, &tol);
     code &= ~TAG_BITS;
     if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) || !paint_layers(x0, y0, nx, ny, code, tol, layer) ||
         !za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
-    paint_cover(e, &cv, layer);
+    for (int r = 0; r < cv.ny; r++)
+        for (int c = 0; c < cv.nx; c++)
+            if (layer[r][c] && cv.c[r][c])
+                any |= paint_pixel(e, (size_t)(cv.y0 + r) * ZA_MAX_W + (size_t)(cv.x0 + c), layer[r][c], cv.c[r][c]);
+    e->leaves += (uint32_t)any; /* painted pieces: those not hidden */
 }
 
 int za_eye_paint_stored(za_eye_ctx *e)
@@ -566,20 +566,22 @@ int za_eye_paint_stored(za_eye_ctx *e)
         const uint16_t *w = store + at;
         uint32_t code = (uint32_t)w[0] << 16 | (uint32_t)(w[1] & 0xFFu) << 8;
         uint32_t tol = (uint32_t)w[2] << 16 | (uint32_t)w[3] << 8;
-        uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
-        za_cover cv;
-        cv.nx = (w[1] >> 8 & 7) + 1;
-        cv.ny = (w[1] >> 11 & 7) + 1;
-        cv.x0 = (int32_t)w[4] - STORE_OFFSET;
-        cv.y0 = (int32_t)w[5] - STORE_OFFSET;
-        at += STORE_HEAD + (uint32_t)(cv.nx * cv.ny);
-        if (!paint_layers(cv.x0, cv.y0, cv.nx, cv.ny, code, tol, layer))
-            continue;
+        uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
+        int nx = (w[1] >> 8 & 7) + 1, ny = (w[1] >> 11 & 7) + 1, any = 0;
+        int32_t x0 = (int32_t)w[4] - STORE_OFFSET, y0 = (int32_t)w[5] - STORE_OFFSET;
+        at += STORE_HEAD + (uint32_t)(nx * ny);
         w += STORE_HEAD;
-        for (int r = 0; r < cv.ny; r++)
-            for (int c = 0; c < cv.nx; c++)
-                cv.c[r][c] = *w++;
-        paint_cover(e, &cv, layer);
+        for (int32_t y = y0; y < y0 + ny; y++)
+            for (int32_t x = x0; x < x0 + nx; x++, w++) {
+                size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+                int layer;
+                if (*w == 0 || x < 0 || x >= eye_w || y < 0 || y >= eye_h)
+                    continue;
+                layer = layer_of(i, code, tol, code16, tol16);
+                if (layer)
+                    any |= paint_pixel(e, i, layer, *w);
+            }
+        e->leaves += (uint32_t)any;
     }
     return 1;
 }

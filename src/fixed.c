@@ -286,27 +286,32 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
  * million vectors of every scale, tests/test_fixed.c). */
 int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
 {
-    uint64_t a[3], m = 0, s, x, y;
-    unsigned n, e;
+    uint64_t a[3], s, y, half;
+    unsigned n, e, sh;
     int i;
 
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < 3; i++)
         a[i] = v[i] < 0 ? (uint64_t)0 - (uint64_t)v[i] : (uint64_t)v[i];
-        m = a[i] > m ? a[i] : m;
-    }
-    if (m == 0) {
+    n = za_bit_length64(a[0] | a[1] | a[2]); /* the largest a_i's */
+    if (n == 0) {
         out[0] = out[1] = out[2] = 0;
         return 0;
     }
-    n = za_bit_length64(m);
-    for (i = 0; i < 3; i++) /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
-        a[i] = n > 31 ? (a[i] + ((uint64_t)1 << (n - 32))) >> (n - 31) : a[i] << (31 - n);
+    if (n > 31) { /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
+        sh = n - 31;
+        half = (uint64_t)1 << (sh - 1);
+        for (i = 0; i < 3; i++)
+            a[i] = (a[i] + half) >> sh;
+    } else {
+        for (i = 0; i < 3; i++)
+            a[i] <<= 31 - n;
+    }
     s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    e = s >= (uint64_t)1 << 62;
-    x = s >> (30 + 2 * e);                  /* Q0.32, [2^30, 2^32) */
-    y = rsqrt_q2_30(x);
+    e = (unsigned)(s >> 62 != 0);
+    y = rsqrt_q2_30(s >> (30 + 2 * e)); /* x: Q0.32, [2^30, 2^32) */
+    half = (uint64_t)1 << (30 + e);
     for (i = 0; i < 3; i++) {
-        uint64_t q = (a[i] * y + ((uint64_t)1 << (30 + e))) >> (31 + e);
+        uint64_t q = (a[i] * y + half) >> (31 + e);
         q = q > (uint64_t)ZA_Q2_30_ONE ? (uint64_t)ZA_Q2_30_ONE : q;
         out[i] = v[i] < 0 ? -(za_q2_30)q : (za_q2_30)q;
     }

@@ -262,27 +262,40 @@ void za_screen_memo(int mode)
     }
 }
 
-/* Append the n low bits of x; 0 (and nothing written) when they do not fit. */
+/* Append the n (<= 32) low bits of x; 0 (and nothing written) when they
+ * do not fit.  Bit k of the stream is bit k & 7 of byte k >> 3: whole
+ * bytes at a time, the partial first one merged. */
 static int memo_put(uint32_t x, int n)
 {
+    uint64_t bits;
+    size_t byte;
+    unsigned off;
     if (memo_full || memo_at + (size_t)n > MEMO_BITS) {
         memo_full = 1;
         return 0;
     }
-    for (int i = 0; i < n; i++, memo_at++) {
-        uint8_t bit = (uint8_t)(1u << (memo_at & 7));
-        memo_buf[memo_at >> 3] = (uint8_t)(x >> i & 1u ? memo_buf[memo_at >> 3] | bit : memo_buf[memo_at >> 3] & ~bit);
-    }
+    byte = memo_at >> 3;
+    off = (unsigned)(memo_at & 7);
+    bits = (uint64_t)(x & (n < 32 ? (1u << n) - 1u : 0xFFFFFFFFu)) << off;
+    bits |= memo_buf[byte] & ((1u << off) - 1u); /* the bits already there */
+    for (int k = 0; k * 8 < (int)off + n; k++)
+        memo_buf[byte + (size_t)k] = (uint8_t)(bits >> (8 * k));
+    memo_at += (size_t)n;
     return 1;
 }
 
-/* The next n bits (within the buffer whatever it holds). */
+/* The next n (<= 32) bits (within the buffer whatever it holds). */
 static uint32_t memo_get(int n)
 {
-    uint32_t x = 0;
-    for (int i = 0; i < n && memo_at < MEMO_BITS; i++, memo_at++)
-        x |= (uint32_t)(memo_buf[memo_at >> 3] >> (memo_at & 7) & 1u) << i;
-    return x;
+    uint64_t bits = 0;
+    size_t byte = memo_at >> 3;
+    unsigned off = (unsigned)(memo_at & 7);
+    if (memo_at + (size_t)n > MEMO_BITS)
+        n = (int)(MEMO_BITS - memo_at);
+    for (int k = 0; k * 8 < (int)off + n; k++)
+        bits |= (uint64_t)memo_buf[byte + (size_t)k] << (8 * k);
+    memo_at += (size_t)n;
+    return (uint32_t)(bits >> off) & (n < 32 ? (1u << n) - 1u : 0xFFFFFFFFu);
 }
 
 /* A patch's key: FNV-1a over its control points and the cap, so that a

@@ -20,17 +20,6 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
     }
 }
 
-void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3])
-{
-    for (int c = 0; c < 3; c++) {
-        int64_t sum = k->ambient[c];
-        for (int l = 0; l < k->n_lights; l++)
-            sum += k->light[l][c] * lit[l] >> 15;
-        /* Q16.16 to Q3.13, rounded, saturated at 8 */
-        col[c] = za_min32((int32_t)za_round_shift64(za_min64(sum, INT32_MAX), 3), 0xFFFF);
-    }
-}
-
 /* Eye-space vector (any units, 64-bit) to world orientation: R^T v, keeping
  * the scale; inputs are shifted so that the products fit. */
 static void to_world_dir(const za_view *v, const int64_t e[3], int64_t w[3])

@@ -25,8 +25,18 @@ typedef struct {
 void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *kd);
 
 /* Colour (Q3.13, saturated at 8) of a point whose lights' lit values
- * (Q1.15) are lit[0..n_lights-1]. */
-void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3]);
+ * (Q1.15) are lit[0..n_lights-1]; inline: the paint calls it for every
+ * pixel of every piece. */
+static inline void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3])
+{
+    int64_t sum[3] = {k->ambient[0], k->ambient[1], k->ambient[2]};
+    for (int l = 0; l < k->n_lights; l++)
+        for (int c = 0; c < 3; c++)
+            sum[c] += k->light[l][c] * lit[l] >> 15;
+    /* Q16.16 to Q3.13, rounded, saturated at 8 */
+    for (int c = 0; c < 3; c++)
+        col[c] = za_min32((int32_t)za_round_shift64(za_min64(sum[c], INT32_MAX), 3), 0xFFFF);
+}
 
 /* The unit normal (world, Q2.30) of a piece seen by the eye, turned
  * towards it; returns 0 (and n zero) when the piece has none. */
