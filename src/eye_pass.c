@@ -36,6 +36,16 @@ static uint32_t store_len;
 static int store_patches; /* patches whose start is set */
 static int store_full;    /* a piece did not fit: the paint walks again */
 
+/* The paint's colours of the current patch at source pixels, direct-mapped
+ * on 16 x 16 tiles of the image: a pixel's pieces of one patch come one
+ * soon after the other, and its colour depends on the patch and the
+ * source's lit values only.  Key: source pixel + 1 (0: empty), cleared
+ * when the patch changes. */
+#define COLOUR_TILE 16
+static uint32_t colour_key[COLOUR_TILE * COLOUR_TILE];
+static int32_t colour_val[COLOUR_TILE * COLOUR_TILE][3];
+static int colour_patch = -1;
+
 /* Back sources: the pixel itself, then its 8 neighbours. */
 static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
 static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
@@ -50,6 +60,7 @@ void za_eye_clear(int width, int height)
     store_len = 0;
     store_patches = 0;
     store_full = 0;
+    colour_patch = -1; /* a new frame's lights */
 }
 
 void za_eye_size(int *width, int *height)
@@ -250,16 +261,28 @@ static uint32_t oct_encode(const za_q2_30 n[3])
     return oct_field(u) << 18 | oct_field(v) << 4;
 }
 
+/* The last code decoded and its normal: the shadow pass asks for one
+ * pixel's surface several times (refine_edges), and neighbouring pixels
+ * of one piece share its code. */
+static uint32_t oct_last = 0; /* word >> 4 (no back source bits); 0: none */
+static za_q2_30 oct_last_n[3];
+
 static int oct_decode(uint32_t word, za_q2_30 n[3])
 {
     int64_t u = (int64_t)(word >> 18) - ZA_OCT_ONE, v = (int64_t)((word >> 4) & ((1u << ZA_OCT_BITS) - 1)) - ZA_OCT_ONE;
     int64_t au = u < 0 ? -u : u, av = v < 0 ? -v : v, m[3];
     if ((word >> 18) == 0)
         return 0;
-    m[2] = ZA_OCT_ONE - au - av;
-    m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
-    m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
-    return za_normalize3_fast(m, n); /* a shading normal: 2 LSB of Q2.30 is plenty */
+    if (word >> 4 != oct_last) {
+        m[2] = ZA_OCT_ONE - au - av;
+        m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
+        m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
+        za_normalize3_fast(m, oct_last_n); /* a shading normal: 2 LSB of Q2.30 is plenty; m != 0 */
+        oct_last = word >> 4;
+    }
+    for (int k = 0; k < 3; k++)
+        n[k] = oct_last_n[k];
+    return 1;
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
@@ -511,13 +534,20 @@ static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, u
     return any;
 }
 
+static void colour_cache_for(const za_eye_ctx *e)
+{
+    if (e->patch != colour_patch) {
+        memset(colour_key, 0, sizeof colour_key);
+        colour_patch = e->patch;
+    }
+}
+
 /* Add a piece's colour at pixel i, in its layer (1 front, 2 back) with
  * coverage cov; returns whether it added anything (a weight > 0). */
 static inline int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
 {
-    int32_t af = eye_af[i], w, col[3];
-    size_t src = i;
-    za_q1_15 lit[ZA_MAX_LIGHTS];
+    int32_t af = eye_af[i], w, *col;
+    size_t src = i, slot;
     if (layer == 1) {
         w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
     } else {
@@ -526,9 +556,15 @@ static inline int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t 
     }
     if (w == 0)
         return 0;
-    for (int li = 0; li < e->n_lights; li++)
-        lit[li] = e->lights[li].lit[src];
-    za_shade_colour(&e->shade, lit, col);
+    slot = (src % COLOUR_TILE) | (src / ZA_MAX_W % COLOUR_TILE) * COLOUR_TILE;
+    col = colour_val[slot];
+    if (colour_key[slot] != (uint32_t)src + 1) {
+        za_q1_15 lit[ZA_MAX_LIGHTS];
+        for (int li = 0; li < e->n_lights; li++)
+            lit[li] = e->lights[li].lit[src];
+        za_shade_colour(&e->shade, lit, col);
+        colour_key[slot] = (uint32_t)src + 1;
+    }
     /* weight Q1.15 * value, rounded to nearest */
     for (int k = 0; k < 3; k++)
         eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
@@ -543,6 +579,7 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     int32_t x0, y0;
     int nx, ny, any = 0;
     uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
+    colour_cache_for(e);
     piece_depth(e->eye, l, &code, &tol);
     code &= ~TAG_BITS;
     if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) || !paint_layers(x0, y0, nx, ny, code, tol, layer) ||
@@ -560,6 +597,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
     uint32_t at, end;
     if (store_full)
         return 0;
+    colour_cache_for(e);
     at = e->patch < store_patches ? store_start[e->patch] : store_len;
     end = e->patch + 1 < store_patches ? store_start[e->patch + 1] : store_len;
     while (at < end) {
