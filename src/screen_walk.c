@@ -107,14 +107,15 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
     const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
-    int collapsed[4], w = 0;
-    for (int s = 0; s < 4; s++) {
+    int w = 0;
+    for (int s = 0; s < 4; s++)
         if (splits[s] < 0)
             splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
-        collapsed[s] = !splits[s] && curve_collapsed(c, side_index[s]);
-    }
-    for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
-        if ((splits[a] || collapsed[a]) && (splits[a + 2] || collapsed[a + 2]) && (splits[a] || splits[a + 2]))
+    /* a = 0: the sides along u, 0 and 2; one halved, the other too or a
+     * pole (asked only then) */
+    for (int a = 0; a < 2; a++)
+        if ((splits[a] && (splits[a + 2] || curve_collapsed(c, side_index[a + 2]))) ||
+            (splits[a + 2] && curve_collapsed(c, side_index[a])))
             w |= 1 << a;
     return w;
 }
