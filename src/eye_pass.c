@@ -35,6 +35,7 @@ static uint32_t store_start[ZA_MAX_PATCHES + 1];
 static uint32_t store_len;
 static int store_patches; /* patches whose start is set */
 static int store_full;    /* a piece did not fit: the paint walks again */
+static uint32_t store_cap = STORE_WORDS; /* words used (za_eye_store_limit) */
 
 /* The paint's colours of the current patch at source pixels, direct-mapped
  * on 16 x 16 tiles of the image: a pixel's pieces of one patch come one
@@ -313,7 +314,7 @@ static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cove
 {
     uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny);
     uint16_t *w = store + store_len;
-    if (store_full || n > STORE_WORDS - store_len || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
+    if (store_full || n > store_cap - store_len || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
         cv->x0 >= STORE_OFFSET || cv->y0 >= STORE_OFFSET) {
         store_full = 1;
         return;
@@ -591,6 +592,10 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
                 any |= paint_pixel(e, (size_t)(cv.y0 + r) * ZA_MAX_W + (size_t)(cv.x0 + c), layer[r][c], cv.c[r][c]);
     e->leaves += (uint32_t)any; /* painted pieces: those not hidden */
 }
+
+void za_eye_store_limit(uint32_t bytes) { store_cap = bytes / 2 < STORE_WORDS ? bytes / 2 : STORE_WORDS; }
+
+int za_eye_store_held(void) { return !store_full; }
 
 int za_eye_paint_stored(za_eye_ctx *e)
 {

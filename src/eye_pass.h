@@ -98,6 +98,11 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l);
  * piece of the visibility pass; returns 0 (nothing painted) when not:
  * then walk the patch with za_eye_paint_leaf. */
 int za_eye_paint_stored(za_eye_ctx *e);
+/* For the tests: use at most `bytes` of the store from the next frame on
+ * (ZA_EYE_STORE_BYTES at most, the default), and whether the last
+ * visibility pass's pieces all fit. */
+void za_eye_store_limit(uint32_t bytes);
+int za_eye_store_held(void);
 
 /* Coverage of the front layer at (x, y), Q1.15 (for the tests). */
 za_q1_15 za_eye_front_coverage(int x, int y);
