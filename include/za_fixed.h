@@ -19,6 +19,14 @@
 
 #include <stdint.h>
 
+/* A small function called for every pixel or piece from more than one
+ * place, inlined in each (GCC and clang; elsewhere a plain inline hint). */
+#if defined(__GNUC__)
+#define ZA_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ZA_ALWAYS_INLINE inline
+#endif
+
 typedef int32_t za_q16;    /* Q16.16 */
 typedef int32_t za_q2_30;  /* Q2.30  */
 typedef uint16_t za_q1_15; /* Q1.15, unsigned */

@@ -203,8 +203,8 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
  * outline; *code is left alone when it does not and `always` is 0.  The
  * outline's triangles and edges lie within its box: a centre strictly
  * outside it is not inside. */
-static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int always, int32_t x, int32_t y,
-                        uint32_t *code)
+static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int always, int32_t x,
+                                         int32_t y, uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
@@ -289,7 +289,8 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
  * surface: its depth at the centre and its normal (computed once a piece,
  * *nw: 0 before). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
+static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held,
+                                    uint32_t *nw)
 {
     if (*nw == 0) {
         za_q2_30 n[3];
@@ -545,7 +546,7 @@ static void colour_cache_for(const za_eye_ctx *e)
 
 /* Add a piece's colour at pixel i, in its layer (1 front, 2 back) with
  * coverage cov; returns whether it added anything (a weight > 0). */
-static inline int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
+static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
 {
     int32_t af = eye_af[i], w, *col;
     size_t src = i, slot;

@@ -266,7 +266,7 @@ void za_screen_memo(int mode)
 /* Append the n (<= 32) low bits of x; 0 (and nothing written) when they
  * do not fit.  Bit k of the stream is bit k & 7 of byte k >> 3: whole
  * bytes at a time, the partial first one merged. */
-static int memo_put(uint32_t x, int n)
+static ZA_ALWAYS_INLINE int memo_put(uint32_t x, int n)
 {
     uint64_t bits;
     size_t byte;

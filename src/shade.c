@@ -22,7 +22,7 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
 
 /* Eye-space vector (any units, 64-bit) to world orientation: R^T v, keeping
  * the scale; inputs are shifted so that the products fit. */
-static void to_world_dir(const za_view *v, const int64_t e[3], int64_t w[3])
+static ZA_ALWAYS_INLINE void to_world_dir(const za_view *v, const int64_t e[3], int64_t w[3])
 {
     unsigned sh = za_fit_shift3(e, NULL, 30);
     int64_t s[3];
