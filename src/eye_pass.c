@@ -87,7 +87,7 @@ static uint32_t depth_code(const za_view *v, int64_t w)
  * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
  * extent alone says little), plus a floor for numerical noise. */
-static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
+static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
 {
     int64_t sum = 0, t;
     uint32_t c[4];

@@ -142,7 +142,7 @@ typedef struct {
 } outline;
 
 /* Vertex (x, y, w) of the outline. */
-static void emit(outline *o, int32_t x, int32_t y, int32_t w)
+static ZA_ALWAYS_INLINE void emit(outline *o, int32_t x, int32_t y, int32_t w)
 {
     int64_t px, py;
     if (o->n == ZA_LEAF_MAX_VERTS || !za_piece_vertex(o->v, x, y, w, &px, &py, &o->sx[o->n], &o->sy[o->n])) {
