@@ -20,6 +20,33 @@ static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the front surface at the pixel centre (formats.h) */
 static int eye_w, eye_h;
 
+/* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
+ * cells' coverage row by row (uint16: a cell of 2.0 ends the store),
+ *   [0] code >> 16   [1] (code >> 8) & 0xFF | (nx - 1) << 8 | (ny - 1) << 11
+ *   [2] tol >> 16    [3] (tol >> 8) & 0xFF   [4] x0 + 2^15   [5] y0 + 2^15
+ * (code's low byte is the tag's, zero; tol's low byte cannot change a
+ * comparison with codes whose low byte is zero); store_start[p]: where
+ * patch p's pieces begin. */
+#define STORE_HEAD 6
+#define STORE_WORDS (ZA_EYE_STORE_BYTES / 2)
+#define STORE_OFFSET 32768 /* x0, y0 biased to stay unsigned */
+static uint16_t store[STORE_WORDS];
+static uint32_t store_start[ZA_MAX_PATCHES + 1];
+static uint32_t store_len;
+static int store_patches; /* patches whose start is set */
+static int store_full;    /* a piece did not fit: the paint walks again */
+static uint32_t store_cap = STORE_WORDS; /* words used (za_eye_store_limit) */
+
+/* The paint's colours of the current patch at source pixels, direct-mapped
+ * on 16 x 16 tiles of the image: a pixel's pieces of one patch come one
+ * soon after the other, and its colour depends on the patch and the
+ * source's lit values only.  Key: source pixel + 1 (0: empty), cleared
+ * when the patch changes. */
+#define COLOUR_TILE 16
+static uint32_t colour_key[COLOUR_TILE * COLOUR_TILE];
+static int32_t colour_val[COLOUR_TILE * COLOUR_TILE][3];
+static int colour_patch = -1;
+
 /* Back sources: the pixel itself, then its 8 neighbours. */
 static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
 static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
@@ -31,6 +58,10 @@ void za_eye_clear(int width, int height)
     memset(eye_af, 0, sizeof eye_af);
     memset(eye_ab, 0, sizeof eye_ab);
     memset(eye_rgb, 0, sizeof eye_rgb);
+    store_len = 0;
+    store_patches = 0;
+    store_full = 0;
+    colour_patch = -1; /* a new frame's lights */
 }
 
 void za_eye_size(int *width, int *height)
@@ -56,7 +87,7 @@ static uint32_t depth_code(const za_view *v, int64_t w)
  * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
  * extent alone says little), plus a floor for numerical noise. */
-static void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
+static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
 {
     int64_t sum = 0, t;
     uint32_t c[4];
@@ -172,8 +203,8 @@ static int outline_holds(const za_leaf *l, int32_t px, int32_t py)
  * outline; *code is left alone when it does not and `always` is 0.  The
  * outline's triangles and edges lie within its box: a centre strictly
  * outside it is not inside. */
-static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int always, int32_t x, int32_t y,
-                        uint32_t *code)
+static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, int always, int32_t x,
+                                         int32_t y, uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
@@ -231,22 +262,35 @@ static uint32_t oct_encode(const za_q2_30 n[3])
     return oct_field(u) << 18 | oct_field(v) << 4;
 }
 
+/* The last code decoded and its normal: the shadow pass asks for one
+ * pixel's surface several times (refine_edges), and neighbouring pixels
+ * of one piece share its code. */
+static uint32_t oct_last = 0; /* word >> 4 (no back source bits); 0: none */
+static za_q2_30 oct_last_n[3];
+
 static int oct_decode(uint32_t word, za_q2_30 n[3])
 {
     int64_t u = (int64_t)(word >> 18) - ZA_OCT_ONE, v = (int64_t)((word >> 4) & ((1u << ZA_OCT_BITS) - 1)) - ZA_OCT_ONE;
     int64_t au = u < 0 ? -u : u, av = v < 0 ? -v : v, m[3];
     if ((word >> 18) == 0)
         return 0;
-    m[2] = ZA_OCT_ONE - au - av;
-    m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
-    m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
-    return za_normalize3_fast(m, n); /* a shading normal: 2 LSB of Q2.30 is plenty */
+    if (word >> 4 != oct_last) {
+        m[2] = ZA_OCT_ONE - au - av;
+        m[0] = m[2] >= 0 ? u : (u < 0 ? -(ZA_OCT_ONE - av) : ZA_OCT_ONE - av);
+        m[1] = m[2] >= 0 ? v : (v < 0 ? -(ZA_OCT_ONE - au) : ZA_OCT_ONE - au);
+        za_normalize3_fast(m, oct_last_n); /* a shading normal: 2 LSB of Q2.30 is plenty; m != 0 */
+        oct_last = word >> 4;
+    }
+    for (int k = 0; k < 3; k++)
+        n[k] = oct_last_n[k];
+    return 1;
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
  * surface: its depth at the centre and its normal (computed once a piece,
  * *nw: 0 before). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
+static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held,
+                                    uint32_t *nw)
 {
     if (*nw == 0) {
         za_q2_30 n[3];
@@ -265,6 +309,37 @@ static int fold_far_side(uint32_t zf, uint32_t tag)
     return (zf & TAG_BITS) == (tag ^ 1u);
 }
 
+/* Keep the piece (its code without the tag, tolerance and coverage) for
+ * the paint; once one does not fit, none is kept. */
+static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cover *cv)
+{
+    uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny);
+    uint16_t *w = store + store_len;
+    if (store_full || n > store_cap - store_len || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
+        cv->x0 >= STORE_OFFSET || cv->y0 >= STORE_OFFSET) {
+        store_full = 1;
+        return;
+    }
+    while (store_patches <= e->patch)
+        store_start[store_patches++] = store_len;
+    w[0] = (uint16_t)(code >> 16);
+    w[1] = (uint16_t)((code >> 8 & 0xFFu) | (uint32_t)(cv->nx - 1) << 8 | (uint32_t)(cv->ny - 1) << 11);
+    w[2] = (uint16_t)(tol >> 16);
+    w[3] = (uint16_t)(tol >> 8 & 0xFFu);
+    w[4] = (uint16_t)(cv->x0 + STORE_OFFSET);
+    w[5] = (uint16_t)(cv->y0 + STORE_OFFSET);
+    w += STORE_HEAD;
+    for (int r = 0; r < cv->ny; r++)
+        for (int c = 0; c < cv->nx; c++) {
+            if (cv->c[r][c] > 0xFFFF) {
+                store_full = 1;
+                return;
+            }
+            *w++ = (uint16_t)cv->c[r][c];
+        }
+    store_len += n;
+}
+
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
@@ -280,6 +355,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
+    keep(e, code, tol, &cv);
     e->leaves++;
     for (int r = 0; r < cv.ny; r++) {
         int32_t y = cv.y0 + r;
@@ -428,32 +504,73 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
-/* The layer of each pixel of the piece's cells (za_cover_box) that a piece
- * of depth code (tol) matches: 1 front, 2 back, 0 none or off the image;
- * returns whether any does.  Done before the coverage: a piece that
- * matches no layer (hidden) costs no coverage. */
-static int paint_layers(const za_leaf *l, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16,
+/* The layer of pixel i that a piece of depth code (tol; code16, tol16
+ * their upper halves) matches: 1 front, 2 back, 0 none. */
+static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16)
+{
+    if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+        return 1;
+    if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
+        return 2;
+    return 0;
+}
+
+/* The layer of each pixel of the piece's cells (nx by ny from pixel x0,
+ * y0) that the piece matches, 0 off the image; returns whether any does.
+ * Done before the coverage: a piece that matches no layer (hidden) costs
+ * no coverage. */
+static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol,
                         uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
-    int32_t x0, y0;
-    int nx, ny, any = 0;
-    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny))
-        return 0;
+    uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
+    int any = 0;
     for (int r = 0; r < ny; r++)
         for (int c = 0; c < nx; c++) {
             int32_t x = x0 + c, y = y0 + r;
-            size_t i;
             m[r][c] = 0;
             if (x < 0 || x >= eye_w || y < 0 || y >= eye_h)
                 continue;
-            i = (size_t)y * ZA_MAX_W + (size_t)x;
-            if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
-                m[r][c] = 1;
-            else if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
-                m[r][c] = 2;
+            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16);
             any |= m[r][c];
         }
     return any;
+}
+
+static void colour_cache_for(const za_eye_ctx *e)
+{
+    if (e->patch != colour_patch) {
+        memset(colour_key, 0, sizeof colour_key);
+        colour_patch = e->patch;
+    }
+}
+
+/* Add a piece's colour at pixel i, in its layer (1 front, 2 back) with
+ * coverage cov; returns whether it added anything (a weight > 0). */
+static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
+{
+    int32_t af = eye_af[i], w, *col;
+    size_t src = i, slot;
+    if (layer == 1) {
+        w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
+    } else {
+        w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(eye_ab[i], ONE15));
+        src = back_source(i);
+    }
+    if (w == 0)
+        return 0;
+    slot = (src % COLOUR_TILE) | (src / ZA_MAX_W % COLOUR_TILE) * COLOUR_TILE;
+    col = colour_val[slot];
+    if (colour_key[slot] != (uint32_t)src + 1) {
+        za_q1_15 lit[ZA_MAX_LIGHTS];
+        for (int li = 0; li < e->n_lights; li++)
+            lit[li] = e->lights[li].lit[src];
+        za_shade_colour(&e->shade, lit, col);
+        colour_key[slot] = (uint32_t)src + 1;
+    }
+    /* weight Q1.15 * value, rounded to nearest */
+    for (int k = 0; k < 3; k++)
+        eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
+    return 1;
 }
 
 void za_eye_paint_leaf(void *ctx, const za_leaf *l)
@@ -461,43 +578,56 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     za_eye_ctx *e = ctx;
     za_cover cv;
     uint32_t code, tol;
-    uint16_t code16, tol16;
+    int32_t x0, y0;
+    int nx, ny, any = 0;
     uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
-    int any = 0;
+    colour_cache_for(e);
     piece_depth(e->eye, l, &code, &tol);
     code &= ~TAG_BITS;
-    code16 = (uint16_t)(code >> 16);
-    tol16 = (uint16_t)((tol >> 16) + 1);
-    if (!paint_layers(l, code, tol, code16, tol16, layer) || !za_cover_polygon(l->px, l->py, l->n, &cv))
+    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) || !paint_layers(x0, y0, nx, ny, code, tol, layer) ||
+        !za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     for (int r = 0; r < cv.ny; r++)
-        for (int c = 0; c < cv.nx; c++) {
-            int32_t x = cv.x0 + c, y = cv.y0 + r, cov = cv.c[r][c], w = 0, col[3];
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, src = 0;
-            int32_t af, ab;
-            za_q1_15 lit[ZA_MAX_LIGHTS];
-            if (layer[r][c] == 0 || cov == 0)
-                continue;
-            af = eye_af[i];
-            ab = eye_ab[i];
-            if (layer[r][c] == 1) {
-                w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
-                src = i;
-            } else {
-                w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(ab, ONE15));
-                src = back_source(i);
+        for (int c = 0; c < cv.nx; c++)
+            if (layer[r][c] && cv.c[r][c])
+                any |= paint_pixel(e, (size_t)(cv.y0 + r) * ZA_MAX_W + (size_t)(cv.x0 + c), layer[r][c], cv.c[r][c]);
+    e->leaves += (uint32_t)any; /* painted pieces: those not hidden */
+}
+
+void za_eye_store_limit(uint32_t bytes) { store_cap = bytes / 2 < STORE_WORDS ? bytes / 2 : STORE_WORDS; }
+
+int za_eye_store_held(void) { return !store_full; }
+
+int za_eye_paint_stored(za_eye_ctx *e)
+{
+    uint32_t at, end;
+    if (store_full)
+        return 0;
+    colour_cache_for(e);
+    at = e->patch < store_patches ? store_start[e->patch] : store_len;
+    end = e->patch + 1 < store_patches ? store_start[e->patch + 1] : store_len;
+    while (at < end) {
+        const uint16_t *w = store + at;
+        uint32_t code = (uint32_t)w[0] << 16 | (uint32_t)(w[1] & 0xFFu) << 8;
+        uint32_t tol = (uint32_t)w[2] << 16 | (uint32_t)w[3] << 8;
+        uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
+        int nx = (w[1] >> 8 & 7) + 1, ny = (w[1] >> 11 & 7) + 1, any = 0;
+        int32_t x0 = (int32_t)w[4] - STORE_OFFSET, y0 = (int32_t)w[5] - STORE_OFFSET;
+        at += STORE_HEAD + (uint32_t)(nx * ny);
+        w += STORE_HEAD;
+        for (int32_t y = y0; y < y0 + ny; y++)
+            for (int32_t x = x0; x < x0 + nx; x++, w++) {
+                size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+                int layer;
+                if (*w == 0 || x < 0 || x >= eye_w || y < 0 || y >= eye_h)
+                    continue;
+                layer = layer_of(i, code, tol, code16, tol16);
+                if (layer)
+                    any |= paint_pixel(e, i, layer, *w);
             }
-            if (w == 0)
-                continue;
-            any = 1;
-            for (int li = 0; li < e->n_lights; li++)
-                lit[li] = e->lights[li].lit[src];
-            za_shade_colour(&e->shade, lit, col);
-            /* weight Q1.15 * value, rounded to nearest */
-            for (int k = 0; k < 3; k++)
-                eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
-        }
-    e->leaves += any; /* painted pieces: those not hidden */
+        e->leaves += (uint32_t)any;
+    }
+    return 1;
 }
 
 static za_q16 depth_q16(const za_view *v, uint64_t code)

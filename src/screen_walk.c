@@ -107,14 +107,15 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
 {
     const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
-    int collapsed[4], w = 0;
-    for (int s = 0; s < 4; s++) {
+    int w = 0;
+    for (int s = 0; s < 4; s++)
         if (splits[s] < 0)
             splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
-        collapsed[s] = !splits[s] && curve_collapsed(c, side_index[s]);
-    }
-    for (int a = 0; a < 2; a++) /* a = 0: the sides along u, 0 and 2 */
-        if ((splits[a] || collapsed[a]) && (splits[a + 2] || collapsed[a + 2]) && (splits[a] || splits[a + 2]))
+    /* a = 0: the sides along u, 0 and 2; one halved, the other too or a
+     * pole (asked only then) */
+    for (int a = 0; a < 2; a++)
+        if ((splits[a] && (splits[a + 2] || curve_collapsed(c, side_index[a + 2]))) ||
+            (splits[a + 2] && curve_collapsed(c, side_index[a])))
             w |= 1 << a;
     return w;
 }
@@ -141,7 +142,7 @@ typedef struct {
 } outline;
 
 /* Vertex (x, y, w) of the outline. */
-static void emit(outline *o, int32_t x, int32_t y, int32_t w)
+static ZA_ALWAYS_INLINE void emit(outline *o, int32_t x, int32_t y, int32_t w)
 {
     int64_t px, py;
     if (o->n == ZA_LEAF_MAX_VERTS || !za_piece_vertex(o->v, x, y, w, &px, &py, &o->sx[o->n], &o->sy[o->n])) {
@@ -262,27 +263,40 @@ void za_screen_memo(int mode)
     }
 }
 
-/* Append the n low bits of x; 0 (and nothing written) when they do not fit. */
-static int memo_put(uint32_t x, int n)
+/* Append the n (<= 32) low bits of x; 0 (and nothing written) when they
+ * do not fit.  Bit k of the stream is bit k & 7 of byte k >> 3: whole
+ * bytes at a time, the partial first one merged. */
+static ZA_ALWAYS_INLINE int memo_put(uint32_t x, int n)
 {
+    uint64_t bits;
+    size_t byte;
+    unsigned off;
     if (memo_full || memo_at + (size_t)n > MEMO_BITS) {
         memo_full = 1;
         return 0;
     }
-    for (int i = 0; i < n; i++, memo_at++) {
-        uint8_t bit = (uint8_t)(1u << (memo_at & 7));
-        memo_buf[memo_at >> 3] = (uint8_t)(x >> i & 1u ? memo_buf[memo_at >> 3] | bit : memo_buf[memo_at >> 3] & ~bit);
-    }
+    byte = memo_at >> 3;
+    off = (unsigned)(memo_at & 7);
+    bits = (uint64_t)(x & (n < 32 ? (1u << n) - 1u : 0xFFFFFFFFu)) << off;
+    bits |= memo_buf[byte] & ((1u << off) - 1u); /* the bits already there */
+    for (int k = 0; k * 8 < (int)off + n; k++)
+        memo_buf[byte + (size_t)k] = (uint8_t)(bits >> (8 * k));
+    memo_at += (size_t)n;
     return 1;
 }
 
-/* The next n bits (within the buffer whatever it holds). */
+/* The next n (<= 32) bits (within the buffer whatever it holds). */
 static uint32_t memo_get(int n)
 {
-    uint32_t x = 0;
-    for (int i = 0; i < n && memo_at < MEMO_BITS; i++, memo_at++)
-        x |= (uint32_t)(memo_buf[memo_at >> 3] >> (memo_at & 7) & 1u) << i;
-    return x;
+    uint64_t bits = 0;
+    size_t byte = memo_at >> 3;
+    unsigned off = (unsigned)(memo_at & 7);
+    if (memo_at + (size_t)n > MEMO_BITS)
+        n = (int)(MEMO_BITS - memo_at);
+    for (int k = 0; k * 8 < (int)off + n; k++)
+        bits |= (uint64_t)memo_buf[byte + (size_t)k] << (8 * k);
+    memo_at += (size_t)n;
+    return (uint32_t)(bits >> off) & (n < 32 ? (1u << n) - 1u : 0xFFFFFFFFu);
 }
 
 /* A patch's key: FNV-1a over its control points and the cap, so that a
