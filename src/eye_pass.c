@@ -115,6 +115,11 @@ typedef struct {
     int64_t ratio[2][3];   /* 2^30 wmin / w per corner, in tri's order */
     uint32_t mean_code;    /* depth_code of the corners' mean w */
     int32_t x0, x1, y0, y1; /* box of the outline (Q24.7): no centre outside it lies inside */
+    int wshift[2];         /* per triangle: its doubled area >> wshift <= 2^16 */
+    int tri;               /* the last centre's triangle and its corners' weights: */
+    int64_t weight[3];     /* barycentric >> wshift, each <= 2^16 (the corners' mean: 2^14 each) */
+    int normals;           /* nc (eye space) set: 1, the piece has no normal: -1, 0 before */
+    int32_t nc[4][3];      /* eye space, below 2^30 (za_shade_corner_normals) */
 } centre_setup;
 
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
@@ -126,6 +131,8 @@ static void centre_setup_leaf(const za_view *v, const za_leaf *l, centre_setup *
         const int *k = tri[t];
         int64_t area = za_edge_fn(l->sx[k[0]], l->sy[k[0]], l->sx[k[1]], l->sy[k[1]], l->sx[k[2]], l->sy[k[2]]);
         cs->sign[t] = area > 0 ? 1 : area < 0 ? -1 : 0;
+        for (cs->wshift[t] = 0; (area < 0 ? -area : area) >> cs->wshift[t] > (int64_t)1 << 16; cs->wshift[t]++)
+            ;
         cs->wmin[t] = INT32_MAX;
         for (int j = 0; j < 3; j++)
             cs->wmin[t] = za_min64(cs->wmin[t], l->hp->c[2][za_corner_index[k[j]]]);
@@ -205,6 +212,9 @@ static int centre_depth(const za_view *v, const za_leaf *l, centre_setup *cs, in
         sum += ek;
         s += ek * cs->ratio[t][k];
     }
+    cs->tri = t;
+    for (int k = 0; k < 3; k++)
+        cs->weight[k] = s <= 0 || s / sum <= 0 ? 1 << 14 : za_min64(za_max64(e[t][k], 0) >> cs->wshift[t], 1 << 16);
     if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
         *code = cs->mean_code;
         return inside;
@@ -243,20 +253,44 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
     return za_normalize3_fast(m, n); /* a shading normal: 2 LSB of Q2.30 is plenty */
 }
 
-/* Record the piece's surface at pixel i = (x, y) as the pixel's front
- * surface: its depth at the centre and its normal (computed once a piece,
- * *nw: 0 before). */
-static void record(const za_eye_ctx *e, const za_leaf *l, size_t i, uint32_t code, int held, uint32_t *nw)
+/* The piece's normal at the last centre centre_depth saw: its corners'
+ * normals (set up once a piece) weighted as the centre's depth is, so that
+ * it turns within the piece as the surface does (one normal a piece put the
+ * terminator up to half a piece off), turned to world; its octahedral code
+ * (which needs no unit vector), 0 when the piece has none. */
+static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
 {
-    if (*nw == 0) {
-        za_q2_30 n[3];
-        *nw = za_shade_normal(e->eye, l->hp, n) ? oct_encode(n) : 1u; /* 1: no normal, never 0 again */
-    }
+    int64_t m[3] = {0, 0, 0};
+    za_q2_30 n[3];
+    const int32_t *c0 = cs->nc[tri[cs->tri][0]];
+    if (!cs->normals)
+        cs->normals = za_shade_corner_normals(l->hp, cs->nc) ? 1 : -1;
+    if (cs->normals < 0)
+        return 0;
+    for (int k = 0; k < 3; k++)
+        for (int j = 0; j < 3; j++)
+            m[j] += cs->weight[k] * cs->nc[tri[cs->tri][k]][j];
+    /* to world (R^T m), m >> 18 below 2^30 (weights <= 2^16 each); about
+     * 2^27 long inside the triangle (weights summing to 2^15..2^16) */
+    for (int k = 0; k < 3; k++)
+        n[k] = (za_q2_30)((za_asr64(m[0], 18) * v->axis[0][k] + za_asr64(m[1], 18) * v->axis[1][k] +
+                           za_asr64(m[2], 18) * v->axis[2][k]) >> 30);
+    if (!n[0] && !n[1] && !n[2]) /* corners opposed (a fold within the piece): the first's */
+        for (int k = 0; k < 3; k++)
+            n[k] = (za_q2_30)(((int64_t)c0[0] * v->axis[0][k] + (int64_t)c0[1] * v->axis[1][k] +
+                               (int64_t)c0[2] * v->axis[2][k]) >> 30);
+    return oct_encode(n);
+}
+
+/* Record the piece's surface at pixel i = (x, y) as the pixel's front
+ * surface: its depth at the centre and its normal there. */
+static void record(const za_eye_ctx *e, const za_leaf *l, centre_setup *cs, size_t i, uint32_t code, int held)
+{
     /* the code truncated to 24 bits (2^-24 of the range, far under the
      * same-surface tolerance), the piece's own patch, whether it holds the
      * centre */
     eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
-    eye_sn[i] = *nw == 1u ? 0 : *nw;
+    eye_sn[i] = centre_normal(e->eye, l, cs);
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -269,10 +303,10 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
     za_cover cv;
-    uint32_t code, tol, tag, nw = 0;
+    uint32_t code, tol, tag;
     uint16_t code16, tol16;
     centre_setup cs;
-    cs.ready = 0;
+    cs.ready = cs.normals = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
@@ -299,7 +333,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                record(e, l, i, sd, held, &nw);
+                record(e, l, &cs, i, sd, held);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
@@ -311,7 +345,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * shadow_pixels.c) */
                 if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
                     (sd < (eye_sd[i] & ZA_SD_CODE) || (!(eye_sd[i] & ZA_SD_HELD) && !fold_far_side(eye_zf[i], tag))))
-                    record(e, l, i, sd, 1, &nw);
+                    record(e, l, &cs, i, sd, 1);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
@@ -321,7 +355,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                record(e, l, i, sd, held, &nw);
+                record(e, l, &cs, i, sd, held);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - back_tol(tol16, i)) {

@@ -31,64 +31,71 @@ void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3
     }
 }
 
-/* Eye-space vector (any units, 64-bit) to world orientation: R^T v, keeping
- * the scale; inputs are shifted so that the products fit. */
-static void to_world_dir(const za_view *v, const int64_t e[3], int64_t w[3])
-{
-    unsigned sh = za_fit_shift3(e, NULL, 30);
-    int64_t s[3];
-    for (int i = 0; i < 3; i++)
-        s[i] = za_asr64(e[i], sh);
-    for (int k = 0; k < 3; k++)
-        w[k] = s[0] * v->axis[0][k] + s[1] * v->axis[1][k] + s[2] * v->axis[2][k];
-}
-
-/* Shift both vectors down together until every component is below 2^30, so
- * that cross products fit in 63 bits. */
-static void shrink_pair(int64_t a[3], int64_t b[3])
-{
-    unsigned sh = za_fit_shift3(a, b, 30);
-    for (int i = 0; i < 3; i++) {
-        a[i] = za_asr64(a[i], sh);
-        b[i] = za_asr64(b[i], sh);
-    }
-}
-
 za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 {
     return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
 }
 
-int za_shade_normal(const za_view *v, const za_hpatch *leaf, za_q2_30 nn[3])
+/* The tangents of the net at corner k (P00, P03, P33, P30), along u and
+ * along v: its edges from that corner to the next control points (twice);
+ * the mid-edge tangents ((P03 + P33) - (P00 + P30) and (P30 + P33) - (P00 + P03),
+ * the piece's normal, defined where a patch edge collapses) as the fifth. */
+static const int8_t tan_u[5][4] = {{1, 1, 0, 0}, {3, 3, 2, 2}, {15, 15, 14, 14}, {13, 13, 12, 12}, {3, 15, 0, 12}};
+static const int8_t tan_v[5][4] = {{4, 4, 0, 0}, {7, 7, 3, 3}, {15, 15, 11, 11}, {12, 12, 8, 8}, {12, 15, 0, 3}};
+
+static uint64_t abs64(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
+
+/* The bits that bring every component of n 3-vectors below 2^30. */
+static unsigned fit_shift(const int64_t (*v)[3], int n)
 {
-    int64_t du_e[3], dv_e[3], du[3], dv[3], n[3], toeye[3];
-    za_q16 eq[3];
-    za_vec3 p;
-    for (int k = 0; k < 3; k++) {
-        const int32_t *q = leaf->c[k];
-        du_e[k] = ((int64_t)q[3] + q[15]) - ((int64_t)q[0] + q[12]);
-        dv_e[k] = ((int64_t)q[12] + q[15]) - ((int64_t)q[0] + q[3]);
-        eq[k] = za_view_h_to_q16(v, ((int64_t)q[0] + q[3] + q[12] + q[15]) / 4);
-    }
-    za_view_world_q16(v, eq, &p);
-    to_world_dir(v, du_e, du);
-    to_world_dir(v, dv_e, dv);
-    shrink_pair(du, dv);
-    n[0] = du[1] * dv[2] - du[2] * dv[1];
-    n[1] = du[2] * dv[0] - du[0] * dv[2];
-    n[2] = du[0] * dv[1] - du[1] * dv[0];
-    /* shading needs no correctly rounded unit vector: the fast one is
-     * within 2 LSB of Q2.30, far below a colour code (main's speed work) */
-    if (!za_normalize3_fast(n, nn))
-        return 0;
-    /* two-sided: face the eye (only the sign of n . toeye matters;
-     * |toeye| < 2^33 and |nn| <= 2^30 keep the dot product in 64 bits) */
-    toeye[0] = (int64_t)v->origin.x - p.x;
-    toeye[1] = (int64_t)v->origin.y - p.y;
-    toeye[2] = (int64_t)v->origin.z - p.z;
-    if (toeye[0] * nn[0] + toeye[1] * nn[1] + toeye[2] * nn[2] < 0)
+    uint64_t m = 0;
+    unsigned sh = 0;
+    for (int i = 0; i < n; i++)
         for (int k = 0; k < 3; k++)
-            nn[k] = -nn[k];
+            m = abs64(v[i][k]) > m ? abs64(v[i][k]) : m;
+    while (m >> sh >= (uint64_t)1 << 30)
+        sh++;
+    return sh;
+}
+
+int za_shade_corner_normals(const za_hpatch *leaf, int32_t out[4][3])
+{
+    int64_t t[10][3], c[5][3], facing = 0;
+    unsigned sh;
+    for (int i = 0; i < 5; i++)
+        for (int k = 0; k < 3; k++) { /* |differences of two sums of two int32| < 2^34 */
+            const int32_t *q = leaf->c[k];
+            t[2 * i][k] = (int64_t)q[tan_u[i][0]] + q[tan_u[i][1]] - q[tan_u[i][2]] - q[tan_u[i][3]];
+            t[2 * i + 1][k] = (int64_t)q[tan_v[i][0]] + q[tan_v[i][1]] - q[tan_v[i][2]] - q[tan_v[i][3]];
+        }
+    sh = fit_shift((const int64_t(*)[3])t, 10); /* one scale for all: the corners' lengths compare */
+    for (int i = 0; i < 10; i++)
+        for (int k = 0; k < 3; k++)
+            t[i][k] = za_asr64(t[i][k], sh);
+    for (int i = 0; i < 5; i++) {
+        const int64_t *du = t[2 * i], *dv = t[2 * i + 1];
+        c[i][0] = du[1] * dv[2] - du[2] * dv[1];
+        c[i][1] = du[2] * dv[0] - du[0] * dv[2];
+        c[i][2] = du[0] * dv[1] - du[1] * dv[0];
+    }
+    sh = fit_shift((const int64_t(*)[3])c, 5);
+    for (int i = 0; i < 5; i++)
+        for (int k = 0; k < 3; k++)
+            c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
+    for (int k = 0; k < 3; k++) /* away from the eye (the origin): c[4] . (corners' sum) > 0 (|sum| < 2^34) */
+        facing += c[4][k] * (((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15]) >> 4);
+    if (!c[4][0] && !c[4][1] && !c[4][2])
+        return 0;
+    for (int i = 0; i < 4; i++) {
+        int flip;
+        if (!c[i][0] && !c[i][1] && !c[i][2]) /* a collapsed edge: the mid-edge normal, at the */
+            for (int k = 0; k < 3; k++)        /* corners' scale (tangents 3x as long) */
+                c[i][k] = c[4][k] / 9;
+        /* on the piece's side, then towards the eye */
+        flip = (c[4][0] * c[i][0] + c[4][1] * c[i][1] + c[4][2] * c[i][2] < 0) != (facing > 0);
+        for (int k = 0; k < 3; k++)
+            out[i][k] = (int32_t)(flip ? -c[i][k] : c[i][k]);
+    }
     return 1;
 }
 

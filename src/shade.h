@@ -6,8 +6,9 @@
  * with no distance falloff.  A piece's normal is the cross product of its
  * two mid-edge tangents ((P03 + P33) - (P00 + P30) and (P30 + P33) -
  * (P00 + P03)), which stays defined at a corner where a patch edge
- * collapses to a point.  Patches are two-sided: the normal is turned
- * towards the eye.  Nothing here knows how a visibility was found.
+ * collapses to a point; a point's, its corners' normals interpolated.
+ * Patches are two-sided: the normal is turned towards the eye.  Nothing
+ * here knows how a visibility was found.
  */
 #ifndef ZA_SHADE_H
 #define ZA_SHADE_H
@@ -28,9 +29,16 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
  * (Q1.15) are lit[0..n_lights-1]. */
 void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3]);
 
-/* The unit normal (world, Q2.30) of a piece seen by the eye, turned
- * towards it; returns 0 (and n zero) when the piece has none. */
-int za_shade_normal(const za_view *eye, const za_hpatch *piece, za_q2_30 n[3]);
+/* The normals (eye space) at the piece's corners P00, P03, P33, P30 (a
+ * leaf's order): the cross products of its net's tangents there, all at one
+ * scale (components below 2^30, not unit: their lengths vary as the
+ * surface's parametric speed, smoothly, so that a weighted mean of them is
+ * the mean of the directions to second order), on the side of its normal
+ * (from its mid-edge tangents) and turned towards the eye; a corner without one (a
+ * collapsed edge) takes that normal.  Interpolated over the piece they
+ * follow the surface's curvature within it.  Returns 0 (out unset) when
+ * the piece has no normal. */
+int za_shade_corner_normals(const za_hpatch *piece, int32_t out[4][3]);
 
 /* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
  * point faces away. */
