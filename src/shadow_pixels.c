@@ -308,6 +308,33 @@ static void izb_walk(za_light_obj *L, const za_scene *s, za_stats *stats, int *w
         stats->leaves_planned += L->buf.planned;
 }
 
+/* A terminator's pixel: the share of the pixel that faces the light and
+ * its mean lit value, with N.L taken as the plane (in x, y on screen)
+ * through the sub-positions' cosines cs[k] (at +-1/4 pixel, k's bit 0 x,
+ * bit 1 y), on a TERM_N x TERM_N grid over the pixel: where a smooth
+ * surface turns away from the light is known within the pixel from those
+ * cosines, better than by counting four of them (0.25 steps). */
+#define TERM_N 16
+#define SMOOTH_COS (ZA_Q2_30_ONE / 10 * 9)
+static void terminator_mean(const za_q2_30 cs[4], za_q1_15 *vis, za_q1_15 *lit)
+{
+    /* at (x, y) = ((2i + 1 - N) / 2N, (2j + 1 - N) / 2N) pixels the cosine
+     * times 2N is a 2N + gx (2i + 1 - N) + gy (2j + 1 - N): per pixel,
+     * gx = cs1 + cs3 - cs0 - cs2 (the mean right minus left over 1/2) */
+    int64_t a = ((int64_t)cs[0] + cs[1] + cs[2] + cs[3]) * (TERM_N / 2); /* 2N times the mean */
+    int64_t gx = (int64_t)cs[1] + cs[3] - cs[0] - cs[2], gy = (int64_t)cs[2] + cs[3] - cs[0] - cs[1], sum = 0;
+    int32_t facing = 0;
+    for (int j = 0; j < TERM_N; j++)
+        for (int i = 0; i < TERM_N; i++) {
+            int64_t c = a + gx * (2 * i + 1 - TERM_N) + gy * (2 * j + 1 - TERM_N);
+            if (c > 0)
+                facing++, sum += c;
+        }
+    *vis = (za_q1_15)((facing * ZA_Q1_15_ONE + TERM_N * TERM_N / 2) / (TERM_N * TERM_N));
+    /* the mean cosine, Q2.30 times 2N^3, to Q1.15, rounded */
+    *lit = (za_q1_15)((sum + ((int64_t)TERM_N * TERM_N * TERM_N << 15)) / ((int64_t)TERM_N * TERM_N * TERM_N << 16));
+}
+
 /* The sub-positions of pixel (x, y) that face the light.  SUB_LIT takes
  * them as lit, into the pixel's vis and lit.  SUB_ADD adds them as
  * receivers, each noting its lit value, and keeps in the pixel's vis which
@@ -319,13 +346,17 @@ static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int 
 {
     za_surface pts[8];
     za_q1_15 pv[8], pl[8];
+    za_q2_30 cq[8];
     int nk[4], n = sub_points(eye, x, y, w, h, pts, nk);
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     unsigned shape = (unsigned)(nk[0] | nk[1] << 2 | nk[2] << 4 | nk[3] << 6);
+    int plain = shape == 0x55; /* one surface at each sub-position */
     for (int q = 0; q < n; q++) {
-        za_q2_30 cs;
+        int has = light_cos(&pts[q], &L->centre, &cq[q]);
+        za_q2_30 cs = cq[q];
         pv[q] = pl[q] = 0;
-        if (!light_cos(&pts[q], &L->centre, &cs) || cs <= 0)
+        plain &= has;
+        if (!has || cs <= 0)
             continue;
         pv[q] = ZA_Q1_15_ONE;
         pl[q] = lit_of(cs, ZA_Q1_15_ONE);
@@ -334,8 +365,12 @@ static void izb_sub(za_light_obj *L, const za_view *eye, za_bias_mode bias, int 
             shape |= 1u << (8 + q);
         }
     }
+    for (int q = 0; plain && q < 4; q++) /* and a smooth one: no crease across the pixel */
+        plain = za_dot30(pts[q].n, pts[3 - q].n) >= SMOOTH_COS && za_dot30(pts[q].n, pts[q ^ 1].n) >= SMOOTH_COS;
     if (how == SUB_ADD)
         L->vis[i] = (za_q1_15)shape, L->lit[i] = (za_q1_15)WAITING;
+    else if (plain)
+        terminator_mean(cq, &L->vis[i], &L->lit[i]);
     else
         sub_mean(nk, pv, pl, &L->vis[i], &L->lit[i]);
 }
