@@ -62,6 +62,7 @@ typedef struct {
     const za_view *eye;
     za_shade_patch shade; /* the current patch's constants (paint) */
     int patch;            /* the current patch's index */
+    int planar;           /* whether it is planar (za_patch_planar): one normal a piece */
     int n_lights;
     const za_light_obj *lights; /* n_lights of them (paint) */
     uint32_t leaves;

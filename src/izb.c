@@ -55,10 +55,8 @@ static void put3(uint8_t *a, uint32_t i, uint32_t v)
 /* Per patch tag (7 bits), whether every patch of that tag is planar. */
 static uint8_t tag_planar[128];
 
-/* A patch whose 16 control points lie within PLANAR_LSB (Q16.16) of the
- * plane of its corners P00 P03 P30: its pieces are its surface exactly. */
 #define PLANAR_LSB 4
-static int planar(const za_patch *pt)
+int za_patch_planar(const za_patch *pt)
 {
     const za_vec3 *c = pt->cp;
     int64_t u[3] = {(int64_t)c[3].x - c[0].x, (int64_t)c[3].y - c[0].y, (int64_t)c[3].z - c[0].z};
@@ -90,7 +88,7 @@ void za_izb_begin(za_light_buf *b, const za_scene *s)
     for (int t = 0; t < 128; t++)
         tag_planar[t] = 1;
     for (int p = 0; p < s->n_patches; p++)
-        if (!planar(&s->patches[p]))
+        if (!za_patch_planar(&s->patches[p]))
             tag_planar[p & 0x7F] = 0;
 }
 

@@ -61,6 +61,10 @@
 #define ZA_IZB_BIAS_DIV_PLANAR 32
 #endif
 
+/* Whether the patch's 16 control points lie within 4 LSB (Q16.16) of the
+ * plane of its corners P00 P03 P30: its pieces are its surface exactly,
+ * one normal. */
+int za_patch_planar(const za_patch *pt);
 /* Empty the receiver list of light buffer b (for scene s). */
 void za_izb_begin(za_light_buf *b, const za_scene *s);
 /* Receivers left before the list is full. */

@@ -45,29 +45,35 @@ static const int8_t tan_v[5][4] = {{4, 4, 0, 0}, {7, 7, 3, 3}, {15, 15, 11, 11},
 
 static uint64_t abs64(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
 
-/* The bits that bring every component of n 3-vectors below 2^30. */
+/* The bits that bring every component of n 3-vectors below 2^30: the
+ * bit length of their largest magnitude (by halving) less 30. */
 static unsigned fit_shift(const int64_t (*v)[3], int n)
 {
     uint64_t m = 0;
-    unsigned sh = 0;
+    unsigned len = 0;
     for (int i = 0; i < n; i++)
         for (int k = 0; k < 3; k++)
-            m = abs64(v[i][k]) > m ? abs64(v[i][k]) : m;
-    while (m >> sh >= (uint64_t)1 << 30)
-        sh++;
-    return sh;
+            m |= abs64(v[i][k]); /* the same bit length as their largest */
+    for (unsigned s = 32; s; s >>= 1)
+        if (m >> s)
+            m >>= s, len += s;
+    len += (unsigned)m;
+    return len > 30 ? len - 30 : 0;
 }
 
-int za_shade_corner_normals(const za_hpatch *leaf, int32_t out[4][3])
+int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
 {
     int64_t t[10][3], c[5][3], facing = 0;
     unsigned sh;
-    for (int i = 0; i < 5; i++)
+    for (int i = flat ? 4 : 0; i < 5; i++)
         for (int k = 0; k < 3; k++) { /* |differences of two sums of two int32| < 2^34 */
             const int32_t *q = leaf->c[k];
             t[2 * i][k] = (int64_t)q[tan_u[i][0]] + q[tan_u[i][1]] - q[tan_u[i][2]] - q[tan_u[i][3]];
             t[2 * i + 1][k] = (int64_t)q[tan_v[i][0]] + q[tan_v[i][1]] - q[tan_v[i][2]] - q[tan_v[i][3]];
         }
+    for (int i = 0; flat && i < 8; i++) /* every corner the mid-edge normal */
+        for (int k = 0; k < 3; k++)
+            t[i][k] = 0;
     sh = fit_shift((const int64_t(*)[3])t, 10); /* one scale for all: the corners' lengths compare */
     for (int i = 0; i < 10; i++)
         for (int k = 0; k < 3; k++)

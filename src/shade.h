@@ -36,9 +36,10 @@ void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3
  * the mean of the directions to second order), on the side of its normal
  * (from its mid-edge tangents) and turned towards the eye; a corner without one (a
  * collapsed edge) takes that normal.  Interpolated over the piece they
- * follow the surface's curvature within it.  Returns 0 (out unset) when
- * the piece has no normal. */
-int za_shade_corner_normals(const za_hpatch *piece, int32_t out[4][3]);
+ * follow the surface's curvature within it; `flat` (a planar patch): every
+ * corner takes the piece's normal.  Returns 0 (out unset) when the piece
+ * has no normal. */
+int za_shade_corner_normals(const za_hpatch *piece, int flat, int32_t out[4][3]);
 
 /* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
  * point faces away. */
