@@ -133,21 +133,52 @@ static int convex_crease(const za_view *eye, const za_surface *a, const za_surfa
     return ea[2] < eb[2] && ((int64_t)eb[2] - ea[2]) * eye->focal_q16 <= (int64_t)CREASE_PX * eb[2] * ZA_Q16_ONE;
 }
 
+/* Whether q lies behind (not on the eye's side of) the plane of surface s:
+ * (q - s.p) . s.n < 0, on the normal's upper 16 bits. */
+static int behind(const za_vec3 *q, const za_surface *s)
+{
+    return ((int64_t)q->x - s->p.x) * (s->n[0] >> 14) + ((int64_t)q->y - s->p.y) * (s->n[1] >> 14) +
+               ((int64_t)q->z - s->p.z) * (s->n[2] >> 14) <
+           0;
+}
+
+/* Whether a neighbour's surface a (pixel (nx, ny)), seen at the
+ * sub-position of surface b (pixel (x, y)), is the face seen there: the two
+ * meet at a convex crease (each pixel's centre point behind the other's
+ * plane) and a's plane is the farther along the ray, where the ray enters
+ * the solid the two faces bound (a face seen edge-on beside a lit one: the
+ * pixel is the lit one's where the ray meets it). */
+static int far_face(const za_view *eye, int x, int y, int nx, int ny, const za_surface *a, const za_surface *b)
+{
+    za_surface ca, cb;
+    za_q16 ea[3], eb[3];
+    za_view_eye_q16(eye, &a->p, ea);
+    za_view_eye_q16(eye, &b->p, eb);
+    return ea[2] > eb[2] && za_eye_surface(eye, x, y, &cb) && za_eye_surface(eye, nx, ny, &ca) && behind(&ca.p, b) &&
+           behind(&cb.p, a);
+}
+
 /* The points a pixel is evaluated at again: per sub-position k, its
- * surface (nk[k] = 1), or the two faces of a crease (nk[k] = 2), or none
- * (0, nothing seen there); returns how many (<= 8) are in pts. */
+ * surface or, past a convex crease, the other face's (nk[k] = 1), or the
+ * two faces of a crease (nk[k] = 2), or none (0, nothing seen there);
+ * returns how many (<= 8) are in pts. */
 static int sub_points(const za_view *eye, int x, int y, int w, int h, za_surface pts[8], int nk[4])
 {
     int n = 0;
     for (int k = 0; k < 4; k++) {
-        int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy;
+        int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy, crease;
         nk[k] = 0;
         if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pts[n]))
             continue;
-        if (nx >= 0 && ny >= 0 && nx < w && ny < h &&
-            za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
-            za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS && convex_crease(eye, &pts[n + 1], &pts[n])) {
+        /* the diagonal neighbour's surface there, when it turns away from this one */
+        crease = nx >= 0 && ny >= 0 && nx < w && ny < h &&
+                 za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
+                 za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS;
+        if (crease && convex_crease(eye, &pts[n + 1], &pts[n])) {
             nk[k] = 2; /* a crease within the front layer: both faces, half each */
+        } else if (crease && far_face(eye, x, y, nx, ny, &pts[n + 1], &pts[n])) {
+            pts[n] = pts[n + 1];
+            nk[k] = 1;
         } else {
             sub_normal(eye, x, y, sx, sy, &pts[n]);
             nk[k] = 1;
