@@ -61,10 +61,6 @@
 #define ZA_IZB_BIAS_DIV_PLANAR 32
 #endif
 
-/* Whether the patch's 16 control points lie within 4 LSB (Q16.16) of the
- * plane of its corners P00 P03 P30: its pieces are its surface exactly,
- * one normal. */
-int za_patch_planar(const za_patch *pt);
 /* Empty the receiver list of light buffer b (for scene s). */
 void za_izb_begin(za_light_buf *b, const za_scene *s);
 /* Receivers left before the list is full. */
@@ -79,5 +75,10 @@ void za_izb_run(za_light_buf *b, const za_scene *s, za_stats *stats);
 int za_izb_shadowed(const za_light_buf *b, uint32_t j);
 /* Receiver j's note. */
 uint16_t za_izb_note(const za_light_buf *b, uint32_t j);
+
+/* Whether the patch's 16 control points lie within 4 LSB (Q16.16) of the
+ * plane of its corners P00 P03 P30: its pieces are its surface exactly,
+ * one normal. */
+int za_patch_planar(const za_patch *pt);
 
 #endif
