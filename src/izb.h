@@ -91,4 +91,9 @@ int za_izb_shadowed(const za_light_buf *b, uint32_t j);
 /* Receiver j's note. */
 uint16_t za_izb_note(const za_light_buf *b, uint32_t j);
 
+/* Whether the patch's 16 control points lie within 4 LSB (Q16.16) of the
+ * plane of its corners P00 P03 P30: its pieces are its surface exactly,
+ * one normal. */
+int za_patch_planar(const za_patch *pt);
+
 #endif
