@@ -151,7 +151,6 @@ typedef struct {
     int64_t weight[3];     /* barycentric >> wshift, each <= 2^16 (the corners' mean: 2^14 each) */
     int normals;           /* nc (eye space) set: 1, the piece has no normal: -1, 0 before */
     int32_t nc[4][3];      /* eye space, below 2^30 (za_shade_corner_normals) */
-    uint32_t code;         /* the last normal's octahedral code (a planar patch's: the piece's) */
 } centre_setup;
 
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
@@ -302,17 +301,23 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
  * it turns within the piece as the surface does (one normal a piece put the
  * terminator up to half a piece off), turned to world; its octahedral code
  * (which needs no unit vector), 0 when the piece has none. */
-static uint32_t centre_normal(const za_view *v, const za_leaf *l, int planar, centre_setup *cs)
+/* A corner normal (eye space, below 2^30) turned to world: R^T c >> 30. */
+static void corner_to_world(const za_view *v, const int32_t c[3], za_q2_30 n[3])
+{
+    for (int k = 0; k < 3; k++)
+        n[k] = (za_q2_30)(((int64_t)c[0] * v->axis[0][k] + (int64_t)c[1] * v->axis[1][k] +
+                           (int64_t)c[2] * v->axis[2][k]) >> 30);
+}
+
+static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
 {
     int64_t m[3] = {0, 0, 0};
     za_q2_30 n[3];
     const int32_t *c0 = cs->nc[tri[cs->tri][0]];
     if (!cs->normals)
-        cs->normals = za_shade_corner_normals(l->hp, planar, cs->nc) ? 1 : -1;
+        cs->normals = za_shade_corner_normals(l->hp, 0, cs->nc) ? 1 : -1;
     if (cs->normals < 0)
         return 0;
-    if (planar && cs->code) /* one normal: its code once a piece */
-        return cs->code;
     for (int k = 0; k < 3; k++)
         for (int j = 0; j < 3; j++)
             m[j] += cs->weight[k] * cs->nc[tri[cs->tri][k]][j];
@@ -322,10 +327,18 @@ static uint32_t centre_normal(const za_view *v, const za_leaf *l, int planar, ce
         n[k] = (za_q2_30)((za_asr64(m[0], 18) * v->axis[0][k] + za_asr64(m[1], 18) * v->axis[1][k] +
                            za_asr64(m[2], 18) * v->axis[2][k]) >> 30);
     if (!n[0] && !n[1] && !n[2]) /* corners opposed (a fold within the piece): the first's */
-        for (int k = 0; k < 3; k++)
-            n[k] = (za_q2_30)(((int64_t)c0[0] * v->axis[0][k] + (int64_t)c0[1] * v->axis[1][k] +
-                               (int64_t)c0[2] * v->axis[2][k]) >> 30);
-    return cs->code = oct_encode(n);
+        corner_to_world(v, c0, n);
+    return oct_encode(n);
+}
+
+uint32_t za_eye_plane_normal(const za_view *eye, const za_hpatch *hp)
+{
+    int32_t nc[4][3];
+    za_q2_30 n[3];
+    if (!za_shade_corner_normals(hp, 1, nc))
+        return 0;
+    corner_to_world(eye, nc[0], n);
+    return oct_encode(n);
 }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's front
@@ -337,7 +350,7 @@ static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, centr
      * same-surface tolerance), the piece's own patch, whether it holds the
      * centre */
     eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
-    eye_sn[i] = centre_normal(e->eye, l, e->planar, cs);
+    eye_sn[i] = e->plane_sn ? e->plane_sn : centre_normal(e->eye, l, cs);
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -385,7 +398,6 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     uint16_t code16, tol16;
     centre_setup cs;
     cs.ready = cs.normals = 0;
-    cs.code = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);

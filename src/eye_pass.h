@@ -22,7 +22,7 @@
  * of the pixel), the layer's first piece, its nearest point to the centre
  * taken along the pixel's ray; its normal there is the piece's corners'
  * normals weighted as that point's depth is (shade.h; a planar patch's
- * pieces keep one normal).
+ * pieces all take the patch's one normal).
  *
  * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
  * front surface of every pixel.  A back layer (at a silhouette) takes them
@@ -79,7 +79,7 @@ typedef struct {
     const za_view *eye;
     za_shade_patch shade; /* the current patch's constants (paint) */
     int patch;            /* the current patch's index */
-    int planar;           /* whether it is planar (za_patch_planar): one normal a piece */
+    uint32_t plane_sn;    /* a planar patch's one normal for all its pieces (octahedral, za_eye_plane_normal); 0: per piece */
     int n_lights;
     const za_light_obj *lights; /* n_lights of them (paint) */
     uint32_t leaves;
@@ -101,6 +101,11 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l);
  * piece of the visibility pass; returns 0 (nothing painted) when not:
  * then walk the patch with za_eye_paint_leaf. */
 int za_eye_paint_stored(za_eye_ctx *e);
+
+/* A planar patch's normal (hp in the eye's view; its mid-edge tangents,
+ * turned to the eye: one side of a plane faces the eye everywhere), as the
+ * octahedral code eye_sn keeps; 0 when it has none. */
+uint32_t za_eye_plane_normal(const za_view *eye, const za_hpatch *hp);
 /* For the tests: use at most `bytes` of the store from the next frame on
  * (ZA_EYE_STORE_BYTES at most, the default), and whether the last
  * visibility pass's pieces all fit. */

@@ -214,7 +214,7 @@ static za_status paint_pass(const za_scene *s, za_eye_ctx *ec, za_leaf_fn fn, za
         za_view_patch(&frame_eye, &s->patches[p], &hp);
         za_shade_patch_setup(&ec->shade, s, &s->patches[p].kd);
         ec->patch = p;
-        ec->planar = za_patch_planar(&s->patches[p]);
+        ec->plane_sn = za_patch_planar(&s->patches[p]) ? za_eye_plane_normal(&frame_eye, &hp) : 0;
         t.count = 0, t.tick = 0;
         t.every = patch_depth[p] < 0 ? 1 : /* hidden: no leaves */
                       (uint32_t)za_max64(1, za_min64(((int64_t)1 << (2 * patch_depth[p])) / ZA_PROGRESS_PER_PATCH,
