@@ -53,7 +53,7 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, uint64_t allowance
 }
 
 za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
-                        za_hbox *box, za_plan *out)
+                        za_plan *out)
 {
     uint64_t done = 0; /* leaves of the patches already sized */
     int c = 0;
@@ -69,28 +69,22 @@ za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint6
         uint64_t now = 0, next = 0; /* open patches: leaves stopped at c, bound at c + 1 */
         uint32_t n_open = 0;
         int first = -1;
-        za_hbox open_box;
-        za_hbox_clear(&open_box);
         for (int p = 0; p < s->n_patches; p++) {
             za_hpatch hp;
-            za_hbox pb;
             za_sizing z;
             if (depth[p] != OPEN)
                 continue;
             za_view_patch(v, &s->patches[p], &hp);
-            za_hbox_clear(&pb);
-            za_subdiv_walk_px(v, &hp, c, piece_px, NULL, NULL, NULL, box ? &pb : 0, &z);
+            za_subdiv_walk_px(v, &hp, c, piece_px, NULL, NULL, NULL, NULL, &z);
             if (!z.open) { /* done: its leaves, at any cap >= c */
                 depth[p] = (int8_t)(z.leaves ? c : -1);
                 done += z.leaves;
-                za_hbox_merge(box, &pb);
                 continue;
             }
             n_open++;
             first = first < 0 ? p : first;
             now += z.leaves;
             next += z.leaves + 3 * (uint64_t)z.open;
-            za_hbox_merge(&open_box, &pb);
         }
         if (!n_open)
             break;
@@ -99,7 +93,6 @@ za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint6
                 if (depth[p] == OPEN)
                     depth[p] = (int8_t)c;
             done += now;
-            za_hbox_merge(box, &open_box);
             out->coarser = n_open;
             out->first = first;
             out->depth = c;

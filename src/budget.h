@@ -9,8 +9,10 @@
  * is one leaf, so some c always fits).  One bound walk a patch.
  *
  * A light: its patches are sized one level at a time: at level c every
- * patch still open is walked by za_subdiv_size down to c, which counts
- * exactly the leaves za_subdiv_walk_adaptive cuts with cap c; a patch with
+ * patch still open is walked by za_subdiv_walk_px (pieces within the
+ * light's piece size: ZA_DRAWN_PIECE_TEXELS for drawn layers, ZA_LEAF_PX
+ * for the alias-free test) down to c, counting exactly the leaves its
+ * drawing walk cuts with cap c; a patch with
  * no piece left to split there is done (its depth is exactly the one an
  * unlimited walk gives), the others stay open.  Before level c + 1, when
  * the open patches' leaves there (at most 3 more for each piece that would
@@ -46,8 +48,8 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, uint64_t allowance
 
 /* A light build's depths for passes of at most `allowance` leaves, its
  * pieces within piece_px texels (za_subdiv_walk_px with cap depth[p]);
- * depth[p], box and ZA_ERR_BUDGET as for za_plan_depths. */
+ * depth[p] and ZA_ERR_BUDGET as for za_plan_depths. */
 za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
-                        za_hbox *box, za_plan *out);
+                        za_plan *out);
 
 #endif

@@ -262,8 +262,10 @@ static uint32_t oct_field(int64_t a) { return (uint32_t)(za_clamp32((int32_t)a, 
 static uint32_t oct_encode(const za_q2_30 n[3])
 {
     int64_t ax = n[0] < 0 ? -(int64_t)n[0] : n[0], ay = n[1] < 0 ? -(int64_t)n[1] : n[1];
-    int64_t l1 = ax + ay + (n[2] < 0 ? -(int64_t)n[2] : n[2]);
-    int64_t u = za_div_round64((int64_t)n[0] * ZA_OCT_ONE, l1), v = za_div_round64((int64_t)n[1] * ZA_OCT_ONE, l1);
+    int64_t l1 = ax + ay + (n[2] < 0 ? -(int64_t)n[2] : n[2]), u, v;
+    if (l1 == 0) /* no direction left (a corner turned to world below 1 LSB): no normal */
+        return 0;
+    u = za_div_round64((int64_t)n[0] * ZA_OCT_ONE, l1), v = za_div_round64((int64_t)n[1] * ZA_OCT_ONE, l1);
     if (n[2] < 0) { /* the lower half folds over the diagonals */
         int64_t fu = ZA_OCT_ONE - (v < 0 ? -v : v), fv = ZA_OCT_ONE - (u < 0 ? -u : u);
         u = n[0] < 0 ? -fu : fu;
@@ -297,16 +299,18 @@ static int oct_decode(uint32_t word, za_q2_30 n[3])
 }
 
 /* The piece's normal at the last centre centre_depth saw: its corners'
- * normals (set up once a piece) weighted as the centre's depth is, so that
- * it turns within the piece as the surface does (one normal a piece put the
- * terminator up to half a piece off), turned to world; its octahedral code
- * (which needs no unit vector), 0 when the piece has none. */
+ * normals (set up once a piece) with the centre's screen weights in its
+ * triangle, so that it turns within the piece as the surface does (one
+ * normal a piece put the terminator up to half a piece off), turned to
+ * world; its octahedral code (which needs no unit vector), 0 when the piece
+ * has none. */
 /* A corner normal (eye space, below 2^30) turned to world: R^T c >> 30. */
 static void corner_to_world(const za_view *v, const int32_t c[3], za_q2_30 n[3])
 {
     for (int k = 0; k < 3; k++)
-        n[k] = (za_q2_30)(((int64_t)c[0] * v->axis[0][k] + (int64_t)c[1] * v->axis[1][k] +
-                           (int64_t)c[2] * v->axis[2][k]) >> 30);
+        n[k] = (za_q2_30)za_asr64((int64_t)c[0] * v->axis[0][k] + (int64_t)c[1] * v->axis[1][k] +
+                                      (int64_t)c[2] * v->axis[2][k],
+                                  30);
 }
 
 static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
@@ -324,8 +328,9 @@ static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *
     /* to world (R^T m), m >> 18 below 2^30 (weights <= 2^16 each); about
      * 2^27 long inside the triangle (weights summing to 2^15..2^16) */
     for (int k = 0; k < 3; k++)
-        n[k] = (za_q2_30)((za_asr64(m[0], 18) * v->axis[0][k] + za_asr64(m[1], 18) * v->axis[1][k] +
-                           za_asr64(m[2], 18) * v->axis[2][k]) >> 30);
+        n[k] = (za_q2_30)za_asr64(za_asr64(m[0], 18) * v->axis[0][k] + za_asr64(m[1], 18) * v->axis[1][k] +
+                                      za_asr64(m[2], 18) * v->axis[2][k],
+                                  30);
     if (!n[0] && !n[1] && !n[2]) /* corners opposed (a fold within the piece): the first's */
         corner_to_world(v, c0, n);
     return oct_encode(n);
@@ -365,7 +370,7 @@ static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cove
 {
     uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny);
     uint16_t *w = store + store_len;
-    if (store_full || n > store_cap - store_len || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
+    if (store_full || store_len + n > store_cap || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
         cv->x0 >= STORE_OFFSET || cv->y0 >= STORE_OFFSET) {
         store_full = 1;
         return;

@@ -21,8 +21,8 @@
  * triangle's plane there), or, when none does (the surface covers only part
  * of the pixel), the layer's first piece, its nearest point to the centre
  * taken along the pixel's ray; its normal there is the piece's corners'
- * normals weighted as that point's depth is (shade.h; a planar patch's
- * pieces all take the patch's one normal).
+ * normals with that point's screen weights in its triangle (shade.h; a
+ * planar patch's pieces all take the patch's one normal).
  *
  * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
  * front surface of every pixel.  A back layer (at a silhouette) takes them

@@ -2,8 +2,8 @@
  * on its leaves (see screen_walk.h). */
 #include "screen_walk.h"
 
-/* Eye curves are halved down to ZA_LEAF_PX pixels, as the light buffers'
- * pieces: shadows are evaluated per pixel, not per piece, so the pieces
+/* Eye curves are halved down to ZA_LEAF_PX pixels, as the alias-free test's
+ * light pieces: shadows are evaluated per pixel, not per piece, so the pieces
  * only carry coverage and depth. */
 #define EYE_CURVE_Q16 ((int64_t)ZA_LEAF_PX << 16)
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */

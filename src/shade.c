@@ -75,7 +75,7 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
         for (int k = 0; k < 3; k++)
             c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
     for (int k = 0; k < 3; k++) /* away from the eye (the origin): c[4] . (corners' sum) > 0 (|sum| < 2^34) */
-        facing += c[4][k] * (((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15]) >> 4);
+        facing += c[4][k] * za_asr64((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15], 4);
     if (!c[4][0] && !c[4][1] && !c[4][2])
         return 0;
     for (int i = 0; i < 4; i++) {

@@ -255,7 +255,7 @@ za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos,
     b->piece_px = draw ? ZA_DRAWN_PIECE_TEXELS : ZA_LEAF_PX;
     b->drawn = draw && plan_drawing(b, s, allowance, plan);
     if (!b->drawn) {
-        st = za_plan_light(&b->view, s, b->piece_px, allowance, b->cap, NULL, plan);
+        st = za_plan_light(&b->view, s, b->piece_px, allowance, b->cap, plan);
         if (st != ZA_OK)
             return st;
     }

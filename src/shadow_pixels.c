@@ -149,8 +149,8 @@ static int convex_crease(const za_view *eye, const za_surface *a, const za_surfa
  * (q - s.p) . s.n < 0, on the normal's upper 16 bits. */
 static int behind(const za_vec3 *q, const za_surface *s)
 {
-    return ((int64_t)q->x - s->p.x) * (s->n[0] >> 14) + ((int64_t)q->y - s->p.y) * (s->n[1] >> 14) +
-               ((int64_t)q->z - s->p.z) * (s->n[2] >> 14) <
+    return ((int64_t)q->x - s->p.x) * za_asr32(s->n[0], 14) + ((int64_t)q->y - s->p.y) * za_asr32(s->n[1], 14) +
+               ((int64_t)q->z - s->p.z) * za_asr32(s->n[2], 14) <
            0;
 }
 
@@ -579,8 +579,9 @@ static void izb_sub(za_light_obj *L, za_izb_list *r, const za_view *eye, za_bias
     unsigned shape = (unsigned)(nk[0] | nk[1] << 2 | nk[2] << 4 | nk[3] << 6);
     int plain = shape == 0x55; /* one surface at each sub-position */
     for (int q = 0; q < n; q++) {
-        int has = light_cos(&pts[q], &L->centre, &cq[q]);
-        za_q2_30 cs = cq[q];
+        za_q2_30 cs = 0;
+        int has = light_cos(&pts[q], &L->centre, &cs);
+        cq[q] = cs;
         pv[q] = pl[q] = 0;
         plain &= has;
         if (!has || cs <= 0)
