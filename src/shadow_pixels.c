@@ -266,34 +266,6 @@ static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from
     }
 }
 
-/* The edges' pixels evaluated again at their sub-positions: the hard
- * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
-static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
-                         int soft)
-{
-    static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
-    for (int y = 0; y < h; y++) {
-        const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
-        memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
-        for (int x = 0; x < w; x++) {
-            uint32_t tag = za_eye_patch_tag(x, y);
-            za_q1_15 v = cur[x];
-            if (tag == UINT32_MAX)
-                continue;
-            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
-                  (x + 1 < w && edge_with(soft, cur, x + 1, y, tag, v)) ||
-                  (y > 0 && edge_with(soft, prev, x, y - 1, tag, v)) ||
-                  (y + 1 < h && edge_with(soft, next, x, y + 1, tag, v))))
-                continue;
-            if (!soft)
-                refine_hard(L, eye, from, bias, x, y, w, h);
-            else if (za_eye_centre_held(x, y))
-                refine_soft(L, eye, from, bias, x, y);
-        }
-        memcpy(prev, cur, (size_t)w * sizeof *prev);
-    }
-}
-
 /* Row y's pixels that show a surface lie in [row_lo[y], row_hi[y]) (both
  * 0: none), found once a pass: the loops after it skip the empty rest
  * (most of the image on a small object). */
@@ -309,6 +281,34 @@ static void find_spans(int w, int h)
         if (lo == hi)
             lo = hi = 0;
         row_lo[y] = (uint16_t)lo, row_hi[y] = (uint16_t)hi;
+    }
+}
+
+/* The edges' pixels evaluated again at their sub-positions: the hard
+ * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
+static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
+                         int soft)
+{
+    static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
+    for (int y = 0; y < h; y++) {
+        const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
+        memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
+            uint32_t tag = za_eye_patch_tag(x, y);
+            za_q1_15 v = cur[x];
+            if (tag == UINT32_MAX)
+                continue;
+            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
+                  (x + 1 < w && edge_with(soft, cur, x + 1, y, tag, v)) ||
+                  (y > 0 && edge_with(soft, prev, x, y - 1, tag, v)) ||
+                  (y + 1 < h && edge_with(soft, next, x, y + 1, tag, v))))
+                continue;
+            if (!soft)
+                refine_hard(L, eye, from, bias, x, y, w, h);
+            else if (za_eye_centre_held(x, y))
+                refine_soft(L, eye, from, bias, x, y);
+        }
+        memcpy(prev, cur, (size_t)w * sizeof *prev);
     }
 }
 
@@ -374,7 +374,7 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
         /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
         const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
         const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
-        for (int x = 0; x < w; x++) {
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
             const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
             int32_t sv = 0, sl = 0;
             int apart = 0, moved = 0;
@@ -444,18 +444,18 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->vis, 0, sizeof L->vis);
         memset(L->lit, 0, sizeof L->lit);
     }
+    find_spans(w, h);
     if (L->method == ZA_METHOD_SOFT) {
         int box[4];
         za_soft_pixels(L, eye, from, bias, box);
         refine_edges(L, eye, from, bias, w, h, 1);
         smooth_penumbra(L, box, w, h);
         soft_creases(L, eye, w, h);
-        find_spans(w, h);
         borrow_silhouettes(L, w, h);
         return;
     }
     for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
             za_surface sf;
             za_q1_15 vis, lit;
@@ -465,10 +465,8 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
             L->vis[i] = (za_q1_15)(L->vis[i] + weighted(vis, weight));
             L->lit[i] = (za_q1_15)(L->lit[i] + weighted(lit, weight));
         }
-    if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE)
-        refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
-        find_spans(w, h);
+        refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
         borrow_silhouettes(L, w, h);
     }
 }
