@@ -17,7 +17,8 @@ static uint16_t eye_zb[PIX];
 static uint16_t eye_tf[PIX], eye_tb[PIX]; /* each layer's same-surface tolerance: its pieces' largest, Q0.16 */
 static za_q1_15 eye_af[PIX], eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
-static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the front surface at the pixel centre (formats.h) */
+static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
+static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
 static int eye_w, eye_h;
 
 /* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
@@ -47,9 +48,12 @@ static uint32_t colour_key[COLOUR_TILE * COLOUR_TILE];
 static int32_t colour_val[COLOUR_TILE * COLOUR_TILE][3];
 static int colour_patch = -1;
 
-/* Back sources: the pixel itself, then its 8 neighbours. */
+/* Back sources: the pixel itself, then its 8 neighbours; a front layer's
+ * are looked at row by row, as borrow_silhouettes (shadow_pixels.c) takes a
+ * silhouette front's, so that both agree where depths tie. */
 static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
 static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
+static const uint8_t row_major[9] = {0, 5, 3, 6, 1, 2, 7, 4, 8};
 
 void za_eye_clear(int width, int height)
 {
@@ -58,6 +62,7 @@ void za_eye_clear(int width, int height)
     memset(eye_af, 0, sizeof eye_af);
     memset(eye_ab, 0, sizeof eye_ab);
     memset(eye_rgb, 0, sizeof eye_rgb);
+    memset(eye_fc, 0, sizeof eye_fc);
     store_len = 0;
     store_patches = 0;
     store_full = 0;
@@ -328,16 +333,30 @@ static uint32_t centre_normal(const za_view *v, const za_leaf *l, int planar, ce
     return cs->code = oct_encode(n);
 }
 
-/* Record the piece's surface at pixel i = (x, y) as the pixel's front
- * surface: its depth at the centre and its normal there. */
+static int sd_back(size_t i) { return eye_fc[i] != 0; }
+static int sd_held(size_t i) { return (int)(eye_sd[i] & ZA_SD_HELD); }
+/* A depth code (Q0.32) as eye_fc keeps it: Q0.16 rounded to nearest, at
+ * least 1 (1/65536 of the range, well under a pixel's Z). */
+static uint16_t fc_of(uint32_t code)
+{
+    return (uint16_t)za_clamp32((int32_t)((code >> 16) + (code >> 15 & 1)), 1, 0xFFFF);
+}
+/* eye_fc of pixel i when a back piece takes its record: the front's depth
+ * at the centre, from the record the front layer had */
+static uint16_t fc_front(size_t i) { return sd_back(i) ? eye_fc[i] : fc_of(eye_sd[i] & ZA_SD_CODE); }
+
+/* Record the piece's surface at pixel i = (x, y) as the pixel's surface:
+ * its depth at the centre and its normal there; fc: 0 for a front layer's
+ * piece, else the front's depth (eye_fc). */
 static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, centre_setup *cs, size_t i, uint32_t code,
-                                    int held)
+                                    int held, uint16_t fc)
 {
     /* the code truncated to 24 bits (2^-24 of the range, far under the
      * same-surface tolerance), the piece's own patch, whether it holds the
      * centre */
     eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
     eye_sn[i] = centre_normal(e->eye, l, e->planar, cs);
+    eye_fc[i] = fc;
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -345,6 +364,11 @@ static int fold_far_side(uint32_t zf, uint32_t tag)
 {
     return (zf & TAG_BITS) == (tag ^ 1u);
 }
+
+/* Whether a piece of tag `tag` is of another patch than pixel i's front
+ * layer: a surface behind a silhouette, not one surface split in two
+ * layers by its slope (a wall's foot against the floor). */
+static int other_patch(size_t i, uint32_t tag) { return (eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
 
 /* Keep the piece (its code without the tag, tolerance and coverage) for
  * the paint; once one does not fit, none is kept. */
@@ -413,7 +437,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                record(e, l, &cs, i, sd, held);
+                record(e, l, &cs, i, sd, held, 0);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
                 eye_af[i] = add_sat(eye_af[i], cov);
@@ -424,8 +448,8 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * misses the centre (a silhouette pixel: it borrows,
                  * shadow_pixels.c) */
                 if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                    (sd < (eye_sd[i] & ZA_SD_CODE) || (!(eye_sd[i] & ZA_SD_HELD) && !fold_far_side(eye_zf[i], tag))))
-                    record(e, l, &cs, i, sd, 1);
+                    (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag))))
+                    record(e, l, &cs, i, sd, 1, 0);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
@@ -435,48 +459,72 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                record(e, l, &cs, i, sd, held);
+                if (!held && sd_held(i) && !sd_back(i) && (eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
+                    eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back */
+                else
+                    record(e, l, &cs, i, sd, held, 0);
             } else if (fold_far_side(eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - back_tol(tol16, i)) {
+                uint32_t sd;
                 eye_zb[i] = code16;
                 eye_ab[i] = add_sat(0, cov);
                 eye_tb[i] = tol16;
+                if ((!sd_held(i) || sd_back(i)) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
+                    record(e, l, &cs, i, sd, 1, fc_front(i));
             } else if (near32(code16, eye_zb[i], back_tol(tol16, i))) {
+                uint32_t sd;
                 eye_ab[i] = add_sat(eye_ab[i], cov);
                 eye_tb[i] = max16(eye_tb[i], tol16);
+                if (!sd_held(i) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
+                    record(e, l, &cs, i, sd, 1, fc_front(i));
             }
         }
     }
 }
 
-/* The pixel whose front surface's lit values stand for pixel i's back layer. */
+/* The pixel whose surface's lit values stand for pixel i's layer that its
+ * surface is not of: the back layer, or the front when the surface is the
+ * back's. */
 static size_t back_source(size_t i)
 {
     unsigned k = eye_sn[i] & ZA_BACK_BITS;
     return (size_t)((int64_t)i + back_dx[k] + (int64_t)back_dy[k] * ZA_MAX_W);
 }
 
+/* The depth code of pixel i's surface's layer: the front's, or the
+ * surface's own when it is the back layer's. */
+static uint32_t surface_code(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_CODE : eye_zf[i] & ~TAG_BITS; }
+/* The patch bits of that layer's tag, or the surface's own (the same bits, formats.h). */
+static uint32_t surface_patch(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_PATCH : eye_zf[i] & ZA_TAG_PATCH; }
+
+/* Whether pixel j's surface can stand for pixel i's front layer: a surface
+ * of that layer's patch holding j's centre (as borrow_silhouettes takes). */
+static int front_like(size_t j, size_t i) { return sd_held(j) && surface_patch(j) == (eye_zf[i] & ZA_TAG_PATCH); }
+
 void za_eye_back_sources(void)
 {
     for (int y = 0; y < eye_h; y++)
         for (int x = 0; x < eye_w; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            int32_t zb = eye_zb[i], best;
+            int back = sd_back(i);
+            /* the layer wanted: the back, or the front when the surface is the back's */
+            int32_t zl = back ? (int32_t)(eye_zf[i] >> 16) : eye_zb[i], best;
             unsigned pick = 0;
             eye_sn[i] &= ~ZA_BACK_BITS;
-            if (eye_ab[i] == 0 || eye_af[i] >= ONE15)
+            if (eye_ab[i] == 0 || (eye_af[i] >= ONE15 && !back))
                 continue;
-            best = za_max32((int32_t)(eye_zf[i] >> 16) - zb, zb - (int32_t)(eye_zf[i] >> 16));
-            for (unsigned k = 1; k < 9; k++) {
+            best = za_max32((int32_t)(surface_code(i) >> 16) - zl, zl - (int32_t)(surface_code(i) >> 16));
+            for (unsigned n = 1; n < 9; n++) {
+                unsigned k = back ? row_major[n] : n;
                 int32_t nx = x + back_dx[k], ny = y + back_dy[k], d;
                 size_t j;
                 if (nx < 0 || ny < 0 || nx >= eye_w || ny >= eye_h)
                     continue;
                 j = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                if (eye_af[j] == 0)
+                if (eye_af[j] == 0 || (back ? !front_like(j, i) : sd_back(j)))
                     continue;
-                d = za_max32((int32_t)(eye_zf[j] >> 16) - zb, zb - (int32_t)(eye_zf[j] >> 16));
+                d = za_max32((int32_t)(surface_code(j) >> 16) - zl, zl - (int32_t)(surface_code(j) >> 16));
                 if (d < best)
                     best = d, pick = k;
             }
@@ -484,14 +532,14 @@ void za_eye_back_sources(void)
         }
 }
 
-int za_eye_centre_held(int x, int y) { return (int)(eye_sd[(size_t)y * ZA_MAX_W + (size_t)x] & ZA_SD_HELD); }
+int za_eye_centre_held(int x, int y) { return sd_held((size_t)y * ZA_MAX_W + (size_t)x); }
 
-uint32_t za_eye_front_code(int x, int y) { return eye_zf[(size_t)y * ZA_MAX_W + (size_t)x] & ~TAG_BITS; }
+uint32_t za_eye_front_code(int x, int y) { return surface_code((size_t)y * ZA_MAX_W + (size_t)x); }
 
 uint32_t za_eye_patch_tag(int x, int y)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    return eye_af[i] ? eye_zf[i] & ZA_TAG_PATCH : UINT32_MAX;
+    return eye_af[i] ? surface_patch(i) : UINT32_MAX;
 }
 
 /* t (Q16.16) that moves the eye-space point e along its ray onto the
@@ -587,13 +635,11 @@ static void colour_cache_for(const za_eye_ctx *e)
 static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
 {
     int32_t af = eye_af[i], w, *col;
-    size_t src = i, slot;
-    if (layer == 1) {
+    size_t src = (layer == 2) != sd_back(i) ? back_source(i) : i, slot; /* the layer's surface's pixel */
+    if (layer == 1)
         w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
-    } else {
+    else
         w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(eye_ab[i], ONE15));
-        src = back_source(i);
-    }
     if (w == 0)
         return 0;
     slot = (src % COLOUR_TILE) | (src / ZA_MAX_W % COLOUR_TILE) * COLOUR_TILE;
@@ -706,19 +752,20 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                     vis[l][x] = 0;
                 continue;
             }
-            z[x] = eye_af[i] ? depth_q16(eye, eye_sd[i] & ZA_SD_CODE) /* the front surface at the centre */
-                             : depth_q16(eye, (uint64_t)eye_zb[i] << 16);
+            /* the front surface at the centre */
+            z[x] = depth_q16(eye, sd_back(i) ? (uint64_t)eye_fc[i] << 16 : eye_sd[i] & ZA_SD_CODE);
+            j = back_source(i);
             /* visibility of the surfaces seen, weighted as their colours, not
              * premultiplied; with the front layer alone that weighted mean
              * (af v + af / 2) / af is v itself */
             if (bw == 0) {
                 for (int l = 0; l < n_lights; l++)
-                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[i], ONE15);
+                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[sd_back(i) ? j : i], ONE15);
                 continue;
             }
-            j = back_source(i);
             for (int l = 0; l < n_lights; l++) {
-                int64_t num = (int64_t)af * lights[l].vis[i] + (int64_t)bw * lights[l].vis[j];
+                size_t f = sd_back(i) ? j : i, b = sd_back(i) ? i : j;
+                int64_t num = (int64_t)af * lights[l].vis[f] + (int64_t)bw * lights[l].vis[b];
                 vis[l][x] = (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15);
             }
         }

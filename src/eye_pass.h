@@ -11,25 +11,33 @@
  *   af  Q1.15   front layer coverage (sum of its pieces' areas, saturating at 2)
  *   ab  Q1.15   back layer coverage
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
- * and the front layer's surface at the pixel centre, for the shadow pass
- * (8 bytes, 2 MiB at 512x512; formats.h):
+ * and the pixel's surface at its centre, for the shadow pass (10 bytes,
+ * 2.5 MiB at 512x512; formats.h):
  *   sd  uint32  its depth code (Q0.32 of [w_lo, w_hi], 24 bits kept), its own
  *               patch (the front tag's is the layer's first piece's) and whether
  *               its piece holds the centre
  *   sn  uint32  its normal (octahedral) and the pixel's back source
+ *   fc  uint16  0, or when the surface is the back layer's, the front
+ *               layer's depth at the centre (Q0.16, >= 1: the image's Z)
  * The surface is the front layer's piece that holds the pixel centre (its
- * triangle's plane there), or, when none does (the surface covers only part
- * of the pixel), the layer's first piece, its nearest point to the centre
- * taken along the pixel's ray; its normal there is the piece's corners'
- * normals weighted as that point's depth is (shade.h; a planar patch's
- * pieces keep one normal).
+ * triangle's plane there); when none does (the front covers only part of
+ * the pixel), the back layer's piece that holds it (the floor beside a
+ * panel's edge, where the panel may cover a sliver: its shadow is the
+ * floor's there, not the next pixel's); when neither does, the front
+ * layer's first piece, its nearest point to the centre taken along the
+ * pixel's ray.  Its normal there is the piece's corners' normals weighted
+ * as that point's depth is (shade.h; a planar patch's pieces keep one
+ * normal).  (A back piece holding the centre pushed out by a nearer back
+ * piece that does not keeps its record: the centre still shows it.)
  *
  * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
- * front surface of every pixel.  A back layer (at a silhouette) takes them
- * from its back source: the neighbouring pixel (of 8) whose front layer is
- * nearest in depth to this back layer, when nearer than this pixel's own
- * front layer (the surface behind a silhouette is seen in front one pixel
- * further out), else the pixel itself.  An approximation: one pixel off.
+ * surface of every pixel.  The layer the surface is not of (at a
+ * silhouette) takes them from the pixel's back source: the neighbouring
+ * pixel (of 8) whose surface's layer (za_eye_front_code) is nearest in
+ * depth to that layer, when nearer than this pixel's own (the surface
+ * behind a silhouette is seen in front one pixel further out), else the
+ * pixel itself.  An approximation: one pixel off, for the layer that
+ * misses the centre.
  *
  * Two passes over the same pieces (the same subdivision, bit for bit):
  *  1. visibility: each piece (its outline's exact area coverage) adds to
@@ -85,7 +93,7 @@ typedef struct {
     uint32_t leaves;
 } za_eye_ctx;
 
-/* A pixel's front surface: world point (Q16.16), unit normal facing the
+/* A pixel's surface: world point (Q16.16), unit normal facing the
  * eye (Q2.30), patch index modulo 128. */
 typedef struct {
     za_vec3 p;
@@ -110,18 +118,21 @@ int za_eye_store_held(void);
 /* Coverage of the front layer at (x, y), Q1.15 (for the tests). */
 za_q1_15 za_eye_front_coverage(int x, int y);
 
-/* After the visibility pass: each silhouette pixel's back source. */
+/* After the visibility pass: each silhouette pixel's back source (the
+ * pixel standing for its layer that its surface is not of). */
 void za_eye_back_sources(void);
 /* The image's size. */
 void za_eye_size(int *width, int *height);
-/* The patch bits of pixel (x, y)'s front layer tag (formats.h), or
- * UINT32_MAX where nothing is seen. */
+/* The patch bits of pixel (x, y)'s front layer tag (formats.h), or its
+ * surface's patch when that is the back layer's; UINT32_MAX where nothing
+ * is seen. */
 uint32_t za_eye_patch_tag(int x, int y);
-/* Whether a piece of pixel (x, y)'s front layer holds its centre (else it
- * is a silhouette pixel), and the front layer's depth code (formats.h). */
+/* Whether the piece of pixel (x, y)'s surface holds its centre (else it is
+ * a silhouette pixel), and the front layer's depth code (formats.h), or
+ * its surface's when that is the back layer's. */
 int za_eye_centre_held(int x, int y);
 uint32_t za_eye_front_code(int x, int y);
-/* The front surface of pixel (x, y); 0 when nothing is seen there or the
+/* The surface of pixel (x, y) (above); 0 when nothing is seen there or the
  * surface has no normal. */
 int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);
 /* The same surface seen at (x + 1/2 + ox, y + 1/2 + oy) (offsets Q16.16
