@@ -132,6 +132,13 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
             sf->n[j] = t[j];
 }
 
+/* |a| * focal <= px * depth: a (Q16.16) within px pixels' footprint at
+ * that view depth (Q16.16). */
+static int within_px(const za_view *eye, int64_t a, za_q16 depth, int px)
+{
+    return (a < 0 ? -a : a) * eye->focal_q16 <= (int64_t)px * depth * ZA_Q16_ONE;
+}
+
 /* Whether a neighbour's surface a, seen at the sub-position of surface b,
  * is the other face of a convex crease with b: nearer the eye (along the
  * view axis), by at most CREASE_PX pixels' footprint there (not a
@@ -142,7 +149,7 @@ static int convex_crease(const za_view *eye, const za_surface *a, const za_surfa
     za_q16 ea[3], eb[3];
     za_view_eye_q16(eye, &a->p, ea);
     za_view_eye_q16(eye, &b->p, eb);
-    return ea[2] < eb[2] && ((int64_t)eb[2] - ea[2]) * eye->focal_q16 <= (int64_t)CREASE_PX * eb[2] * ZA_Q16_ONE;
+    return ea[2] < eb[2] && within_px(eye, (int64_t)eb[2] - ea[2], eb[2], CREASE_PX);
 }
 
 /* Whether q lies behind (not on the eye's side of) the plane of surface s:
@@ -326,13 +333,6 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
 #define CONTACT_PX 2 /* a diagonal neighbour at the edge lies within 1.5 pixels' footprint of it */
 
 static int far_apart(za_q1_15 a, za_q1_15 b) { return (a > b ? a - b : b - a) > CREASE_DIFF; }
-
-/* |a| * focal <= px * depth: a (Q16.16) within px pixels' footprint at
- * that view depth (Q16.16). */
-static int within_px(const za_view *eye, int64_t a, za_q16 depth, int px)
-{
-    return (a < 0 ? -a : a) * eye->focal_q16 <= (int64_t)px * depth * ZA_Q16_ONE;
-}
 
 /* Whether the ray through sub-position (sx, sy) (+-1: a quarter pixel
  * each way) of pixel (x, y) meets its diagonal neighbour's face rather
