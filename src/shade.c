@@ -32,21 +32,6 @@ za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 static const int8_t tan_u[5][4] = {{1, 1, 0, 0}, {3, 3, 2, 2}, {15, 15, 14, 14}, {13, 13, 12, 12}, {3, 15, 0, 12}};
 static const int8_t tan_v[5][4] = {{4, 4, 0, 0}, {7, 7, 3, 3}, {15, 15, 11, 11}, {12, 12, 8, 8}, {12, 15, 0, 3}};
 
-static uint64_t abs64(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
-
-/* The bits that bring every component of n 3-vectors below 2^30: the
- * bit length of their largest magnitude less 30. */
-static unsigned fit_shift(const int64_t (*v)[3], int n)
-{
-    uint64_t m = 0;
-    unsigned len;
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < 3; k++)
-            m |= abs64(v[i][k]); /* the same bit length as their largest */
-    len = za_bit_length64(m);
-    return len > 30 ? len - 30 : 0;
-}
-
 int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
 {
     int64_t t[10][3], c[5][3], facing = 0;
@@ -60,7 +45,11 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
     for (int i = 0; flat && i < 8; i++) /* every corner the mid-edge normal */
         for (int k = 0; k < 3; k++)
             t[i][k] = 0;
-    sh = fit_shift((const int64_t(*)[3])t, 10); /* one scale for all: the corners' lengths compare */
+    sh = 0; /* one scale for all (the largest pair's): the corners' lengths compare */
+    for (int i = 0; i < 5; i++) {
+        unsigned s = za_fit_shift3(t[2 * i], t[2 * i + 1], 30);
+        sh = s > sh ? s : sh;
+    }
     for (int i = 0; i < 10; i++)
         for (int k = 0; k < 3; k++)
             t[i][k] = za_asr64(t[i][k], sh);
@@ -70,7 +59,11 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
         c[i][1] = du[2] * dv[0] - du[0] * dv[2];
         c[i][2] = du[0] * dv[1] - du[1] * dv[0];
     }
-    sh = fit_shift((const int64_t(*)[3])c, 5);
+    sh = 0;
+    for (int i = 0; i < 5; i++) {
+        unsigned s = za_fit_shift3(c[i], NULL, 30);
+        sh = s > sh ? s : sh;
+    }
     for (int i = 0; i < 5; i++)
         for (int k = 0; k < 3; k++)
             c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
