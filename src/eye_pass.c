@@ -219,14 +219,15 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
                                          int32_t y, uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
-     * 3-0, 0-2 (triangle 1), the diagonal's shared with a sign */
-    int64_t d = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], px, py), e[2][3], m[2], sum = 0, s = 0;
+    int64_t d, e[2][3], m[2], sum = 0, s = 0;
     int t, inside;
     if (!cs->ready)
         centre_setup_leaf(v, l, cs);
     if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
         return 0;
+    /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
+     * 3-0, 0-2 (triangle 1), the diagonal's shared with a sign */
+    d = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], px, py);
     e[0][0] = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
     e[0][1] = -d;
     e[0][2] = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
