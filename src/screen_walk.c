@@ -214,10 +214,11 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
 
 /* ------------------------------------------------------------- walks */
 
-/* Whether no piece below p can be culled: every control point inside the
- * view's four planes and in front of the near plane by more than the
- * midpoints' rounding below it (ROUND_LSB, each coordinate) can move the
- * planes' linear forms, so za_piece_culled holds 0 for every descendant
+/* Whether no piece below p (its hull's box lo, hi) can be culled: every
+ * control point inside the view's four planes and in front of the near
+ * plane by more than the midpoints' rounding below it (ROUND_LSB, each
+ * coordinate) can move the planes' linear forms, so za_piece_culled holds
+ * 0 for every descendant
  * and need not run.  The forms' least value over the hull's box (a linear
  * form is least at a corner); |a|, |b| <= 2^32 and coordinates <= 2^29 as
  * in za_piece_culled. */
@@ -227,12 +228,10 @@ static int inside_form(const int32_t lo[3], const int32_t hi[3], int k, int64_t 
     return least > (abs64(a) + abs64(b)) * ROUND_LSB;
 }
 
-static int stays_inside(const za_view *v, const za_hpatch *p)
+static int stays_inside(const za_view *v, const int32_t lo[3], const int32_t hi[3])
 {
     const int64_t f = v->focal_q16;
     int64_t right = v->cx_q16 - ((int64_t)v->width << 16), bottom = v->cy_q16 - ((int64_t)v->height << 16);
-    int32_t lo[3], hi[3];
-    za_hull_box(p, lo, hi);
     return lo[2] > v->w_near + ROUND_LSB && inside_form(lo, hi, 0, f, v->cx_q16) &&
            inside_form(lo, hi, 0, -f, -right) && inside_form(lo, hi, 1, -f, v->cy_q16) &&
            inside_form(lo, hi, 1, f, -bottom);
@@ -332,12 +331,14 @@ static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int c
     za_hpatch q[4];
     int way, n, ks[4][4];
     if (!inside) {
-        if (za_piece_culled(v, p)) {
+        int32_t lo[3], hi[3]; /* the hull's box, for both tests */
+        za_hull_box(p, lo, hi);
+        if (za_piece_culled_box(v, p, lo, hi)) {
             if (rec)
                 memo_put(SYM_CULLED, SYM_BITS);
             return;
         }
-        inside = stays_inside(v, p);
+        inside = stays_inside(v, lo, hi);
     }
     way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {

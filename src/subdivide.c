@@ -222,12 +222,17 @@ void za_hbox_add(za_hbox *b, const za_hpatch *p)
 
 const int za_corner_index[4] = {0, 3, 15, 12};
 
+int za_piece_culled_box(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3])
+{
+    int in = 0;
+    return outside(v, p, lo, hi, &in);
+}
+
 int za_piece_culled(const za_view *v, const za_hpatch *p)
 {
     int32_t lo[3], hi[3];
-    int in = 0;
     za_hull_box(p, lo, hi);
-    return outside(v, p, lo, hi, &in);
+    return za_piece_culled_box(v, p, lo, hi);
 }
 
 int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,

@@ -100,6 +100,8 @@ void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_
 
 /* Whether the hull of p's control points lies outside view v. */
 int za_piece_culled(const za_view *v, const za_hpatch *p);
+/* The same with p's za_hull_box already found (lo, hi). */
+int za_piece_culled_box(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3]);
 
 /* A point of a piece in Q24.7 pixels (rounded to nearest), its Q16.16
  * projection in *px, *py; 0 when it is not in front of the near plane or
