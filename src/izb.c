@@ -337,19 +337,19 @@ static void izb_leaf(void *ctx, const za_leaf *l)
 #define SPLIT_EXTENT ((int32_t)4 << ZA_SUBPX_BITS)
 
 /* A box (Q.7 light texels) holding the corners of every piece the adaptive
- * walk of p down `levels` more levels would give: each level's midpoints
- * floor at most 3 LSB below the exact ones (subdivide.h), which lie in the
- * hull of p's control points, and the largest code they may have
+ * walk of a node down `levels` more levels would give, from its hull's box
+ * (lo32, hi32: za_hull_box): each level's midpoints floor at most 3 LSB
+ * below the exact ones (subdivide.h), which lie in the hull of its control
+ * points, and the largest code they may have
  * (*zmax, from the least w); 0 when a piece there could be dropped
  * (behind w_near or beyond 2^36 Q16.16: no bound, and the walk's count of
  * dropped pieces is kept) or f x / w could overflow. */
 #define CORNER_MAX ((int64_t)1 << 36)
-static int node_box(const za_light_buf *b, const za_hpatch *p, int levels, int32_t box[4], int32_t *zmax)
+static int node_box(const za_light_buf *b, const int32_t lo32[3], const int32_t hi32[3], int levels, int32_t box[4],
+                    int32_t *zmax)
 {
     const za_view *v = &b->view;
     int64_t lo[3], hi[3], f = v->focal_q16, q[4];
-    int32_t lo32[3], hi32[3];
-    za_hull_box(p, lo32, hi32);
     for (int k = 0; k < 3; k++) {
         lo[k] = (int64_t)lo32[k] - 3 * levels;
         hi[k] = hi32[k];
@@ -402,7 +402,7 @@ static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t
     return *code <= ZA_CODE_MAX;
 }
 
-/* Whether no piece the walk of p (bounded, within box, Q.7) down `levels`
+/* Whether no piece the walk of p (hull box lo, hi; bounded, within box, Q.7) down `levels`
  * more levels gives can hide a receiver of the cells of box.  The map
  * (x, y, w) -> (x / w, y / w, 1 / w) is projective, so the surface's image
  * in (light x, light y, code) lies in the hull of its control points'
@@ -413,17 +413,17 @@ static int clear_slack(const za_light_buf *b, const int32_t lo[3], const int32_t
  * branch then changes no receiver: the same results. */
 #define CHORD_GAP 1 /* codes */
 #define CLEAR_EXTENT ((int32_t)1 << 14) /* Q.7: 128 texels, the products below 2^57 */
-static int plane_clears(const walk_ctx *c, const za_hpatch *p, int levels, const int32_t box[4])
+static int plane_clears(const walk_ctx *c, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int levels,
+                        const int32_t box[4])
 {
     const za_light_buf *b = c->b;
     int64_t X[16], Y[16], C[16], nx, ny, nz, top = INT64_MIN, ps, cs, cn, cf;
     int chord;
-    int32_t lo[3], hi[3], cell[4];
+    int32_t cell[4];
     if (box[1] - box[0] > CLEAR_EXTENT || box[3] - box[2] > CLEAR_EXTENT)
         return 0;
     if (!box_cells(box, cell))
         return 1;
-    za_hull_box(p, lo, hi);
     if (!clear_slack(b, lo, hi, levels, &ps, &cs))
         return 0;
     /* the code is a convex function of w (alpha / w + beta): below its
@@ -482,9 +482,11 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
 {
     /* bounds for every level left to the deepest, not to the cap: the same
      * branches kept whatever the frame's budget */
-    int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth;
-    int bounded = node_box(c->b, p, left, box, &zmax);
-    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, left, box)))
+    int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth, lo[3], hi[3];
+    int bounded;
+    za_hull_box(p, lo, hi); /* for both bounds */
+    bounded = node_box(c->b, lo, hi, left, box, &zmax);
+    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, lo, hi, left, box)))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;
