@@ -279,6 +279,7 @@ static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from
 static uint16_t row_lo[ZA_MAX_H], row_hi[ZA_MAX_H];
 static void find_spans(int w, int h)
 {
+
     for (int y = 0; y < h; y++) {
         int lo = 0, hi = w;
         while (lo < w && za_eye_patch_tag(lo, y) == UINT32_MAX)
@@ -446,8 +447,13 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     }
     find_spans(w, h);
     if (L->method == ZA_METHOD_SOFT) {
-        int box[4];
-        za_soft_pixels(L, eye, from, bias, box);
+        int shown[4] = {w, 0, h, 0}, box[4]; /* the spans' box */
+        for (int y = 0; y < h; y++)
+            if (row_lo[y] < row_hi[y]) {
+                shown[0] = za_min32(shown[0], row_lo[y]), shown[1] = za_max32(shown[1], row_hi[y]);
+                shown[2] = za_min32(shown[2], y), shown[3] = y + 1;
+            }
+        za_soft_pixels(L, eye, from, bias, shown, box);
         refine_edges(L, eye, from, bias, w, h, 1);
         smooth_penumbra(L, box, w, h);
         soft_creases(L, eye, w, h);

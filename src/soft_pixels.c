@@ -216,29 +216,24 @@ static void evaluated_row(const pass *p, int y)
 }
 
 /* The part of the w x h image the pass walks: columns [*x0, *x1) and
- * rows [*y0, *y1) holding every pixel that shows a surface, from lattice
+ * rows [*y0, *y1) holding every pixel that shows a surface (shown, as
+ * za_soft_pixels has it), from lattice
  * columns and rows (multiples of 4) to the first lattice column and row
  * past them (or the image's edge).  The pass outside it would evaluate
  * empty pixels only, and its edges see empty lattice pixels beyond them
  * as the whole image's do: the same results, bit for bit.  Returns 0 when
  * nothing is seen. */
-static int covered_box(int w, int h, int *x0, int *x1, int *y0, int *y1)
+static int covered_box(const int shown[4], int w, int h, int *x0, int *x1, int *y0, int *y1)
 {
-    int lx = w, hx = -1, ly = h, hy = -1;
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++)
-            if (za_eye_patch_tag(x, y) != UINT32_MAX) {
-                lx = za_min32(lx, x), hx = za_max32(hx, x);
-                ly = za_min32(ly, y), hy = y;
-            }
-    if (hx < 0)
+    if (shown[0] >= shown[1] || shown[2] >= shown[3])
         return 0;
-    *x0 = lx & ~3, *x1 = za_min32(w, (hx & ~3) + 5);
-    *y0 = ly & ~3, *y1 = za_min32(h, (hy & ~3) + 5);
+    *x0 = shown[0] & ~3, *x1 = za_min32(w, ((shown[1] - 1) & ~3) + 5);
+    *y0 = shown[2] & ~3, *y1 = za_min32(h, ((shown[3] - 1) & ~3) + 5);
     return 1;
 }
 
-void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int box[4])
+void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
+                    int box[4])
 {
     /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
      * at [(y / 2) % 3] */
@@ -247,7 +242,7 @@ void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za
     int w, h, y0;
     za_eye_size(&w, &h);
     box[0] = box[1] = box[2] = box[3] = 0;
-    if (!covered_box(w, h, &p.x0, &p.w, &y0, &h))
+    if (!covered_box(shown, w, h, &p.x0, &p.w, &y0, &h))
         return;
     box[0] = p.x0, box[1] = p.w, box[2] = y0, box[3] = h;
     lattice_row(&p, y0, rows[(y0 / 2) % 3]);
