@@ -37,14 +37,25 @@ typedef uint16_t za_q3_13; /* Q3.13, unsigned */
 #define ZA_Q1_15_ONE ((za_q1_15)32768)
 #define ZA_Q3_13_ONE ((za_q3_13)8192)
 
-/* Floor shift: x / 2^n rounded toward minus infinity. */
+/* Floor shift: x / 2^n rounded toward minus infinity.  C leaves >> of a
+ * negative value to the implementation; GCC and clang document it as the
+ * sign-extending shift (one instruction), which is this floor: use it
+ * there, else the complement's shift (the same value). */
 static inline int32_t za_asr32(int32_t x, unsigned n)
 {
+#if defined(__GNUC__)
+    return x >> n;
+#else
     return x >= 0 ? (int32_t)((uint32_t)x >> n) : (int32_t)~(~(uint32_t)x >> n);
+#endif
 }
 static inline int64_t za_asr64(int64_t x, unsigned n)
 {
+#if defined(__GNUC__)
+    return x >> n;
+#else
     return x >= 0 ? (int64_t)((uint64_t)x >> n) : (int64_t)~(~(uint64_t)x >> n);
+#endif
 }
 
 /* x / 2^n rounded to nearest, ties away from zero. */

@@ -28,49 +28,61 @@ za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 /* The tangents of the net at corner k (P00, P03, P33, P30), along u and
  * along v: its edges from that corner to the next control points (twice);
  * the mid-edge tangents ((P03 + P33) - (P00 + P30) and (P30 + P33) - (P00 + P03),
- * the piece's normal, defined where a patch edge collapses) as the fifth. */
-static const int8_t tan_u[5][4] = {{1, 1, 0, 0}, {3, 3, 2, 2}, {15, 15, 14, 14}, {13, 13, 12, 12}, {3, 15, 0, 12}};
-static const int8_t tan_v[5][4] = {{4, 4, 0, 0}, {7, 7, 3, 3}, {15, 15, 11, 11}, {12, 12, 8, 8}, {12, 15, 0, 3}};
+ * the piece's normal, defined where a patch edge collapses) as the fifth:
+ * q[a] + q[b] - q[c] - q[d] per coordinate (|.| < 2^34).  Inline with
+ * constant indices: the loads need no table. */
+static ZA_ALWAYS_INLINE void tangent(const za_hpatch *p, int a, int b, int c, int d, int64_t t[3])
+{
+    for (int k = 0; k < 3; k++)
+        t[k] = (int64_t)p->c[k][a] + p->c[k][b] - p->c[k][c] - p->c[k][d];
+}
+
+/* |x| (x > INT64_MIN). */
+static uint64_t magnitude(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
+
+/* The right shift that brings the n vectors v below 2^30: the bit length of
+ * their components' OR is the largest's (za_fit_shift3 over all of them). */
+static unsigned fit_shift30(int64_t (*v)[3], int n)
+{
+    uint64_t m = 0;
+    unsigned b;
+    for (int i = 0; i < n; i++)
+        m |= magnitude(v[i][0]) | magnitude(v[i][1]) | magnitude(v[i][2]);
+    b = za_bit_length64(m);
+    return b > 30 ? b - 30 : 0;
+}
 
 int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
 {
-    int64_t t[10][3], c[5][3], facing = 0;
+    int64_t t[10][3] = {{0}}, c[5][3] = {{0}}, facing = 0;
     unsigned sh;
-    for (int i = flat ? 4 : 0; i < 5; i++)
-        for (int k = 0; k < 3; k++) { /* |differences of two sums of two int32| < 2^34 */
-            const int32_t *q = leaf->c[k];
-            t[2 * i][k] = (int64_t)q[tan_u[i][0]] + q[tan_u[i][1]] - q[tan_u[i][2]] - q[tan_u[i][3]];
-            t[2 * i + 1][k] = (int64_t)q[tan_v[i][0]] + q[tan_v[i][1]] - q[tan_v[i][2]] - q[tan_v[i][3]];
-        }
-    for (int i = 0; flat && i < 8; i++) /* every corner the mid-edge normal */
-        for (int k = 0; k < 3; k++)
-            t[i][k] = 0;
-    sh = 0; /* one scale for all (the largest pair's): the corners' lengths compare */
-    for (int i = 0; i < 5; i++) {
-        unsigned s = za_fit_shift3(t[2 * i], t[2 * i + 1], 30);
-        sh = s > sh ? s : sh;
+    /* flat: every corner the mid-edge normal (the others stay 0) */
+    if (!flat) {
+        tangent(leaf, 1, 1, 0, 0, t[0]), tangent(leaf, 4, 4, 0, 0, t[1]);
+        tangent(leaf, 3, 3, 2, 2, t[2]), tangent(leaf, 7, 7, 3, 3, t[3]);
+        tangent(leaf, 15, 15, 14, 14, t[4]), tangent(leaf, 15, 15, 11, 11, t[5]);
+        tangent(leaf, 13, 13, 12, 12, t[6]), tangent(leaf, 12, 12, 8, 8, t[7]);
     }
-    for (int i = 0; i < 10; i++)
-        for (int k = 0; k < 3; k++)
-            t[i][k] = za_asr64(t[i][k], sh);
-    for (int i = 0; i < 5; i++) {
-        const int64_t *du = t[2 * i], *dv = t[2 * i + 1];
+    tangent(leaf, 3, 15, 0, 12, t[8]), tangent(leaf, 12, 15, 0, 3, t[9]);
+    sh = fit_shift30(t, 10); /* one scale for all (the largest pair's): the corners' lengths compare */
+    for (int i = flat ? 4 : 0; i < 5; i++) {
+        int64_t du[3], dv[3];
+        for (int k = 0; k < 3; k++) {
+            du[k] = za_asr64(t[2 * i][k], sh);
+            dv[k] = za_asr64(t[2 * i + 1][k], sh);
+        }
         c[i][0] = du[1] * dv[2] - du[2] * dv[1];
         c[i][1] = du[2] * dv[0] - du[0] * dv[2];
         c[i][2] = du[0] * dv[1] - du[1] * dv[0];
     }
-    sh = 0;
-    for (int i = 0; i < 5; i++) {
-        unsigned s = za_fit_shift3(c[i], NULL, 30);
-        sh = s > sh ? s : sh;
-    }
-    for (int i = 0; i < 5; i++)
+    sh = fit_shift30(c, 5);
+    for (int i = flat ? 4 : 0; i < 5; i++)
         for (int k = 0; k < 3; k++)
             c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
-    for (int k = 0; k < 3; k++) /* away from the eye (the origin): c[4] . (corners' sum) > 0 (|sum| < 2^34) */
-        facing += c[4][k] * za_asr64((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15], 4);
     if (!c[4][0] && !c[4][1] && !c[4][2])
         return 0;
+    for (int k = 0; k < 3; k++) /* away from the eye (the origin): c[4] . (corners' sum) > 0 (|sum| < 2^34) */
+        facing += c[4][k] * za_asr64((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15], 4);
     for (int i = 0; i < 4; i++) {
         int flip;
         if (!c[i][0] && !c[i][1] && !c[i][2]) /* a collapsed edge: the mid-edge normal, at the */
