@@ -20,6 +20,10 @@ static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
 static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
 static int eye_w, eye_h;
+/* Per row, the columns [lo, hi) the visibility pass's pieces reached (lo
+ * = hi: none): outside them every buffer above is as cleared, so the
+ * clear, the back sources and the resolve visit these alone. */
+static int16_t span_lo[ZA_MAX_H], span_hi[ZA_MAX_H];
 
 /* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
  * cells' coverage row by row (uint16: a cell of 2.0 ends the store),
@@ -55,14 +59,25 @@ static const int8_t back_dx[9] = {0, -1, 1, 0, 0, -1, 1, -1, 1};
 static const int8_t back_dy[9] = {0, 0, 0, -1, 1, -1, -1, 1, 1};
 static const uint8_t row_major[9] = {0, 5, 3, 6, 1, 2, 7, 4, 8};
 
+/* Zero n elements of each array from element i (of arrays of element size sz). */
+#define ZERO_RUN(arr, i, n) memset(&(arr)[i], 0, (size_t)(n) * sizeof(arr)[0])
+
 void za_eye_clear(int width, int height)
 {
+    /* the last frame's pieces reached only its spans (the arrays start zero) */
+    for (int y = 0; y < ZA_MAX_H; y++) {
+        size_t i = (size_t)y * ZA_MAX_W + (size_t)span_lo[y];
+        int n = span_hi[y] - span_lo[y];
+        ZERO_RUN(eye_af, i, n);
+        ZERO_RUN(eye_ab, i, n);
+        ZERO_RUN(eye_rgb[0], i, n);
+        ZERO_RUN(eye_rgb[1], i, n);
+        ZERO_RUN(eye_rgb[2], i, n);
+        ZERO_RUN(eye_fc, i, n);
+        span_lo[y] = span_hi[y] = 0;
+    }
     eye_w = width;
     eye_h = height;
-    memset(eye_af, 0, sizeof eye_af);
-    memset(eye_ab, 0, sizeof eye_ab);
-    memset(eye_rgb, 0, sizeof eye_rgb);
-    memset(eye_fc, 0, sizeof eye_fc);
     store_len = 0;
     store_patches = 0;
     store_full = 0;
@@ -420,6 +435,20 @@ static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cove
     store_len += n;
 }
 
+/* Row y's span grows to hold columns [lo, hi) (nothing when lo >= hi). */
+static void span_add(int32_t y, int32_t lo, int32_t hi)
+{
+    if (lo >= hi)
+        return;
+    if (span_lo[y] == span_hi[y]) {
+        span_lo[y] = (int16_t)lo;
+        span_hi[y] = (int16_t)hi;
+        return;
+    }
+    span_lo[y] = (int16_t)za_min32(span_lo[y], lo);
+    span_hi[y] = (int16_t)za_max32(span_hi[y], hi);
+}
+
 void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
 {
     za_eye_ctx *e = ctx;
@@ -441,6 +470,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
         int32_t y = cv.y0 + r;
         if (y < 0 || y >= eye_h)
             continue;
+        span_add(y, za_max32(cv.x0, 0), za_min32(cv.x0 + cv.nx, eye_w));
         for (int c = 0; c < cv.nx; c++) {
             int32_t x = cv.x0 + c, cov = cv.c[r][c];
             size_t i;
@@ -523,7 +553,7 @@ static int front_like(size_t j, size_t i) { return sd_held(j) && surface_patch(j
 void za_eye_back_sources(void)
 {
     for (int y = 0; y < eye_h; y++)
-        for (int x = 0; x < eye_w; x++) {
+        for (int x = span_lo[y]; x < span_hi[y]; x++) { /* elsewhere nothing is seen */
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
             int back = sd_back(i);
             /* the layer wanted: the back, or the front when the surface is the back's */
@@ -754,8 +784,19 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
     line.n_vis = n_lights;
     for (int l = 0; l < ZA_MAX_LIGHTS; l++)
         line.vis[l] = vis[l];
+    /* the line's arrays are zero outside [lo, hi), the last row's span (a
+     * pixel where nothing is seen is 0 in every channel) */
+    int lo = 0, hi = ZA_MAX_W;
     for (int y = 0; y < eye_h; y++) {
-        for (int x = 0; x < eye_w; x++) {
+        ZERO_RUN(r, lo, hi - lo);
+        ZERO_RUN(g, lo, hi - lo);
+        ZERO_RUN(b, lo, hi - lo);
+        ZERO_RUN(a, lo, hi - lo);
+        ZERO_RUN(z, lo, hi - lo);
+        for (int l = 0; l < n_lights; l++)
+            ZERO_RUN(vis[l], lo, hi - lo);
+        lo = span_lo[y], hi = span_hi[y];
+        for (int x = lo; x < hi; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
             int32_t af = za_min32(eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
             int32_t bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
