@@ -336,22 +336,20 @@ static void corner_to_world(const za_view *v, const int32_t c[3], za_q2_30 n[3])
 
 static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
 {
-    int64_t m[3] = {0, 0, 0};
+    int64_t m[3];
     za_q2_30 n[3];
-    const int32_t *c0 = cs->nc[tri[cs->tri][0]];
+    const int32_t *c0 = cs->nc[tri[cs->tri][0]], *c1 = cs->nc[tri[cs->tri][1]], *c2 = cs->nc[tri[cs->tri][2]];
     if (!cs->normals)
         cs->normals = za_shade_corner_normals(l->hp, 0, cs->nc) ? 1 : -1;
     if (cs->normals < 0)
         return 0;
+    /* m >> 18 below 2^30 (weights <= 2^16 each); about 2^27 long inside
+     * the triangle (weights summing to 2^15..2^16) */
+    for (int j = 0; j < 3; j++)
+        m[j] = za_asr64(cs->weight[0] * c0[j] + cs->weight[1] * c1[j] + cs->weight[2] * c2[j], 18);
+    /* to world (R^T m) */
     for (int k = 0; k < 3; k++)
-        for (int j = 0; j < 3; j++)
-            m[j] += cs->weight[k] * cs->nc[tri[cs->tri][k]][j];
-    /* to world (R^T m), m >> 18 below 2^30 (weights <= 2^16 each); about
-     * 2^27 long inside the triangle (weights summing to 2^15..2^16) */
-    for (int k = 0; k < 3; k++)
-        n[k] = (za_q2_30)za_asr64(za_asr64(m[0], 18) * v->axis[0][k] + za_asr64(m[1], 18) * v->axis[1][k] +
-                                      za_asr64(m[2], 18) * v->axis[2][k],
-                                  30);
+        n[k] = (za_q2_30)za_asr64(m[0] * v->axis[0][k] + m[1] * v->axis[1][k] + m[2] * v->axis[2][k], 30);
     if (!n[0] && !n[1] && !n[2]) /* corners opposed (a fold within the piece): the first's */
         corner_to_world(v, c0, n);
     return oct_encode(n);

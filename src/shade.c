@@ -33,21 +33,22 @@ za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
  * constant indices: the loads need no table. */
 static ZA_ALWAYS_INLINE void tangent(const za_hpatch *p, int a, int b, int c, int d, int64_t t[3])
 {
-    for (int k = 0; k < 3; k++)
-        t[k] = (int64_t)p->c[k][a] + p->c[k][b] - p->c[k][c] - p->c[k][d];
+    t[0] = (int64_t)p->c[0][a] + p->c[0][b] - p->c[0][c] - p->c[0][d];
+    t[1] = (int64_t)p->c[1][a] + p->c[1][b] - p->c[1][c] - p->c[1][d];
+    t[2] = (int64_t)p->c[2][a] + p->c[2][b] - p->c[2][c] - p->c[2][d];
 }
 
 /* |x| (x > INT64_MIN). */
 static uint64_t magnitude(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
 
-/* The right shift that brings the n vectors v below 2^30: the bit length of
+/* The right shift that brings the n 3-vectors at v below 2^30: the bit length of
  * their components' OR is the largest's (za_fit_shift3 over all of them). */
-static unsigned fit_shift30(int64_t (*v)[3], int n)
+static unsigned fit_shift30(const int64_t *v, int n)
 {
     uint64_t m = 0;
     unsigned b;
-    for (int i = 0; i < n; i++)
-        m |= magnitude(v[i][0]) | magnitude(v[i][1]) | magnitude(v[i][2]);
+    for (int i = 0; i < 3 * n; i++)
+        m |= magnitude(v[i]);
     b = za_bit_length64(m);
     return b > 30 ? b - 30 : 0;
 }
@@ -64,18 +65,16 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
         tangent(leaf, 13, 13, 12, 12, t[6]), tangent(leaf, 12, 12, 8, 8, t[7]);
     }
     tangent(leaf, 3, 15, 0, 12, t[8]), tangent(leaf, 12, 15, 0, 3, t[9]);
-    sh = fit_shift30(t, 10); /* one scale for all (the largest pair's): the corners' lengths compare */
+    sh = fit_shift30(t[0], 10); /* one scale for all (the largest pair's): the corners' lengths compare */
     for (int i = flat ? 4 : 0; i < 5; i++) {
-        int64_t du[3], dv[3];
-        for (int k = 0; k < 3; k++) {
-            du[k] = za_asr64(t[2 * i][k], sh);
-            dv[k] = za_asr64(t[2 * i + 1][k], sh);
-        }
+        const int64_t du[3] = {za_asr64(t[2 * i][0], sh), za_asr64(t[2 * i][1], sh), za_asr64(t[2 * i][2], sh)};
+        const int64_t dv[3] = {za_asr64(t[2 * i + 1][0], sh), za_asr64(t[2 * i + 1][1], sh),
+                               za_asr64(t[2 * i + 1][2], sh)};
         c[i][0] = du[1] * dv[2] - du[2] * dv[1];
         c[i][1] = du[2] * dv[0] - du[0] * dv[2];
         c[i][2] = du[0] * dv[1] - du[1] * dv[0];
     }
-    sh = fit_shift30(c, 5);
+    sh = fit_shift30(c[0], 5);
     for (int i = flat ? 4 : 0; i < 5; i++)
         for (int k = 0; k < 3; k++)
             c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
