@@ -164,7 +164,7 @@ typedef struct {
     int sign[2];           /* +1, -1, or 0 for a degenerate triangle */
     int64_t wmin[2];       /* the least w of each triangle's corners */
     int64_t ratio[2][3];   /* 2^30 wmin / w per corner, in tri's order */
-    uint32_t mean_code;    /* depth_code of the corners' mean w */
+    uint32_t mean_code;    /* depth_code of the corners' mean w (piece_depth's code, set by the caller) */
     int32_t x0, x1, y0, y1; /* box of the outline (Q24.7): no centre outside it lies inside */
     int wshift[2];         /* per triangle: its doubled area >> wshift <= 2^16 */
     int tri;               /* the last centre's triangle and its corners' weights: */
@@ -175,24 +175,23 @@ typedef struct {
 
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
 
-static void centre_setup_leaf(const za_view *v, const za_leaf *l, centre_setup *cs)
+static void centre_setup_leaf(const za_leaf *l, centre_setup *cs)
 {
-    int64_t m = 0;
     for (int t = 0; t < 2; t++) {
         const int *k = tri[t];
         int64_t area = za_edge_fn(l->sx[k[0]], l->sy[k[0]], l->sx[k[1]], l->sy[k[1]], l->sx[k[2]], l->sy[k[2]]);
+        int64_t a = area < 0 ? -area : area;
         cs->sign[t] = area > 0 ? 1 : area < 0 ? -1 : 0;
-        for (cs->wshift[t] = 0; (area < 0 ? -area : area) >> cs->wshift[t] > (int64_t)1 << 16; cs->wshift[t]++)
-            ;
+        /* the least shift with a >> shift <= 2^16: from a's bit length, one more
+         * when a >> (length - 17) is above 2^16 */
+        cs->wshift[t] = a <= (int64_t)1 << 16 ? 0 : (int)za_bit_length64((uint64_t)a) - 17;
+        cs->wshift[t] += a >> cs->wshift[t] > (int64_t)1 << 16;
         cs->wmin[t] = INT32_MAX;
         for (int j = 0; j < 3; j++)
             cs->wmin[t] = za_min64(cs->wmin[t], l->hp->c[2][za_corner_index[k[j]]]);
         for (int j = 0; j < 3; j++)
             cs->ratio[t][j] = (cs->wmin[t] << 30) / l->hp->c[2][za_corner_index[k[j]]];
     }
-    for (int k = 0; k < 4; k++)
-        m += l->hp->c[2][za_corner_index[k]];
-    cs->mean_code = depth_code(v, m / 4);
     cs->x0 = cs->x1 = l->px[0];
     cs->y0 = cs->y1 = l->py[0];
     for (int i = 1; i < l->n; i++) {
@@ -237,7 +236,7 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
     int64_t d, e[2][3], m[2], sum = 0, s = 0;
     int t, inside;
     if (!cs->ready)
-        centre_setup_leaf(v, l, cs);
+        centre_setup_leaf(l, cs);
     if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
         return 0;
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
@@ -458,6 +457,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     piece_depth(e->eye, l, &code, &tol);
+    cs.mean_code = code;
     tag = piece_tag(e, &cv);
     code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
