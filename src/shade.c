@@ -40,58 +40,77 @@ static ZA_ALWAYS_INLINE void tangent(const za_hpatch *p, int a, int b, int c, in
 
 /* |x| (x > INT64_MIN). */
 static uint64_t magnitude(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
-
-/* The right shift that brings the n 3-vectors at v below 2^30: the bit length of
- * their components' OR is the largest's (za_fit_shift3 over all of them). */
-static unsigned fit_shift30(const int64_t *v, int n)
+/* The OR of v's magnitudes: its bit length is the largest's (so the OR of
+ * several vectors' gives za_fit_shift3's shift over all of them). */
+static ZA_ALWAYS_INLINE uint64_t mag3(const int64_t v[3]) { return magnitude(v[0]) | magnitude(v[1]) | magnitude(v[2]); }
+/* The right shift that brings values whose magnitudes OR to m below 2^30. */
+static unsigned shift30(uint64_t m)
 {
-    uint64_t m = 0;
-    unsigned b;
-    for (int i = 0; i < 3 * n; i++)
-        m |= magnitude(v[i]);
-    b = za_bit_length64(m);
+    unsigned b = za_bit_length64(m);
     return b > 30 ? b - 30 : 0;
+}
+
+/* c = (du >> sh) x (dv >> sh). */
+static ZA_ALWAYS_INLINE void cross_shifted(const int64_t du[3], const int64_t dv[3], unsigned sh, int64_t c[3])
+{
+    const int64_t a0 = za_asr64(du[0], sh), a1 = za_asr64(du[1], sh), a2 = za_asr64(du[2], sh);
+    const int64_t b0 = za_asr64(dv[0], sh), b1 = za_asr64(dv[1], sh), b2 = za_asr64(dv[2], sh);
+    c[0] = a1 * b2 - a2 * b1;
+    c[1] = a2 * b0 - a0 * b2;
+    c[2] = a0 * b1 - a1 * b0;
+}
+
+static ZA_ALWAYS_INLINE void shift3(int64_t c[3], unsigned sh)
+{
+    c[0] = za_asr64(c[0], sh);
+    c[1] = za_asr64(c[1], sh);
+    c[2] = za_asr64(c[2], sh);
+}
+
+/* Corner normal c (the mid-edge normal n when c is 0: a collapsed edge,
+ * at the corners' scale, tangents 3x as long) on n's side, then towards
+ * the eye (facing > 0: n faces away). */
+static ZA_ALWAYS_INLINE void corner_out(const int64_t c[3], const int64_t n[3], int facing_away, int32_t out[3])
+{
+    int64_t d[3] = {c[0], c[1], c[2]};
+    int flip;
+    if (!d[0] && !d[1] && !d[2])
+        d[0] = n[0] / 9, d[1] = n[1] / 9, d[2] = n[2] / 9;
+    flip = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2] < 0) != facing_away;
+    out[0] = (int32_t)(flip ? -d[0] : d[0]);
+    out[1] = (int32_t)(flip ? -d[1] : d[1]);
+    out[2] = (int32_t)(flip ? -d[2] : d[2]);
 }
 
 int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
 {
-    int64_t t[10][3] = {{0}}, c[5][3] = {{0}}, facing = 0;
+    int64_t t[10][3], c[5][3] = {{0}}, facing = 0;
     unsigned sh;
-    /* flat: every corner the mid-edge normal (the others stay 0) */
-    if (!flat) {
+    tangent(leaf, 3, 15, 0, 12, t[8]), tangent(leaf, 12, 15, 0, 3, t[9]);
+    if (flat) { /* every corner the mid-edge normal (c[0..3] stay 0) */
+        sh = shift30(mag3(t[8]) | mag3(t[9]));
+        cross_shifted(t[8], t[9], sh, c[4]);
+        shift3(c[4], shift30(mag3(c[4])));
+    } else {
         tangent(leaf, 1, 1, 0, 0, t[0]), tangent(leaf, 4, 4, 0, 0, t[1]);
         tangent(leaf, 3, 3, 2, 2, t[2]), tangent(leaf, 7, 7, 3, 3, t[3]);
         tangent(leaf, 15, 15, 14, 14, t[4]), tangent(leaf, 15, 15, 11, 11, t[5]);
         tangent(leaf, 13, 13, 12, 12, t[6]), tangent(leaf, 12, 12, 8, 8, t[7]);
+        /* one scale for all (the largest pair's): the corners' lengths compare */
+        sh = shift30(mag3(t[0]) | mag3(t[1]) | mag3(t[2]) | mag3(t[3]) | mag3(t[4]) | mag3(t[5]) | mag3(t[6]) |
+                     mag3(t[7]) | mag3(t[8]) | mag3(t[9]));
+        cross_shifted(t[0], t[1], sh, c[0]), cross_shifted(t[2], t[3], sh, c[1]);
+        cross_shifted(t[4], t[5], sh, c[2]), cross_shifted(t[6], t[7], sh, c[3]);
+        cross_shifted(t[8], t[9], sh, c[4]);
+        sh = shift30(mag3(c[0]) | mag3(c[1]) | mag3(c[2]) | mag3(c[3]) | mag3(c[4]));
+        shift3(c[0], sh), shift3(c[1], sh), shift3(c[2], sh), shift3(c[3], sh), shift3(c[4], sh); /* < 2^30: dot products fit */
     }
-    tangent(leaf, 3, 15, 0, 12, t[8]), tangent(leaf, 12, 15, 0, 3, t[9]);
-    sh = fit_shift30(t[0], 10); /* one scale for all (the largest pair's): the corners' lengths compare */
-    for (int i = flat ? 4 : 0; i < 5; i++) {
-        const int64_t du[3] = {za_asr64(t[2 * i][0], sh), za_asr64(t[2 * i][1], sh), za_asr64(t[2 * i][2], sh)};
-        const int64_t dv[3] = {za_asr64(t[2 * i + 1][0], sh), za_asr64(t[2 * i + 1][1], sh),
-                               za_asr64(t[2 * i + 1][2], sh)};
-        c[i][0] = du[1] * dv[2] - du[2] * dv[1];
-        c[i][1] = du[2] * dv[0] - du[0] * dv[2];
-        c[i][2] = du[0] * dv[1] - du[1] * dv[0];
-    }
-    sh = fit_shift30(c[0], 5);
-    for (int i = flat ? 4 : 0; i < 5; i++)
-        for (int k = 0; k < 3; k++)
-            c[i][k] = za_asr64(c[i][k], sh); /* < 2^30: dot products fit */
     if (!c[4][0] && !c[4][1] && !c[4][2])
         return 0;
     for (int k = 0; k < 3; k++) /* away from the eye (the origin): c[4] . (corners' sum) > 0 (|sum| < 2^34) */
         facing += c[4][k] * za_asr64((int64_t)leaf->c[k][0] + leaf->c[k][3] + leaf->c[k][12] + leaf->c[k][15], 4);
-    for (int i = 0; i < 4; i++) {
-        int flip;
-        if (!c[i][0] && !c[i][1] && !c[i][2]) /* a collapsed edge: the mid-edge normal, at the */
-            for (int k = 0; k < 3; k++)        /* corners' scale (tangents 3x as long) */
-                c[i][k] = c[4][k] / 9;
-        /* on the piece's side, then towards the eye */
-        flip = (c[4][0] * c[i][0] + c[4][1] * c[i][1] + c[4][2] * c[i][2] < 0) != (facing > 0);
-        for (int k = 0; k < 3; k++)
-            out[i][k] = (int32_t)(flip ? -c[i][k] : c[i][k]);
-    }
+    corner_out(c[0], c[4], facing > 0, out[0]), corner_out(c[1], c[4], facing > 0, out[1]);
+    corner_out(c[2], c[4], facing > 0, out[2]), corner_out(c[3], c[4], facing > 0, out[3]);
     return 1;
 }
 
