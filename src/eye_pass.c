@@ -682,10 +682,15 @@ static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer
 {
     int32_t af = eye_af[i], w, *col;
     size_t src = (layer == 2) != sd_back(i) ? back_source(i) : i, slot; /* the layer's surface's pixel */
+    /* (a layer's coverage of at most 1 divides by 1: no division) */
     if (layer == 1)
-        w = (int32_t)(((int64_t)cov * ONE15) / za_max32(af, ONE15));
+        w = af <= ONE15 ? cov : (int32_t)(((int64_t)cov * ONE15) / af);
+    else if (af >= ONE15)
+        w = 0;
+    else if (eye_ab[i] <= ONE15)
+        w = (int32_t)(((int64_t)cov * (ONE15 - af)) >> 15);
     else
-        w = (int32_t)(((int64_t)cov * (ONE15 - za_min32(af, ONE15))) / za_max32(eye_ab[i], ONE15));
+        w = (int32_t)(((int64_t)cov * (ONE15 - af)) / eye_ab[i]);
     if (w == 0)
         return 0;
     slot = (src % COLOUR_TILE) | (src / ZA_MAX_W % COLOUR_TILE) * COLOUR_TILE;
@@ -745,16 +750,20 @@ int za_eye_paint_stored(za_eye_ctx *e)
         int32_t x0 = (int32_t)w[4] - STORE_OFFSET, y0 = (int32_t)w[5] - STORE_OFFSET;
         at += STORE_HEAD + (uint32_t)(nx * ny);
         w += STORE_HEAD;
-        for (int32_t y = y0; y < y0 + ny; y++)
-            for (int32_t x = x0; x < x0 + nx; x++, w++) {
+        for (int32_t y = y0; y < y0 + ny; y++, w += nx) {
+            if (y < 0 || y >= eye_h)
+                continue;
+            for (int c = 0; c < nx; c++) {
+                int32_t x = x0 + c;
                 size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
                 int layer;
-                if (*w == 0 || x < 0 || x >= eye_w || y < 0 || y >= eye_h)
+                if (w[c] == 0 || x < 0 || x >= eye_w)
                     continue;
                 layer = layer_of(i, code, tol, code16, tol16);
                 if (layer)
-                    any |= paint_pixel(e, i, layer, *w);
+                    any |= paint_pixel(e, i, layer, w[c]);
             }
+        }
         e->leaves += (uint32_t)any;
     }
     return 1;
