@@ -40,19 +40,19 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * to the cap and dropped).  Symmetric in the curve's direction. */
 static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level)
 {
-    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, px[4], py[4], size, cx, cy, cm;
+    int64_t px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
     for (int i = 0; i < 4; i++) {
-        if (c[2][at[i]] <= v->w_near)
+        int32_t w = c[2][at[i]];
+        if (w <= v->w_near)
             return 1;
-        za_view_project(v, c[0][at[i]], c[1][at[i]], c[2][at[i]], &px[i], &py[i]);
-        x0 = za_min64(x0, px[i]);
-        x1 = za_max64(x1, px[i]);
-        y0 = za_min64(y0, py[i]);
-        y1 = za_max64(y1, py[i]);
+        za_view_project(v, c[0][at[i]], c[1][at[i]], w, &px[i], &py[i]);
     }
-    size = za_max64(x1 - x0, y1 - y0);
+    size = za_max64(za_max64(za_max64(px[0], px[1]), za_max64(px[2], px[3])) -
+                        za_min64(za_min64(px[0], px[1]), za_min64(px[2], px[3])),
+                    za_max64(za_max64(py[0], py[1]), za_max64(py[2], py[3])) -
+                        za_min64(za_min64(py[0], py[1]), za_min64(py[2], py[3])));
     if (size > EYE_CURVE_Q16)
         return 1;
     if (size <= EYE_BENT_Q16)
