@@ -90,6 +90,12 @@ void za_eye_size(int *width, int *height)
     *height = eye_h;
 }
 
+void za_eye_row_span(int y, int *lo, int *hi)
+{
+    *lo = span_lo[y];
+    *hi = span_hi[y];
+}
+
 za_q1_15 za_eye_front_coverage(int x, int y) { return eye_af[y * ZA_MAX_W + x]; }
 
 /* Depth code (Q0.32 of [w_lo, w_hi]) of homogeneous w, clamped. */

@@ -129,6 +129,9 @@ za_q1_15 za_eye_front_coverage(int x, int y);
 void za_eye_back_sources(void);
 /* The image's size. */
 void za_eye_size(int *width, int *height);
+/* Row y's columns [*lo, *hi) that the visibility pass's pieces reached
+ * (*lo = *hi: none): no pixel of the row outside them shows a surface. */
+void za_eye_row_span(int y, int *lo, int *hi);
 /* The patch bits of pixel (x, y)'s front layer tag (formats.h), or its
  * surface's patch when that is the back layer's; UINT32_MAX where nothing
  * is seen. */

@@ -277,12 +277,13 @@ static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from
  * 0: none), found once a pass: the loops after it skip the empty rest
  * (most of the image on a small object). */
 static uint16_t row_lo[ZA_MAX_H], row_hi[ZA_MAX_H];
-static void find_spans(int w, int h)
+static void find_spans(int h)
 {
 
     for (int y = 0; y < h; y++) {
-        int lo = 0, hi = w;
-        while (lo < w && za_eye_patch_tag(lo, y) == UINT32_MAX)
+        int lo, hi;
+        za_eye_row_span(y, &lo, &hi); /* nothing is seen outside it */
+        while (lo < hi && za_eye_patch_tag(lo, y) == UINT32_MAX)
             lo++;
         while (hi > lo && za_eye_patch_tag(hi - 1, y) == UINT32_MAX)
             hi--;
@@ -445,7 +446,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->vis, 0, sizeof L->vis);
         memset(L->lit, 0, sizeof L->lit);
     }
-    find_spans(w, h);
+    find_spans(h);
     if (L->method == ZA_METHOD_SOFT) {
         int shown[4] = {w, 0, h, 0}, box[4]; /* the spans' box */
         for (int y = 0; y < h; y++)
@@ -765,7 +766,7 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
         }
     if (!n)
         return;
-    find_spans(w, h);
+    find_spans(h);
     izb_centres(L, n, s, eye, bias, stats, walks);
     for (int l = 0; l < n; l++) {
         izb_edges(L[l], s, eye, bias, stats, &walks[l]);
