@@ -708,9 +708,11 @@ static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer
         za_shade_colour(&e->shade, lit, col);
         colour_key[slot] = (uint32_t)src + 1;
     }
-    /* weight Q1.15 * value, rounded to nearest */
-    for (int k = 0; k < 3; k++)
-        eye_rgb[k][i] = add_sat(eye_rgb[k][i], (int32_t)(((int64_t)w * col[k] + (ONE15 / 2)) >> 15));
+    /* weight Q1.15 * value, rounded to nearest (written out: a loop costs
+     * as much again) */
+    eye_rgb[0][i] = add_sat(eye_rgb[0][i], (int32_t)(((int64_t)w * col[0] + (ONE15 / 2)) >> 15));
+    eye_rgb[1][i] = add_sat(eye_rgb[1][i], (int32_t)(((int64_t)w * col[1] + (ONE15 / 2)) >> 15));
+    eye_rgb[2][i] = add_sat(eye_rgb[2][i], (int32_t)(((int64_t)w * col[2] + (ONE15 / 2)) >> 15));
     return 1;
 }
 

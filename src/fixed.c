@@ -1,8 +1,8 @@
 /* fixed.c - zalpha's fixed-point functions that are too large to inline:
  * the exact integer square root, sine and cosine by CORDIC, and the
  * normalisation of a 3-vector (correctly rounded, and fast).  Pure integer
- * C99 (no float, no __int128, no libc beyond <stdint.h>, no
- * implementation-defined shifts): the same bits on every architecture.
+ * C99 (no float, no __int128, no libc beyond <stdint.h>, negative values
+ * shifted only by za_asr): the same bits on every architecture.
  */
 #include "za_fixed.h"
 #include "rsqrt_table.h"

@@ -30,13 +30,16 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
  * pixel of every piece. */
 static inline void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3])
 {
-    int64_t sum[3] = {k->ambient[0], k->ambient[1], k->ambient[2]};
-    for (int l = 0; l < k->n_lights; l++)
-        for (int c = 0; c < 3; c++)
-            sum[c] += k->light[l][c] * lit[l] >> 15;
+    int64_t r = k->ambient[0], g = k->ambient[1], b = k->ambient[2];
+    for (int l = 0; l < k->n_lights; l++) {
+        r += k->light[l][0] * lit[l] >> 15;
+        g += k->light[l][1] * lit[l] >> 15;
+        b += k->light[l][2] * lit[l] >> 15;
+    }
     /* Q16.16 to Q3.13, rounded, saturated at 8 */
-    for (int c = 0; c < 3; c++)
-        col[c] = za_min32((int32_t)za_round_shift64(za_min64(sum[c], INT32_MAX), 3), 0xFFFF);
+    col[0] = za_min32((int32_t)za_round_shift64(za_min64(r, INT32_MAX), 3), 0xFFFF);
+    col[1] = za_min32((int32_t)za_round_shift64(za_min64(g, INT32_MAX), 3), 0xFFFF);
+    col[2] = za_min32((int32_t)za_round_shift64(za_min64(b, INT32_MAX), 3), 0xFFFF);
 }
 
 /* The normals (eye space) at the piece's corners P00, P03, P33, P30 (a
