@@ -115,16 +115,13 @@ static uint32_t depth_code(const za_view *v, int64_t w)
  * extent alone says little), plus a floor for numerical noise. */
 static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
 {
-    int64_t sum = 0, t;
-    uint32_t c[4];
-    int32_t c8[4]; /* the codes' top 24 bits, for the slope */
-    for (int i = 0; i < 4; i++) {
-        int32_t w = l->hp->c[2][za_corner_index[i]];
-        c[i] = depth_code(v, w);
-        c8[i] = (int32_t)(c[i] >> 8);
-        sum += w;
-    }
-    *code = depth_code(v, sum / 4);
+    /* the corners P00 P03 P33 P30 (za_corner_index) */
+    const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
+    const uint32_t c[4] = {depth_code(v, w0), depth_code(v, w1), depth_code(v, w2), depth_code(v, w3)};
+    /* the codes' top 24 bits, for the slope */
+    const int32_t c8[4] = {(int32_t)(c[0] >> 8), (int32_t)(c[1] >> 8), (int32_t)(c[2] >> 8), (int32_t)(c[3] >> 8)};
+    int64_t t;
+    *code = depth_code(v, ((int64_t)w0 + w1 + w2 + w3) / 4);
     t = za_leaf_slope(l, c8);
     if (t >= 0) {
         t = za_min64(t * 256 * SAME_SURFACE_PX, SAME_SURFACE_MAX);
@@ -181,23 +178,28 @@ typedef struct {
 
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
 
+/* Triangle t's part: its doubled area's sign and weight shift, its
+ * corners' (w in tri's order) least w and ratios. */
+static ZA_ALWAYS_INLINE void centre_setup_tri(centre_setup *cs, int t, int64_t area, int32_t wa, int32_t wb, int32_t wc)
+{
+    int64_t a = area < 0 ? -area : area, wmin = za_min32(wa, za_min32(wb, wc));
+    cs->sign[t] = area > 0 ? 1 : area < 0 ? -1 : 0;
+    /* the least shift with a >> shift <= 2^16: from a's bit length, one more
+     * when a >> (length - 17) is above 2^16 */
+    cs->wshift[t] = a <= (int64_t)1 << 16 ? 0 : (int)za_bit_length64((uint64_t)a) - 17;
+    cs->wshift[t] += a >> cs->wshift[t] > (int64_t)1 << 16;
+    cs->wmin[t] = wmin;
+    cs->ratio[t][0] = (wmin << 30) / wa;
+    cs->ratio[t][1] = (wmin << 30) / wb;
+    cs->ratio[t][2] = (wmin << 30) / wc;
+}
+
 static void centre_setup_leaf(const za_leaf *l, centre_setup *cs)
 {
-    for (int t = 0; t < 2; t++) {
-        const int *k = tri[t];
-        int64_t area = za_edge_fn(l->sx[k[0]], l->sy[k[0]], l->sx[k[1]], l->sy[k[1]], l->sx[k[2]], l->sy[k[2]]);
-        int64_t a = area < 0 ? -area : area;
-        cs->sign[t] = area > 0 ? 1 : area < 0 ? -1 : 0;
-        /* the least shift with a >> shift <= 2^16: from a's bit length, one more
-         * when a >> (length - 17) is above 2^16 */
-        cs->wshift[t] = a <= (int64_t)1 << 16 ? 0 : (int)za_bit_length64((uint64_t)a) - 17;
-        cs->wshift[t] += a >> cs->wshift[t] > (int64_t)1 << 16;
-        cs->wmin[t] = INT32_MAX;
-        for (int j = 0; j < 3; j++)
-            cs->wmin[t] = za_min64(cs->wmin[t], l->hp->c[2][za_corner_index[k[j]]]);
-        for (int j = 0; j < 3; j++)
-            cs->ratio[t][j] = (cs->wmin[t] << 30) / l->hp->c[2][za_corner_index[k[j]]];
-    }
+    /* the corners P00 P03 P33 P30's w; the triangles as tri[] */
+    const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
+    centre_setup_tri(cs, 0, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]), w0, w1, w2);
+    centre_setup_tri(cs, 1, za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], l->sx[3], l->sy[3]), w0, w2, w3);
     cs->x0 = cs->x1 = l->px[0];
     cs->y0 = cs->y1 = l->py[0];
     for (int i = 1; i < l->n; i++) {
@@ -239,43 +241,46 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
                                          int32_t y, uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    int64_t d, e[2][3], m[2], sum = 0, s = 0;
+    int64_t d, a0, a1, a2, b0, b1, b2, m0, m1, e0, e1, e2, sum, s;
+    const int64_t *ratio;
     int t, inside;
     if (!cs->ready)
         centre_setup_leaf(l, cs);
     if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
         return 0;
-    /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0) and 2-3,
-     * 3-0, 0-2 (triangle 1), the diagonal's shared with a sign */
+    /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0: a) and 2-3,
+     * 3-0, 0-2 (triangle 1: b), the diagonal's shared with a sign; written
+     * out, as everything below (a loop costs as much again) */
     d = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], px, py);
-    e[0][0] = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
-    e[0][1] = -d;
-    e[0][2] = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
-    e[1][0] = za_edge_fn(l->sx[2], l->sy[2], l->sx[3], l->sy[3], px, py);
-    e[1][1] = za_edge_fn(l->sx[3], l->sy[3], l->sx[0], l->sy[0], px, py);
-    e[1][2] = d;
-    for (t = 0; t < 2; t++) {
-        if (cs->sign[t] < 0)
-            for (int k = 0; k < 3; k++)
-                e[t][k] = -e[t][k];
-        m[t] = cs->sign[t] ? za_min64(e[t][0], za_min64(e[t][1], e[t][2])) : INT64_MIN;
-    }
-    t = m[1] > m[0];
-    inside = l->n == 4 ? m[t] >= 0 : outline_holds(l, px, py);
+    a0 = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
+    a1 = -d;
+    a2 = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
+    b0 = za_edge_fn(l->sx[2], l->sy[2], l->sx[3], l->sy[3], px, py);
+    b1 = za_edge_fn(l->sx[3], l->sy[3], l->sx[0], l->sy[0], px, py);
+    b2 = d;
+    if (cs->sign[0] < 0)
+        a0 = -a0, a1 = -a1, a2 = -a2;
+    if (cs->sign[1] < 0)
+        b0 = -b0, b1 = -b1, b2 = -b2;
+    m0 = cs->sign[0] ? za_min64(a0, za_min64(a1, a2)) : INT64_MIN;
+    m1 = cs->sign[1] ? za_min64(b0, za_min64(b1, b2)) : INT64_MIN;
+    t = m1 > m0;
+    inside = l->n == 4 ? (t ? m1 : m0) >= 0 : outline_holds(l, px, py);
     if (!always && !inside)
         return 0;
-    for (int k = 0; k < 3; k++) {
-        int64_t ek = za_max64(e[t][k], 0);
-        sum += ek;
-        s += ek * cs->ratio[t][k];
-    }
+    e0 = za_max64(t ? b0 : a0, 0), e1 = za_max64(t ? b1 : a1, 0), e2 = za_max64(t ? b2 : a2, 0);
+    ratio = cs->ratio[t];
+    sum = e0 + e1 + e2;
+    s = e0 * ratio[0] + e1 * ratio[1] + e2 * ratio[2];
     cs->tri = t;
-    for (int k = 0; k < 3; k++)
-        cs->weight[k] = s <= 0 || s / sum <= 0 ? 1 << 14 : za_min64(za_max64(e[t][k], 0) >> cs->wshift[t], 1 << 16);
     if (s <= 0 || s / sum <= 0) { /* degenerate: the corners' mean */
+        cs->weight[0] = cs->weight[1] = cs->weight[2] = 1 << 14;
         *code = cs->mean_code;
         return inside;
     }
+    cs->weight[0] = za_min64(e0 >> cs->wshift[t], 1 << 16);
+    cs->weight[1] = za_min64(e1 >> cs->wshift[t], 1 << 16);
+    cs->weight[2] = za_min64(e2 >> cs->wshift[t], 1 << 16);
     /* s / sum = 2^30 wmin / w, the weights' mean of 2^30 wmin / w_i */
     *code = depth_code(v, (cs->wmin[t] << 30) / (s / sum));
     return inside;
@@ -350,11 +355,13 @@ static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *
         return 0;
     /* m >> 18 below 2^30 (weights <= 2^16 each); about 2^27 long inside
      * the triangle (weights summing to 2^15..2^16) */
-    for (int j = 0; j < 3; j++)
-        m[j] = za_asr64(cs->weight[0] * c0[j] + cs->weight[1] * c1[j] + cs->weight[2] * c2[j], 18);
+    m[0] = za_asr64(cs->weight[0] * c0[0] + cs->weight[1] * c1[0] + cs->weight[2] * c2[0], 18);
+    m[1] = za_asr64(cs->weight[0] * c0[1] + cs->weight[1] * c1[1] + cs->weight[2] * c2[1], 18);
+    m[2] = za_asr64(cs->weight[0] * c0[2] + cs->weight[1] * c1[2] + cs->weight[2] * c2[2], 18);
     /* to world (R^T m) */
-    for (int k = 0; k < 3; k++)
-        n[k] = (za_q2_30)za_asr64(m[0] * v->axis[0][k] + m[1] * v->axis[1][k] + m[2] * v->axis[2][k], 30);
+    n[0] = (za_q2_30)za_asr64(m[0] * v->axis[0][0] + m[1] * v->axis[1][0] + m[2] * v->axis[2][0], 30);
+    n[1] = (za_q2_30)za_asr64(m[0] * v->axis[0][1] + m[1] * v->axis[1][1] + m[2] * v->axis[2][1], 30);
+    n[2] = (za_q2_30)za_asr64(m[0] * v->axis[0][2] + m[1] * v->axis[1][2] + m[2] * v->axis[2][2], 30);
     if (!n[0] && !n[1] && !n[2]) /* corners opposed (a fold within the piece): the first's */
         corner_to_world(v, c0, n);
     return oct_encode(n);
