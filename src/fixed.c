@@ -29,9 +29,7 @@ static uint64_t rsqrt_step(uint64_t y, uint64_t x)
 static uint64_t rsqrt_q2_30(uint64_t x)
 {
     uint64_t y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
-    for (int i = 0; i < 3; i++)
-        y = rsqrt_step(y, x);
-    return y;
+    return rsqrt_step(rsqrt_step(rsqrt_step(y, x), x), x);
 }
 
 /* x scaled by 4^t into [2^62, 2^64) has the root sqrt(x) * 2^t ~ x32 *
@@ -284,36 +282,40 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3])
  * Error: within ZA_NORMALIZE3_FAST_MAX_ERR (2) LSB per component, from
  * step 1's rounding and step 3's truncations (1.73 measured over 1.6
  * million vectors of every scale, tests/test_fixed.c). */
+/* out = a * y / 2^(31 + e) rounded to nearest (half: 2^(30 + e)), capped
+ * at 2^30, with v's sign (step 4 below). */
+static inline za_q2_30 scaled_unit(int64_t v, uint64_t a, uint64_t y, uint64_t half, unsigned e)
+{
+    uint64_t q = (a * y + half) >> (31 + e);
+    q = q > (uint64_t)ZA_Q2_30_ONE ? (uint64_t)ZA_Q2_30_ONE : q;
+    return v < 0 ? -(za_q2_30)q : (za_q2_30)q;
+}
+
+/* |v| (v > INT64_MIN). */
+static inline uint64_t magnitude64(int64_t v) { return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v; }
+
 int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
 {
-    uint64_t a[3], s, y, half;
-    unsigned n, e, sh;
-    int i;
-
-    for (i = 0; i < 3; i++)
-        a[i] = v[i] < 0 ? (uint64_t)0 - (uint64_t)v[i] : (uint64_t)v[i];
-    n = za_bit_length64(a[0] | a[1] | a[2]); /* the largest a_i's */
+    /* written out per component: a loop costs as much as its work here */
+    uint64_t a0 = magnitude64(v[0]), a1 = magnitude64(v[1]), a2 = magnitude64(v[2]), s, y, half;
+    unsigned n = za_bit_length64(a0 | a1 | a2), e; /* the largest a_i's */
     if (n == 0) {
         out[0] = out[1] = out[2] = 0;
         return 0;
     }
     if (n > 31) { /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
-        sh = n - 31;
+        unsigned sh = n - 31;
         half = (uint64_t)1 << (sh - 1);
-        for (i = 0; i < 3; i++)
-            a[i] = (a[i] + half) >> sh;
+        a0 = (a0 + half) >> sh, a1 = (a1 + half) >> sh, a2 = (a2 + half) >> sh;
     } else {
-        for (i = 0; i < 3; i++)
-            a[i] <<= 31 - n;
+        a0 <<= 31 - n, a1 <<= 31 - n, a2 <<= 31 - n;
     }
-    s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    s = a0 * a0 + a1 * a1 + a2 * a2;
     e = (unsigned)(s >> 62 != 0);
     y = rsqrt_q2_30(s >> (30 + 2 * e)); /* x: Q0.32, [2^30, 2^32) */
     half = (uint64_t)1 << (30 + e);
-    for (i = 0; i < 3; i++) {
-        uint64_t q = (a[i] * y + half) >> (31 + e);
-        q = q > (uint64_t)ZA_Q2_30_ONE ? (uint64_t)ZA_Q2_30_ONE : q;
-        out[i] = v[i] < 0 ? -(za_q2_30)q : (za_q2_30)q;
-    }
+    out[0] = scaled_unit(v[0], a0, y, half, e);
+    out[1] = scaled_unit(v[1], a1, y, half, e);
+    out[2] = scaled_unit(v[2], a2, y, half, e);
     return 1;
 }
