@@ -102,3 +102,16 @@ za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint6
     out->leaves = done;
     return ZA_OK;
 }
+
+void za_plan_note(za_stats *st, const za_plan *pl, int view, uint64_t passes)
+{
+    st->leaves_planned += pl->leaves * passes;
+    if (!pl->coarser)
+        return;
+    if (!st->coarser) {
+        st->coarser_patch = pl->first;
+        st->coarser_depth = pl->depth;
+        st->coarser_light = view;
+    }
+    st->coarser += pl->coarser;
+}

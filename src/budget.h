@@ -52,4 +52,8 @@ za_status za_plan_depths(const za_view *v, const za_scene *s, uint64_t allowance
 za_status za_plan_light(const za_view *v, const za_scene *s, int piece_px, uint64_t allowance, int8_t *depth,
                         za_plan *out);
 
+/* A plan into the frame's statistics: its leaves for `passes` walks, and
+ * its coarser patches (the first one's view: a light's index, -1 the eye). */
+void za_plan_note(za_stats *st, const za_plan *pl, int view, uint64_t passes);
+
 #endif

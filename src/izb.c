@@ -190,6 +190,8 @@ typedef struct {
     za_light_buf *b;
     int patch;        /* the piece's patch, 7 bits */
     uint32_t leaves;
+    int lazy;         /* the patch's cap is a guess (b->lazy) short of ZA_SUBDIV_MAX_DEPTH */
+    uint32_t open;    /* pieces that guess left open: the walk stops */
 } walk_ctx;
 
 /* How far (homogeneous w) the piece may stray from its two triangles: its
@@ -484,6 +486,9 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
      * branches kept whatever the frame's budget */
     int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth, lo[3], hi[3];
     int bounded;
+    za_sizing z;
+    if (c->open)
+        return;
     za_hull_box(p, lo, hi); /* for both bounds */
     bounded = node_box(c->b, lo, hi, left, box, &zmax);
     if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, lo, hi, left, box)))
@@ -499,7 +504,21 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
             return;
         }
     }
-    za_subdiv_walk_adaptive(v, p, cap, izb_leaf, c, dropped);
+    za_subdiv_walk_px(v, p, cap, ZA_LEAF_PX, izb_leaf, c, dropped, NULL, &z); /* za_subdiv_walk_adaptive's */
+    c->open += c->lazy ? z.open : 0;
+}
+
+static void walk_patches(walk_ctx *c, const za_scene *s, za_stats *stats)
+{
+    za_light_buf *b = c->b;
+    for (int p = 0; p < s->n_patches && !c->open; p++) {
+        za_hpatch hp;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        c->patch = p & 0x7F;
+        c->lazy = b->lazy && b->cap[p] < ZA_SUBDIV_MAX_DEPTH;
+        if (b->cap[p] >= 0)
+            walk_node(c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
+    }
 }
 
 void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats)
@@ -509,12 +528,15 @@ void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_sta
     bin(b);
     c.b = b;
     c.leaves = 0;
-    for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        za_view_patch(&b->view, &s->patches[p], &hp);
-        c.patch = p & 0x7F;
-        if (b->cap[p] >= 0)
-            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
+    c.open = 0;
+    walk_patches(&c, s, stats);
+    if (c.open) { /* a guessed cap cut a piece short: the sized plan's walk, from the start */
+        za_shadow_plan_exact(b, s, stats);
+        stats->leaves_planned += b->planned;
+        for (uint32_t j = 0; j < n_rcv; j++)
+            b->lower[j] &= ~SHADOWED;
+        c.open = 0;
+        walk_patches(&c, s, stats);
     }
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;

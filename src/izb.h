@@ -48,7 +48,10 @@
  * the map to x / w, y / w, 1 / w being projective), is dropped before the
  * walk sets it up; each piece left tests the receivers of the
  * cells its box touches against its two triangles (pieces within about
- * 2x2 texels: a receiver meets a few pieces per surface over it). */
+ * 2x2 texels: a receiver meets a few pieces per surface over it).  The
+ * pieces' depth caps are the light's guessed ones (za_shadow_plan, not
+ * sized): a walk that meets a piece they leave open stops, has them sized
+ * (za_shadow_plan_exact) and walks again from its start. */
 #ifndef ZA_IZB_H
 #define ZA_IZB_H
 

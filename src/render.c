@@ -254,20 +254,6 @@ static budget budget_of(const za_scene *s, const za_options *opt)
     return b;
 }
 
-/* A view's plan, for `passes` passes, into the frame's statistics. */
-static void note_plan(za_stats *st, const za_plan *pl, int view, uint64_t passes)
-{
-    st->leaves_planned += pl->leaves * passes;
-    if (!pl->coarser)
-        return;
-    if (!st->coarser) {
-        st->coarser_patch = pl->first;
-        st->coarser_depth = pl->depth;
-        st->coarser_light = view;
-    }
-    st->coarser += pl->coarser;
-}
-
 /* Build light l's buffers from pos within its share of what the eye left. */
 /* Plan light l's view from pos within its share of what the eye left. */
 static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
@@ -277,9 +263,9 @@ static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const 
     za_status st = za_shadow_plan(&light_objs[l].buf, s, pos, seen, n_seen, f && f->has_axis ? f->axis_u : NULL,
                                   f && f->has_normal ? f->normal : NULL,
                                   light_objs[l].method == ZA_METHOD_IZB ? ZA_IZB_VIEW : ZA_LIGHT_SIZE,
-                                  b->light_left / b->builds, light_objs[l].method != ZA_METHOD_IZB, &pl);
+                                  b->light_left / b->builds, light_objs[l].method != ZA_METHOD_IZB, l, &pl);
     if (st == ZA_OK)
-        note_plan(stats, &pl, l, 1);
+        za_plan_note(stats, &pl, l, 1);
     return st;
 }
 
@@ -344,7 +330,7 @@ static za_status eye_depths(const za_scene *s, const za_options *opt, za_hbox *b
                         patch_depth, box, &pl);
     if (st != ZA_OK)
         return st;
-    note_plan(stats, &pl, -1, EYE_PASSES);
+    za_plan_note(stats, &pl, -1, EYE_PASSES);
     bud->light_left = stats->budget - stats->leaves_planned;
     for (int p = 0; p < s->n_patches; p++)
         stats->max_depth = za_max32(stats->max_depth, patch_depth[p]);

@@ -235,13 +235,63 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
     return 1;
 }
 
+/* The alias-free test's depths before any sizing walk (see shadow_pass.h):
+ * within `allowance` (half the light's), the first level for every patch
+ * (budget.h), then level by level one deeper for each patch whose guess
+ * (za_subdiv_depth_guess, one level of margin) asks for it, in patch order,
+ * while the bound sum(4^cap) stays within; that bound is the plan. */
+#define GUESS_MARGIN 1
+static void plan_first(za_light_buf *b, const za_scene *s, uint64_t allowance, za_plan *plan)
+{
+    int8_t want[ZA_MAX_PATCHES];
+    int level = za_plan_first_level(s->n_patches, allowance), deeper = 1;
+    uint64_t bound = (uint64_t)s->n_patches << (2 * level);
+    for (int p = 0; p < s->n_patches; p++) {
+        za_hpatch hp;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        want[p] = (int8_t)za_min32(za_subdiv_depth_guess(&b->view, &hp, b->piece_px) + GUESS_MARGIN,
+                                   ZA_SUBDIV_MAX_DEPTH);
+        b->cap[p] = (int8_t)level;
+    }
+    for (int c = level + 1; c <= ZA_SUBDIV_MAX_DEPTH && deeper; c++) {
+        uint64_t more = (uint64_t)3 << (2 * (c - 1)); /* 4^c - 4^(c - 1) */
+        deeper = 0;
+        for (int p = 0; p < s->n_patches; p++)
+            if (want[p] >= c && b->cap[p] == c - 1 && bound + more <= allowance) {
+                b->cap[p] = (int8_t)c;
+                bound += more;
+                deeper = 1;
+            }
+    }
+    plan->leaves = bound;
+    plan->coarser = 0;
+    plan->first = -1;
+    plan->depth = 0;
+    b->lazy = 1;
+    b->allowance = allowance;
+}
+
+void za_shadow_plan_exact(za_light_buf *b, const za_scene *s, za_stats *stats)
+{
+    za_plan pl;
+    if (!b->lazy)
+        return;
+    b->lazy = 0;
+    /* ZA_OK: plan_first took n_patches <= b->allowance */
+    (void)za_plan_light(&b->view, s, b->piece_px, b->allowance, b->cap, &pl);
+    b->planned = pl.leaves;
+    za_plan_note(stats, &pl, b->index, 0);
+}
+
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                          const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, int draw,
-                         za_plan *plan)
+                         int index, za_plan *plan)
 {
     za_status st = za_view_light(&b->view, s, pos, size, fit, n, axis_u, normal);
     int64_t near, far;
     b->drawn = 0;
+    b->lazy = 0;
+    b->index = index;
     if (st != ZA_OK)
         return st;
     /* depth codes span the scene's depth range from the light, a little
@@ -254,7 +304,9 @@ za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos,
     b->has_cover = 0;
     b->piece_px = draw ? ZA_DRAWN_PIECE_TEXELS : ZA_LEAF_PX;
     b->drawn = draw && plan_drawing(b, s, allowance, plan);
-    if (!b->drawn) {
+    if (!draw && (uint64_t)s->n_patches <= allowance / 2)
+        plan_first(b, s, allowance / 2, plan);
+    else if (!b->drawn) {
         st = za_plan_light(&b->view, s, b->piece_px, allowance, b->cap, plan);
         if (st != ZA_OK)
             return st;
@@ -268,6 +320,7 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
 {
     build_ctx c;
     int walk = !b->drawn;
+    za_shadow_plan_exact(b, s, stats);
     if (walk) {
         clear_layers(&c, b);
     } else { /* drawn by the plan: its figures; a second draw draws again */

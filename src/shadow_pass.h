@@ -62,6 +62,9 @@ typedef struct {
     int8_t cap[ZA_MAX_PATCHES];        /* each patch's depth cap in the last build (the coverage walk's too) */
     int piece_px;                      /* its pieces' size: ZA_DRAWN_PIECE_TEXELS drawn, else ZA_LEAF_PX */
     uint64_t planned;                  /* the leaves of one walk with those caps */
+    int lazy;                          /* cap[] is the first level's, not sized yet (za_shadow_plan_exact) */
+    uint64_t allowance;                /* the allowance za_shadow_plan_exact sizes within */
+    int index;                         /* its light's index (the statistics' coarser_light) */
     int drawn;                         /* the plan drew the layers: za_shadow_draw need not walk again */
     uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
     int drawn_depth;                   /* its deepest leaf */
@@ -83,10 +86,24 @@ typedef struct {
  * no patch is left open there (the budget is not reached: every patch's
  * depth is that walk's) that is the plan and the layers, bit for bit those
  * of a plan and a draw, in one walk instead of two; else the layers are
- * drawn again by za_shadow_draw after za_plan_light. */
+ * drawn again by za_shadow_draw after za_plan_light.
+ *
+ * Not drawn (the alias-free test, whose walks cut only the pieces over its
+ * receivers): no sizing walk; every patch gets the first level for half
+ * the allowance (b->lazy), *plan its bound n * 4^level.  A walk at those
+ * caps that meets no piece left open at them (za_sizing.open) cuts what it
+ * would cut at za_plan_light's depths, every one at least that level,
+ * piece for piece; one that does has the plan sized by
+ * za_shadow_plan_exact within the other half, and walks again.  `index`
+ * is the light's, for the statistics. */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,
                          const int64_t *axis_u, const int64_t *normal, int size, uint64_t allowance, int draw,
-                         za_plan *plan);
+                         int index, za_plan *plan);
+/* b's depths sized by za_plan_light when they are the first level's
+ * (b->lazy; else nothing), its coarser patches noted in stats; b->planned
+ * its leaves (of one walk, the caller's to count). */
+void za_shadow_plan_exact(za_light_buf *b, const za_scene *s, za_stats *stats);
+/* (b's depths sized first when they are the first level's.) */
 za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za_progress_fn progress, void *pctx,
                          int *done, int total);
 

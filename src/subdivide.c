@@ -185,6 +185,21 @@ static int classify(const za_view *v, const za_hpatch *p, int64_t fits, int *in)
     return proj_extent(v, p, 0) <= fits && proj_extent(v, p, 1) <= fits ? NODE_FITS : NODE_BIG;
 }
 
+int za_subdiv_depth_guess(const za_view *v, const za_hpatch *p, int piece_px)
+{
+    int32_t lo[3], hi[3];
+    int in = 0, d = 0;
+    int64_t e, fits = (int64_t)piece_px << 16;
+    za_hull_box(p, lo, hi);
+    if (outside(v, p, lo, hi, &in))
+        return 0;
+    if (lo[2] <= v->w_near)
+        return ZA_SUBDIV_MAX_DEPTH;
+    for (e = za_max64(box_extent(v, lo, hi, 0), box_extent(v, lo, hi, 1)); e > fits && d < ZA_SUBDIV_MAX_DEPTH; e >>= 1)
+        d++;
+    return d;
+}
+
 void za_hbox_clear(za_hbox *b)
 {
     for (int k = 0; k < 3; k++) {

@@ -98,6 +98,13 @@ void za_subdiv_walk_adaptive(const za_view *v, const za_hpatch *p, int cap, za_l
 void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_px, za_leaf_fn fn, void *ctx,
                        uint32_t *dropped, za_hbox *box, za_sizing *out);
 
+/* A guess, without a walk, at the depth za_subdiv_walk_px's pieces of p
+ * (within piece_px pixels) reach: the levels that halve its hull's
+ * projected box to piece_px (0 outside the view, ZA_SUBDIV_MAX_DEPTH
+ * across the near plane).  Curved or foreshortened patches may need more
+ * or fewer; a planner takes it as a hint only. */
+int za_subdiv_depth_guess(const za_view *v, const za_hpatch *p, int piece_px);
+
 /* Whether the hull of p's control points lies outside view v. */
 int za_piece_culled(const za_view *v, const za_hpatch *p);
 /* The same with p's za_hull_box already found (lo, hi). */
