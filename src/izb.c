@@ -27,9 +27,10 @@
 #if ZA_CODE_MAX != 0xFFFFFF
 #error "cell_min holds 3-byte codes, ZA_CODE_MAX all of their bits"
 #endif
-/* Per cell the end of its receivers in `order` (after binning) and their
- * least code (ZA_CODE_MAX when none), per slot a receiver index; 3 bytes
- * each (indices < 2^24). */
+/* Per cell the end of its receivers in `order` (after binning) and the
+ * least code of those not shadowed yet (ZA_CODE_MAX when none: kept by
+ * shadow_receiver), per slot a receiver index; 3 bytes each (indices <
+ * 2^24). */
 static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
 static uint8_t order[3 * ZA_IZB_SLOTS + 1];
 /* The list being walked: its receivers, and the rows of cells that hold
@@ -186,8 +187,24 @@ static void row_receivers(const int32_t cell[4], int32_t cy, uint32_t *k, uint32
     *end = get3(cell_end, first + (uint32_t)(cell[1] - cell[0]));
 }
 
+/* plane_clears costs a fraction of the walk it may save, but on a curved
+ * patch over its own receivers it seldom clears: per patch tag and node
+ * size (up to SPLIT_EXTENT, up to 4 times that, larger) it is tried while
+ * at least 1 in CLEAR_RATE of its tries clear (the first CLEAR_TRIES
+ * always), and past that at every CLEAR_RATE-th node, so that a change
+ * along the walk is seen.  Skipping it changes no result, only the work
+ * (floating.scn: 1 % of its tries on the spheres' small nodes clear, 78 %
+ * on testbed's floor). */
+#define CLEAR_TRIES 16
+#define CLEAR_RATE 8
+#define CLEAR_SIZES 3
+typedef struct {
+    uint32_t tries, hits, skips;
+} clear_record;
+
 typedef struct {
     za_light_buf *b;
+    clear_record clear[CLEAR_SIZES][128];
     int patch;        /* the piece's patch, 7 bits */
     uint32_t leaves;
     int lazy;         /* the patch's cap is a guess (b->lazy) short of ZA_SUBDIV_MAX_DEPTH */
@@ -256,6 +273,25 @@ static inline int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t l
     return e1 * t->dz1 + e2 * t->dz2 > (lim - t->z0) * t->area;
 }
 
+/* Receiver j (code word lw) shadowed.  When it held its cell's least code
+ * the cell's is found again among those left, so that box_may_hide drops
+ * the pieces and branches over shadowed receivers only (a second blocker
+ * behind the first): a result is final once set (teapot.scn 27 M
+ * instructions fewer in the walks, floating.scn 4 M more). */
+static void shadow_receiver(za_light_buf *b, uint32_t j, uint32_t lw)
+{
+    uint32_t c = cell_of(b->upper[j]), least = ZA_CODE_MAX;
+    b->lower[j] = lw | SHADOWED;
+    if ((uint32_t)za_layer_code(lw) != get3(cell_min, c))
+        return;
+    for (uint32_t k = c ? get3(cell_end, c - 1) : 0, end = get3(cell_end, c); k < end; k++) {
+        uint32_t l = b->lower[get3(order, k)];
+        if (!(l & SHADOWED) && (uint32_t)za_layer_code(l) < least)
+            least = (uint32_t)za_layer_code(l);
+    }
+    put3(cell_min, c, least);
+}
+
 /* Every unshadowed receiver in the cells of the piece's box (Q.7) that a
  * triangle of it hides by more than tol[own patch].  The plane lies within
  * its corners' codes (zmax the largest): a receiver at or above zmax - tol
@@ -280,16 +316,18 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
                 continue;
             pos = b->upper[j];
             px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
+            if (px < box[0] || px > box[1] || py < box[2] || py > box[3])
+                continue; /* in the cells, outside both triangles' boxes */
             if (tri_hides(&t[0], px, py, lim) || tri_hides(&t[1], px, py, lim))
-                b->lower[j] = lw | SHADOWED;
+                shadow_receiver(b, j, lw);
         }
     }
 }
 
 /* Whether a piece within box lo_x, hi_x, lo_y, hi_y (Q.7 light texels),
- * no code of it above zmax, may hide a receiver: one in a cell of the box
- * whose code plus the least tolerance (16, see izb_leaf) lies below zmax
- * (test_piece rejects the others). */
+ * no code of it above zmax, may hide a receiver not shadowed yet: one in
+ * a cell of the box whose code plus the least tolerance (16, see izb_leaf)
+ * lies below zmax (test_piece rejects the others). */
 #define TOL_MIN 16
 static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
@@ -478,6 +516,21 @@ static int plane_clears(const walk_ctx *c, const za_hpatch *p, const int32_t lo[
     return 1;
 }
 
+/* plane_clears where its record says it pays (see clear_record). */
+static int cleared(walk_ctx *c, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int levels,
+                   const int32_t box[4])
+{
+    int32_t ext = za_max32(box[1] - box[0], box[3] - box[2]);
+    clear_record *r = &c->clear[ext <= SPLIT_EXTENT ? 0 : ext <= 4 * SPLIT_EXTENT ? 1 : 2][c->patch];
+    if (r->tries >= CLEAR_TRIES && r->hits * CLEAR_RATE < r->tries && ++r->skips % CLEAR_RATE)
+        return 0;
+    r->tries++;
+    if (!plane_clears(c, p, lo, hi, levels, box))
+        return 0;
+    r->hits++;
+    return 1;
+}
+
 /* za_subdiv_walk_adaptive of p down to `cap` levels, the same pieces
  * (bit for bit: the same splits), less the branches over no receiver. */
 static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, int depth, uint32_t *dropped)
@@ -491,7 +544,7 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
         return;
     za_hull_box(p, lo, hi); /* for both bounds */
     bounded = node_box(c->b, lo, hi, left, box, &zmax);
-    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, lo, hi, left, box)))
+    if (bounded && (!box_may_hide(box, zmax) || cleared(c, p, lo, hi, left, box)))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;
@@ -526,15 +579,15 @@ void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_sta
     walk_ctx c;
     n_rcv = r->n, rows_lo = r->rows_lo, rows_hi = r->rows_hi;
     bin(b);
+    memset(&c, 0, sizeof c);
     c.b = b;
-    c.leaves = 0;
-    c.open = 0;
     walk_patches(&c, s, stats);
     if (c.open) { /* a guessed cap cut a piece short: the sized plan's walk, from the start */
         za_shadow_plan_exact(b, s, stats);
         stats->leaves_planned += b->planned;
         for (uint32_t j = 0; j < n_rcv; j++)
             b->lower[j] &= ~SHADOWED;
+        bin(b); /* the cells' least codes again */
         c.open = 0;
         walk_patches(&c, s, stats);
     }
