@@ -292,15 +292,44 @@ static void shadow_receiver(za_light_buf *b, uint32_t j, uint32_t lw)
     put3(cell_min, c, least);
 }
 
-/* Every unshadowed receiver in the cells of the piece's box (Q.7) that a
- * triangle of it hides by more than tol[own patch].  The plane lies within
- * its corners' codes (zmax the largest): a receiver at or above zmax - tol
- * is not hidden, decided before its position is read.  The cells of one
- * row are consecutive in `order`. */
-static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], int32_t zmax, const int32_t tol[2])
+/* The least tolerance of a piece (see piece_prep). */
+#define TOL_MIN 16
+
+/* A piece's triangles and tolerances (tol[own patch], codes), set up when a
+ * receiver first needs them; wmin its corners' least w. */
+typedef struct {
+    tri_test t[2];
+    int32_t tol[2];
+} piece_test;
+
+static void piece_prep(const walk_ctx *c, const za_leaf *l, int64_t wmin, piece_test *pt)
+{
+    int32_t z[4];
+    int64_t flat = flatness_w(l->hp->c[2]);
+    za_q16 zn = za_view_h_to_q16(&c->b->view, wmin);
+    za_shadow_corner_codes(c->b, l, z);
+    /* each >= TOL_MIN: codes fall as depth grows */
+    pt->tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) +
+                 TOL_MIN;
+    pt->tol[1] = za_shadow_code(c->b, zn) -
+                 za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + TOL_MIN;
+    tri_prep(&pt->t[0], l->sx, l->sy, z, 0, 1, 2);
+    tri_prep(&pt->t[1], l->sx, l->sy, z, 0, 2, 3);
+}
+
+/* Every unshadowed receiver in the cells of piece l's box (Q.7) that a
+ * triangle of it hides by more than its tolerance.  The plane lies within
+ * its corners' codes (zmax the largest, at wmin): a receiver at or above
+ * zmax - TOL_MIN is not hidden, decided before its position is read, and
+ * the piece is set up only for a receiver left in its box (a third of
+ * teapot.scn's pieces have none).  The cells of one row are consecutive in
+ * `order`. */
+static void test_piece(walk_ctx *c, const za_leaf *l, int64_t wmin, const int32_t box[4], int32_t zmax)
 {
     za_light_buf *b = c->b;
+    piece_test pt;
     int32_t cell[4];
+    int ready = 0;
     if (!box_cells(box, cell))
         return;
     for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
@@ -309,16 +338,16 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
             uint32_t j = get3(order, k), lw = b->lower[j], pos;
             int64_t lim;
             int32_t px, py;
-            if (lw & SHADOWED)
-                continue;
-            lim = (int64_t)za_layer_code(lw) + tol[(int)((lw >> 1) & 0x7F) == c->patch];
-            if (lim >= zmax)
+            if ((lw & SHADOWED) || za_layer_code(lw) + TOL_MIN >= zmax)
                 continue;
             pos = b->upper[j];
             px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
             if (px < box[0] || px > box[1] || py < box[2] || py > box[3])
                 continue; /* in the cells, outside both triangles' boxes */
-            if (tri_hides(&t[0], px, py, lim) || tri_hides(&t[1], px, py, lim))
+            if (!ready)
+                piece_prep(c, l, wmin, &pt), ready = 1;
+            lim = (int64_t)za_layer_code(lw) + pt.tol[(int)((lw >> 1) & 0x7F) == c->patch];
+            if (lim < zmax && (tri_hides(&pt.t[0], px, py, lim) || tri_hides(&pt.t[1], px, py, lim)))
                 shadow_receiver(b, j, lw);
         }
     }
@@ -326,9 +355,8 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
 
 /* Whether a piece within box lo_x, hi_x, lo_y, hi_y (Q.7 light texels),
  * no code of it above zmax, may hide a receiver not shadowed yet: one in
- * a cell of the box whose code plus the least tolerance (16, see izb_leaf)
- * lies below zmax (test_piece rejects the others). */
-#define TOL_MIN 16
+ * a cell of the box whose code plus the least tolerance lies below zmax
+ * (test_piece rejects the others). */
 static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
     int32_t cell[4];
@@ -344,29 +372,18 @@ static int box_may_hide(const int32_t box[4], int32_t zmax)
 static void izb_leaf(void *ctx, const za_leaf *l)
 {
     walk_ctx *c = ctx;
-    int32_t z[4], tol[2], box[4], zmax;
-    int64_t wmin, flat;
-    za_q16 zn;
-    tri_test t[2];
+    int32_t box[4], zmax;
+    int64_t wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
     c->leaves++;
     box[0] = za_min32(za_min32(l->sx[0], l->sx[1]), za_min32(l->sx[2], l->sx[3]));
     box[1] = za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3]));
     box[2] = za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3]));
     box[3] = za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]));
-    za_shadow_corner_codes(c->b, l, z);
-    zmax = za_max32(za_max32(z[0], z[1]), za_max32(z[2], z[3]));
-    /* most pieces lie over no receiver, or behind them: set up only the others */
-    if (!box_may_hide(box, zmax))
-        return;
-    wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
-    zn = za_view_h_to_q16(&c->b->view, wmin);
-    flat = flatness_w(l->hp->c[2]);
-    /* each >= TOL_MIN: codes fall as depth grows */
-    tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + TOL_MIN;
-    tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + TOL_MIN;
-    tri_prep(&t[0], l->sx, l->sy, z, 0, 1, 2);
-    tri_prep(&t[1], l->sx, l->sy, z, 0, 2, 3);
-    test_piece(c, t, box, zmax, tol);
+    /* the corners' largest code, the nearest's: codes fall as w grows */
+    zmax = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, wmin));
+    /* most pieces lie over no receiver, or behind them */
+    if (box_may_hide(box, zmax))
+        test_piece(c, l, wmin, box, zmax);
 }
 
 /* Nodes whose light-image box is wider or taller than this (Q.7: 4
