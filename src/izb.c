@@ -27,9 +27,10 @@
 #if ZA_CODE_MAX != 0xFFFFFF
 #error "cell_min holds 3-byte codes, ZA_CODE_MAX all of their bits"
 #endif
-/* Per cell the end of its receivers in `order` (after binning) and their
- * least code (ZA_CODE_MAX when none), per slot a receiver index; 3 bytes
- * each (indices < 2^24). */
+/* Per cell the end of its receivers in `order` (after binning) and the
+ * least code of those not shadowed yet (ZA_CODE_MAX when none: kept by
+ * shadow_receiver), per slot a receiver index; 3 bytes each (indices <
+ * 2^24). */
 static uint8_t cell_end[3 * GRID * GRID + 1], cell_min[3 * GRID * GRID + 1]; /* + 1: get3's 4-byte read */
 static uint8_t order[3 * ZA_IZB_SLOTS + 1];
 /* The list being walked: its receivers, and the rows of cells that hold
@@ -186,10 +187,28 @@ static void row_receivers(const int32_t cell[4], int32_t cy, uint32_t *k, uint32
     *end = get3(cell_end, first + (uint32_t)(cell[1] - cell[0]));
 }
 
+/* plane_clears costs a fraction of the walk it may save, but on a curved
+ * patch over its own receivers it seldom clears: per patch tag and node
+ * size (up to SPLIT_EXTENT, up to 4 times that, larger) it is tried while
+ * at least 1 in CLEAR_RATE of its tries clear (the first CLEAR_TRIES
+ * always), and past that at every CLEAR_RATE-th node, so that a change
+ * along the walk is seen.  Skipping it changes no result, only the work
+ * (floating.scn: 1 % of its tries on the spheres' small nodes clear, 78 %
+ * on testbed's floor). */
+#define CLEAR_TRIES 16
+#define CLEAR_RATE 8
+#define CLEAR_SIZES 3
+typedef struct {
+    uint32_t tries, hits, skips;
+} clear_record;
+
 typedef struct {
     za_light_buf *b;
+    clear_record clear[CLEAR_SIZES][128];
     int patch;        /* the piece's patch, 7 bits */
     uint32_t leaves;
+    int lazy;         /* the patch's cap is a guess (b->lazy) short of ZA_SUBDIV_MAX_DEPTH */
+    uint32_t open;    /* pieces that guess left open: the walk stops */
 } walk_ctx;
 
 /* How far (homogeneous w) the piece may stray from its two triangles: its
@@ -254,15 +273,63 @@ static inline int tri_hides(const tri_test *t, int32_t px, int32_t py, int64_t l
     return e1 * t->dz1 + e2 * t->dz2 > (lim - t->z0) * t->area;
 }
 
-/* Every unshadowed receiver in the cells of the piece's box (Q.7) that a
- * triangle of it hides by more than tol[own patch].  The plane lies within
- * its corners' codes (zmax the largest): a receiver at or above zmax - tol
- * is not hidden, decided before its position is read.  The cells of one
- * row are consecutive in `order`. */
-static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], int32_t zmax, const int32_t tol[2])
+/* Receiver j (code word lw) shadowed.  When it held its cell's least code
+ * the cell's is found again among those left, so that box_may_hide drops
+ * the pieces and branches over shadowed receivers only (a second blocker
+ * behind the first): a result is final once set (teapot.scn 27 M
+ * instructions fewer in the walks, floating.scn 4 M more). */
+static void shadow_receiver(za_light_buf *b, uint32_t j, uint32_t lw)
+{
+    uint32_t c = cell_of(b->upper[j]), least = ZA_CODE_MAX;
+    b->lower[j] = lw | SHADOWED;
+    if ((uint32_t)za_layer_code(lw) != get3(cell_min, c))
+        return;
+    for (uint32_t k = c ? get3(cell_end, c - 1) : 0, end = get3(cell_end, c); k < end; k++) {
+        uint32_t l = b->lower[get3(order, k)];
+        if (!(l & SHADOWED) && (uint32_t)za_layer_code(l) < least)
+            least = (uint32_t)za_layer_code(l);
+    }
+    put3(cell_min, c, least);
+}
+
+/* The least tolerance of a piece (see piece_prep). */
+#define TOL_MIN 16
+
+/* A piece's triangles and tolerances (tol[own patch], codes), set up when a
+ * receiver first needs them; wmin its corners' least w. */
+typedef struct {
+    tri_test t[2];
+    int32_t tol[2];
+} piece_test;
+
+static void piece_prep(const walk_ctx *c, const za_leaf *l, int64_t wmin, piece_test *pt)
+{
+    int32_t z[4];
+    int64_t flat = flatness_w(l->hp->c[2]);
+    za_q16 zn = za_view_h_to_q16(&c->b->view, wmin);
+    za_shadow_corner_codes(c->b, l, z);
+    /* each >= TOL_MIN: codes fall as depth grows */
+    pt->tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) +
+                 TOL_MIN;
+    pt->tol[1] = za_shadow_code(c->b, zn) -
+                 za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + TOL_MIN;
+    tri_prep(&pt->t[0], l->sx, l->sy, z, 0, 1, 2);
+    tri_prep(&pt->t[1], l->sx, l->sy, z, 0, 2, 3);
+}
+
+/* Every unshadowed receiver in the cells of piece l's box (Q.7) that a
+ * triangle of it hides by more than its tolerance.  The plane lies within
+ * its corners' codes (zmax the largest, at wmin): a receiver at or above
+ * zmax - TOL_MIN is not hidden, decided before its position is read, and
+ * the piece is set up only for a receiver left in its box (a third of
+ * teapot.scn's pieces have none).  The cells of one row are consecutive in
+ * `order`. */
+static void test_piece(walk_ctx *c, const za_leaf *l, int64_t wmin, const int32_t box[4], int32_t zmax)
 {
     za_light_buf *b = c->b;
+    piece_test pt;
     int32_t cell[4];
+    int ready = 0;
     if (!box_cells(box, cell))
         return;
     for (int32_t cy = cell[2]; cy <= cell[3]; cy++) {
@@ -271,24 +338,25 @@ static void test_piece(walk_ctx *c, const tri_test t[2], const int32_t box[4], i
             uint32_t j = get3(order, k), lw = b->lower[j], pos;
             int64_t lim;
             int32_t px, py;
-            if (lw & SHADOWED)
-                continue;
-            lim = (int64_t)za_layer_code(lw) + tol[(int)((lw >> 1) & 0x7F) == c->patch];
-            if (lim >= zmax)
+            if ((lw & SHADOWED) || za_layer_code(lw) + TOL_MIN >= zmax)
                 continue;
             pos = b->upper[j];
             px = (int32_t)(pos >> 16) << POS_UP, py = (int32_t)(pos & 0xFFFF) << POS_UP;
-            if (tri_hides(&t[0], px, py, lim) || tri_hides(&t[1], px, py, lim))
-                b->lower[j] = lw | SHADOWED;
+            if (px < box[0] || px > box[1] || py < box[2] || py > box[3])
+                continue; /* in the cells, outside both triangles' boxes */
+            if (!ready)
+                piece_prep(c, l, wmin, &pt), ready = 1;
+            lim = (int64_t)za_layer_code(lw) + pt.tol[(int)((lw >> 1) & 0x7F) == c->patch];
+            if (lim < zmax && (tri_hides(&pt.t[0], px, py, lim) || tri_hides(&pt.t[1], px, py, lim)))
+                shadow_receiver(b, j, lw);
         }
     }
 }
 
 /* Whether a piece within box lo_x, hi_x, lo_y, hi_y (Q.7 light texels),
- * no code of it above zmax, may hide a receiver: one in a cell of the box
- * whose code plus the least tolerance (16, see izb_leaf) lies below zmax
+ * no code of it above zmax, may hide a receiver not shadowed yet: one in
+ * a cell of the box whose code plus the least tolerance lies below zmax
  * (test_piece rejects the others). */
-#define TOL_MIN 16
 static int box_may_hide(const int32_t box[4], int32_t zmax)
 {
     int32_t cell[4];
@@ -304,29 +372,18 @@ static int box_may_hide(const int32_t box[4], int32_t zmax)
 static void izb_leaf(void *ctx, const za_leaf *l)
 {
     walk_ctx *c = ctx;
-    int32_t z[4], tol[2], box[4], zmax;
-    int64_t wmin, flat;
-    za_q16 zn;
-    tri_test t[2];
+    int32_t box[4], zmax;
+    int64_t wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
     c->leaves++;
     box[0] = za_min32(za_min32(l->sx[0], l->sx[1]), za_min32(l->sx[2], l->sx[3]));
     box[1] = za_max32(za_max32(l->sx[0], l->sx[1]), za_max32(l->sx[2], l->sx[3]));
     box[2] = za_min32(za_min32(l->sy[0], l->sy[1]), za_min32(l->sy[2], l->sy[3]));
     box[3] = za_max32(za_max32(l->sy[0], l->sy[1]), za_max32(l->sy[2], l->sy[3]));
-    za_shadow_corner_codes(c->b, l, z);
-    zmax = za_max32(za_max32(z[0], z[1]), za_max32(z[2], z[3]));
-    /* most pieces lie over no receiver, or behind them: set up only the others */
-    if (!box_may_hide(box, zmax))
-        return;
-    wmin = za_min64(za_min64(l->hp->c[2][0], l->hp->c[2][3]), za_min64(l->hp->c[2][12], l->hp->c[2][15]));
-    zn = za_view_h_to_q16(&c->b->view, wmin);
-    flat = flatness_w(l->hp->c[2]);
-    /* each >= TOL_MIN: codes fall as depth grows */
-    tol[0] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + flat)) + TOL_MIN;
-    tol[1] = za_shadow_code(c->b, zn) - za_shadow_code(c->b, (int64_t)za_view_h_to_q16(&c->b->view, wmin + 2 * flat)) + TOL_MIN;
-    tri_prep(&t[0], l->sx, l->sy, z, 0, 1, 2);
-    tri_prep(&t[1], l->sx, l->sy, z, 0, 2, 3);
-    test_piece(c, t, box, zmax, tol);
+    /* the corners' largest code, the nearest's: codes fall as w grows */
+    zmax = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, wmin));
+    /* most pieces lie over no receiver, or behind them */
+    if (box_may_hide(box, zmax))
+        test_piece(c, l, wmin, box, zmax);
 }
 
 /* Nodes whose light-image box is wider or taller than this (Q.7: 4
@@ -476,6 +533,21 @@ static int plane_clears(const walk_ctx *c, const za_hpatch *p, const int32_t lo[
     return 1;
 }
 
+/* plane_clears where its record says it pays (see clear_record). */
+static int cleared(walk_ctx *c, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int levels,
+                   const int32_t box[4])
+{
+    int32_t ext = za_max32(box[1] - box[0], box[3] - box[2]);
+    clear_record *r = &c->clear[ext <= SPLIT_EXTENT ? 0 : ext <= 4 * SPLIT_EXTENT ? 1 : 2][c->patch];
+    if (r->tries >= CLEAR_TRIES && r->hits * CLEAR_RATE < r->tries && ++r->skips % CLEAR_RATE)
+        return 0;
+    r->tries++;
+    if (!plane_clears(c, p, lo, hi, levels, box))
+        return 0;
+    r->hits++;
+    return 1;
+}
+
 /* za_subdiv_walk_adaptive of p down to `cap` levels, the same pieces
  * (bit for bit: the same splits), less the branches over no receiver. */
 static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap, int depth, uint32_t *dropped)
@@ -484,9 +556,12 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
      * branches kept whatever the frame's budget */
     int32_t box[4], zmax, left = ZA_SUBDIV_MAX_DEPTH - depth, lo[3], hi[3];
     int bounded;
+    za_sizing z;
+    if (c->open)
+        return;
     za_hull_box(p, lo, hi); /* for both bounds */
     bounded = node_box(c->b, lo, hi, left, box, &zmax);
-    if (bounded && (!box_may_hide(box, zmax) || plane_clears(c, p, lo, hi, left, box)))
+    if (bounded && (!box_may_hide(box, zmax) || cleared(c, p, lo, hi, left, box)))
         return;
     if (cap > 0 && (!bounded || box[1] - box[0] > SPLIT_EXTENT || box[3] - box[2] > SPLIT_EXTENT)) {
         za_sizing sz;
@@ -499,7 +574,21 @@ static void walk_node(walk_ctx *c, const za_view *v, const za_hpatch *p, int cap
             return;
         }
     }
-    za_subdiv_walk_adaptive(v, p, cap, izb_leaf, c, dropped);
+    za_subdiv_walk_px(v, p, cap, ZA_LEAF_PX, izb_leaf, c, dropped, NULL, &z); /* za_subdiv_walk_adaptive's */
+    c->open += c->lazy ? z.open : 0;
+}
+
+static void walk_patches(walk_ctx *c, const za_scene *s, za_stats *stats)
+{
+    za_light_buf *b = c->b;
+    for (int p = 0; p < s->n_patches && !c->open; p++) {
+        za_hpatch hp;
+        za_view_patch(&b->view, &s->patches[p], &hp);
+        c->patch = p & 0x7F;
+        c->lazy = b->lazy && b->cap[p] < ZA_SUBDIV_MAX_DEPTH;
+        if (b->cap[p] >= 0)
+            walk_node(c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
+    }
 }
 
 void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_stats *stats)
@@ -507,14 +596,17 @@ void za_izb_run(const za_izb_list *r, za_light_buf *b, const za_scene *s, za_sta
     walk_ctx c;
     n_rcv = r->n, rows_lo = r->rows_lo, rows_hi = r->rows_hi;
     bin(b);
+    memset(&c, 0, sizeof c);
     c.b = b;
-    c.leaves = 0;
-    for (int p = 0; p < s->n_patches; p++) {
-        za_hpatch hp;
-        za_view_patch(&b->view, &s->patches[p], &hp);
-        c.patch = p & 0x7F;
-        if (b->cap[p] >= 0)
-            walk_node(&c, &b->view, &hp, za_min32(b->cap[p], ZA_SUBDIV_MAX_DEPTH), 0, &stats->dropped);
+    walk_patches(&c, s, stats);
+    if (c.open) { /* a guessed cap cut a piece short: the sized plan's walk, from the start */
+        za_shadow_plan_exact(b, s, stats);
+        stats->leaves_planned += b->planned;
+        for (uint32_t j = 0; j < n_rcv; j++)
+            b->lower[j] &= ~SHADOWED;
+        bin(b); /* the cells' least codes again */
+        c.open = 0;
+        walk_patches(&c, s, stats);
     }
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;
