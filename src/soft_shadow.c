@@ -459,9 +459,10 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &lo, &hi);
         sample_range(lo, hi, FINE, rc->jy, &rb_lo, &rb_hi);
     }
-    /* the square's image, and its bridges along x and along y separately
-     * (not their product, which would fill the corners) */
-    or_rect(rc, mask, c_lo, c_hi, r_lo, r_hi);
+    /* the square's image bridged along x and along y separately (not
+     * their product, which would fill the corners); each holds the
+     * square's own image (the bridges only widen [lo, hi], and sample_range
+     * and or_rect are monotonic), which needs no rectangle of its own */
     or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
     or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
 }
