@@ -383,6 +383,34 @@ static void or_rect(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, 
     }
 }
 
+/* Whether a rectangle of or_rect's in fine rows [l0, l1] may set a sample
+ * of the light not set yet: a mask row it reaches (widened by one) holds
+ * one. */
+static int rows_open(const receiver *rc, const uint16_t *mask, int l0, int l1)
+{
+    if (l0 > l1)
+        return 0;
+    l0 = za_max32(l0 - 1, 0) >> 4, l1 = za_min32(l1 + 1, FINE - 1) >> 4;
+    for (int r = l0; r <= l1; r++)
+        if ((mask[N - 1 - r] & rc->shape[N - 1 - r]) != rc->shape[N - 1 - r])
+            return 1;
+    return 0;
+}
+
+/* The same in fine columns [k0, k1]: a mask column it reaches (the
+ * columns c with a sample in them, 16 c <= k <= 16 c + 15) holds one. */
+static int cols_open(const receiver *rc, const uint16_t *mask, int k0, int k1)
+{
+    uint32_t want, open = 0;
+    if (k0 > k1)
+        return 0;
+    k0 = za_max32(k0 - 1, 0) >> 4, k1 = za_min32(k1 + 1, FINE - 1) >> 4;
+    want = (2u << k1) - (1u << k0);
+    for (int m = 0; m < N && !(open & want); m++)
+        open |= rc->shape[m] & ~(uint32_t)mask[m];
+    return (open & want) != 0;
+}
+
 /* OR the samples [c0, c1] of a segment's mask into the rows whose offset
  * across it lies within [ey0, ey1] (Q.8 texels): SEG_ROWS rows of SEG_N
  * samples, 4 words a row, across the segment within +-SEG_BAND of the
@@ -401,6 +429,18 @@ static void or_segment(uint16_t *mask, int c0, int c1, int64_t ey0, int64_t ey1)
         for (int w = 0; w < 4; w++)
             mask[4 * r + w] |= (uint16_t)(bits >> (16 * w));
     }
+}
+
+/* Whether a segment's mask has a sample not set yet in a row whose offset
+ * lies within [ey0, ey1] (or_segment's rows). */
+static int segment_open(const uint16_t *mask, int64_t ey0, int64_t ey1)
+{
+    for (int r = 0; r < SEG_ROWS; r++) {
+        int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS;
+        if (o >= ey0 && o <= ey1 && (mask[4 * r] & mask[4 * r + 1] & mask[4 * r + 2] & mask[4 * r + 3]) != 0xFFFFu)
+            return 1;
+    }
+    return 0;
 }
 
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
@@ -433,18 +473,17 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     if (sx <= 0 || (sl->kind == ZA_LIGHT_SEGMENT ? ey0 > SEG_BAND || ey1 < -SEG_BAND
                                                   : sy <= 0 || ((ex0 > sx || ex1 < -sx) && (ey0 > sy || ey1 < -sy))))
         return;
-    {
-        int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2;
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : FINE, rc->jx, &c_lo, &c_hi);
-        bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
-        bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
-        sample_range(lo, hi, sl->kind == ZA_LIGHT_SEGMENT ? SEG_N : FINE, rc->jx, &cb_lo, &cb_hi);
-    }
     if (sl->kind == ZA_LIGHT_SEGMENT) {
         /* the rows (or_segment) reach on to the centre of a neighbouring row's texel of
          * the same surface that carries the image (carries): a wall's
-         * foot, where its rim texel is too near the receiver to block */
-        int64_t cy = (ey0 + ey1) / 2;
+         * foot, where its rim texel is too near the receiver to block;
+         * where every row it may reach is full, nothing to do */
+        int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL), za_max64(ey1, cy + side_y * TEXEL)))
+            return;
+        bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
+        bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
+        sample_range(lo, hi, SEG_N, rc->jx, &cb_lo, &cb_hi);
         if (blocker_code(rc, x, y - side_y, d, tag))
             ey0 = za_min64(ey0, cy - side_y * TEXEL);
         if (blocker_code(rc, x, y + side_y, d, tag))
@@ -452,19 +491,34 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         or_segment(mask, cb_lo, cb_hi, ey0, ey1);
         return;
     }
-    {
-        int64_t lo = on_light(ey0, sy), hi = on_light(ey1, sy), cy = (ey0 + ey1) / 2;
-        sample_range(lo, hi, FINE, rc->jy, &r_lo, &r_hi);
-        bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &lo, &hi);
-        bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &lo, &hi);
-        sample_range(lo, hi, FINE, rc->jy, &rb_lo, &rb_hi);
-    }
     /* the square's image bridged along x and along y separately (not
      * their product, which would fill the corners); each holds the
      * square's own image (the bridges only widen [lo, hi], and sample_range
-     * and or_rect are monotonic), which needs no rectangle of its own */
-    or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
-    or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
+     * and or_rect are monotonic), which needs no rectangle of its own.
+     * The bridged one along x lies in the square's rows, the one along y
+     * in its columns: where those hold no sample not set yet (an umbra's
+     * blockers, mostly), its bridges need not be found. */
+    {
+        int64_t xlo = on_light(ex0, sx), xhi = on_light(ex1, sx), ylo = on_light(ey0, sy), yhi = on_light(ey1, sy);
+        int64_t cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        int along_x, along_y;
+        sample_range(xlo, xhi, FINE, rc->jx, &c_lo, &c_hi);
+        sample_range(ylo, yhi, FINE, rc->jy, &r_lo, &r_hi);
+        along_x = rows_open(rc, mask, r_lo, r_hi);
+        along_y = cols_open(rc, mask, c_lo, c_hi);
+        if (along_x) {
+            bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
+            bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
+            sample_range(xlo, xhi, FINE, rc->jx, &cb_lo, &cb_hi);
+            or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
+        }
+        if (along_y) {
+            bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
+            bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
+            sample_range(ylo, yhi, FINE, rc->jy, &rb_lo, &rb_hi);
+            or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
+        }
+    }
 }
 
 /* Overlap of [e0, e1] with [-s, s], Q.8. */
@@ -554,14 +608,13 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     int64_t gx0 = (int64_t)x0 * TEXEL, gy0 = (int64_t)y0 * TEXEL, rx, ry, dx, dy;
     if (cu <= rc->c0)
         return 0; /* the lower layer is never nearer than the upper */
-    if (!layer_may_block(rc, bd->up, x0, y0, size) && !layer_may_block(rc, bd->lo, x0, y0, size))
-        return 0;
-    /* the square's nearest blocker's light image */
+    /* the square's nearest blocker's light image (first: no division) */
     rx = scale_x(sl, cu - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL;
     dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + size * TEXEL)), 0);
     dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + size * TEXEL)), 0);
-    return dx <= rx && dy <= ry;
+    return dx <= rx && dy <= ry &&
+           (layer_may_block(rc, bd->up, x0, y0, size) || layer_may_block(rc, bd->lo, x0, y0, size));
 }
 
 #define COARSE_SPREAD (2 * 65536 / N) /* a mask cell, in the light's half extents (Q16.16) */
