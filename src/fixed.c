@@ -26,7 +26,7 @@ static uint64_t rsqrt_step(uint64_t y, uint64_t x)
 /* 1/sqrt(x) for x Q0.32 in [1/4, 1), Q2.30: a seed from x's top six bits
  * (relative error <= 1.6 %, src/rsqrt_table.h), then three Newton steps:
  * 3.8e-4, 2.2e-7, then the truncations' few units of 2^-31, from below. */
-static uint64_t rsqrt_q2_30(uint64_t x)
+static ZA_ALWAYS_INLINE uint64_t rsqrt_q2_30(uint64_t x)
 {
     uint64_t y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
     return rsqrt_step(rsqrt_step(rsqrt_step(y, x), x), x);
