@@ -41,14 +41,17 @@
  * slots (ZA_LIGHT_SIZE 512: 192 + 192 KiB + 768 KiB).
  *
  * Work: one walk of the light's pieces per batch of ZA_IZB_SLOTS
- * receivers; a branch over no receiver, or behind every receiver under it
- * (no code of it nearer than theirs by the least tolerance), or below
- * every unshadowed receiver under it (the plane bound of its control
- * points' images in light x, y and code: the surface lies in their hull,
- * the map to x / w, y / w, 1 / w being projective), is dropped before the
- * walk sets it up; each piece left tests the receivers of the
- * cells its box touches against its two triangles (pieces within about
- * 2x2 texels: a receiver meets a few pieces per surface over it).  The
+ * receivers; a branch over no unshadowed receiver, or behind every
+ * unshadowed receiver under it (no code of it nearer than theirs by the
+ * least tolerance: each cell keeps the least code of those not shadowed
+ * yet), or below every unshadowed receiver under it (the plane bound of
+ * its control points' images in light x, y and code: the surface lies in
+ * their hull, the map to x / w, y / w, 1 / w being projective; tried per
+ * patch and node size while it clears often enough to pay), is dropped
+ * before the walk sets it up; each piece left tests the receivers of the
+ * cells its box touches against its two triangles, set up at the first
+ * receiver left in its box (pieces within about 2x2 texels: a receiver
+ * meets a few pieces per surface over it).  The
  * pieces' depth caps are the light's guessed ones (za_shadow_plan, not
  * sized): a walk that meets a piece they leave open stops, has them sized
  * (za_shadow_plan_exact) and walks again from its start. */
