@@ -677,21 +677,28 @@ static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int 
     return 1;
 }
 
-/* A square of `size` texels at texel (gx, gy), bounded by bd (a cell or a
- * tile), whose upper texels all block and whose lower layer holds no
- * blocker (layer_may_block), as one square blocker (block_square).  Every
- * upper texel is of one other patch than the receiver's and nearer than
- * the tangent plane where it is most by the bias (c0_own), so is_blocker
- * accepts each; those it accepts only by the K0 margin (c0, inside their
- * surface) are left to the texels.  Returns 1 when it was taken so. */
-static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int size, uint16_t *mask)
+/* The upper layer of a square of `size` texels at texel (gx, gy), bounded
+ * by bd (a cell or a tile), whose upper texels all block, as one square
+ * blocker (block_square, within `spread`).  Every upper texel is of one
+ * other patch than the receiver's and nearer than the tangent plane where
+ * it is most by the bias (c0_own), so is_blocker accepts each; those it
+ * accepts only by the K0 margin (c0, inside their surface) are left to the
+ * texels.  Returns 1 when it was taken so. */
+static int block_upper(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int size, int64_t spread,
+                       uint16_t *mask)
 {
     uint32_t tag = bd->up & ZA_TAG_BITS;
     if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
-        bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
-        layer_may_block(rc, bd->lo, gx, gy, size))
+        bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)))
         return 0;
-    return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, COARSE_SPREAD, mask);
+    return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, spread, mask);
+}
+
+/* The same for a square whose lower layer holds no blocker
+ * (layer_may_block): the whole square as one blocker. */
+static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int size, uint16_t *mask)
+{
+    return !layer_may_block(rc, bd->lo, gx, gy, size) && block_upper(rc, bd, gx, gy, size, COARSE_SPREAD, mask);
 }
 
 /* The 2x2 texels at (gx, gy), inside the buffer, of a cell whose lower
@@ -723,8 +730,9 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
  * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
- * sides (sides 1: every texel); returns whether one blocked. */
-static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
+ * sides (sides 1: every texel), of the layers from k0 (0: both, 1: the
+ * lower); returns whether one blocked. */
+static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k0, uint16_t *mask, fossum_sum *f)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     /* the plane stepped along the row where every texel is read */
@@ -742,7 +750,7 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
             int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
                              za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
             rc->sl->texels += 2;
-            for (int k = 0; k < 2; k++) {
+            for (int k = k0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
                 if (!is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
                     continue;
@@ -760,6 +768,11 @@ static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint1
         }
     }
     return hit;
+}
+
+static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
+{
+    return scan_layers(rc, x0, x1, y0, y1, 0, mask, f);
 }
 
 /* The cell at texel (gx, gy), bounded by bd, within the search square
@@ -812,10 +825,21 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
         for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL); cx++) {
             int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
             const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
+            int lower;
             if (!may_block(rc, bd, gx, gy, ZA_SOFT_CELL))
                 continue;
-            if (mask && block_cell(rc, bd, gx, gy, ZA_SOFT_CELL, mask)) {
-                if (mask_full(rc, mask))
+            lower = layer_may_block(rc, bd->lo, gx, gy, ZA_SOFT_CELL);
+            /* the cell as one blocker (block_cell); or where a closed
+             * surface's far side under its near one blocks too, the near
+             * one's as one blocker within half that spread and the far
+             * one's texels by themselves (oracle, before -> after, penumbra
+             * RMSE: soft_sphere 0.0115 -> 0.0117, soft_tube 0.0135 ->
+             * 0.0137, test_soft_sphere 0.0197 -> 0.0198; the soft pass's
+             * instructions: soft_sphere -39 %, stacked -48 %) */
+            if (mask && block_upper(rc, bd, gx, gy, ZA_SOFT_CELL, lower ? COARSE_SPREAD / 2 : COARSE_SPREAD, mask)) {
+                if ((!lower || scan_layers(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
+                                           za_min32(y1, gy + ZA_SOFT_CELL - 1), 1, mask, f)) &&
+                    mask_full(rc, mask))
                     return 1;
                 continue;
             }
