@@ -103,6 +103,56 @@ static za_soft_bound *level(za_soft_state *sl, int k)
     return levels[k];
 }
 
+/* Texel (x, y) of a layer, 0 (empty) outside the buffer. */
+static uint32_t texel_at(const uint32_t *layer, int x, int y)
+{
+    return x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE ? 0 : layer[y * ZA_LIGHT_SIZE + x];
+}
+
+/* A solid's rim found sub-texel: the upper texel (x, y) of surface `tag`
+ * whose neighbour outwards (ux, uy) shows another, but whose neighbour
+ * inwards shows it too, over the solid's other face meeting it at the rim
+ * (a box's top and its far side, seen from the light past its edge): that
+ * face in the lower layer at the two texels inwards, of another patch.
+ * Both are planes in codes (1/z is affine over the buffer on a plane),
+ * stepping ga and gb a texel outwards, and the rim is where they meet:
+ * at s texels out of the texel's centre, a0 + ga s = b1 + gb (s + 1).
+ * Returns s (Q.8 texels) when the rim lies between the texel's centre and
+ * the next (the texel's centre is inside, the next one's is not); else
+ * HALF_TEXEL, the square's edge (a free rim, a thin surface, planes that
+ * do not meet there). */
+static int64_t rim_offset(const za_light_buf *b, int x, int y, int ux, int uy, uint32_t tag)
+{
+    uint32_t a0 = texel_at(b->upper, x, y), a1 = texel_at(b->upper, x - ux, y - uy);
+    uint32_t b1 = texel_at(b->lower, x - ux, y - uy), b2 = texel_at(b->lower, x - 2 * ux, y - 2 * uy);
+    uint32_t out = texel_at(b->upper, x + ux, y + uy), bt = b1 & ZA_TAG_BITS;
+    int64_t ga, gb, d, s;
+    if ((a1 & ZA_TAG_BITS) != tag || (out & ZA_TAG_BITS) == tag || za_layer_code(b1) == 0 || za_layer_code(b2) == 0 ||
+        (b2 & ZA_TAG_BITS) != bt || ((bt ^ tag) & ZA_TAG_PATCH) == 0)
+        return HALF_TEXEL;
+    ga = (int64_t)za_layer_code(a0) - za_layer_code(a1);
+    gb = (int64_t)za_layer_code(b1) - za_layer_code(b2);
+    d = (int64_t)za_layer_code(a0) - za_layer_code(b1) - gb; /* a - b at the texel's centre, > 0: a in front */
+    if (d <= 0 || gb - ga <= 0 || d > gb - ga)
+        return HALF_TEXEL;
+    s = d * TEXEL / (gb - ga); /* in [0, TEXEL]: d <= gb - ga */
+    return s;
+}
+
+/* Whether texel (x, y)'s upper surface has a rim there that rim_offset
+ * finds sub-texel, along either axis. */
+static int has_rim(const za_light_buf *b, int x, int y)
+{
+    uint32_t tag = b->upper[y * ZA_LIGHT_SIZE + x] & ZA_TAG_BITS;
+    static const int ux[4] = {-1, 1, 0, 0}, uy[4] = {0, 0, -1, 1};
+    if (za_layer_code(b->upper[y * ZA_LIGHT_SIZE + x]) == 0)
+        return 0;
+    for (int k = 0; k < 4; k++)
+        if (rim_offset(b, x, y, ux[k], uy[k], tag) != HALF_TEXEL)
+            return 1;
+    return 0;
+}
+
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
 {
@@ -152,6 +202,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
         *d = bound_empty;
+        sl->rims[c] = 0;
         if (x0 > b->drawn_box[1] || x0 + ZA_SOFT_CELL <= b->drawn_box[0] || y0 > b->drawn_box[3] ||
             y0 + ZA_SOFT_CELL <= b->drawn_box[2])
             continue; /* empty texels only */
@@ -162,7 +213,14 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 t.far = za_layer_code(t.up);
                 t.lo = b->lower[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1;
                 merge_bound(d, &t);
+                sl->rims[c] = (uint8_t)(sl->rims[c] || has_rim(b, x, y));
             }
+    }
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
+        const int per = ZA_SOFT_TILE / ZA_SOFT_CELL, c0 = (t / ZA_SOFT_TILES) * per * ZA_SOFT_CELLS + (t % ZA_SOFT_TILES) * per;
+        sl->tile_rims[t] = 0;
+        for (int c = 0; c < per * per; c++)
+            sl->tile_rims[t] = (uint8_t)(sl->tile_rims[t] | sl->rims[c0 + (c / per) * ZA_SOFT_CELLS + c % per]);
     }
     for (int k = 1; k < ZA_SOFT_LEVELS; k++) {
         const int n = ZA_SOFT_NODES(k), nc = ZA_SOFT_NODES(k - 1);
@@ -427,6 +485,16 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         ey0 += side_y * (HALF_TEXEL - h), ey1 -= side_y * (HALF_TEXEL - h);
         tag = 0x100u; /* matches no neighbour */
     }
+    int rim_y0 = 0, rim_y1 = 0; /* a solid's rim across a segment, found sub-texel */
+    if (side == 1 && side_y == 1 && cover == 255 && sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL]) {
+        int64_t r;
+        ex0 += HALF_TEXEL - rim_offset(rc->b, x, y, -1, 0, tag);
+        ex1 -= HALF_TEXEL - rim_offset(rc->b, x, y, 1, 0, tag);
+        r = rim_offset(rc->b, x, y, 0, -1, tag);
+        ey0 += HALF_TEXEL - r, rim_y0 = r != HALF_TEXEL;
+        r = rim_offset(rc->b, x, y, 0, 1, tag);
+        ey1 -= HALF_TEXEL - r, rim_y1 = r != HALF_TEXEL;
+    }
     /* a square whose image misses the light along one axis may still
      * reach it through its bridges along that axis (drawn with its image
      * along the other); missing along both, nothing is drawn */
@@ -449,6 +517,11 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
             ey0 = za_min64(ey0, cy - side_y * TEXEL);
         if (blocker_code(rc, x, y + side_y, d, tag))
             ey1 = za_max64(ey1, cy + side_y * TEXEL);
+        /* a rim found sub-texel needs no filter across: all rows or none */
+        if (rim_y0)
+            ey0 += ey0 <= 0 ? -2 * SEG_BAND : 2 * SEG_BAND;
+        if (rim_y1)
+            ey1 += ey1 >= 0 ? 2 * SEG_BAND : -2 * SEG_BAND;
         or_segment(mask, cb_lo, cb_hi, ey0, ey1);
         return;
     }
@@ -635,7 +708,9 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
     uint32_t tag = bd->up & ZA_TAG_BITS;
     if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
-        layer_may_block(rc, bd->lo, gx, gy, size))
+        layer_may_block(rc, bd->lo, gx, gy, size) ||
+        (size == ZA_SOFT_CELL ? rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL]
+                              : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
         return 0;
     return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, COARSE_SPREAD, mask);
 }
@@ -650,7 +725,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
     const uint32_t *up = rc->b->upper;
     uint32_t tag = up[gy * ZA_LIGHT_SIZE + gx] & ZA_TAG_PATCH;
     int32_t cn = 0, cf = ZA_CODE_MAX;
-    if (tag == rc->patch_tag)
+    if (tag == rc->patch_tag || rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL])
         return 0;
     for (int k = 0; k < 4; k++) {
         int x = gx + (k & 1), y = gy + (k >> 1);

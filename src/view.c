@@ -152,6 +152,44 @@ static const za_vec3 *fit_point(const za_scene *s, const za_vec3 *fit, int n, in
     return n ? &fit[j] : &s->patches[j / 16].cp[j % 16];
 }
 
+/* A segment light's view (an axis_u, no normal) looks square to the
+ * segment: forward less its part along axis_u, so that right = forward x
+ * up lies along the segment itself and the segment at depth 0 of the
+ * buffer, as soft_shadow.h's model has it (a forward at angle t off the
+ * segment's normal puts its ends at depths +-h sin t and slants the
+ * buffer's rows across it: contact_segment's was 12.7 degrees off).  Kept
+ * only where every fit point stays within 75.5 degrees of the new axis
+ * (cos > 1/4), else forward stays on their box's centre. */
+static void square_to_axis(const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n, int count,
+                           const int64_t *axis_u, int64_t fwd[3])
+{
+    int64_t a[3], f[3], p[3], uu, fu;
+    za_q2_30 pn[3];
+    unsigned sh = za_fit_shift3(axis_u, fwd, 15); /* the products below stay under 2^49 */
+    for (int k = 0; k < 3; k++) {
+        a[k] = za_asr64(axis_u[k], sh);
+        f[k] = za_asr64(fwd[k], sh);
+    }
+    uu = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    fu = f[0] * a[0] + f[1] * a[1] + f[2] * a[2];
+    for (int k = 0; k < 3; k++)
+        p[k] = f[k] * uu - a[k] * fu;
+    if (uu == 0 || !za_normalize3(p, pn))
+        return;
+    for (int j = 0; j < count; j++) {
+        const za_vec3 *c = fit_point(s, fit, n, j);
+        int64_t q[3] = {(int64_t)c->x - pos->x, (int64_t)c->y - pos->y, (int64_t)c->z - pos->z}, d;
+        unsigned qs = za_fit_shift3(q, NULL, 29);
+        for (int k = 0; k < 3; k++)
+            q[k] = za_asr64(q[k], qs);
+        d = q[0] * pn[0] + q[1] * pn[1] + q[2] * pn[2]; /* |q| cos, times 2^30 */
+        if (4 * d <= (int64_t)za_isqrt64((uint64_t)(q[0] * q[0] + q[1] * q[1] + q[2] * q[2])) << 30)
+            return;
+    }
+    for (int k = 0; k < 3; k++)
+        fwd[k] = p[k];
+}
+
 za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int size,
                         const za_vec3 *fit, int n, const int64_t *axis_u, const int64_t *normal)
 {
@@ -177,6 +215,8 @@ za_status za_view_light(za_view *v, const za_scene *s, const za_vec3 *pos, int s
     if (normal)
         for (int k = 0; k < 3; k++)
             fwd[k] = normal[k];
+    else if (axis_u)
+        square_to_axis(s, pos, fit, n, count, axis_u, fwd);
     if (axis_u) {
         /* up = axis_u x forward makes right = forward x up lie along axis_u;
          * shift both down first so the products fit */

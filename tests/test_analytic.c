@@ -46,6 +46,14 @@
  *     floor pixel the mean over 4 x 4 rays of the exact visible fraction;
  *     the pixels the edge crosses against it (one sample at the pixel
  *     centre gives 0 or 1: RMS over 0.3).
+ *  j. A segment light off to the side of a wall parallel to it: the wall's
+ *     top edge casts a hard edge across the segment, its ends penumbrae
+ *     along it.  Per floor pixel the mean over 4 x 4 rays of the exact
+ *     visible fraction of the segment (the interval of it the wall hides);
+ *     the pixels clear of the edge, fully lit or fully hidden, within 0.1
+ *     of it but for one in 2000, none off by 0.2 (a buffer whose axis is not square to the segment slants its
+ *     rows across it: light points off its centre see the wall's rim rows
+ *     away, and the lit floor past the edge darkens).
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -729,10 +737,17 @@ static double wall_vis(double X, double Z)
     return 1 - hidden / H_ROWS;
 }
 
-static void test_soft_contact(void **state)
+/* The floor and the wall standing on it. */
+static void floor_and_wall(void)
 {
     const double kd[3] = {0.6, 0.6, 0.6};
     const double a[3] = {H_X0, 0, 0}, b[3] = {H_X1, 0, 0}, c[3] = {H_X0, H_HW, 0}, d[3] = {H_X1, H_HW, 0};
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
+    kit_quad(&sc, a, b, c, d, kd);
+}
+
+static void test_soft_contact(void **state)
+{
     double se = 0, worst_foot = 0;
     int n = 0, foot = 0, leaks = 0;
     kit_image im = {0};
@@ -743,8 +758,7 @@ static void test_soft_contact(void **state)
     l = kit_light(&sc, "key", ZA_LIGHT_RECT, H_LX, H_LY, H_LZ);
     l->edge_u = kit_v3(H_LS, 0, 0);
     l->edge_v = kit_v3(0, 0, H_LS);
-    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
-    kit_quad(&sc, a, b, c, d, kd);
+    floor_and_wall();
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
     kit_camera_of(&sc, &cam);
     for (int y = 0; y < im.h; y++)
@@ -825,6 +839,62 @@ static void test_sub_pixel_penumbra(void **state)
     assert_true(sqrt(se / n) <= 0.2);
 }
 
+/* ------------------------------------------------------------ j. a segment's hard edge */
+
+#define J_SX0 0.6 /* the segment: x in [J_SX0, J_SX1] at height J_SY, z = J_SZ */
+#define J_SX1 2.6
+#define J_SY 3.5
+#define J_SZ -2.5
+
+/* The fraction of the segment seen from floor point (X, 0, Z), Z > 0: the
+ * wall of h. hides, where t J_SY <= H_HW (t = Z / (Z - J_SZ)), the points
+ * sx in [X + (H_X0 - X) / t, X + (H_X1 - X) / t]. */
+static double segment_vis(double X, double Z)
+{
+    double t = Z / (Z - J_SZ);
+    if (Z <= 0 || t * J_SY > H_HW)
+        return 1;
+    return 1 - overlap1(X + (H_X0 - X) / t, X + (H_X1 - X) / t, J_SX0, J_SX1) / (J_SX1 - J_SX0);
+}
+
+static void test_segment_square(void **state)
+{
+    double worst = 0;
+    int n = 0, off = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    kit_begin_down(&sc, 160, 120, 0.05, 0.45, 6, 0.8, RIGHT_X);
+    l = kit_light(&sc, "tube", ZA_LIGHT_SEGMENT, J_SX0, J_SY, J_SZ);
+    l->end = kit_v3(J_SX1, J_SY, J_SZ);
+    floor_and_wall();
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double want = 0, p[3], got;
+            int floor = kit_a(&im, x, y) == 1.0;
+            for (int r = 0; r < 16 && floor; r++) {
+                double t = kit_hit_y(&cam, x + (r % 4 + 0.5) / 4, y + (r / 4 + 0.5) / 4, 0, p);
+                floor = p[2] > 0.02 && fabs(kit_z(&im, x, y) - t) < 1e-2 * t; /* the floor in front of the wall */
+                want += segment_vis(p[0], p[2]) / 16;
+            }
+            if (!floor || (want > 0.02 && want < 0.98))
+                continue; /* the edges' pixels */
+            got = kit_vis(&im, 0, x, y);
+            n++;
+            off += fabs(got - want) > 0.1;
+            worst = fmax(worst, fabs(got - want));
+        }
+    kit_free(&im);
+    printf("segment square: %d floor pixels fully lit or hidden, %d off by > 0.1 (worst %.3f)\n", n, off, worst);
+    /* measured: 73 off, worst 0.293 with the buffer off square (its old axis);
+     * square, 2 off, worst 0.104 (the rim's texel rows) */
+    assert_true(n > 10000);
+    assert_true(off <= n / 2000 && worst <= 0.2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -832,6 +902,7 @@ int main(void)
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
         cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_sub_pixel_penumbra),
+        cmocka_unit_test(test_segment_square),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
