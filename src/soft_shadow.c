@@ -696,6 +696,25 @@ static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int 
     return 1;
 }
 
+/* Whether the upper texels around the square of `size` at texel (gx, gy)
+ * all show patch `tag` (patch bits; the buffer's edge counts as it): a
+ * square at its surface's rim is not taken whole (block_cell), since there
+ * its bound's excess, up to a mask cell, is the penumbra's error itself
+ * (its texels and quarters, EDGE_SPREAD, instead; oracle, penumbra RMSE:
+ * contact_rect 0.0481 -> 0.0464, soft_panel 0.0141 -> 0.0138,
+ * test_soft_tube 0.0227 -> 0.0218; test_soft_panel 0.0193 -> 0.0196). */
+static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
+{
+    for (int k = -1; k <= size; k++) {
+        const int xs[4] = {gx + k, gx + k, gx - 1, gx + size}, ys[4] = {gy - 1, gy + size, gy + k, gy + k};
+        for (int j = 0; j < 4; j++)
+            if (xs[j] >= 0 && ys[j] >= 0 && xs[j] < ZA_LIGHT_SIZE && ys[j] < ZA_LIGHT_SIZE &&
+                (b->upper[ys[j] * ZA_LIGHT_SIZE + xs[j]] & ZA_TAG_PATCH) != tag)
+                return 0;
+    }
+    return 1;
+}
+
 /* A square of `size` texels at texel (gx, gy), bounded by bd (a cell or a
  * tile), whose upper texels all block and whose lower layer holds no
  * blocker (layer_may_block), as one square blocker (block_square).  Every
@@ -710,7 +729,8 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
         layer_may_block(rc, bd->lo, gx, gy, size) ||
         (size == ZA_SOFT_CELL ? rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL]
-                              : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
+                              : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]) ||
+        !ringed(rc->b, gx, gy, size, tag))
         return 0;
     return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, COARSE_SPREAD, mask);
 }
