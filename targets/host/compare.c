@@ -42,7 +42,7 @@ typedef struct {
 static void usage(FILE *f)
 {
     fputs("usage: zalpha compare TRUTH.exr IMAGE.exr [--map OUT.png] [--map-light NAME]\n"
-          "                      [--max KEY=VALUE]...\n"
+          "                      [--max KEY=VALUE]... [--off-list OUT.txt]\n"
           "  prints one key=value line per light and one for the image:\n"
           "    light=NAME facing_rmse= facing_n= penumbra_rmse= penumbra_n= off= off_pct= acne=\n"
           "    image dA_mean= z_p99= z_n= dRGB_mean=\n"
@@ -54,6 +54,13 @@ static void usage(FILE *f)
           "                    dark), of RGB, or of vis.NAME with --map-light NAME\n"
           "  --max KEY=VALUE   exit 1 when KEY exceeds VALUE; KEY is LIGHT.METRIC (LIGHT\n"
           "                    may be *, every light) or an image metric\n"
+          "  --off-list OUT    every off or acne pixel, a line each: x y light class\n"
+          "                    truth_vis image_vis ndl acne(0/1); class: silhouette (a\n"
+          "                    pixel of its 3x3 less than fully covered in either image),\n"
+          "                    depth_edge (1/Z's second difference across it, in x or y,\n"
+          "                    over 1 %% of its 1/Z: surfaces at different depths meet),\n"
+          "                    terminator (truth ndl < 0.1), else shadow_edge; then a\n"
+          "                    count per light and class\n"
           "Exit status: 0 within the limits, 1 a limit exceeded or an error, 2 usage.\n",
           f);
 }
@@ -172,6 +179,75 @@ static int write_map(const char *path, int w, int h, const float *const t[3], co
     return 0;
 }
 
+/* ----------------------------------------------------------- off list */
+
+/* Why an off pixel may be off (see usage): the classes --off-list names. */
+enum { CL_SILHOUETTE, CL_DEPTH_EDGE, CL_TERMINATOR, CL_SHADOW_EDGE, CL_N };
+static const char *const class_name[CL_N] = {"silhouette", "depth_edge", "terminator", "shadow_edge"};
+#define TERMINATOR_NDL 0.1f /* a terminator pixel's truth N.L is below this */
+#define DEPTH_EDGE 0.01 /* 1/Z's second difference over 1/Z: a plane's is 0 (1/Z affine on screen) */
+
+/* Whether 1/Z bends by more than DEPTH_EDGE at i along a step of `step`
+ * pixels (both neighbours inside the image and seen). */
+static int bends(const float *z, size_t i, size_t step)
+{
+    double a = z[i - step], b = z[i], c = z[i + step];
+    return a > 0 && b > 0 && c > 0 && fabs(1 / a - 2 / b + 1 / c) > DEPTH_EDGE / b;
+}
+
+static int off_class(const float *ta, const float *ia, const float *iz, const float *tn, int w, int h, int x, int y)
+{
+    size_t i = (size_t)y * (size_t)w + (size_t)x;
+    for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+            int nx = x + dx, ny = y + dy;
+            size_t j = (size_t)ny * (size_t)w + (size_t)nx;
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h && (ta[j] < FULL || ia[j] < FULL))
+                return CL_SILHOUETTE;
+        }
+    if ((x > 0 && x + 1 < w && bends(iz, i, 1)) || (y > 0 && y + 1 < h && bends(iz, i, (size_t)w)))
+        return CL_DEPTH_EDGE;
+    return tn[i] < TERMINATOR_NDL ? CL_TERMINATOR : CL_SHADOW_EDGE;
+}
+
+/* Light ls's off and acne pixels (light_compare's tests) appended to f. */
+static void off_list(FILE *f, const char *light, const float *const t[5], const float *const m[5], const float *tv,
+                     const float *tn, const float *iv, int w, int h)
+{
+    long count[CL_N] = {0};
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            size_t i = (size_t)y * (size_t)w + (size_t)x;
+            double d = (double)iv[i] - tv[i];
+            int acne = tn[i] > ACNE_NDL && tv[i] >= PEN_HI && iv[i] < ACNE_VIS, c;
+            if (t[3][i] < FULL || !((tn[i] > 0 && fabs(d) > OFF) || acne))
+                continue;
+            c = off_class(t[3], m[3], m[4], tn, w, h, x, y);
+            count[c]++;
+            fprintf(f, "%d %d %s %s %.4f %.4f %.4f %d\n", x, y, light, class_name[c], tv[i], iv[i], tn[i], acne);
+        }
+    fprintf(f, "# light=%s", light);
+    for (int c = 0; c < CL_N; c++)
+        fprintf(f, " %s=%ld", class_name[c], count[c]);
+    fprintf(f, "\n");
+}
+
+/* Close the list f (temporary name tmp): renamed to path when ok and
+ * written, else removed; -1 when it could not be written.  f NULL: no list. */
+static int list_end(FILE *f, const char *tmp, const char *path, int ok)
+{
+    if (!f)
+        return 0;
+    ok &= !ferror(f);
+    ok &= fclose(f) == 0;
+    if (ok && rename(tmp, path) == 0)
+        return 0;
+    if (ok)
+        fprintf(stderr, "zalpha compare: %s: %s\n", path, strerror(errno));
+    unlink(tmp);
+    return -1;
+}
+
 /* ------------------------------------------------------------- limits */
 
 static int parse_limit(const char *s, limit *l)
@@ -211,9 +287,11 @@ static int check(const limit *lim, int nl, const char *light, const char *metric
 
 int compare_main(int argc, char **argv)
 {
-    const char *tpath = NULL, *ipath = NULL, *map = NULL, *map_light = NULL;
+    const char *tpath = NULL, *ipath = NULL, *map = NULL, *map_light = NULL, *list = NULL;
+    char list_tmp[4096];
+    FILE *lf = NULL;
     limit lim[MAX_LIMITS];
-    int matched[MAX_LIMITS] = {0}, nl = 0, bad = 0, rc = 1, map_done = 0;
+    int matched[MAX_LIMITS] = {0}, nl = 0, bad = 0, rc = 1, map_done = 0, list_ok = 0;
     exrr_image ti, mi;
     char err[512];
     for (int i = 1; i < argc; i++) {
@@ -221,15 +299,17 @@ int compare_main(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
             return 0;
-        } else if (!strcmp(a, "--map") || !strcmp(a, "--map-light")) {
+        } else if (!strcmp(a, "--map") || !strcmp(a, "--map-light") || !strcmp(a, "--off-list")) {
             if (!v) {
                 fprintf(stderr, "zalpha compare: missing value after %s\n", a);
                 return 2;
             }
             if (!strcmp(a, "--map"))
                 map = v;
-            else
+            else if (!strcmp(a, "--map-light"))
                 map_light = v;
+            else
+                list = v;
             i++;
         } else if (!strcmp(a, "--max")) {
             if (!v || nl == MAX_LIMITS || parse_limit(v, &lim[nl]) != 0) {
@@ -249,13 +329,21 @@ int compare_main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    if (list && (out_file_check("zalpha compare", list) != 0 ||
+                 snprintf(list_tmp, sizeof list_tmp, "%s.tmp.%ld", list, (long)getpid()) >= (int)sizeof list_tmp ||
+                 !(lf = fopen(list_tmp, "w")))) {
+        fprintf(stderr, "zalpha compare: %s: cannot write the list\n", list);
+        return 1;
+    }
     if (exrr_load(tpath, &ti, err, sizeof err) != 0) {
         fprintf(stderr, "zalpha compare: %s: %s\n", tpath, err);
+        list_end(lf, list_tmp, list, 0);
         return 1;
     }
     if (exrr_load(ipath, &mi, err, sizeof err) != 0) {
         fprintf(stderr, "zalpha compare: %s: %s\n", ipath, err);
         exrr_free(&ti);
+        list_end(lf, list_tmp, list, 0);
         return 1;
     }
     if (ti.width != mi.width || ti.height != mi.height) {
@@ -296,6 +384,8 @@ int compare_main(int argc, char **argv)
             bad += check(lim, nl, ls.name, "off", (double)ls.off, matched);
             bad += check(lim, nl, ls.name, "off_pct", ls.off_pct, matched);
             bad += check(lim, nl, ls.name, "acne", (double)ls.acne, matched);
+            if (lf)
+                off_list(lf, ls.name, t, m, ti.channels[c].data, tn, iv, ti.width, ti.height);
             if (map && map_light && !strcmp(map_light, ls.name)) {
                 const float *tp[3] = {ti.channels[c].data}, *mp[3] = {iv};
                 if (write_map(map, ti.width, ti.height, tp, mp, 1) != 0)
@@ -325,8 +415,11 @@ int compare_main(int argc, char **argv)
             goto done;
         }
     rc = bad ? 1 : 0;
+    list_ok = 1;
 done:
     exrr_free(&ti);
     exrr_free(&mi);
+    if (list_end(lf, list_tmp, list, list_ok) != 0)
+        rc = 1;
     return rc;
 }
