@@ -19,6 +19,7 @@ static za_q1_15 eye_af[PIX], eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
 static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
+static uint16_t eye_fo[PIX]; /* the front layer's orientations on screen (formats.h) */
 static int eye_w, eye_h;
 
 /* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
@@ -378,6 +379,16 @@ static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, centr
     eye_fc[i] = fc;
 }
 
+/* eye_fo once a piece of tag `tag` and coverage cov (Q1.15) joins the
+ * front layer (fo 0: the layer's first piece); rec: the pixel's surface is
+ * now this piece's.  Orientation 1's coverage is kept at half (Q1.14),
+ * truncated: 2^-15 a piece, far under any share it decides. */
+static uint16_t fo_join(uint16_t fo, uint32_t tag, int32_t cov, int rec)
+{
+    uint32_t o = tag & 1u, c = (fo & ZA_FO_COVER) + (o ? (uint32_t)cov >> 1 : 0);
+    return (uint16_t)((rec ? o << 15 : fo & ZA_FO_REC) | (c > ZA_FO_COVER ? ZA_FO_COVER : c));
+}
+
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
 static int fold_far_side(uint32_t zf, uint32_t tag)
 {
@@ -453,11 +464,13 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                eye_fo[i] = fo_join(0, tag, cov, 1);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
+                int rec;
                 eye_af[i] = add_sat(eye_af[i], cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
@@ -465,8 +478,10 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * the fold's far side never behind a nearer piece that
                  * misses the centre (a silhouette pixel: it borrows,
                  * shadow_pixels.c) */
-                if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                    (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag))))
+                rec = centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
+                      (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag)));
+                eye_fo[i] = fo_join(eye_fo[i], tag, cov, rec);
+                if (rec)
                     record(e, l, &cs, i, sd, 1, 0);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -475,6 +490,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tb[i] = eye_tf[i];
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                eye_fo[i] = fo_join(0, tag, cov, 1);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 if (!held && sd_held(i) && !sd_back(i) && (eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
@@ -510,6 +526,25 @@ static size_t back_source(size_t i)
     return (size_t)((int64_t)i + back_dx[k] + (int64_t)back_dy[k] * ZA_MAX_W);
 }
 
+/* The front layer's coverage of pixel i as the back sources and the
+ * resolve weigh it: where its pieces overlap (af > 1) over a back layer
+ * and the surface is the front's, only that of the pieces facing on screen
+ * the way the surface's piece faces.  The others are the far side of a
+ * fold: at a contour both sheets cover the same part of the pixel, on the
+ * surface's side, and must not hide the back layer beyond it (the
+ * teapot's outline over the floor: the body counted twice, the floor's
+ * share lost).  Orientation 0's is af less orientation 1's, unknown when af
+ * saturates (then af). */
+static int32_t front_cover(size_t i)
+{
+    int32_t af = eye_af[i], o1 = (int32_t)(eye_fo[i] & ZA_FO_COVER) * 2;
+    if (af <= ONE15 || eye_ab[i] == 0 || sd_back(i))
+        return af;
+    if (eye_fo[i] & ZA_FO_REC)
+        return za_min32(o1, af);
+    return af < 0xFFFF ? za_max32(af - o1, 0) : af;
+}
+
 /* The depth code of pixel i's surface's layer: the front's, or the
  * surface's own when it is the back layer's. */
 static uint32_t surface_code(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_CODE : eye_zf[i] & ~TAG_BITS; }
@@ -530,7 +565,7 @@ void za_eye_back_sources(void)
             int32_t zl = back ? (int32_t)(eye_zf[i] >> 16) : eye_zb[i], best;
             unsigned pick = 0;
             eye_sn[i] &= ~ZA_BACK_BITS;
-            if (eye_ab[i] == 0 || (eye_af[i] >= ONE15 && !back))
+            if (eye_ab[i] == 0 || (front_cover(i) >= ONE15 && !back))
                 continue;
             best = za_max32((int32_t)(surface_code(i) >> 16) - zl, zl - (int32_t)(surface_code(i) >> 16));
             for (unsigned n = 1; n < 9; n++) {
@@ -773,9 +808,12 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             /* the front surface at the centre */
             z[x] = depth_q16(eye, sd_back(i) ? (uint64_t)eye_fc[i] << 16 : eye_sd[i] & ZA_SD_CODE);
             j = back_source(i);
-            /* visibility of the surfaces seen, weighted as their colours, not
-             * premultiplied; with the front layer alone that weighted mean
-             * (af v + af / 2) / af is v itself */
+            /* visibility of the surfaces seen, weighted as their colours
+             * (the front's share without a fold's far side: front_cover),
+             * not premultiplied; with the front layer alone that weighted
+             * mean (af v + af / 2) / af is v itself */
+            af = za_min32(front_cover(i), ONE15);
+            bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
             if (bw == 0) {
                 for (int l = 0; l < n_lights; l++)
                     vis[l][x] = (za_q1_15)za_min32(lights[l].vis[sd_back(i) ? j : i], ONE15);

@@ -1,6 +1,6 @@
 /* eye_pass.h - the eye's z and alpha buffers, the paint, and the resolve.
  *
- * Buffers, per pixel (20 bytes, 5 MiB at 512x512):
+ * Buffers, per pixel (22 bytes, 5.5 MiB at 512x512):
  *   zf  uint32  front layer: depth in the top 24 bits (Q0.24 of the view's
  *               [w_lo, w_hi]), then a 7-bit tag of its first piece's patch
  *               and 1 bit of that piece's orientation on screen
@@ -10,6 +10,9 @@
  *               of its own and the layer's, in both passes)
  *   af  Q1.15   front layer coverage (sum of its pieces' areas, saturating at 2)
  *   ab  Q1.15   back layer coverage
+ *   fo  uint16  front layer's orientations on screen (formats.h): its
+ *               coverage by pieces of orientation 1, and the orientation
+ *               of the piece the surface was recorded from
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
  * and the pixel's surface at its centre, for the shadow pass (10 bytes,
  * 2.5 MiB at 512x512; formats.h):
@@ -59,7 +62,12 @@
  *     coverage * (1 - min(1, af)) / max(1, ab) in the back.
  * So a pixel resolves to front over back over nothing, with
  * alpha = af' + (1 - af') * ab' (af' = min(1, af)): silhouettes are
- * antialiased against the background and against other surfaces.
+ * antialiased against the background and against other surfaces.  The
+ * visibility channels weigh the layers so too, but where the front's
+ * pieces overlap (af > 1) over a back layer, af' is the coverage of the
+ * front's pieces facing the way its surface's piece faces on screen (eye_fo):
+ * the rest is a fold's far side, covering at a contour the same part of
+ * the pixel again (the colours still weigh by af: a known limit).
  *
  * The store: the visibility pass keeps each piece's depth code, tolerance
  * and cells' coverage (12 bytes + 2 a cell of its box, in a static

@@ -30,6 +30,10 @@
  *       octahedral map, the normal turned towards the eye;
  *       back source: which pixel's surface stands for this pixel's back
  *       layer: 0 itself, 1..8 a neighbour (eye_pass.c za_back_offset).
+ *   front orientations       uint16: the screen orientation of the piece
+ *                            the surface was recorded from (bit 15) | the
+ *                            front layer's coverage by pieces of
+ *                            orientation 1, Q1.14, saturating (bits 0..14)
  */
 #ifndef ZA_FORMATS_H
 #define ZA_FORMATS_H
@@ -54,6 +58,9 @@ static inline uint32_t za_tag(int patch, int orient) { return (uint32_t)(patch &
 #define ZA_SD_CODE 0xFFFFFF00u /* a surface depth word's code */
 #define ZA_SD_PATCH 0xFEu      /* its patch bits */
 #define ZA_SD_HELD 1u          /* its piece holds the pixel centre */
+
+#define ZA_FO_REC 0x8000u   /* front orientations: the surface's piece's */
+#define ZA_FO_COVER 0x7FFFu /* orientation 1's coverage, Q1.14 */
 
 #define ZA_OCT_BITS 14
 #define ZA_OCT_ONE (1 << (ZA_OCT_BITS - 1)) /* 1.0 in the octahedral Q1.13 */

@@ -1,0 +1,221 @@
+/* test_fold.c - a contour over a surface behind: the visibility of a pixel
+ * that shows both is their mix.  An arch (a cubic Bezier curve in x, y
+ * swept along z: one bicubic patch) stands over a floor plate; the eye
+ * sees the arch's far shoulder against the floor behind it.  A point light
+ * above lights the shoulder; a plate higher still (above the eye, out of
+ * its view) shadows the floor seen behind the shoulder.  At the contour the arch folds: its
+ * sheet beyond it (facing away on screen) covers, behind the visible sheet,
+ * the same part of each contour pixel, within the same layer; counted as
+ * cover it hid the floor's share (vis 1 where the truth is the arch's
+ * share).
+ *
+ * The answer is computed here in double, independently of the core: per
+ * pixel SUB x SUB rays meet the swept curve exactly (a cubic in the
+ * curve's parameter, its roots bracketed and bisected) or the plates; each
+ * hit sees the light when N.L > 0 (the exact normal, turned to the eye)
+ * and no surface lies on the way; a pixel's truth is the mean over its
+ * hits.  On the pixels whose rays meet both the arch and the floor (every
+ * ray a hit), the mean |vis error| and the pixels off by more than 0.25
+ * (make oracle-check's `off`) must stay small: 302 pixels, mean 0.0341 and
+ * 15 off with the fold's far side counted (main at 74b1e9c), 0.0214 and 8
+ * without.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "scene_kit.h"
+
+#define W 160
+#define H 120
+#define SUB 8
+#define Z0 -1.5
+#define Z1 1.5
+#define MEAN_ERR 0.028 /* mean |vis error| over the contour's pixels */
+#define OFF 0.25
+#define MAX_OFF_SHARE 0.035 /* of the contour's pixels */
+
+static const double CURVE[4][2] = {{-1, 0}, {-1, 1.8}, {1, 1.8}, {1, 0}}; /* x, y */
+static const double LIGHT[3] = {-2, 9, -2};
+/* horizontal rectangles: height, x0, x1, z0, z1 (the floor, the blocker) */
+static const double RECT[2][5] = {{-0.5, -8, 2, -10, 2}, {5, -8, -2.2, -10, -2.2}};
+static za_scene sc;
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void curve_at(double t, double p[2], double dp[2])
+{
+    double s = 1 - t, b[4] = {s * s * s, 3 * s * s * t, 3 * s * t * t, t * t * t};
+    double db[4] = {-3 * s * s, 3 * s * s - 6 * s * t, 6 * s * t - 3 * t * t, 3 * t * t};
+    p[0] = p[1] = dp[0] = dp[1] = 0;
+    for (int k = 0; k < 4; k++)
+        for (int j = 0; j < 2; j++)
+            p[j] += b[k] * CURVE[k][j], dp[j] += db[k] * CURVE[k][j];
+}
+
+/* The ray o + s d's side of the curve at t, in x, y (a cubic in t). */
+static double side(const double o[3], const double d[3], double t)
+{
+    double p[2], dp[2];
+    curve_at(t, p, dp);
+    return (p[0] - o[0]) * d[1] - (p[1] - o[1]) * d[0];
+}
+
+/* The nearest s in (smin, smax) where o + s d meets the arch; its unit
+ * normal in n.  0 when none. */
+static double hit_arch(const double o[3], const double d[3], double smin, double smax, double n[3])
+{
+    enum { STEPS = 64 }; /* two roots closer than 1/64 in t: a ray within ~1e-4 of tangency, far under a pixel */
+    double best = 0, dd = d[0] * d[0] + d[1] * d[1];
+    for (int k = 0; k < STEPS; k++) {
+        double a = (double)k / STEPS, b = (double)(k + 1) / STEPS, fa = side(o, d, a), fb = side(o, d, b);
+        double p[2], dp[2], s, z, l;
+        if ((fa > 0) == (fb > 0))
+            continue;
+        for (int i = 0; i < 60; i++) {
+            double m = (a + b) / 2, fm = side(o, d, m);
+            if ((fm > 0) == (fa > 0))
+                a = m, fa = fm;
+            else
+                b = m;
+        }
+        curve_at((a + b) / 2, p, dp);
+        s = ((p[0] - o[0]) * d[0] + (p[1] - o[1]) * d[1]) / dd;
+        z = o[2] + s * d[2];
+        if (s <= smin || s >= smax || z < Z0 || z > Z1 || (best > 0 && s >= best))
+            continue;
+        best = s;
+        l = sqrt(dp[0] * dp[0] + dp[1] * dp[1]);
+        n[0] = dp[1] / l, n[1] = -dp[0] / l, n[2] = 0;
+    }
+    return best;
+}
+
+/* The nearest s in (smin, smax) where o + s d meets a rectangle (*which:
+ * its index).  0 when none. */
+static double hit_rect(const double o[3], const double d[3], double smin, double smax, int *which)
+{
+    double best = 0;
+    for (int k = 0; k < 2; k++) {
+        const double *r = RECT[k];
+        double s = d[1] != 0 ? (r[0] - o[1]) / d[1] : 0, x = o[0] + s * d[0], z = o[2] + s * d[2];
+        if (s > smin && s < smax && x >= r[1] && x <= r[2] && z >= r[3] && z <= r[4] && (best == 0 || s < best))
+            best = s, *which = k;
+    }
+    return best;
+}
+
+/* Whether point p (normal n facing the eye) sees the light. */
+static int sees_light(const double p[3], const double n[3])
+{
+    double d[3], q[3], nn[3];
+    int which;
+    for (int k = 0; k < 3; k++)
+        d[k] = LIGHT[k] - p[k];
+    if (dot3(n, d) <= 0)
+        return 0;
+    for (int k = 0; k < 3; k++)
+        q[k] = p[k] + 1e-7 * n[k];
+    return !hit_arch(q, d, 1e-9, 1, nn) && !hit_rect(q, d, 1e-9, 1, &which);
+}
+
+/* Pixel (x, y): its truth vis, and how many of its rays x rays meet the
+ * arch and a plate. */
+static double truth(const kit_camera *c, int x, int y, int rays, int *arch, int *floor_n)
+{
+    double sum = 0;
+    *arch = *floor_n = 0;
+    for (int j = 0; j < rays; j++)
+        for (int i = 0; i < rays; i++) {
+            double d[3], n[3], p[3], sa, sf;
+            int which;
+            kit_ray(c, x + (i + 0.5) / rays, y + (j + 0.5) / rays, d);
+            sa = hit_arch(c->o, d, 1e-9, 1e9, n);
+            sf = hit_rect(c->o, d, 1e-9, 1e9, &which);
+            if (sf > 0 && (sa == 0 || sf < sa))
+                n[0] = 0, n[1] = 1, n[2] = 0, sa = sf, ++*floor_n;
+            else if (sa > 0)
+                ++*arch;
+            else
+                continue;
+            if (dot3(n, d) > 0)
+                for (int k = 0; k < 3; k++)
+                    n[k] = -n[k];
+            for (int k = 0; k < 3; k++)
+                p[k] = c->o[k] + sa * d[k];
+            sum += sees_light(p, n);
+        }
+    return *arch + *floor_n ? sum / (*arch + *floor_n) : 0;
+}
+
+static void build(void)
+{
+    const double eye[3] = {3, 3.5, 5}, look[3] = {-0.4, 0.4, -0.5}, up[3] = {0, 1, 0};
+    const double kd[3] = {0.7, 0.7, 0.7};
+    double cp[16][3];
+    kit_begin(&sc, W, H, eye, look, up, 40);
+    kit_light(&sc, "key", ZA_LIGHT_POINT, LIGHT[0], LIGHT[1], LIGHT[2]);
+    for (int r = 0; r < 4; r++)
+        for (int k = 0; k < 4; k++)
+            cp[r * 4 + k][0] = CURVE[k][0], cp[r * 4 + k][1] = CURVE[k][1], cp[r * 4 + k][2] = Z0 + (Z1 - Z0) * r / 3;
+    kit_patch(&sc, ZA_BASIS_BEZIER, (const double(*)[3])cp, kd);
+    for (int k = 0; k < 2; k++)
+        kit_flat(&sc, RECT[k][1], RECT[k][2], RECT[k][3], RECT[k][4], RECT[k][0], kd);
+}
+
+static void test_contour_mix(void **state)
+{
+    static unsigned char mixed[H][W];
+    kit_image im;
+    kit_camera c;
+    double err = 0;
+    int n = 0, off = 0;
+    (void)state;
+    memset(&im, 0, sizeof im);
+    build();
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &c);
+    /* 3 x 3 rays find the contour's pixels, give or take one: a smooth
+     * contour that crosses a pixel has such rays on either side in it or
+     * in an 8-neighbour */
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int arch, fl;
+            truth(&c, x, y, 3, &arch, &fl);
+            mixed[y][x] = arch && fl;
+        }
+    for (int y = 1; y + 1 < H; y++)
+        for (int x = 1; x + 1 < W; x++) {
+            int arch, fl, near = 0;
+            double t, e;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++)
+                    near |= mixed[y + dy][x + dx];
+            if (!near)
+                continue;
+            t = truth(&c, x, y, SUB, &arch, &fl);
+            if (!arch || !fl || arch + fl < SUB * SUB || kit_a(&im, x, y) < 0.999)
+                continue;
+            e = fabs(kit_vis(&im, 0, x, y) - t);
+            err += e, n++, off += e > OFF;
+        }
+    print_message("contour pixels %d: mean |vis error| %.4f, off by > %.2f: %d\n", n, n ? err / n : 0, OFF, off);
+    assert_true(n >= 40);
+    assert_true(err / n <= MEAN_ERR);
+    assert_true(off <= MAX_OFF_SHARE * n);
+    kit_free(&im);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_contour_mix),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
