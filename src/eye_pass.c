@@ -20,6 +20,7 @@ static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
 static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
 static uint16_t eye_fo[PIX]; /* the front layer's orientations on screen (formats.h) */
+static uint16_t eye_fp[PIX]; /* its first piece's patch's two sheets (formats.h) */
 static int eye_w, eye_h;
 
 /* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
@@ -395,6 +396,20 @@ static int fold_far_side(uint32_t zf, uint32_t tag)
     return (zf & TAG_BITS) == (tag ^ 1u);
 }
 
+/* eye_fp once a piece of tag `tag` and coverage cov (Q1.15) joins the
+ * front layer of first tag zf: its coverage, Q1.7 rounded to nearest
+ * (saturating), added to that of the first piece's orientation (low byte)
+ * or the other (high byte) when of the first piece's patch. */
+static uint16_t fp_join(uint16_t fp, uint32_t zf, uint32_t tag, int32_t cov)
+{
+    unsigned shift = ((zf ^ tag) & 1u) * 8; /* the patch's: fold_far_side */
+    uint32_t c;
+    if ((zf ^ tag) & ZA_TAG_PATCH)
+        return fp;
+    c = (fp >> shift & 0xFFu) + (((uint32_t)cov + 128) >> 8);
+    return (uint16_t)((fp & ~(0xFFu << shift)) | (c > 0xFFu ? 0xFFu : c) << shift);
+}
+
 /* Whether a piece of tag `tag` is of another patch than pixel i's front
  * layer: a surface behind a silhouette, not one surface split in two
  * layers by its slope (a wall's foot against the floor). */
@@ -465,6 +480,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_fo[i] = fo_join(0, tag, cov, 1);
+                eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
@@ -472,6 +488,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 int rec;
                 eye_af[i] = add_sat(eye_af[i], cov);
+                eye_fp[i] = fp_join(eye_fp[i], eye_zf[i], tag, cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way);
@@ -491,6 +508,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
                 eye_fo[i] = fo_join(0, tag, cov, 1);
+                eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 if (!held && sd_held(i) && !sd_back(i) && (eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
@@ -527,22 +545,26 @@ static size_t back_source(size_t i)
 }
 
 /* The front layer's coverage of pixel i as the back sources and the
- * resolve weigh it: where its pieces overlap (af > 1) over a back layer
- * and the surface is the front's, only that of the pieces facing on screen
- * the way the surface's piece faces.  The others are the far side of a
- * fold: at a contour both sheets cover the same part of the pixel, on the
- * surface's side, and must not hide the back layer beyond it (the
- * teapot's outline over the floor: the body counted twice, the floor's
- * share lost).  Orientation 0's is af less orientation 1's, unknown when af
- * saturates (then af). */
+ * resolve weigh it, without the far side of a fold: at a contour the
+ * fold's two sheets, facing opposite ways on screen, cover the same part
+ * of the pixel, on the surface's side, and must not hide the back layer
+ * beyond it (the teapot's outline over the floor: the body counted twice,
+ * the floor's share lost).  So af less the overlap of its first piece's
+ * patch's two sheets (the lesser of their coverages, eye_fp), and where
+ * the pieces overlap still (af > 1) over a back layer and the surface is
+ * the front's, at most the coverage of the pieces facing the way the
+ * surface's piece faces (a fold across two patches; orientation 0's is af
+ * less orientation 1's, unknown when af saturates). */
 static int32_t front_cover(size_t i)
 {
-    int32_t af = eye_af[i], o1 = (int32_t)(eye_fo[i] & ZA_FO_COVER) * 2;
+    int32_t af = eye_af[i], o1 = (int32_t)(eye_fo[i] & ZA_FO_COVER) * 2, cover = af;
+    if (af < 0xFFFF) /* (Q1.7 to Q1.15) */
+        cover = za_max32(af - za_min32(eye_fp[i] & 0xFF, eye_fp[i] >> 8) * 256, 0);
     if (af <= ONE15 || eye_ab[i] == 0 || sd_back(i))
-        return af;
+        return cover;
     if (eye_fo[i] & ZA_FO_REC)
-        return za_min32(o1, af);
-    return af < 0xFFFF ? za_max32(af - o1, 0) : af;
+        return za_min32(o1, cover);
+    return af < 0xFFFF ? za_min32(za_max32(af - o1, 0), cover) : cover;
 }
 
 /* The depth code of pixel i's surface's layer: the front's, or the

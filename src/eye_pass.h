@@ -1,6 +1,6 @@
 /* eye_pass.h - the eye's z and alpha buffers, the paint, and the resolve.
  *
- * Buffers, per pixel (22 bytes, 5.5 MiB at 512x512):
+ * Buffers, per pixel (24 bytes, 6 MiB at 512x512):
  *   zf  uint32  front layer: depth in the top 24 bits (Q0.24 of the view's
  *               [w_lo, w_hi]), then a 7-bit tag of its first piece's patch
  *               and 1 bit of that piece's orientation on screen
@@ -13,6 +13,8 @@
  *   fo  uint16  front layer's orientations on screen (formats.h): its
  *               coverage by pieces of orientation 1, and the orientation
  *               of the piece the surface was recorded from
+ *   fp  uint16  front layer's sheets (formats.h): the coverage of its first
+ *               piece's patch's pieces facing either way on screen
  *   rgb Q3.13   x3, linear colour, premultiplied, accumulated in the paint
  * and the pixel's surface at its centre, for the shadow pass (10 bytes,
  * 2.5 MiB at 512x512; formats.h):
@@ -63,11 +65,13 @@
  * So a pixel resolves to front over back over nothing, with
  * alpha = af' + (1 - af') * ab' (af' = min(1, af)): silhouettes are
  * antialiased against the background and against other surfaces.  The
- * visibility channels weigh the layers so too, but where the front's
- * pieces overlap (af > 1) over a back layer, af' is the coverage of the
- * front's pieces facing the way its surface's piece faces on screen (eye_fo):
- * the rest is a fold's far side, covering at a contour the same part of
- * the pixel again (the colours still weigh by af: a known limit).
+ * visibility channels weigh the layers so too, but without a fold's far
+ * side in af', which at a contour covers the same part of the pixel again:
+ * af less the lesser of the coverages of the first piece's patch's two
+ * sheets (fp), and where the front's pieces still overlap (af > 1) over a
+ * back layer, at most the coverage of those facing the way its surface's
+ * piece faces on screen (fo).  (The colours still weigh by af: a known
+ * limit.)
  *
  * The store: the visibility pass keeps each piece's depth code, tolerance
  * and cells' coverage (12 bytes + 2 a cell of its box, in a static

@@ -34,6 +34,10 @@
  *                            the surface was recorded from (bit 15) | the
  *                            front layer's coverage by pieces of
  *                            orientation 1, Q1.14, saturating (bits 0..14)
+ *   front sheets             uint16: the coverage of the front layer's
+ *                            pieces of its first piece's patch facing the
+ *                            other way on screen (high byte) and the same
+ *                            way (low byte), each Q1.7, saturating
  */
 #ifndef ZA_FORMATS_H
 #define ZA_FORMATS_H

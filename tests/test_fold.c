@@ -18,7 +18,8 @@
  * ray a hit), the mean |vis error| and the pixels off by more than 0.25
  * (make oracle-check's `off`) must stay small: 302 pixels, mean 0.0341 and
  * 15 off with the fold's far side counted (main at 74b1e9c), 0.0214 and 8
- * without.
+ * without it where the front's pieces overlap by more than the pixel,
+ * 0.0086 and 1 without the overlap of the patch's two sheets anywhere.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -37,9 +38,9 @@
 #define SUB 8
 #define Z0 -1.5
 #define Z1 1.5
-#define MEAN_ERR 0.028 /* mean |vis error| over the contour's pixels */
+#define MEAN_ERR 0.015 /* mean |vis error| over the contour's pixels */
 #define OFF 0.25
-#define MAX_OFF_SHARE 0.035 /* of the contour's pixels */
+#define MAX_OFF_SHARE 0.015 /* of the contour's pixels */
 
 static const double CURVE[4][2] = {{-1, 0}, {-1, 1.8}, {1, 1.8}, {1, 0}}; /* x, y */
 static const double LIGHT[3] = {-2, 9, -2};
