@@ -19,6 +19,8 @@ static za_q1_15 eye_af[PIX], eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
 static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
 static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
+static uint16_t eye_fo[PIX]; /* the front layer's orientations on screen (formats.h) */
+static uint16_t eye_fp[PIX]; /* its first piece's patch's two sheets (formats.h) */
 static int eye_w, eye_h;
 /* Per row, the columns [lo, hi) the visibility pass's pieces reached (lo
  * = hi: none): outside them every buffer above is as cleared, so the
@@ -403,10 +405,34 @@ static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, centr
     eye_fc[i] = fc;
 }
 
+/* eye_fo once a piece of tag `tag` and coverage cov (Q1.15) joins the
+ * front layer (fo 0: the layer's first piece); rec: the pixel's surface is
+ * now this piece's.  Orientation 1's coverage is kept at half (Q1.14),
+ * truncated: 2^-15 a piece, far under any share it decides. */
+static uint16_t fo_join(uint16_t fo, uint32_t tag, int32_t cov, int rec)
+{
+    uint32_t o = tag & 1u, c = (fo & ZA_FO_COVER) + (o ? (uint32_t)cov >> 1 : 0);
+    return (uint16_t)((rec ? o << 15 : fo & ZA_FO_REC) | (c > ZA_FO_COVER ? ZA_FO_COVER : c));
+}
+
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
 static int fold_far_side(uint32_t zf, uint32_t tag)
 {
     return (zf & TAG_BITS) == (tag ^ 1u);
+}
+
+/* eye_fp once a piece of tag `tag` and coverage cov (Q1.15) joins the
+ * front layer of first tag zf: its coverage, Q1.7 rounded to nearest
+ * (saturating), added to that of the first piece's orientation (low byte)
+ * or the other (high byte) when of the first piece's patch. */
+static uint16_t fp_join(uint16_t fp, uint32_t zf, uint32_t tag, int32_t cov)
+{
+    unsigned shift = ((zf ^ tag) & 1u) * 8; /* the patch's: fold_far_side */
+    uint32_t c;
+    if ((zf ^ tag) & ZA_TAG_PATCH)
+        return fp;
+    c = (fp >> shift & 0xFFu) + (((uint32_t)cov + 128) >> 8);
+    return (uint16_t)((fp & ~(0xFFu << shift)) | (c > 0xFFu ? 0xFFu : c) << shift);
 }
 
 /* Whether a piece of tag `tag` is of another patch than pixel i's front
@@ -494,20 +520,26 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                eye_fo[i] = fo_join(0, tag, cov, 1);
+                eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
+                int rec;
                 eye_af[i] = add_sat(eye_af[i], cov);
+                eye_fp[i] = fp_join(eye_fp[i], eye_zf[i], tag, cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way);
                  * the fold's far side never behind a nearer piece that
                  * misses the centre (a silhouette pixel: it borrows,
                  * shadow_pixels.c) */
-                if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                    (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag))))
+                rec = centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
+                      (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag)));
+                eye_fo[i] = fo_join(eye_fo[i], tag, cov, rec);
+                if (rec)
                     record(e, l, &cs, i, sd, 1, 0);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
@@ -516,6 +548,8 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tb[i] = eye_tf[i];
                 eye_zf[i] = code | tag;
                 eye_af[i] = add_sat(0, cov);
+                eye_fo[i] = fo_join(0, tag, cov, 1);
+                eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 if (!held && sd_held(i) && !sd_back(i) && (eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
@@ -551,6 +585,29 @@ static size_t back_source(size_t i)
     return (size_t)((int64_t)i + back_dx[k] + (int64_t)back_dy[k] * ZA_MAX_W);
 }
 
+/* The front layer's coverage of pixel i as the back sources and the
+ * resolve weigh it, without the far side of a fold: at a contour the
+ * fold's two sheets, facing opposite ways on screen, cover the same part
+ * of the pixel, on the surface's side, and must not hide the back layer
+ * beyond it (the teapot's outline over the floor: the body counted twice,
+ * the floor's share lost).  So af less the overlap of its first piece's
+ * patch's two sheets (the lesser of their coverages, eye_fp), and where
+ * the pieces overlap still (af > 1) over a back layer and the surface is
+ * the front's, at most the coverage of the pieces facing the way the
+ * surface's piece faces (a fold across two patches; orientation 0's is af
+ * less orientation 1's, unknown when af saturates). */
+static int32_t front_cover(size_t i)
+{
+    int32_t af = eye_af[i], o1 = (int32_t)(eye_fo[i] & ZA_FO_COVER) * 2, cover = af;
+    if (af < 0xFFFF) /* (Q1.7 to Q1.15) */
+        cover = za_max32(af - za_min32(eye_fp[i] & 0xFF, eye_fp[i] >> 8) * 256, 0);
+    if (af <= ONE15 || eye_ab[i] == 0 || sd_back(i))
+        return cover;
+    if (eye_fo[i] & ZA_FO_REC)
+        return za_min32(o1, cover);
+    return af < 0xFFFF ? za_min32(za_max32(af - o1, 0), cover) : cover;
+}
+
 /* The depth code of pixel i's surface's layer: the front's, or the
  * surface's own when it is the back layer's. */
 static uint32_t surface_code(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_CODE : eye_zf[i] & ~TAG_BITS; }
@@ -571,7 +628,7 @@ void za_eye_back_sources(void)
             int32_t zl = back ? (int32_t)(eye_zf[i] >> 16) : eye_zb[i], best;
             unsigned pick = 0;
             eye_sn[i] &= ~ZA_BACK_BITS;
-            if (eye_ab[i] == 0 || (eye_af[i] >= ONE15 && !back))
+            if (eye_ab[i] == 0 || (front_cover(i) >= ONE15 && !back))
                 continue;
             best = za_max32((int32_t)(surface_code(i) >> 16) - zl, zl - (int32_t)(surface_code(i) >> 16));
             for (unsigned n = 1; n < 9; n++) {
@@ -836,9 +893,12 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             /* the front surface at the centre */
             z[x] = depth_q16(eye, sd_back(i) ? (uint64_t)eye_fc[i] << 16 : eye_sd[i] & ZA_SD_CODE);
             j = back_source(i);
-            /* visibility of the surfaces seen, weighted as their colours, not
-             * premultiplied; with the front layer alone that weighted mean
-             * (af v + af / 2) / af is v itself */
+            /* visibility of the surfaces seen, weighted as their colours
+             * (the front's share without a fold's far side: front_cover),
+             * not premultiplied; with the front layer alone that weighted
+             * mean (af v + af / 2) / af is v itself */
+            af = za_min32(front_cover(i), ONE15);
+            bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
             if (bw == 0) {
                 for (int l = 0; l < n_lights; l++)
                     vis[l][x] = (za_q1_15)za_min32(lights[l].vis[sd_back(i) ? j : i], ONE15);
