@@ -239,9 +239,16 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
  * within `allowance` (half the light's), the first level for every patch
  * (budget.h), then level by level one deeper for each patch whose guess
  * (za_subdiv_depth_guess, one level of margin) asks for it, in patch order,
- * while the bound sum(4^cap) stays within; that bound is the plan. */
+ * while the bound sum(4^cap) stays within; that bound is the plan.  0 when
+ * some patch's cap falls short of its guess itself by more than the guess
+ * may overstate (GUESS_SHORT levels: the hull's box is wider than the
+ * pieces; teapot.scn's floor: guessed 11, sized 9 and 10): a walk would
+ * likely meet an open piece, so the caller sizes the plan at once instead
+ * of after a walk cut short (far_light.scn's floor, mostly outside the
+ * light's view: guessed 13, capped 10, sized 13). */
 #define GUESS_MARGIN 1
-static void plan_first(za_light_buf *b, const za_scene *s, uint64_t allowance, za_plan *plan)
+#define GUESS_SHORT 2
+static int plan_first(za_light_buf *b, const za_scene *s, uint64_t allowance, za_plan *plan)
 {
     int8_t want[ZA_MAX_PATCHES];
     int level = za_plan_first_level(s->n_patches, allowance), deeper = 1;
@@ -263,12 +270,16 @@ static void plan_first(za_light_buf *b, const za_scene *s, uint64_t allowance, z
                 deeper = 1;
             }
     }
+    for (int p = 0; p < s->n_patches; p++)
+        if (want[p] < ZA_SUBDIV_MAX_DEPTH && b->cap[p] + GUESS_SHORT < want[p] - GUESS_MARGIN)
+            return 0; /* (a patch across the near plane has no guess) */
     plan->leaves = bound;
     plan->coarser = 0;
     plan->first = -1;
     plan->depth = 0;
     b->lazy = 1;
     b->allowance = allowance;
+    return 1;
 }
 
 void za_shadow_plan_exact(za_light_buf *b, const za_scene *s, za_stats *stats)
@@ -304,8 +315,8 @@ za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos,
     b->has_cover = 0;
     b->piece_px = draw ? ZA_DRAWN_PIECE_TEXELS : ZA_LEAF_PX;
     b->drawn = draw && plan_drawing(b, s, allowance, plan);
-    if (!draw && (uint64_t)s->n_patches <= allowance / 2)
-        plan_first(b, s, allowance / 2, plan);
+    if (!draw && (uint64_t)s->n_patches <= allowance / 2 && plan_first(b, s, allowance / 2, plan))
+        ;
     else if (!b->drawn) {
         st = za_plan_light(&b->view, s, b->piece_px, allowance, b->cap, plan);
         if (st != ZA_OK)
