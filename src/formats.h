@@ -11,6 +11,14 @@
  *         light's screen (1 bit); the fossum method overwrites it with the
  *         layer's visibility (0..255)
  *
+ * A thin record (light_thin.h: a texel a light piece narrower than a
+ * texel crosses), 3 x uint32:
+ *   pos   the texel's index (y * ZA_LIGHT_MAP_SIZE + x) << 8 | the tag
+ *   near  the piece's nearest code << 8 | its box across x in the texel
+ *   far   its farthest code << 8 | its box across y
+ *   box   first 1/16 of the texel << 4 | last (0..15): the piece lies
+ *         within [first, last + 1] / 16 of the texel, rounded outwards
+ *
  * Eye depth codes, of [w_lo, w_hi] (the eye view's depth range, homogeneous)
  *   Q0.32 depth code         uint32, the full code (eye_pass.c depth_code)
  *   front layer word  zf     uint32: code's top 24 bits << 8 | tag (as a
@@ -50,6 +58,11 @@
 static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 8); }
 static inline uint32_t za_texel(int32_t code, uint32_t tag) { return (uint32_t)code << 8 | tag; }
 static inline uint32_t za_tag(int patch, int orient) { return (uint32_t)(patch & 0x7F) << 1 | (orient != 0); }
+
+#define ZA_THIN_SUB 16 /* a thin record's box: 1/16 texel */
+static inline uint32_t za_thin_box(int first, int last) { return (uint32_t)first << 4 | (uint32_t)last; }
+static inline int za_thin_first(uint32_t word) { return (int)(word >> 4 & 15u); }
+static inline int za_thin_last(uint32_t word) { return (int)(word & 15u); }
 
 #define ZA_SD_CODE 0xFFFFFF00u /* a surface depth word's code */
 #define ZA_SD_PATCH 0xFEu      /* its patch bits */

@@ -178,13 +178,20 @@ static void build_leaf(void *ctx, const za_leaf *l)
     int32_t z[4];
     int32_t tol;
     uint32_t tag;
+    int hold, thin;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     c->leaves++;
-    if (!holds_centre(l))
+    hold = holds_centre(l);
+    thin = za_thin_is(l->sx, l->sy);
+    if (!hold && !thin)
         return;
     tol = leaf_codes(c->b, l, z);
     tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
+    if (thin)
+        za_thin_piece(&c->b->thin, l->sx, l->sy, z, tag);
+    if (!hold)
+        return;
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
     raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
 }
@@ -199,6 +206,7 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
     b->drawn_box[0] = b->drawn_box[2] = ZA_LIGHT_SIZE, b->drawn_box[1] = b->drawn_box[3] = -1;
     for (int i = 0; i < TEXELS; i++)
         c->upper[i] = c->lower[i] = 0;
+    za_thin_clear(&b->thin);
 }
 
 /* The plan and the layers in one walk at budget.h's first level (the
@@ -232,6 +240,7 @@ static int plan_drawing(za_light_buf *b, const za_scene *s, uint64_t allowance, 
     b->drawn_leaves = c.leaves;
     b->drawn_dropped = dropped;
     b->drawn_depth = c.max_depth;
+    za_thin_finish(&b->thin, b->upper, b->lower);
     return 1;
 }
 
@@ -287,6 +296,8 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
         if (progress && progress(pctx, ZA_PHASE_LIGHTS, ++*done, total))
             return ZA_ERR_STOPPED;
     }
+    if (walk)
+        za_thin_finish(&b->thin, b->upper, b->lower);
     stats->leaves_light += c.leaves;
     stats->leaves_walked += c.leaves;
     if (c.max_depth > stats->max_depth)

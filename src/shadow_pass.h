@@ -43,6 +43,7 @@
 #define ZA_SHADOW_PASS_H
 
 #include "budget.h"
+#include "light_thin.h"
 
 #define ZA_LIGHT_SIZE ZA_LIGHT_MAP_SIZE
 #define ZA_BIAS_K0_Q16 (ZA_Q16_ONE / 2)               /* 0.5 texel */
@@ -66,6 +67,7 @@ typedef struct {
     uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
     int drawn_depth;                   /* its deepest leaf */
     int32_t drawn_box[4];              /* x0, x1, y0, y1: the layers' texels outside are empty (x0 > x1: all) */
+    za_thin_set thin;                  /* the texels of pieces thinner than a texel, with their depth spans */
 } za_light_buf;
 
 /* Light b's view from `pos` (size x size texels, <= ZA_LIGHT_SIZE), its

@@ -353,11 +353,28 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
     *hi = za_max64(*hi, a);
 }
 
+/* The samples of mask row r (light row N - 1 - r) in fine columns [k0,
+ * k1] and fine rows [l0, l1] (rev4): columns c with k0 <= 16 c + s <= k1,
+ * s its column shift; at the first and last row, only the columns whose
+ * fine row is in range. */
+static uint32_t row_bits(const receiver *rc, int r, int k0, int k1, int l0, int l1)
+{
+    const uint16_t *ge = rc->sl->fine_ge[rc->hy];
+    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
+    uint32_t bits;
+    if (lo > hi)
+        return 0;
+    bits = (2u << hi) - (1u << lo);
+    if (r == l0 >> 4)
+        bits &= ge[l0 & 15];
+    if (r == l1 >> 4)
+        bits &= ~(uint32_t)ge[(l1 & 15) + 1];
+    return bits;
+}
+
 /* OR the samples in fine columns [k0, k1] and fine rows [l0, l1] (rev4),
  * widened by one each side, into a 16x16 mask (buffer y grows downwards,
- * light samples upwards: rows flip).  Row r's samples: columns c with
- * k0 <= 16 c + s <= k1, s its column shift; at the first and last row,
- * only the columns whose fine row is in range.  The widening closes the
+ * light samples upwards: rows flip; row_bits above).  The widening closes the
  * gaps of a few fine columns between the images of neighbouring blocker
  * squares at different depths, through which the fine pattern leaks light
  * into umbrae as faint streaks (soft_sphere's sheet); it costs an edge
@@ -365,22 +382,11 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
  * soft_sphere 0.0109 -> 0.0116, testbed_soft 0.1009 -> 0.0976). */
 static void or_rect(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1)
 {
-    const uint16_t *ge = rc->sl->fine_ge[rc->hy];
     if (k0 > k1 || l0 > l1)
         return;
     k0 = za_max32(k0 - 1, 0), k1 = za_min32(k1 + 1, FINE - 1), l0 = za_max32(l0 - 1, 0), l1 = za_min32(l1 + 1, FINE - 1);
-    for (int r = l0 >> 4; r <= l1 >> 4; r++) {
-        int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
-        uint32_t bits;
-        if (lo > hi)
-            continue;
-        bits = (2u << hi) - (1u << lo);
-        if (r == l0 >> 4)
-            bits &= ge[l0 & 15];
-        if (r == l1 >> 4)
-            bits &= ~(uint32_t)ge[(l1 & 15) + 1];
-        mask[N - 1 - r] |= (uint16_t)bits;
-    }
+    for (int r = l0 >> 4; r <= l1 >> 4; r++)
+        mask[N - 1 - r] |= (uint16_t)row_bits(rc, r, k0, k1, l0, l1);
 }
 
 /* OR the samples [c0, c1] of a segment's mask into the rows whose offset
@@ -1067,6 +1073,173 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
     }
 }
 
+/* ---- thin records (light_thin.h): blockers narrower than a texel ---- */
+
+/* d reduced by one shift (both components) to under 2^24: the direction kept. */
+static void thin_reduce(int64_t d[][2], int n)
+{
+    int64_t big = 0;
+    for (int i = 0; i < n; i++)
+        big = za_max64(big, za_max64(d[i][0] < 0 ? -d[i][0] : d[i][0], d[i][1] < 0 ? -d[i][1] : d[i][1]));
+    while (big >= ((int64_t)1 << 24)) {
+        big >>= 1;
+        for (int i = 0; i < n; i++)
+            d[i][0] = za_asr64(d[i][0], 1), d[i][1] = za_asr64(d[i][1], 1);
+    }
+}
+
+static int64_t cross2(const int64_t a[2], const int64_t b[2]) { return a[0] * b[1] - a[1] * b[0]; }
+
+/* OR into the mask the samples in fine columns [k0, k1] and rows [l0,
+ * l1] (widened as or_rect's) that lie in the cone from the light's centre
+ * between directions d1 and d2 (counter-clockwise, in the light's image:
+ * x times fy, y times fx, so that both axes are in half extents). */
+static void or_cone(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1, const int64_t d1[2],
+                    const int64_t d2[2])
+{
+    if (k0 > k1 || l0 > l1)
+        return;
+    k0 = za_max32(k0 - 1, 0), k1 = za_min32(k1 + 1, FINE - 1), l0 = za_max32(l0 - 1, 0), l1 = za_min32(l1 + 1, FINE - 1);
+    for (int r = l0 >> 4; r <= l1 >> 4; r++) {
+        const int s = rev4[r] ^ rc->hx;
+        uint32_t bits = row_bits(rc, r, k0, k1, l0, l1) & ~(uint32_t)mask[N - 1 - r], keep = 0;
+        for (int c = 0; bits >> c; c++) {
+            /* the sample at fine column 16 c + s, fine row 16 r + (rev4[c] ^ hy):
+             * (2 X + 1 - FINE) + j, in 1 / FINE of the half extents, Q16.16 */
+            int64_t p[2];
+            if (!(bits >> c & 1))
+                continue;
+            p[0] = (int64_t)(2 * (16 * c + s) + 1 - FINE) * 65536 + rc->jx;
+            p[1] = (int64_t)(2 * (16 * r + (rev4[c] ^ rc->hy)) + 1 - FINE) * 65536 + rc->jy;
+            if (cross2(d1, p) >= 0 && cross2(p, d2) >= 0)
+                keep |= 1u << c;
+        }
+        mask[N - 1 - r] |= (uint16_t)keep;
+    }
+}
+
+/* One thin record r (light_thin.h) of another patch as a blocker: its box
+ * in its texel (x, y), swept from its nearest code to its farthest, or to
+ * the farthest code that still blocks (is_blocker's threshold for other
+ * patches, without the K0 rule's interior test: a thin surface has none);
+ * a box that holds the receiver at its nearest code alone (a contact,
+ * left to contact_planes and the layers: swept, it would hide the whole
+ * light).  The images of a box at the
+ * depths of the sweep are the box scaled about the light's centre; their
+ * union is the box of the two ends' images within the cone from the
+ * centre the box spans (all of that box when the box holds the receiver). */
+static void thin_record(const receiver *rc, const za_thin *r, uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    const uint32_t i = r->pos >> 8, tag = r->pos & ZA_TAG_PATCH;
+    const int x = (int)(i % ZA_LIGHT_SIZE), y = (int)(i / ZA_LIGHT_SIZE);
+    const int32_t cn = za_layer_code(r->near);
+    int64_t thr, sxn, sxf, syn, syf, e[4], ax[2], ay[2];
+    int32_t cf;
+    rc->sl->texels++;
+    /* the receiver's own surface: a smooth one does not shadow itself, and
+     * its own rim's texels decide (testbed_soft's saddle under its grazing
+     * light: facing RMSE 0.24 with its own records) */
+    if (tag == rc->patch_tag)
+        return;
+    thr = rc->pq == 0 ? rc->c0_own
+                      : rc->c0 + za_max64(plane_at(rc, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                                   (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y),
+                                          0);
+    if (cn <= thr)
+        return;
+    cf = (int32_t)za_max64(za_max64(za_layer_code(r->far), thr), rc->cr + 1);
+    e[0] = (int64_t)x * TEXEL + za_thin_first(r->near & ZA_TAG_BITS) * (TEXEL / ZA_THIN_SUB) - rc->pos_x;
+    e[1] = (int64_t)x * TEXEL + (za_thin_last(r->near & ZA_TAG_BITS) + 1) * (TEXEL / ZA_THIN_SUB) - rc->pos_x;
+    e[2] = (int64_t)y * TEXEL + za_thin_first(r->far & ZA_TAG_BITS) * (TEXEL / ZA_THIN_SUB) - rc->pos_y;
+    e[3] = (int64_t)y * TEXEL + (za_thin_last(r->far & ZA_TAG_BITS) + 1) * (TEXEL / ZA_THIN_SUB) - rc->pos_y;
+    if (e[0] <= 0 && e[1] >= 0 && (sl->kind == ZA_LIGHT_SEGMENT || (e[2] <= 0 && e[3] >= 0)))
+        cf = cn; /* the box holds the receiver: its nearest depth alone (a contact: contact_planes, the layers) */
+    sxn = za_max64(scale_x(sl, cn - rc->cr), 1), sxf = za_max64(scale_x(sl, cf - rc->cr), 1);
+    ax[0] = za_min64(on_light(e[0], sxn), on_light(e[0], sxf));
+    ax[1] = za_max64(on_light(e[1], sxn), on_light(e[1], sxf));
+    if (ax[0] > 65536 || ax[1] < -65536)
+        return;
+    rc->sl->seen_code = za_min32(rc->sl->seen_code, cf);
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        int c_lo, c_hi;
+        sample_range(ax[0], ax[1], SEG_N, rc->jx, &c_lo, &c_hi);
+        or_segment(mask, c_lo, c_hi, e[2], e[3]);
+        return;
+    }
+    syn = za_max64(scale_y(sl, cn - rc->cr), 1), syf = za_max64(scale_y(sl, cf - rc->cr), 1);
+    ay[0] = za_min64(on_light(e[2], syn), on_light(e[2], syf));
+    ay[1] = za_max64(on_light(e[3], syn), on_light(e[3], syf));
+    if (ay[0] > 65536 || ay[1] < -65536)
+        return;
+    {
+        int k0, k1, l0, l1;
+        sample_range(ax[0], ax[1], FINE, rc->jx, &k0, &k1);
+        sample_range(ay[0], ay[1], FINE, rc->jy, &l0, &l1);
+        if (cf == cn) {
+            or_rect(rc, mask, k0, k1, l0, l1);
+            return;
+        }
+        {
+            /* the box's corners as directions on the light; the cone's
+             * edges are the two that all others lie counter-clockwise of,
+             * and clockwise of (the box misses the centre: under 180 degrees) */
+            int64_t d[4][2], f[1][2] = {{sl->fy_q8, sl->fx_q8}};
+            int a = 0, b = 0;
+            thin_reduce(f, 1); /* the ratio kept, small enough to multiply */
+            for (int k = 0; k < 4; k++)
+                d[k][0] = e[k & 1] * za_max64(f[0][0], 1), d[k][1] = e[2 + (k >> 1)] * za_max64(f[0][1], 1);
+            thin_reduce(d, 4);
+            for (int k = 0; k < 4; k++) {
+                int first = 1, last = 1;
+                for (int m = 0; m < 4; m++)
+                    first &= cross2(d[k], d[m]) >= 0, last &= cross2(d[m], d[k]) >= 0;
+                if (first)
+                    a = k;
+                if (last)
+                    b = k;
+            }
+            or_cone(rc, mask, k0, k1, l0, l1, d[a], d[b]);
+        }
+    }
+}
+
+/* Every thin record in reach of the receiver (the tiles that may hold a
+ * blocker whose image reaches the light, as may_block's test) as a
+ * blocker; stops when the mask is full. */
+static void thin_blockers(const receiver *rc, uint16_t *mask)
+{
+    const za_thin_set *t = &rc->b->thin;
+    const za_soft_state *sl = rc->sl;
+    int64_t rx, ry;
+    int x0, x1, y0, y1;
+    if (t->max_near <= rc->c0)
+        return;
+    rx = scale_x(sl, t->max_near - rc->cr) + TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, t->max_near - rc->cr)) + TEXEL;
+    x0 = (int)za_max64(za_asr64(rc->pos_x - rx, 8), 0) / ZA_THIN_TILE;
+    x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0) / ZA_THIN_TILE;
+    y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    for (int ty = y0; ty <= y1; ty++)
+        for (int tx = x0; tx <= x1; tx++) {
+            const int k = ty * ZA_THIN_TILES + tx;
+            int32_t cu = t->tile_near[k];
+            int64_t gx = (int64_t)tx * ZA_THIN_TILE * TEXEL, gy = (int64_t)ty * ZA_THIN_TILE * TEXEL, dx, dy;
+            if (cu <= rc->c0)
+                continue;
+            dx = za_max64(za_max64(gx - rc->pos_x, rc->pos_x - (gx + ZA_THIN_TILE * TEXEL)), 0);
+            dy = za_max64(za_max64(gy - rc->pos_y, rc->pos_y - (gy + ZA_THIN_TILE * TEXEL)), 0);
+            if (dx > scale_x(sl, cu - rc->cr) + TEXEL ||
+                dy > (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL)
+                continue;
+            for (uint32_t j = t->start[k]; j < t->start[k + 1]; j++)
+                thin_record(rc, &t->rec[j], mask);
+            if (mask_full(rc, mask))
+                return;
+        }
+}
+
 static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
                             int64_t slope, const int64_t nl[3], const int64_t plane[3], int64_t aim[2])
 {
@@ -1078,6 +1251,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
     contact_planes(&rc, mask);
     sl->seen_code = ZA_CODE_MAX + 1;
+    thin_blockers(&rc, mask);
     scan(&rc, mask, NULL);
     sl->seen.pos_x = pos_x, sl->seen.pos_y = pos_y;
     /* a segment's reach across it is a fraction of a texel: none */

@@ -46,6 +46,12 @@
  *     floor pixel the mean over 4 x 4 rays of the exact visible fraction;
  *     the pixels the edge crosses against it (one sample at the pixel
  *     centre gives 0 or 1: RMS over 0.3).
+ *  j. A wall edge-on to a rectangular light: in the plane through its
+ *     centre, so that from there the wall is a line with no area (the
+ *     light buffers' thin records, src/light_thin.h); from each floor
+ *     point the exact visible fraction of the light as in h, on both
+ *     sides of the wall: the strip at its foot (half the light hidden)
+ *     and the penumbrae beside it, RMS and worst error at the foot.
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -712,47 +718,62 @@ static void test_hard_contact(void **state)
 #define H_ROWS 512 /* the light's rows along z, for the integral */
 #define H_LEAK 0.1 /* the most of the light a point at the foot may see */
 
-/* The fraction of the light seen from floor point (X, 0, Z), Z > 0: the
- * segment from it to a light point (sx, H_LY, sz) crosses z = 0 at
- * t = Z / (Z - sz), at height t H_LY and x = X + t (sx - X); so along
- * each row sz of the light the wall hides sx in [X + (H_X0 - X) / t,
- * X + (H_X1 - X) / t] where t H_LY <= H_HW. */
-static double wall_vis(double X, double Z)
+/* A wall x in [x0, x1] at z = 0, hw high, and a square light of side ls
+ * centred at (lx, ly, lz), parallel to the floor. */
+typedef struct {
+    double x0, x1, hw, lx, ly, lz, ls;
+} wall_light;
+
+static const wall_light h_wall = {H_X0, H_X1, H_HW, H_LX, H_LY, H_LZ, H_LS};
+
+/* The fraction of the light seen from floor point (X, 0, Z), Z != 0: the
+ * segment from it to a light point (sx, ly, sz), sz across the wall's
+ * plane, crosses z = 0 at t = Z / (Z - sz), at height t ly and x = X +
+ * t (sx - X); so along each row sz of the light the wall hides sx in
+ * [X + (x0 - X) / t, X + (x1 - X) / t] where t ly <= hw. */
+static double wall_vis(const wall_light *w, double X, double Z)
 {
     double hidden = 0;
     for (int r = 0; r < H_ROWS; r++) {
-        double sz = H_LZ + ((r + 0.5) / H_ROWS - 0.5) * H_LS, t = Z / (Z - sz);
-        if (t * H_LY > H_HW)
+        double sz = w->lz + ((r + 0.5) / H_ROWS - 0.5) * w->ls, t = Z / (Z - sz);
+        if (Z * sz >= 0 || t * w->ly > w->hw)
             continue;
-        hidden += overlap1(X + (H_X0 - X) / t, X + (H_X1 - X) / t, H_LX - H_LS / 2, H_LX + H_LS / 2) / H_LS;
+        hidden += overlap1(X + (w->x0 - X) / t, X + (w->x1 - X) / t, w->lx - w->ls / 2, w->lx + w->ls / 2) / w->ls;
     }
     return 1 - hidden / H_ROWS;
 }
 
-static void test_soft_contact(void **state)
+/* The floor and wall w under its light, rendered soft from above (160 x
+ * 80, 0.015 units a pixel, centred at (0.05, zc)). */
+static void wall_render(const wall_light *w, double zc, kit_image *im, kit_camera *cam)
 {
     const double kd[3] = {0.6, 0.6, 0.6};
-    const double a[3] = {H_X0, 0, 0}, b[3] = {H_X1, 0, 0}, c[3] = {H_X0, H_HW, 0}, d[3] = {H_X1, H_HW, 0};
+    const double a[3] = {w->x0, 0, 0}, b[3] = {w->x1, 0, 0}, c[3] = {w->x0, w->hw, 0}, d[3] = {w->x1, w->hw, 0};
+    za_light *l;
+    kit_begin_down(&sc, 160, 80, 0.05, zc, 6, 0.6, RIGHT_X);
+    l = kit_light(&sc, "key", ZA_LIGHT_RECT, w->lx, w->ly, w->lz);
+    l->edge_u = kit_v3(w->ls, 0, 0);
+    l->edge_v = kit_v3(0, 0, w->ls);
+    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
+    kit_quad(&sc, a, b, c, d, kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, im), ZA_OK);
+    kit_camera_of(&sc, cam);
+}
+
+static void test_soft_contact(void **state)
+{
     double se = 0, worst_foot = 0;
     int n = 0, foot = 0, leaks = 0;
     kit_image im = {0};
     kit_camera cam;
-    za_light *l;
     (void)state;
-    kit_begin_down(&sc, 160, 80, 0.05, 0.2, 6, 0.6, RIGHT_X);
-    l = kit_light(&sc, "key", ZA_LIGHT_RECT, H_LX, H_LY, H_LZ);
-    l->edge_u = kit_v3(H_LS, 0, 0);
-    l->edge_v = kit_v3(0, 0, H_LS);
-    kit_flat(&sc, -3, 3, -3, 3, 0, kd);
-    kit_quad(&sc, a, b, c, d, kd);
-    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
-    kit_camera_of(&sc, &cam);
+    wall_render(&h_wall, 0.2, &im, &cam);
     for (int y = 0; y < im.h; y++)
         for (int x = 0; x < im.w; x++) {
             double p[3], t = kit_hit_y(&cam, x + 0.5, y + 0.5, 0, p), want, got;
             if (kit_a(&im, x, y) != 1.0 || fabs(kit_z(&im, x, y) - t) > 1e-3 * t || p[2] <= 0)
                 continue; /* not the floor in front of the wall (its top is seen edge-on) */
-            want = wall_vis(p[0], p[2]);
+            want = wall_vis(&h_wall, p[0], p[2]);
             got = kit_vis(&im, 0, x, y);
             n++;
             se += (got - want) * (got - want);
@@ -825,13 +846,53 @@ static void test_sub_pixel_penumbra(void **state)
     assert_true(sqrt(se / n) <= 0.2);
 }
 
+/* ------------------------------------------------------------ j. a wall edge-on to the light */
+
+/* The wall in the plane z = 0 through the light's centre: from there it
+ * is a line, with no area in the light's buffer. */
+static const wall_light j_wall = {-0.8, 0.9, 1.5, 0.3, 3, 0, 1};
+#define J_FOOT 0.1 /* floor points this near the wall's plane, clear of its ends: its foot */
+
+static void test_soft_edge_on(void **state)
+{
+    double se = 0, worst_foot = 0;
+    int n = 0, foot = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    (void)state;
+    wall_render(&j_wall, 0.03, &im, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double p[3], t = kit_hit_y(&cam, x + 0.5, y + 0.5, 0, p), want, got;
+            if (kit_a(&im, x, y) != 1.0 || fabs(kit_z(&im, x, y) - t) > 1e-3 * t)
+                continue; /* the wall, seen edge-on from above */
+            want = wall_vis(&j_wall, p[0], p[2]);
+            if (want >= 0.98)
+                continue;
+            got = kit_vis(&im, 0, x, y);
+            n++;
+            se += (got - want) * (got - want);
+            if (fabs(p[2]) < J_FOOT && p[0] > j_wall.x0 + 0.05 && p[0] < j_wall.x1 - 0.05) {
+                foot++;
+                worst_foot = fmax(worst_foot, fabs(got - want));
+            }
+        }
+    kit_free(&im);
+    printf("edge-on wall: %d floor pixels in its shadow, RMS %.4f; %d at its foot, worst error %.3f\n", n,
+           sqrt(se / n), foot, worst_foot);
+    assert_true(n > 3000 && foot > 500);
+    assert_true(sqrt(se / n) <= 0.025); /* before the thin records: 0.27, the worst at the foot 0.49 */
+    assert_true(worst_foot <= 0.08);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shading),     cmocka_unit_test(test_bspline),    cmocka_unit_test(test_coverage),
         cmocka_unit_test(test_depth_order), cmocka_unit_test(test_penumbra_x), cmocka_unit_test(test_penumbra_z),
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
-        cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_sub_pixel_penumbra),
+        cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_soft_edge_on),
+        cmocka_unit_test(test_sub_pixel_penumbra),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));

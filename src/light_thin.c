@@ -1,0 +1,187 @@
+/* light_thin.c - a light buffer's thin records (see light_thin.h). */
+#include "light_thin.h"
+
+#include "formats.h"
+#include "tri.h"
+
+#define SIZE ZA_LIGHT_MAP_SIZE
+#define FULL (ZA_THIN_SLOTS / 8 * 7) /* records a table takes */
+
+void za_thin_clear(za_thin_set *t)
+{
+    for (int i = 0; i < ZA_THIN_SLOTS; i++)
+        t->rec[i].near = 0;
+    t->n = t->lost = 0;
+}
+
+/* Texel (tx, ty)'s record of tag `tag` grows by a piece of codes [far,
+ * near] and boxes bx, by (formats.h) within it. */
+static void add(za_thin_set *t, int32_t tx, int32_t ty, uint32_t tag, int32_t near, int32_t far, uint32_t bx,
+                uint32_t by)
+{
+    uint32_t pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
+    uint32_t h = (pos * 0x9E3779B1u) >> 16 & (ZA_THIN_SLOTS - 1);
+    for (;; h = (h + 1) & (ZA_THIN_SLOTS - 1)) {
+        za_thin *r = &t->rec[h];
+        if (r->near == 0) {
+            if (t->n >= FULL) {
+                t->lost++;
+                return;
+            }
+            t->n++;
+            r->pos = pos, r->near = za_texel(near, bx), r->far = za_texel(far, by);
+            return;
+        }
+        if (r->pos == pos) {
+            uint32_t ox = r->near & ZA_TAG_BITS, oy = r->far & ZA_TAG_BITS;
+            ox = za_thin_box(za_min32(za_thin_first(ox), za_thin_first(bx)), za_max32(za_thin_last(ox), za_thin_last(bx)));
+            oy = za_thin_box(za_min32(za_thin_first(oy), za_thin_first(by)), za_max32(za_thin_last(oy), za_thin_last(by)));
+            r->near = za_texel(za_max32(za_layer_code(r->near), near), ox);
+            r->far = za_texel(za_min32(za_layer_code(r->far), far), oy);
+            return;
+        }
+    }
+}
+
+/* Whether triangle (a, b, c) of corners x, y (relative, Q.7) touches the
+ * texel square [x0, x0 + 1] x [y0, y0 + 1] (Q.7): on each edge's normal the
+ * square's projection meets the triangle's (the third vertex's side of
+ * the edge).  A degenerate triangle is its segment (or point): the same
+ * test on its line's normal, the boxes having been checked. */
+static int touches(const int32_t *x, const int32_t *y, int a, int b, int c, int32_t x0, int32_t y0)
+{
+    const int v[3] = {a, b, c};
+    for (int k = 0; k < 3; k++) {
+        int i = v[k], j = v[(k + 1) % 3], o = v[(k + 2) % 3];
+        int64_t nx = -(int64_t)(y[j] - y[i]), ny = (int64_t)(x[j] - x[i]);
+        int64_t p = nx * x[i] + ny * y[i], q = nx * x[o] + ny * y[o], s = nx * x0 + ny * y0;
+        int64_t s_lo = s + za_min64(nx, 0) * ZA_SUBPX_ONE + za_min64(ny, 0) * ZA_SUBPX_ONE;
+        int64_t s_hi = s + za_max64(nx, 0) * ZA_SUBPX_ONE + za_max64(ny, 0) * ZA_SUBPX_ONE;
+        if (s_hi < za_min64(p, q) || s_lo > za_max64(p, q))
+            return 0;
+    }
+    return 1;
+}
+
+/* The box [lo, hi] (Q.7, relative to the texel's edge) in 1/16 texel,
+ * rounded outwards, within the texel. */
+static uint32_t sub_box(int32_t lo, int32_t hi)
+{
+    const unsigned sh = ZA_SUBPX_BITS - 4; /* Q.7 -> 1/16 texel (ZA_THIN_SUB) */
+    int32_t first = za_clamp32(za_asr32(lo, sh), 0, ZA_THIN_SUB - 1);
+    int32_t last = za_clamp32(-za_asr32(-hi, sh) - 1, first, ZA_THIN_SUB - 1); /* ceil - 1 */
+    return za_thin_box(first, last);
+}
+
+/* The box of corners x, y (Q24.7): bx[0..1] across x, by[0..1] across y. */
+static void corner_box(const int32_t x[4], const int32_t y[4], int32_t bx[2], int32_t by[2])
+{
+    bx[0] = bx[1] = x[0], by[0] = by[1] = y[0];
+    for (int i = 1; i < 4; i++) {
+        bx[0] = za_min32(bx[0], x[i]), bx[1] = za_max32(bx[1], x[i]);
+        by[0] = za_min32(by[0], y[i]), by[1] = za_max32(by[1], y[i]);
+    }
+}
+
+int za_thin_is(const int32_t x[4], const int32_t y[4])
+{
+    int32_t bx[2], by[2];
+    int64_t a1, a2, side;
+    corner_box(x, y, bx, by);
+    side = za_max64((int64_t)bx[1] - bx[0], (int64_t)by[1] - by[0]);
+    if (side > ZA_THIN_EXTENT * ZA_SUBPX_ONE || bx[1] < 0 || by[1] < 0 || bx[0] >= SIZE * ZA_SUBPX_ONE ||
+        by[0] >= SIZE * ZA_SUBPX_ONE)
+        return 0;
+    /* relative to the box: small numbers */
+    a1 = za_edge_fn(x[0] - bx[0], y[0] - by[0], x[1] - bx[0], y[1] - by[0], x[2] - bx[0], y[2] - by[0]);
+    a2 = za_edge_fn(x[0] - bx[0], y[0] - by[0], x[2] - bx[0], y[2] - by[0], x[3] - bx[0], y[3] - by[0]);
+    return (a1 < 0 ? -a1 : a1) + (a2 < 0 ? -a2 : a2) <= 2 * side * ZA_SUBPX_ONE; /* doubled areas */
+}
+
+void za_thin_piece(za_thin_set *t, const int32_t x[4], const int32_t y[4], const int32_t z[4], uint32_t tag)
+{
+    int32_t bx[2], by[2], rx[4], ry[4], near = z[0], far = z[0];
+    corner_box(x, y, bx, by);
+    for (int i = 0; i < 4; i++) { /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
+        rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
+        near = za_max32(near, z[i]), far = za_min32(far, z[i]);
+    }
+    for (int32_t ty = za_max32(za_asr32(by[0], ZA_SUBPX_BITS), 0);
+         ty <= za_min32(za_asr32(by[1], ZA_SUBPX_BITS), SIZE - 1); ty++)
+        for (int32_t tx = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0);
+             tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
+            int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
+            if (touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy))
+                add(t, tx, ty, tag, near, far, sub_box(-ox, bx[1] - bx[0] - ox), sub_box(-oy, by[1] - by[0] - oy));
+        }
+}
+
+/* Sort key: tile, then texel and tag. */
+static uint64_t key(const za_thin *r)
+{
+    uint32_t i = r->pos >> 8, x = i % SIZE, y = i / SIZE;
+    return (uint64_t)((y / ZA_THIN_TILE) * ZA_THIN_TILES + x / ZA_THIN_TILE) << 32 | r->pos;
+}
+
+static void sift(za_thin *a, uint32_t i, uint32_t n)
+{
+    for (;;) {
+        uint32_t c = 2 * i + 1;
+        za_thin tmp;
+        if (c >= n)
+            return;
+        if (c + 1 < n && key(&a[c + 1]) > key(&a[c]))
+            c++;
+        if (key(&a[i]) >= key(&a[c]))
+            return;
+        tmp = a[i], a[i] = a[c], a[c] = tmp;
+        i = c;
+    }
+}
+
+/* Whether the layers stand for record r already: at its texel or one of
+ * its eight neighbours they show its surface (its patch: there the
+ * surface has area in the buffer, and its texels with their bridges,
+ * soft_shadow.c, follow it more closely than the record's box swept over
+ * its depth span, which would widen its rims by up to a texel), or a
+ * surface about as near as its nearest point (within a quarter of its
+ * span: a box's side face edge-on beside its top), beyond which its sweep
+ * hides little more. */
+static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *lower)
+{
+    const int32_t i = (int32_t)(r->pos >> 8), x = i % SIZE, y = i / SIZE;
+    const int32_t near = za_layer_code(r->near), far = za_layer_code(r->far), level = near - (near - far) / 4;
+    for (int32_t v = za_max32(y - 1, 0); v <= za_min32(y + 1, SIZE - 1); v++)
+        for (int32_t u = za_max32(x - 1, 0); u <= za_min32(x + 1, SIZE - 1); u++) {
+            int32_t j = v * SIZE + u;
+            if (za_layer_code(upper[j]) >= level || (za_layer_code(upper[j]) != 0 && !((upper[j] ^ r->pos) & ZA_TAG_PATCH)) ||
+                (za_layer_code(lower[j]) != 0 && !((lower[j] ^ r->pos) & ZA_TAG_PATCH)))
+                return 1;
+        }
+    return 0;
+}
+
+void za_thin_finish(za_thin_set *t, const uint32_t *upper, const uint32_t *lower)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < ZA_THIN_SLOTS; i++) /* the records kept to the front, in slot order */
+        if (t->rec[i].near != 0 && !near_layers(&t->rec[i], upper, lower))
+            t->rec[n++] = t->rec[i];
+    t->n = n;
+    for (uint32_t i = n / 2; i-- > 0;) /* heapsort: no heap memory, the same order everywhere */
+        sift(t->rec, i, n);
+    for (uint32_t m = n; m > 1; m--) {
+        za_thin tmp = t->rec[0];
+        t->rec[0] = t->rec[m - 1], t->rec[m - 1] = tmp;
+        sift(t->rec, 0, m - 1);
+    }
+    t->max_near = 0;
+    for (int k = 0, i = 0; k < ZA_THIN_TILES * ZA_THIN_TILES; k++) {
+        t->start[k] = (uint32_t)i;
+        t->tile_near[k] = 0;
+        for (; (uint32_t)i < n && key(&t->rec[i]) >> 32 == (uint64_t)k; i++)
+            t->tile_near[k] = za_max32(t->tile_near[k], za_layer_code(t->rec[i].near));
+        t->max_near = za_max32(t->max_near, t->tile_near[k]);
+    }
+    t->start[ZA_THIN_TILES * ZA_THIN_TILES] = n;
+}
