@@ -14,22 +14,50 @@ void za_thin_clear(za_thin_set *t)
     t->n = t->lost = 0;
 }
 
+/* Whether the layers stand for record r already: at its texel or one of
+ * its eight neighbours they show its surface (its patch: there the
+ * surface has area in the buffer, and its texels with their bridges,
+ * soft_shadow.c, follow it more closely than the record's box swept over
+ * its depth span, which would widen its rims by up to a texel), or a
+ * surface about as near as its nearest point (within a quarter of its
+ * span: a box's side face edge-on beside its top), beyond which its sweep
+ * hides little more. */
+static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *lower)
+{
+    const int32_t i = (int32_t)(r->pos >> 8), x = i % SIZE, y = i / SIZE;
+    const int32_t near = za_layer_code(r->near), far = za_layer_code(r->far), level = near - (near - far) / 4;
+    for (int32_t v = za_max32(y - 1, 0); v <= za_min32(y + 1, SIZE - 1); v++)
+        for (int32_t u = za_max32(x - 1, 0); u <= za_min32(x + 1, SIZE - 1); u++) {
+            int32_t j = v * SIZE + u;
+            if (za_layer_code(upper[j]) >= level || (za_layer_code(upper[j]) != 0 && !((upper[j] ^ r->pos) & ZA_TAG_PATCH)) ||
+                (za_layer_code(lower[j]) != 0 && !((lower[j] ^ r->pos) & ZA_TAG_PATCH)))
+                return 1;
+        }
+    return 0;
+}
+
 /* Texel (tx, ty)'s record of tag `tag` grows by a piece of codes [far,
- * near] and boxes bx, by (formats.h) within it. */
-static void add(za_thin_set *t, int32_t tx, int32_t ty, uint32_t tag, int32_t near, int32_t far, uint32_t bx,
-                uint32_t by)
+ * near] and boxes bx, by (formats.h) within it; a new record only where
+ * the layers drawn so far do not stand for it already (near_layers: the
+ * test again at the end, when they are whole, so that records a grazing
+ * surface would leave do not fill the table: soft_tube's wall lost 44,037). */
+static void add(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, int32_t tx, int32_t ty, uint32_t tag,
+                int32_t near, int32_t far, uint32_t bx, uint32_t by)
 {
     uint32_t pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
     uint32_t h = (pos * 0x9E3779B1u) >> 16 & (ZA_THIN_SLOTS - 1);
     for (;; h = (h + 1) & (ZA_THIN_SLOTS - 1)) {
         za_thin *r = &t->rec[h];
         if (r->near == 0) {
+            const za_thin fresh = {pos, za_texel(near, bx), za_texel(far, by)};
+            if (near_layers(&fresh, upper, lower))
+                return;
             if (t->n >= FULL) {
                 t->lost++;
                 return;
             }
             t->n++;
-            r->pos = pos, r->near = za_texel(near, bx), r->far = za_texel(far, by);
+            *r = fresh;
             return;
         }
         if (r->pos == pos) {
@@ -98,21 +126,26 @@ int za_thin_is(const int32_t x[4], const int32_t y[4])
     return (a1 < 0 ? -a1 : a1) + (a2 < 0 ? -a2 : a2) <= 2 * side * ZA_SUBPX_ONE; /* doubled areas */
 }
 
-void za_thin_piece(za_thin_set *t, const int32_t x[4], const int32_t y[4], const int32_t z[4], uint32_t tag)
+void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, const int32_t x[4], const int32_t y[4],
+                   const int32_t z[4], uint32_t tag)
 {
     int32_t bx[2], by[2], rx[4], ry[4], near = z[0], far = z[0];
+    int line;
     corner_box(x, y, bx, by);
     for (int i = 0; i < 4; i++) { /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
         rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
         near = za_max32(near, z[i]), far = za_min32(far, z[i]);
     }
+    /* a box one texel wide or tall: the piece (connected) touches each of its texels */
+    line = za_asr32(bx[0], ZA_SUBPX_BITS) == za_asr32(bx[1], ZA_SUBPX_BITS) ||
+           za_asr32(by[0], ZA_SUBPX_BITS) == za_asr32(by[1], ZA_SUBPX_BITS);
     for (int32_t ty = za_max32(za_asr32(by[0], ZA_SUBPX_BITS), 0);
          ty <= za_min32(za_asr32(by[1], ZA_SUBPX_BITS), SIZE - 1); ty++)
         for (int32_t tx = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0);
              tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
             int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
-            if (touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy))
-                add(t, tx, ty, tag, near, far, sub_box(-ox, bx[1] - bx[0] - ox), sub_box(-oy, by[1] - by[0] - oy));
+            if (line || touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy))
+                add(t, upper, lower, tx, ty, tag, near, far, sub_box(-ox, bx[1] - bx[0] - ox), sub_box(-oy, by[1] - by[0] - oy));
         }
 }
 
@@ -137,28 +170,6 @@ static void sift(za_thin *a, uint32_t i, uint32_t n)
         tmp = a[i], a[i] = a[c], a[c] = tmp;
         i = c;
     }
-}
-
-/* Whether the layers stand for record r already: at its texel or one of
- * its eight neighbours they show its surface (its patch: there the
- * surface has area in the buffer, and its texels with their bridges,
- * soft_shadow.c, follow it more closely than the record's box swept over
- * its depth span, which would widen its rims by up to a texel), or a
- * surface about as near as its nearest point (within a quarter of its
- * span: a box's side face edge-on beside its top), beyond which its sweep
- * hides little more. */
-static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *lower)
-{
-    const int32_t i = (int32_t)(r->pos >> 8), x = i % SIZE, y = i / SIZE;
-    const int32_t near = za_layer_code(r->near), far = za_layer_code(r->far), level = near - (near - far) / 4;
-    for (int32_t v = za_max32(y - 1, 0); v <= za_min32(y + 1, SIZE - 1); v++)
-        for (int32_t u = za_max32(x - 1, 0); u <= za_min32(x + 1, SIZE - 1); u++) {
-            int32_t j = v * SIZE + u;
-            if (za_layer_code(upper[j]) >= level || (za_layer_code(upper[j]) != 0 && !((upper[j] ^ r->pos) & ZA_TAG_PATCH)) ||
-                (za_layer_code(lower[j]) != 0 && !((lower[j] ^ r->pos) & ZA_TAG_PATCH)))
-                return 1;
-        }
-    return 0;
 }
 
 void za_thin_finish(za_thin_set *t, const uint32_t *upper, const uint32_t *lower)

@@ -6,8 +6,11 @@
  * texel centres (shadow_pass.c) it leaves no texel, or texels at one depth
  * each, though from a receiver beside it it hides part of an area light.
  * Its pieces are kept here too: a piece is thin when its area is at most
- * a texel times its longest side (narrower than a texel on average), and
- * each texel one of its two triangles touches (a conservative raster: the
+ * a texel times its longest side (narrower than a texel on average) and
+ * it takes no sample in the layers (else its surface shows there; a
+ * surface at a grazing angle is mostly such pieces: testbed_soft's saddle
+ * built 37 M instructions of records, all dropped below), and each texel
+ * one of its two triangles touches (a conservative raster: the
  * triangle's and the texel square's projections overlap on both axes and
  * on each edge's normal) records the piece's box within the texel (in
  * 1/16 texel, rounded outwards) and its nearest and farthest corner codes.
@@ -64,8 +67,10 @@ void za_thin_clear(za_thin_set *t);
  * is thin and within ZA_THIN_EXTENT texels, near the buffer. */
 int za_thin_is(const int32_t x[4], const int32_t y[4]);
 
-/* Record such a piece, its corner codes z, its tag `tag`. */
-void za_thin_piece(za_thin_set *t, const int32_t x[4], const int32_t y[4], const int32_t z[4], uint32_t tag);
+/* Record such a piece, its corner codes z, its tag `tag`, where the
+ * layers drawn so far (upper, lower) do not stand for it (za_thin_finish). */
+void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, const int32_t x[4], const int32_t y[4],
+                   const int32_t z[4], uint32_t tag);
 
 /* After the last piece: drop the records of a surface the layers (upper,
  * lower: the light's, drawn) show at the texel or a neighbour of it, sort

@@ -99,22 +99,24 @@ static int32_t last_centre(int32_t hi)
  * where a sample falls inside (1/z is affine on screen, so barycentric
  * interpolation is exact; inside, the numerator is >= 0 and this is
  * za_div_round64's rounding).  A piece within 3x3 texels holds a few
- * samples, so stepping the depth too would cost more than it saves. */
-static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
+ * samples, so stepping the depth too would cost more than it saves.
+ * Returns the samples it took. */
+static int raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
                             int32_t tol, uint32_t tag, int i0, int i1, int i2)
 {
     int32_t box[4], xmin, xmax, ymin, ymax, px, py;
     edge g[3];
     /* positive, so the fill rule sees one orientation */
     int64_t area = za_tri_setup(x, y, i0, &i1, &i2, RASTER_EXTENT_MAX, box);
+    int n = 0;
     if (area == 0)
-        return;
+        return 0;
     xmin = first_centre(box[0]);
     xmax = last_centre(box[1]);
     ymin = first_centre(box[2]);
     ymax = last_centre(box[3]);
     if (xmin > xmax || ymin > ymax)
-        return;
+        return 0;
     c->b->drawn_box[0] = za_min32(c->b->drawn_box[0], xmin), c->b->drawn_box[1] = za_max32(c->b->drawn_box[1], xmax);
     c->b->drawn_box[2] = za_min32(c->b->drawn_box[2], ymin), c->b->drawn_box[3] = za_max32(c->b->drawn_box[3], ymax);
     px = xmin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
@@ -129,6 +131,7 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
             if (e0 >= g[0].bias && e1 >= g[1].bias && e2 >= g[2].bias) {
                 uint64_t num = (uint64_t)(e0 * z[i0] + e1 * z[i1] + e2 * z[i2] + area / 2);
                 deposit(&up[tx], &lo[tx], za_max32((int32_t)(num / (uint64_t)area), 1), tol, tag);
+                n++;
             }
             e0 += g[0].dx;
             e1 += g[1].dx;
@@ -137,6 +140,7 @@ static void raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, co
         for (int k = 0; k < 3; k++)
             g[k].e += g[k].dy;
     }
+    return n;
 }
 
 void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
@@ -172,13 +176,15 @@ static int holds_centre(const za_leaf *l)
     return first_centre(x0) <= last_centre(x1) && first_centre(y0) <= last_centre(y1);
 }
 
+/* A light piece into the layers, and into the thin records when it is
+ * thin and takes no sample there (light_thin.h). */
 static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
     int32_t z[4];
     int32_t tol;
     uint32_t tag;
-    int hold, thin;
+    int hold, thin, n = 0;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     c->leaves++;
@@ -188,12 +194,10 @@ static void build_leaf(void *ctx, const za_leaf *l)
         return;
     tol = leaf_codes(c->b, l, z);
     tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
-    if (thin)
-        za_thin_piece(&c->b->thin, l->sx, l->sy, z, tag);
-    if (!hold)
-        return;
-    raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2);
-    raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
+    if (hold)
+        n = raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2) + raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
+    if (thin && n == 0)
+        za_thin_piece(&c->b->thin, c->upper, c->lower, l->sx, l->sy, z, tag);
 }
 
 static void clear_layers(build_ctx *c, za_light_buf *b)
