@@ -14,10 +14,11 @@
  * A thin record (light_thin.h: a texel a light piece narrower than a
  * texel crosses), 3 x uint32:
  *   pos   the texel's index (y * ZA_LIGHT_MAP_SIZE + x) << 8 | the tag
- *   near  the piece's nearest code << 8 | its box across x in the texel
- *   far   its farthest code << 8 | its box across y
- *   box   first 1/16 of the texel << 4 | last (0..15): the piece lies
- *         within [first, last + 1] / 16 of the texel, rounded outwards
+ *   near  the piece's nearest code << 8 | one end of its spine in the texel
+ *   far   its farthest code << 8 | the other end
+ *   end   x << 4 | y, each 0..15 in 1/15 of the texel from its top-left
+ *         corner: the spine (the segment between the piece's two corners
+ *         farthest apart) clipped to the texel, rounded to nearest
  *
  * Eye depth codes, of [w_lo, w_hi] (the eye view's depth range, homogeneous)
  *   Q0.32 depth code         uint32, the full code (eye_pass.c depth_code)
@@ -59,10 +60,10 @@ static inline int32_t za_layer_code(uint32_t texel) { return (int32_t)(texel >> 
 static inline uint32_t za_texel(int32_t code, uint32_t tag) { return (uint32_t)code << 8 | tag; }
 static inline uint32_t za_tag(int patch, int orient) { return (uint32_t)(patch & 0x7F) << 1 | (orient != 0); }
 
-#define ZA_THIN_SUB 16 /* a thin record's box: 1/16 texel */
-static inline uint32_t za_thin_box(int first, int last) { return (uint32_t)first << 4 | (uint32_t)last; }
-static inline int za_thin_first(uint32_t word) { return (int)(word >> 4 & 15u); }
-static inline int za_thin_last(uint32_t word) { return (int)(word & 15u); }
+#define ZA_THIN_SUB 15 /* a thin record's spine ends: 1/15 texel, 0..15 */
+static inline uint32_t za_thin_end(int x, int y) { return (uint32_t)x << 4 | (uint32_t)y; }
+static inline int za_thin_x(uint32_t word) { return (int)(word >> 4 & 15u); }
+static inline int za_thin_y(uint32_t word) { return (int)(word & 15u); }
 
 #define ZA_SD_CODE 0xFFFFFF00u /* a surface depth word's code */
 #define ZA_SD_PATCH 0xFEu      /* its patch bits */

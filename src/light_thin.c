@@ -37,19 +37,22 @@ static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *
 }
 
 /* Texel (tx, ty)'s record of tag `tag` grows by a piece of codes [far,
- * near] and boxes bx, by (formats.h) within it; a new record only where
- * the layers drawn so far do not stand for it already (near_layers: the
- * test again at the end, when they are whole, so that records a grazing
- * surface would leave do not fill the table: soft_tube's wall lost 44,037). */
+ * near] whose spine crosses it from end a to end b (formats.h): the span
+ * grows, and the spine becomes the longest of the four ends' pairs (the
+ * pieces of a surface seen edge-on lie along one line).  A new record only
+ * where the layers drawn so far do not stand for it already (near_layers:
+ * the test again at the end, when they are whole, so that records a
+ * grazing surface would leave do not fill the table: soft_tube's wall
+ * lost 44,037). */
 static void add(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, int32_t tx, int32_t ty, uint32_t tag,
-                int32_t near, int32_t far, uint32_t bx, uint32_t by)
+                int32_t near, int32_t far, uint32_t a, uint32_t b)
 {
     uint32_t pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
     uint32_t h = (pos * 0x9E3779B1u) >> 16 & (ZA_THIN_SLOTS - 1);
     for (;; h = (h + 1) & (ZA_THIN_SLOTS - 1)) {
         za_thin *r = &t->rec[h];
         if (r->near == 0) {
-            const za_thin fresh = {pos, za_texel(near, bx), za_texel(far, by)};
+            const za_thin fresh = {pos, za_texel(near, a), za_texel(far, b)};
             if (near_layers(&fresh, upper, lower))
                 return;
             if (t->n >= FULL) {
@@ -61,11 +64,16 @@ static void add(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, in
             return;
         }
         if (r->pos == pos) {
-            uint32_t ox = r->near & ZA_TAG_BITS, oy = r->far & ZA_TAG_BITS;
-            ox = za_thin_box(za_min32(za_thin_first(ox), za_thin_first(bx)), za_max32(za_thin_last(ox), za_thin_last(bx)));
-            oy = za_thin_box(za_min32(za_thin_first(oy), za_thin_first(by)), za_max32(za_thin_last(oy), za_thin_last(by)));
-            r->near = za_texel(za_max32(za_layer_code(r->near), near), ox);
-            r->far = za_texel(za_min32(za_layer_code(r->far), far), oy);
+            const uint32_t e[4] = {r->near & ZA_TAG_BITS, r->far & ZA_TAG_BITS, a, b};
+            int best = -1, bi = 0, bj = 1;
+            for (int i = 0; i < 4; i++)
+                for (int j = i + 1; j < 4; j++) {
+                    int dx = za_thin_x(e[i]) - za_thin_x(e[j]), dy = za_thin_y(e[i]) - za_thin_y(e[j]);
+                    if (dx * dx + dy * dy > best)
+                        best = dx * dx + dy * dy, bi = i, bj = j;
+                }
+            r->near = za_texel(za_max32(za_layer_code(r->near), near), e[bi]);
+            r->far = za_texel(za_min32(za_layer_code(r->far), far), e[bj]);
             return;
         }
     }
@@ -91,14 +99,38 @@ static int touches(const int32_t *x, const int32_t *y, int a, int b, int c, int3
     return 1;
 }
 
-/* The box [lo, hi] (Q.7, relative to the texel's edge) in 1/16 texel,
- * rounded outwards, within the texel. */
-static uint32_t sub_box(int32_t lo, int32_t hi)
+/* Spine a -> b (Q.7, relative) clipped to the texel square [x0, x0 + 1] x
+ * [y0, y0 + 1] (Q.7), its ends in *ea, *eb (formats.h); 0 when it misses
+ * the square (the piece may still touch it: its other texels hold it). */
+static int clip_spine(const int32_t a[2], const int32_t b[2], int32_t x0, int32_t y0, uint32_t *ea, uint32_t *eb)
 {
-    const unsigned sh = ZA_SUBPX_BITS - 4; /* Q.7 -> 1/16 texel (ZA_THIN_SUB) */
-    int32_t first = za_clamp32(za_asr32(lo, sh), 0, ZA_THIN_SUB - 1);
-    int32_t last = za_clamp32(-za_asr32(-hi, sh) - 1, first, ZA_THIN_SUB - 1); /* ceil - 1 */
-    return za_thin_box(first, last);
+    const int32_t lo[2] = {x0, y0};
+    int64_t t0 = 0, t1 = 65536; /* along a -> b, Q16 */
+    int32_t e[2][2];
+    for (int k = 0; k < 2; k++) {
+        int64_t d = (int64_t)b[k] - a[k], u, v;
+        if (d == 0) {
+            if (a[k] < lo[k] || a[k] > lo[k] + ZA_SUBPX_ONE)
+                return 0;
+            continue;
+        }
+        u = ((int64_t)lo[k] - a[k]) * 65536 / d;
+        v = ((int64_t)lo[k] + ZA_SUBPX_ONE - a[k]) * 65536 / d;
+        t0 = za_max64(t0, za_min64(u, v)), t1 = za_min64(t1, za_max64(u, v));
+    }
+    if (t0 > t1)
+        return 0;
+    for (int k = 0; k < 2; k++) { /* the ends in 1/15 texel of the square, rounded */
+        int64_t d = (int64_t)b[k] - a[k];
+        e[0][k] = (int32_t)(a[k] + za_div_round64(d * t0, 65536) - lo[k]);
+        e[1][k] = (int32_t)(a[k] + za_div_round64(d * t1, 65536) - lo[k]);
+    }
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            e[i][k] = za_clamp32((int32_t)za_div_round64((int64_t)e[i][k] * ZA_THIN_SUB, ZA_SUBPX_ONE), 0, ZA_THIN_SUB);
+    *ea = za_thin_end(e[0][0], e[0][1]);
+    *eb = za_thin_end(e[1][0], e[1][1]);
+    return 1;
 }
 
 /* The box of corners x, y (Q24.7): bx[0..1] across x, by[0..1] across y. */
@@ -129,12 +161,22 @@ int za_thin_is(const int32_t x[4], const int32_t y[4])
 void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, const int32_t x[4], const int32_t y[4],
                    const int32_t z[4], uint32_t tag)
 {
-    int32_t bx[2], by[2], rx[4], ry[4], near = z[0], far = z[0];
+    int32_t bx[2], by[2], rx[4], ry[4], sa[2] = {0, 0}, sb[2] = {0, 0}, near = z[0], far = z[0];
     int line;
     corner_box(x, y, bx, by);
     for (int i = 0; i < 4; i++) { /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
         rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
         near = za_max32(near, z[i]), far = za_min32(far, z[i]);
+    }
+    /* the spine: the two corners farthest apart */
+    {
+        int64_t best = -1;
+        for (int i = 0; i < 4; i++)
+            for (int j = i + 1; j < 4; j++) {
+                int64_t dx = rx[i] - rx[j], dy = ry[i] - ry[j];
+                if (dx * dx + dy * dy > best)
+                    best = dx * dx + dy * dy, sa[0] = rx[i], sa[1] = ry[i], sb[0] = rx[j], sb[1] = ry[j];
+            }
     }
     /* a box one texel wide or tall: the piece (connected) touches each of its texels */
     line = za_asr32(bx[0], ZA_SUBPX_BITS) == za_asr32(bx[1], ZA_SUBPX_BITS) ||
@@ -144,8 +186,10 @@ void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower,
         for (int32_t tx = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0);
              tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
             int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
-            if (line || touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy))
-                add(t, upper, lower, tx, ty, tag, near, far, sub_box(-ox, bx[1] - bx[0] - ox), sub_box(-oy, by[1] - by[0] - oy));
+            uint32_t ea, eb;
+            if ((line || touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy)) &&
+                clip_spine(sa, sb, ox, oy, &ea, &eb))
+                add(t, upper, lower, tx, ty, tag, near, far, ea, eb);
         }
 }
 

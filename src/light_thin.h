@@ -12,15 +12,19 @@
  * built 37 M instructions of records, all dropped below), and each texel
  * one of its two triangles touches (a conservative raster: the
  * triangle's and the texel square's projections overlap on both axes and
- * on each edge's normal) records the piece's box within the texel (in
- * 1/16 texel, rounded outwards) and its nearest and farthest corner codes.
- * Thin pieces of one surface (tag) crossing a texel share one record, the
- * union.  Only records of a surface that the layers show neither at the
- * texel nor at its eight neighbours are kept when the light is drawn: a
+ * on each edge's normal) and its spine (the segment between its two
+ * corners farthest apart) crosses records the spine's part in the texel
+ * (its ends in 1/15 texel) and the piece's nearest and farthest corner
+ * codes.  Thin pieces of one surface (tag) crossing a texel share one
+ * record: the span's union, the longest of the spines' end pairs.  Only
+ * records of a surface that the layers show neither at the texel nor at
+ * its eight neighbours, nor beside a surface about as near, are kept: a
  * surface with area there (cut into slivers by the quadrant split, or
  * merely steep, or at its rim) is its texels, whose squares and bridges
- * follow it more closely than a box swept over its depth span.  The soft test (soft_shadow.c, thin_blockers) sweeps each
- * record's box over its depth span; the layers are drawn as before, so the
+ * follow it more closely.  The soft test (soft_shadow.c, thin_blockers)
+ * sweeps each record's spine over its depth span (a surface edge-on from
+ * the light's centre is, in each texel, a segment at every depth of its
+ * span); the layers are drawn as before, so the
  * hard test, fossum and the reference see no change.
  *
  * The records sit in an open-addressed table per light (ZA_THIN_SLOTS,

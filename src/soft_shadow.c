@@ -1090,12 +1090,17 @@ static void thin_reduce(int64_t d[][2], int n)
 
 static int64_t cross2(const int64_t a[2], const int64_t b[2]) { return a[0] * b[1] - a[1] * b[0]; }
 
-/* OR into the mask the samples in fine columns [k0, k1] and rows [l0,
- * l1] (widened as or_rect's) that lie in the cone from the light's centre
- * between directions d1 and d2 (counter-clockwise, in the light's image:
- * x times fy, y times fx, so that both axes are in half extents). */
-static void or_cone(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1, const int64_t d1[2],
-                    const int64_t d2[2])
+/* A quadrilateral on the light: the samples s (as or_quad's p, 256 times
+ * Q16.16 of the half extents) with cross(d1, s) >= 0, cross(s, d2) >= 0
+ * (the cone from the light's centre between d1 and d2, counter-clockwise)
+ * and lo <= n . s <= hi (between the near and the far end's lines). */
+typedef struct {
+    int64_t d1[2], d2[2], n[2], lo, hi;
+} thin_quad;
+
+/* OR into the mask the samples of q in fine columns [k0, k1] and rows
+ * [l0, l1] (its box, widened as or_rect's). */
+static void or_quad(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1, const thin_quad *q)
 {
     if (k0 > k1 || l0 > l1)
         return;
@@ -1106,35 +1111,69 @@ static void or_cone(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, 
         for (int c = 0; bits >> c; c++) {
             /* the sample at fine column 16 c + s, fine row 16 r + (rev4[c] ^ hy):
              * (2 X + 1 - FINE) + j, in 1 / FINE of the half extents, Q16.16 */
-            int64_t p[2];
+            int64_t p[2], m;
             if (!(bits >> c & 1))
                 continue;
             p[0] = (int64_t)(2 * (16 * c + s) + 1 - FINE) * 65536 + rc->jx;
             p[1] = (int64_t)(2 * (16 * r + (rev4[c] ^ rc->hy)) + 1 - FINE) * 65536 + rc->jy;
-            if (cross2(d1, p) >= 0 && cross2(p, d2) >= 0)
+            m = q->n[0] * p[0] + q->n[1] * p[1];
+            if (cross2(q->d1, p) >= 0 && cross2(p, q->d2) >= 0 && m >= q->lo && m <= q->hi)
                 keep |= 1u << c;
         }
         mask[N - 1 - r] |= (uint16_t)keep;
     }
 }
 
-/* One thin record r (light_thin.h) of another patch as a blocker: its box
- * in its texel (x, y), swept from its nearest code to its farthest, or to
- * the farthest code that still blocks (is_blocker's threshold for other
- * patches, without the K0 rule's interior test: a thin surface has none);
- * a box that holds the receiver at its nearest code alone (a contact,
- * left to contact_planes and the layers: swept, it would hide the whole
- * light).  The images of a box at the
- * depths of the sweep are the box scaled about the light's centre; their
- * union is the box of the two ends' images within the cone from the
- * centre the box spans (all of that box when the box holds the receiver). */
+/* The light's image (Q16.16 of the half extents) of texel offset e (Q.8)
+ * at a blocker whose light half-sizes are sx, sy texels (Q.8, > 0). */
+static void image_at(const int64_t e[2], int64_t sx, int64_t sy, int64_t out[2])
+{
+    out[0] = on_light(e[0], sx), out[1] = on_light(e[1], sy);
+}
+
+/* A segment light: the part of its samples the spine a -> b (offsets Q.8)
+ * swept from scale s0 to s1 (the light's half-size at the near and the
+ * far code, Q.8) hides, row by row across it (or_segment's rows): where
+ * the spine crosses the row's offset, that point swept; a spine along the
+ * row, all of it. */
+static void thin_segment(const receiver *rc, uint16_t *mask, const int64_t a[2], const int64_t b[2], int64_t s0, int64_t s1)
+{
+    for (int r = 0; r < SEG_ROWS; r++) {
+        int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS, x0, x1, lo, hi;
+        int c_lo, c_hi;
+        if (o < za_min64(a[1], b[1]) || o > za_max64(a[1], b[1]))
+            continue;
+        if (a[1] == b[1]) {
+            x0 = za_min64(a[0], b[0]), x1 = za_max64(a[0], b[0]);
+        } else {
+            x0 = x1 = a[0] + (b[0] - a[0]) * (o - a[1]) / (b[1] - a[1]);
+        }
+        lo = za_min64(on_light(x0, s0), on_light(x0, s1));
+        hi = za_max64(on_light(x1, s0), on_light(x1, s1));
+        if (lo > 65536 || hi < -65536 || (x0 <= 0 && x1 >= 0))
+            continue; /* beside the light, or through the receiver */
+        sample_range(lo, hi, SEG_N, rc->jx, &c_lo, &c_hi);
+        or_segment(mask, c_lo, c_hi, o, o);
+    }
+}
+
+/* One thin record r (light_thin.h) of another patch as a blocker: its
+ * spine in its texel (x, y) swept from its nearest code to its farthest,
+ * or to the farthest code that still blocks (is_blocker's threshold for
+ * other patches, without the K0 rule's interior test: a thin surface has
+ * none).  The spine's images at the depths of the sweep are the spine
+ * scaled about the light's centre: their union is the quadrilateral of
+ * its ends' images at the two ends of the sweep (the cone from the centre
+ * the spine spans, between the lines of its near and far images).  A
+ * spine through the receiver (radial, or of no length) hides nothing. */
 static void thin_record(const receiver *rc, const za_thin *r, uint16_t *mask)
 {
     const za_soft_state *sl = rc->sl;
     const uint32_t i = r->pos >> 8, tag = r->pos & ZA_TAG_PATCH;
     const int x = (int)(i % ZA_LIGHT_SIZE), y = (int)(i / ZA_LIGHT_SIZE);
+    const uint32_t ends[2] = {r->near & ZA_TAG_BITS, r->far & ZA_TAG_BITS};
     const int32_t cn = za_layer_code(r->near);
-    int64_t thr, sxn, sxf, syn, syf, e[4], ax[2], ay[2];
+    int64_t thr, sxn, sxf, syn, syf, e[2][2], im[4][2], box[4];
     int32_t cf;
     rc->sl->texels++;
     /* the receiver's own surface: a smooth one does not shadow itself, and
@@ -1149,58 +1188,55 @@ static void thin_record(const receiver *rc, const za_thin *r, uint16_t *mask)
     if (cn <= thr)
         return;
     cf = (int32_t)za_max64(za_max64(za_layer_code(r->far), thr), rc->cr + 1);
-    e[0] = (int64_t)x * TEXEL + za_thin_first(r->near & ZA_TAG_BITS) * (TEXEL / ZA_THIN_SUB) - rc->pos_x;
-    e[1] = (int64_t)x * TEXEL + (za_thin_last(r->near & ZA_TAG_BITS) + 1) * (TEXEL / ZA_THIN_SUB) - rc->pos_x;
-    e[2] = (int64_t)y * TEXEL + za_thin_first(r->far & ZA_TAG_BITS) * (TEXEL / ZA_THIN_SUB) - rc->pos_y;
-    e[3] = (int64_t)y * TEXEL + (za_thin_last(r->far & ZA_TAG_BITS) + 1) * (TEXEL / ZA_THIN_SUB) - rc->pos_y;
-    if (e[0] <= 0 && e[1] >= 0 && (sl->kind == ZA_LIGHT_SEGMENT || (e[2] <= 0 && e[3] >= 0)))
-        cf = cn; /* the box holds the receiver: its nearest depth alone (a contact: contact_planes, the layers) */
+    for (int k = 0; k < 2; k++) { /* the spine's ends, offsets from the receiver (Q.8) */
+        e[k][0] = (int64_t)x * TEXEL + (za_thin_x(ends[k]) * TEXEL + ZA_THIN_SUB / 2) / ZA_THIN_SUB - rc->pos_x;
+        e[k][1] = (int64_t)y * TEXEL + (za_thin_y(ends[k]) * TEXEL + ZA_THIN_SUB / 2) / ZA_THIN_SUB - rc->pos_y;
+    }
     sxn = za_max64(scale_x(sl, cn - rc->cr), 1), sxf = za_max64(scale_x(sl, cf - rc->cr), 1);
-    ax[0] = za_min64(on_light(e[0], sxn), on_light(e[0], sxf));
-    ax[1] = za_max64(on_light(e[1], sxn), on_light(e[1], sxf));
-    if (ax[0] > 65536 || ax[1] < -65536)
-        return;
     rc->sl->seen_code = za_min32(rc->sl->seen_code, cf);
     if (sl->kind == ZA_LIGHT_SEGMENT) {
-        int c_lo, c_hi;
-        sample_range(ax[0], ax[1], SEG_N, rc->jx, &c_lo, &c_hi);
-        or_segment(mask, c_lo, c_hi, e[2], e[3]);
+        thin_segment(rc, mask, e[0], e[1], sxn, sxf);
         return;
     }
     syn = za_max64(scale_y(sl, cn - rc->cr), 1), syf = za_max64(scale_y(sl, cf - rc->cr), 1);
-    ay[0] = za_min64(on_light(e[2], syn), on_light(e[2], syf));
-    ay[1] = za_max64(on_light(e[3], syn), on_light(e[3], syf));
-    if (ay[0] > 65536 || ay[1] < -65536)
+    image_at(e[0], sxn, syn, im[0]), image_at(e[1], sxn, syn, im[1]); /* near */
+    image_at(e[0], sxf, syf, im[2]), image_at(e[1], sxf, syf, im[3]); /* far */
+    box[0] = box[2] = INT64_MAX, box[1] = box[3] = INT64_MIN;
+    for (int k = 0; k < 4; k++) {
+        box[0] = za_min64(box[0], im[k][0]), box[1] = za_max64(box[1], im[k][0]);
+        box[2] = za_min64(box[2], im[k][1]), box[3] = za_max64(box[3], im[k][1]);
+    }
+    if (box[0] > 65536 || box[1] < -65536 || box[2] > 65536 || box[3] < -65536)
         return;
     {
+        /* directions on the light: x times fy, y times fx, in half extents */
+        int64_t f[1][2] = {{sl->fy_q8, sl->fx_q8}}, d[2][2], nn[1][2], np, lo0, lo1, hi0, hi1;
+        thin_quad q;
         int k0, k1, l0, l1;
-        sample_range(ax[0], ax[1], FINE, rc->jx, &k0, &k1);
-        sample_range(ay[0], ay[1], FINE, rc->jy, &l0, &l1);
-        if (cf == cn) {
-            or_rect(rc, mask, k0, k1, l0, l1);
+        thin_reduce(f, 1);
+        for (int k = 0; k < 2; k++)
+            d[k][0] = e[k][0] * za_max64(f[0][0], 1), d[k][1] = e[k][1] * za_max64(f[0][1], 1);
+        thin_reduce(d, 2);
+        if (cross2(d[0], d[1]) == 0)
             return;
-        }
-        {
-            /* the box's corners as directions on the light; the cone's
-             * edges are the two that all others lie counter-clockwise of,
-             * and clockwise of (the box misses the centre: under 180 degrees) */
-            int64_t d[4][2], f[1][2] = {{sl->fy_q8, sl->fx_q8}};
-            int a = 0, b = 0;
-            thin_reduce(f, 1); /* the ratio kept, small enough to multiply */
-            for (int k = 0; k < 4; k++)
-                d[k][0] = e[k & 1] * za_max64(f[0][0], 1), d[k][1] = e[2 + (k >> 1)] * za_max64(f[0][1], 1);
-            thin_reduce(d, 4);
-            for (int k = 0; k < 4; k++) {
-                int first = 1, last = 1;
-                for (int m = 0; m < 4; m++)
-                    first &= cross2(d[k], d[m]) >= 0, last &= cross2(d[m], d[k]) >= 0;
-                if (first)
-                    a = k;
-                if (last)
-                    b = k;
-            }
-            or_cone(rc, mask, k0, k1, l0, l1, d[a], d[b]);
-        }
+        k0 = cross2(d[0], d[1]) > 0 ? 0 : 1;
+        q.d1[0] = d[k0][0], q.d1[1] = d[k0][1], q.d2[0] = d[1 - k0][0], q.d2[1] = d[1 - k0][1];
+        /* the normal of the spine's line, away from the centre, to 2^16 */
+        nn[0][0] = -(d[1][1] - d[0][1]), nn[0][1] = d[1][0] - d[0][0];
+        np = nn[0][0] * d[0][0] + nn[0][1] * d[0][1];
+        if (np < 0)
+            nn[0][0] = -nn[0][0], nn[0][1] = -nn[0][1];
+        thin_reduce(nn, 1);
+        while (za_max64(nn[0][0] < 0 ? -nn[0][0] : nn[0][0], nn[0][1] < 0 ? -nn[0][1] : nn[0][1]) >= ((int64_t)1 << 16))
+            nn[0][0] = za_asr64(nn[0][0], 1), nn[0][1] = za_asr64(nn[0][1], 1);
+        q.n[0] = nn[0][0], q.n[1] = nn[0][1];
+        /* the near and far lines through the ends' images, 256 times (the samples' units) */
+        lo0 = q.n[0] * im[0][0] + q.n[1] * im[0][1], lo1 = q.n[0] * im[1][0] + q.n[1] * im[1][1];
+        hi0 = q.n[0] * im[2][0] + q.n[1] * im[2][1], hi1 = q.n[0] * im[3][0] + q.n[1] * im[3][1];
+        q.lo = za_min64(lo0, lo1) * 256, q.hi = za_max64(hi0, hi1) * 256;
+        sample_range(box[0], box[1], FINE, rc->jx, &k0, &k1);
+        sample_range(box[2], box[3], FINE, rc->jy, &l0, &l1);
+        or_quad(rc, mask, k0, k1, l0, l1, &q);
     }
 }
 
