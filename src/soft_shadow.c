@@ -411,11 +411,28 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
     *hi = za_max64(*hi, a);
 }
 
+/* The samples of mask row r (light row N - 1 - r) in fine columns [k0,
+ * k1] and fine rows [l0, l1] (rev4): columns c with k0 <= 16 c + s <= k1,
+ * s its column shift; at the first and last row, only the columns whose
+ * fine row is in range. */
+static uint32_t row_bits(const receiver *rc, int r, int k0, int k1, int l0, int l1)
+{
+    const uint16_t *ge = rc->sl->fine_ge[rc->hy];
+    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
+    uint32_t bits;
+    if (lo > hi)
+        return 0;
+    bits = (2u << hi) - (1u << lo);
+    if (r == l0 >> 4)
+        bits &= ge[l0 & 15];
+    if (r == l1 >> 4)
+        bits &= ~(uint32_t)ge[(l1 & 15) + 1];
+    return bits;
+}
+
 /* OR the samples in fine columns [k0, k1] and fine rows [l0, l1] (rev4),
  * widened by one each side, into a 16x16 mask (buffer y grows downwards,
- * light samples upwards: rows flip).  Row r's samples: columns c with
- * k0 <= 16 c + s <= k1, s its column shift; at the first and last row,
- * only the columns whose fine row is in range.  The widening closes the
+ * light samples upwards: rows flip; row_bits above).  The widening closes the
  * gaps of a few fine columns between the images of neighbouring blocker
  * squares at different depths, through which the fine pattern leaks light
  * into umbrae as faint streaks (soft_sphere's sheet); it costs an edge
@@ -423,22 +440,11 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
  * soft_sphere 0.0109 -> 0.0116, testbed_soft 0.1009 -> 0.0976). */
 static void or_rect(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1)
 {
-    const uint16_t *ge = rc->sl->fine_ge[rc->hy];
     if (k0 > k1 || l0 > l1)
         return;
     k0 = za_max32(k0 - 1, 0), k1 = za_min32(k1 + 1, FINE - 1), l0 = za_max32(l0 - 1, 0), l1 = za_min32(l1 + 1, FINE - 1);
-    for (int r = l0 >> 4; r <= l1 >> 4; r++) {
-        int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
-        uint32_t bits;
-        if (lo > hi)
-            continue;
-        bits = (2u << hi) - (1u << lo);
-        if (r == l0 >> 4)
-            bits &= ge[l0 & 15];
-        if (r == l1 >> 4)
-            bits &= ~(uint32_t)ge[(l1 & 15) + 1];
-        mask[N - 1 - r] |= (uint16_t)bits;
-    }
+    for (int r = l0 >> 4; r <= l1 >> 4; r++)
+        mask[N - 1 - r] |= (uint16_t)row_bits(rc, r, k0, k1, l0, l1);
 }
 
 /* Whether a rectangle of or_rect's in fine rows [l0, l1] may set a sample
@@ -1240,6 +1246,209 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
     }
 }
 
+/* ---- thin records (light_thin.h): blockers narrower than a texel ---- */
+
+/* d reduced by one shift (both components) to under 2^24: the direction kept. */
+static void thin_reduce(int64_t d[][2], int n)
+{
+    int64_t big = 0;
+    for (int i = 0; i < n; i++)
+        big = za_max64(big, za_max64(d[i][0] < 0 ? -d[i][0] : d[i][0], d[i][1] < 0 ? -d[i][1] : d[i][1]));
+    while (big >= ((int64_t)1 << 24)) {
+        big >>= 1;
+        for (int i = 0; i < n; i++)
+            d[i][0] = za_asr64(d[i][0], 1), d[i][1] = za_asr64(d[i][1], 1);
+    }
+}
+
+static int64_t cross2(const int64_t a[2], const int64_t b[2]) { return a[0] * b[1] - a[1] * b[0]; }
+
+/* A quadrilateral on the light: the samples s (as or_quad's p, 256 times
+ * Q16.16 of the half extents) with cross(d1, s) >= 0, cross(s, d2) >= 0
+ * (the cone from the light's centre between d1 and d2, counter-clockwise)
+ * and lo <= n . s <= hi (between the near and the far end's lines). */
+typedef struct {
+    int64_t d1[2], d2[2], n[2], lo, hi;
+} thin_quad;
+
+/* OR into the mask the samples of q in fine columns [k0, k1] and rows
+ * [l0, l1] (its box, widened as or_rect's). */
+static void or_quad(const receiver *rc, uint16_t *mask, int k0, int k1, int l0, int l1, const thin_quad *q)
+{
+    if (k0 > k1 || l0 > l1)
+        return;
+    k0 = za_max32(k0 - 1, 0), k1 = za_min32(k1 + 1, FINE - 1), l0 = za_max32(l0 - 1, 0), l1 = za_min32(l1 + 1, FINE - 1);
+    for (int r = l0 >> 4; r <= l1 >> 4; r++) {
+        const int s = rev4[r] ^ rc->hx;
+        uint32_t bits = row_bits(rc, r, k0, k1, l0, l1) & ~(uint32_t)mask[N - 1 - r], keep = 0;
+        for (int c = 0; bits >> c; c++) {
+            /* the sample at fine column 16 c + s, fine row 16 r + (rev4[c] ^ hy):
+             * (2 X + 1 - FINE) + j, in 1 / FINE of the half extents, Q16.16 */
+            int64_t p[2], m;
+            if (!(bits >> c & 1))
+                continue;
+            p[0] = (int64_t)(2 * (16 * c + s) + 1 - FINE) * 65536 + rc->jx;
+            p[1] = (int64_t)(2 * (16 * r + (rev4[c] ^ rc->hy)) + 1 - FINE) * 65536 + rc->jy;
+            m = q->n[0] * p[0] + q->n[1] * p[1];
+            if (cross2(q->d1, p) >= 0 && cross2(p, q->d2) >= 0 && m >= q->lo && m <= q->hi)
+                keep |= 1u << c;
+        }
+        mask[N - 1 - r] |= (uint16_t)keep;
+    }
+}
+
+/* The light's image (Q16.16 of the half extents) of texel offset e (Q.8)
+ * at a blocker whose light half-sizes are sx, sy texels (Q.8, > 0). */
+static void image_at(const int64_t e[2], int64_t sx, int64_t sy, int64_t out[2])
+{
+    out[0] = on_light(e[0], sx), out[1] = on_light(e[1], sy);
+}
+
+/* A segment light: the part of its samples the spine a -> b (offsets Q.8)
+ * swept from scale s0 to s1 (the light's half-size at the near and the
+ * far code, Q.8) hides, row by row across it (or_segment's rows): where
+ * the spine crosses the row's offset, that point swept; a spine along the
+ * row, all of it. */
+static void thin_segment(const receiver *rc, uint16_t *mask, const int64_t a[2], const int64_t b[2], int64_t s0, int64_t s1)
+{
+    for (int r = 0; r < SEG_ROWS; r++) {
+        int64_t o = (int64_t)(2 * r + 1 - SEG_ROWS) * SEG_BAND / SEG_ROWS, x0, x1, lo, hi;
+        int c_lo, c_hi;
+        if (o < za_min64(a[1], b[1]) || o > za_max64(a[1], b[1]))
+            continue;
+        if (a[1] == b[1]) {
+            x0 = za_min64(a[0], b[0]), x1 = za_max64(a[0], b[0]);
+        } else {
+            x0 = x1 = a[0] + (b[0] - a[0]) * (o - a[1]) / (b[1] - a[1]);
+        }
+        lo = za_min64(on_light(x0, s0), on_light(x0, s1));
+        hi = za_max64(on_light(x1, s0), on_light(x1, s1));
+        if (lo > 65536 || hi < -65536 || (x0 <= 0 && x1 >= 0))
+            continue; /* beside the light, or through the receiver */
+        sample_range(lo, hi, SEG_N, rc->jx, &c_lo, &c_hi);
+        or_segment(mask, c_lo, c_hi, o, o);
+    }
+}
+
+/* One thin record r (light_thin.h) of another patch as a blocker: its
+ * spine in its texel (x, y) swept from its nearest code to its farthest,
+ * or to the farthest code that still blocks (is_blocker's threshold for
+ * other patches, without the K0 rule's interior test: a thin surface has
+ * none).  The spine's images at the depths of the sweep are the spine
+ * scaled about the light's centre: their union is the quadrilateral of
+ * its ends' images at the two ends of the sweep (the cone from the centre
+ * the spine spans, between the lines of its near and far images).  A
+ * spine through the receiver (radial, or of no length) hides nothing. */
+static void thin_record(const receiver *rc, const za_thin *r, uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    const uint32_t i = r->pos >> 8, tag = r->pos & ZA_TAG_PATCH;
+    const int x = (int)(i % ZA_LIGHT_SIZE), y = (int)(i / ZA_LIGHT_SIZE);
+    const uint32_t ends[2] = {r->near & ZA_TAG_BITS, r->far & ZA_TAG_BITS};
+    const int32_t cn = za_layer_code(r->near);
+    int64_t thr, sxn, sxf, syn, syf, e[2][2], im[4][2], box[4];
+    int32_t cf;
+    rc->sl->texels++;
+    /* the receiver's own surface: a smooth one does not shadow itself, and
+     * its own rim's texels decide (testbed_soft's saddle under its grazing
+     * light: facing RMSE 0.24 with its own records) */
+    if (tag == rc->patch_tag)
+        return;
+    thr = rc->pq == 0 ? rc->c0_own
+                      : rc->c0 + za_max64(plane_at(rc, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                                   (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y),
+                                          0);
+    if (cn <= thr)
+        return;
+    cf = (int32_t)za_max64(za_max64(za_layer_code(r->far), thr), rc->cr + 1);
+    for (int k = 0; k < 2; k++) { /* the spine's ends, offsets from the receiver (Q.8) */
+        e[k][0] = (int64_t)x * TEXEL + (za_thin_x(ends[k]) * TEXEL + ZA_THIN_SUB / 2) / ZA_THIN_SUB - rc->pos_x;
+        e[k][1] = (int64_t)y * TEXEL + (za_thin_y(ends[k]) * TEXEL + ZA_THIN_SUB / 2) / ZA_THIN_SUB - rc->pos_y;
+    }
+    sxn = za_max64(scale_x(sl, cn - rc->cr), 1), sxf = za_max64(scale_x(sl, cf - rc->cr), 1);
+    rc->sl->seen_code = za_min32(rc->sl->seen_code, cf);
+    if (sl->kind == ZA_LIGHT_SEGMENT) {
+        thin_segment(rc, mask, e[0], e[1], sxn, sxf);
+        return;
+    }
+    syn = za_max64(scale_y(sl, cn - rc->cr), 1), syf = za_max64(scale_y(sl, cf - rc->cr), 1);
+    image_at(e[0], sxn, syn, im[0]), image_at(e[1], sxn, syn, im[1]); /* near */
+    image_at(e[0], sxf, syf, im[2]), image_at(e[1], sxf, syf, im[3]); /* far */
+    box[0] = box[2] = INT64_MAX, box[1] = box[3] = INT64_MIN;
+    for (int k = 0; k < 4; k++) {
+        box[0] = za_min64(box[0], im[k][0]), box[1] = za_max64(box[1], im[k][0]);
+        box[2] = za_min64(box[2], im[k][1]), box[3] = za_max64(box[3], im[k][1]);
+    }
+    if (box[0] > 65536 || box[1] < -65536 || box[2] > 65536 || box[3] < -65536)
+        return;
+    {
+        /* directions on the light: x times fy, y times fx, in half extents */
+        int64_t f[1][2] = {{sl->fy_q8, sl->fx_q8}}, d[2][2], nn[1][2], np, lo0, lo1, hi0, hi1;
+        thin_quad q;
+        int k0, k1, l0, l1;
+        thin_reduce(f, 1);
+        for (int k = 0; k < 2; k++)
+            d[k][0] = e[k][0] * za_max64(f[0][0], 1), d[k][1] = e[k][1] * za_max64(f[0][1], 1);
+        thin_reduce(d, 2);
+        if (cross2(d[0], d[1]) == 0)
+            return;
+        k0 = cross2(d[0], d[1]) > 0 ? 0 : 1;
+        q.d1[0] = d[k0][0], q.d1[1] = d[k0][1], q.d2[0] = d[1 - k0][0], q.d2[1] = d[1 - k0][1];
+        /* the normal of the spine's line, away from the centre, to 2^16 */
+        nn[0][0] = -(d[1][1] - d[0][1]), nn[0][1] = d[1][0] - d[0][0];
+        np = nn[0][0] * d[0][0] + nn[0][1] * d[0][1];
+        if (np < 0)
+            nn[0][0] = -nn[0][0], nn[0][1] = -nn[0][1];
+        thin_reduce(nn, 1);
+        while (za_max64(nn[0][0] < 0 ? -nn[0][0] : nn[0][0], nn[0][1] < 0 ? -nn[0][1] : nn[0][1]) >= ((int64_t)1 << 16))
+            nn[0][0] = za_asr64(nn[0][0], 1), nn[0][1] = za_asr64(nn[0][1], 1);
+        q.n[0] = nn[0][0], q.n[1] = nn[0][1];
+        /* the near and far lines through the ends' images, 256 times (the samples' units) */
+        lo0 = q.n[0] * im[0][0] + q.n[1] * im[0][1], lo1 = q.n[0] * im[1][0] + q.n[1] * im[1][1];
+        hi0 = q.n[0] * im[2][0] + q.n[1] * im[2][1], hi1 = q.n[0] * im[3][0] + q.n[1] * im[3][1];
+        q.lo = za_min64(lo0, lo1) * 256, q.hi = za_max64(hi0, hi1) * 256;
+        sample_range(box[0], box[1], FINE, rc->jx, &k0, &k1);
+        sample_range(box[2], box[3], FINE, rc->jy, &l0, &l1);
+        or_quad(rc, mask, k0, k1, l0, l1, &q);
+    }
+}
+
+/* Every thin record in reach of the receiver (the tiles that may hold a
+ * blocker whose image reaches the light, as may_block's test) as a
+ * blocker; stops when the mask is full. */
+static void thin_blockers(const receiver *rc, uint16_t *mask)
+{
+    const za_thin_set *t = &rc->b->thin;
+    const za_soft_state *sl = rc->sl;
+    int64_t rx, ry;
+    int x0, x1, y0, y1;
+    if (t->max_near <= rc->c0)
+        return;
+    rx = scale_x(sl, t->max_near - rc->cr) + TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, t->max_near - rc->cr)) + TEXEL;
+    x0 = (int)za_max64(za_asr64(rc->pos_x - rx, 8), 0) / ZA_THIN_TILE;
+    x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0) / ZA_THIN_TILE;
+    y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    for (int ty = y0; ty <= y1; ty++)
+        for (int tx = x0; tx <= x1; tx++) {
+            const int k = ty * ZA_THIN_TILES + tx;
+            int32_t cu = t->tile_near[k];
+            int64_t gx = (int64_t)tx * ZA_THIN_TILE * TEXEL, gy = (int64_t)ty * ZA_THIN_TILE * TEXEL, dx, dy;
+            if (cu <= rc->c0)
+                continue;
+            dx = za_max64(za_max64(gx - rc->pos_x, rc->pos_x - (gx + ZA_THIN_TILE * TEXEL)), 0);
+            dy = za_max64(za_max64(gy - rc->pos_y, rc->pos_y - (gy + ZA_THIN_TILE * TEXEL)), 0);
+            if (dx > scale_x(sl, cu - rc->cr) + TEXEL ||
+                dy > (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL)
+                continue;
+            for (uint32_t j = t->start[k]; j < t->start[k + 1]; j++)
+                thin_record(rc, &t->rec[j], mask);
+            if (mask_full(rc, mask))
+                return;
+        }
+}
+
 static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch, int64_t pos_x, int64_t pos_y, const za_q16 e[3], int64_t bias,
                             int64_t slope, const int64_t nl[3], const int64_t plane[3], int64_t aim[2])
 {
@@ -1251,6 +1460,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
     contact_planes(&rc, mask);
     sl->seen_code = ZA_CODE_MAX + 1;
+    thin_blockers(&rc, mask);
     scan(&rc, mask, NULL);
     sl->seen.pos_x = pos_x, sl->seen.pos_y = pos_y;
     /* a segment's reach across it is a fraction of a texel: none */
