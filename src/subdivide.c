@@ -1,12 +1,11 @@
 /* subdivide.c - the Catmull split and the walk down to pixel-sized pieces. */
 #include "subdivide.h"
 
-/* floor((a + b) / 2) for |a|, |b| <= 2^29: the sum plus 2^30 lies in
- * [0, 2^31], so an unsigned shift floors it exactly (za_asr32(a + b, 1)'s
- * bits, in a form compilers turn into plain vector adds and shifts). */
+/* floor((a + b) / 2) for |a|, |b| <= 2^29 (the sum fits int32): with
+ * GCC's sign-extending >> (za_asr32) a vector add and shift. */
 static inline int32_t mid(int32_t a, int32_t b)
 {
-    return (int32_t)(((uint32_t)a + (uint32_t)b + ((uint32_t)1 << 30)) >> 1) - ((int32_t)1 << 29);
+    return za_asr32(a + b, 1);
 }
 
 /* de Casteljau at t = 1/2 on four points p[0], p[s], p[2s], p[3s]. */
@@ -55,18 +54,25 @@ void za_split4(const za_hpatch *p, za_hpatch q[4])
 enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
 
 /* The box of the 16 control points' homogeneous coordinates: four lanes
- * of four points each first (vector min / max where the target has them). */
+ * of four points each first (vector min / max where the target has them),
+ * then the least of those lanes and of their complements (~x reverses the
+ * order without overflow: the greatest is ~ the least ~x), paired so one
+ * vector min serves both. */
 void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
 {
     for (int k = 0; k < 3; k++) {
         const int32_t *c = p->c[k];
-        int32_t l[4], h[4];
+        int32_t l[4], h[4], a[4], b[4], m[4];
         for (int j = 0; j < 4; j++) {
             l[j] = za_min32(za_min32(c[j], c[4 + j]), za_min32(c[8 + j], c[12 + j]));
-            h[j] = za_max32(za_max32(c[j], c[4 + j]), za_max32(c[8 + j], c[12 + j]));
+            h[j] = ~za_max32(za_max32(c[j], c[4 + j]), za_max32(c[8 + j], c[12 + j]));
         }
-        lo[k] = za_min32(za_min32(l[0], l[1]), za_min32(l[2], l[3]));
-        hi[k] = za_max32(za_max32(h[0], h[1]), za_max32(h[2], h[3]));
+        a[0] = l[0], a[1] = h[0], a[2] = l[1], a[3] = h[1];
+        b[0] = l[2], b[1] = h[2], b[2] = l[3], b[3] = h[3];
+        for (int j = 0; j < 4; j++)
+            m[j] = za_min32(a[j], b[j]);
+        lo[k] = za_min32(m[0], m[2]);
+        hi[k] = ~za_min32(m[1], m[3]);
     }
 }
 
