@@ -68,6 +68,13 @@ static inline int64_t za_round_shift64(int64_t x, unsigned n)
     return -(int64_t)(((uint64_t)(-x) + ((uint64_t)1 << (n - 1))) >> n);
 }
 
+/* The same for 0 < n < 63 and |x| < 2^62, without a branch: floor((x + h
+ * - 1) / 2^n) for x < 0 is -floor((-x + h) / 2^n), h = 2^(n - 1). */
+static inline int64_t za_round_shift64_b62(int64_t x, unsigned n)
+{
+    return za_asr64(x + ((int64_t)1 << (n - 1)) - (x < 0), n);
+}
+
 /* a / b rounded to nearest, ties away from zero; b != 0. */
 static inline int64_t za_div_round64(int64_t a, int64_t b)
 {

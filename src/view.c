@@ -24,15 +24,20 @@ void za_view_eye_q16(const za_view *v, const za_vec3 *p, za_q16 out[3])
         out[i] = (za_q16)za_round_shift64(e[i], 30);
 }
 
+/* Each sum is below 2^62: |e| < 2^31 sqrt(3) and an axis column is a unit
+ * vector (Q2.30) as the rows are.  Written out per component, e read once
+ * (the loop's overhead cost as much as its work). */
+static int64_t world_axis(const za_view *v, int64_t e0, int64_t e1, int64_t e2, int k)
+{
+    return za_round_shift64_b62(e0 * v->axis[0][k] + e1 * v->axis[1][k] + e2 * v->axis[2][k], 30);
+}
+
 void za_view_world_q16(const za_view *v, const za_q16 e[3], za_vec3 *out)
 {
-    int64_t w[3];
-    for (int k = 0; k < 3; k++)
-        w[k] = za_round_shift64((int64_t)e[0] * v->axis[0][k] + (int64_t)e[1] * v->axis[1][k] +
-                                    (int64_t)e[2] * v->axis[2][k], 30);
-    out->x = (za_q16)(v->origin.x + w[0]);
-    out->y = (za_q16)(v->origin.y + w[1]);
-    out->z = (za_q16)(v->origin.z + w[2]);
+    int64_t e0 = e[0], e1 = e[1], e2 = e[2];
+    out->x = (za_q16)(v->origin.x + world_axis(v, e0, e1, e2, 0));
+    out->y = (za_q16)(v->origin.y + world_axis(v, e0, e1, e2, 1));
+    out->z = (za_q16)(v->origin.z + world_axis(v, e0, e1, e2, 2));
 }
 
 za_q16 za_view_h_to_q16(const za_view *v, int64_t h)

@@ -489,6 +489,29 @@ static void test_asr_floor(void **state)
     }
 }
 
+/* Against the magnitude rounded in unsigned arithmetic, ties included. */
+static void test_round_shift_b62(void **state)
+{
+    unsigned i, n;
+    (void)state;
+    for (i = 0; i < 400000; i++) {
+        uint64_t m = rng64() >> 3; /* |x| < 2^61 */
+        int64_t x, want;
+        n = 1 + (unsigned)(rng64() % 62);
+        if (i & 1) /* an exact tie, or one either side of it */
+            m = ((m >> n) << n) + ((uint64_t)1 << (n - 1)) + (rng64() % 3) - 1;
+        x = rng64() & 1 ? -(int64_t)m : (int64_t)m;
+        want = (int64_t)((m + ((uint64_t)1 << (n - 1))) >> n);
+        assert_true(za_round_shift64_b62(x, n) == (x < 0 ? -want : want));
+        assert_true(za_round_shift64_b62(x, n) == za_round_shift64(x, n));
+    }
+    assert_true(za_round_shift64_b62(-3, 1) == -2); /* -1.5 -> -2 */
+    assert_true(za_round_shift64_b62(3, 1) == 2);
+    assert_true(za_round_shift64_b62(-1, 1) == -1);
+    assert_true(za_round_shift64_b62(-(INT64_C(1) << 29), 30) == -1); /* -0.5 */
+    assert_true(za_round_shift64_b62(-(INT64_C(1) << 29) + 1, 30) == 0);
+}
+
 static void test_div_signs(void **state)
 {
     static const struct {
@@ -592,6 +615,7 @@ int main(void)
         cmocka_unit_test(test_normalize3_random),
         cmocka_unit_test(test_normalize3_fast),
         cmocka_unit_test(test_asr_floor),
+        cmocka_unit_test(test_round_shift_b62),
         cmocka_unit_test(test_div_signs),
         cmocka_unit_test(test_mul_q16_rounding),
     };
