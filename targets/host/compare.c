@@ -58,7 +58,7 @@ static void usage(FILE *f)
           "                    truth_vis image_vis ndl acne(0/1); class: silhouette (a\n"
           "                    pixel of its 3x3 less than fully covered in either image),\n"
           "                    depth_edge (1/Z's second difference across it, in x or y,\n"
-          "                    over 1 %% of its 1/Z: surfaces at different depths meet),\n"
+          "                    over 1 % of its 1/Z: surfaces at different depths meet),\n"
           "                    terminator (truth ndl < 0.1), else shadow_edge; then a\n"
           "                    count per light and class\n"
           "Exit status: 0 within the limits, 1 a limit exceeded or an error, 2 usage.\n",
