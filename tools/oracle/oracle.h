@@ -58,6 +58,12 @@ void zo_patch_eval(const zo_vec b[16], double u, double v, zo_vec *pt, zo_vec *d
 /* Grid steps per direction so that the tessellation's chord error is below
  * 1/8 pixel on screen (see patch.c for the rule). */
 int zo_patch_steps(const zo_vec b[16], double px_per_unit);
+/* The ray org + t dir's crossing of the patch, refined from (u, v, t) by
+ * Newton's method (patch.c): 1 when it converges to within tol (world
+ * units) with (u, v) inside [-slack, 1 + slack]^2, else 0. */
+#define ZO_NEWTON_STEPS 12
+int zo_patch_ray(const zo_vec b[16], zo_vec org, zo_vec dir, double slack, double tol, double *u, double *v,
+                 double *t);
 
 typedef struct {
     zo_vec eye, right, up, fwd; /* unit axes */

@@ -104,3 +104,32 @@ int zo_patch_steps(const zo_vec b[16], double px_per_unit)
     n = ceil(sqrt((muu + 2 * muv + mvv) * px_per_unit)) + 1;
     return n < STEPS_MIN ? STEPS_MIN : n > STEPS_MAX ? STEPS_MAX : (int)n;
 }
+
+/* Newton's method on S(u, v) - org - t dir = 0, from the tessellation's
+ * hit: its Jacobian's columns are S_u, S_v and -dir, solved by Cramer's
+ * rule (triple products).  Converged when the residual |S - org - t dir|
+ * is below tol; (u, v) may leave [0,1]^2 by slack (the seam to a
+ * neighbouring patch, which the polynomial continues smoothly). */
+int zo_patch_ray(const zo_vec b[16], zo_vec org, zo_vec dir, double slack, double tol, double *u, double *v,
+                 double *t)
+{
+    for (int it = 0; it < ZO_NEWTON_STEPS; it++) {
+        zo_vec pt, su, sv, nd = zo_scale(dir, -1);
+        zo_patch_eval(b, *u, *v, &pt, &su, &sv);
+        {
+            zo_vec f = zo_sub(zo_add(pt, zo_scale(nd, *t)), org);
+            double det = zo_dot(su, zo_cross(sv, nd)), du, dv, dt;
+            if (det == 0 || !isfinite(det))
+                return 0;
+            du = -zo_dot(f, zo_cross(sv, nd)) / det;
+            dv = -zo_dot(su, zo_cross(f, nd)) / det;
+            dt = -zo_dot(su, zo_cross(sv, f)) / det;
+            *u += du, *v += dv, *t += dt;
+            if (!(*u >= -slack && *u <= 1 + slack && *v >= -slack && *v <= 1 + slack))
+                return 0;
+            if (sqrt(zo_dot(f, f)) < tol)
+                return 1;
+        }
+    }
+    return 0;
+}

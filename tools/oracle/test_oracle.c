@@ -12,7 +12,9 @@
  *  - a half-plane under a sphere light (the disc facing the point): on the
  *    floor, vis is the disc's area on the open side of the plane through
  *    the point and the edge (a circular segment), at every pixel of the
- *    penumbra.
+ *    penumbra;
+ *  - a parabolic cylinder under a point light: wholly lit where N.L > 0.01
+ *    and wholly dark where N.L < -0.01 (the convex surface's own terminator).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -242,6 +244,43 @@ static void test_disc_half_plane(void **state)
     zo_image_free(&img);
 }
 
+/* A parabolic cylinder y = 1 - x^2 (x, z in [-1, 1]; Bezier in u: x from
+ * -1 to 1, y's Bernstein coefficients 0 4/3 4/3 0) lit from (4, 0.5, 0):
+ * its terminator, N.L = 0, is at 8x - x^2 - 0.5 = 0 (x = 0.063), and a
+ * convex surface never shadows itself on the lit side.  Seen closely from
+ * above (a pixel spans N.L by ~0.007), every pixel with N.L > 0.01 is
+ * wholly lit, every pixel with N.L < -0.01 wholly dark: the shadow rays
+ * start on the surface itself with its own normal, not on the chords
+ * (whose normals are off by ~0.04 rad here). */
+static void test_terminator_convex(void **state)
+{
+    static char text[4096];
+    static const double yc[4] = {0, 4.0 / 3, 4.0 / 3, 0};
+    zo_options o;
+    zo_image img;
+    int lit = 0, dark = 0, band = 0;
+    size_t k = (size_t)snprintf(text, sizeof text, "size 128 128\ncamera eye 0.063 6 0 look 0.063 0 0 up 0 0 -1 fov 5\n"
+                                                   "light key point 4 0.5 0\npatch bezier\n");
+    (void)state;
+    for (int r = 0; r < 4; r++)
+        for (int c = 0; c < 4; c++)
+            k += (size_t)snprintf(text + k, sizeof text - k, "%.6f %.6f %.6f\n", -1 + 2.0 * c / 3, yc[c], -1 + 2.0 * r / 3);
+    parse(text);
+    zo_options_default(&o);
+    assert_int_equal(zo_render(&scene, &o, &img), 0);
+    for (size_t i = 0; i < 128 * 128; i++) {
+        assert_true(img.a[i] == 1.0f);
+        if (img.ndl[0][i] > 0.01f)
+            assert_true(img.vis[0][i] == 1.0f), lit++;
+        else if (img.ndl[0][i] < -0.01f)
+            assert_true(img.vis[0][i] == 0.0f), dark++;
+        band += img.ndl[0][i] > 0.01f && img.ndl[0][i] < 0.04f;
+    }
+    printf("terminator: %d lit, %d dark pixels, %d with N.L in (0.01, 0.04)\n", lit, dark, band);
+    assert_true(lit > 4000 && dark > 4000 && band > 300);
+    zo_image_free(&img);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -249,6 +288,7 @@ int main(void)
         cmocka_unit_test(test_chord_rule),
         cmocka_unit_test(test_point_light_square),
         cmocka_unit_test(test_disc_half_plane),
+        cmocka_unit_test(test_terminator_convex),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,7 +5,10 @@
  *  - spp eye rays, one per cell of a sqrt(spp)^2 grid, jittered in it;
  *    A = hits / spp;  Z = the mean depth w of the rays that hit the patch
  *    of the nearest hit (the front surface, as zalpha's front layer).
- *  - each hit: the exact surface normal at the hit's (u, v) (two-sided:
+ *  - each hit: the tessellation's hit refined onto the bicubic surface by
+ *    Newton's method on the ray-surface equations (zo_patch_ray, from the
+ *    triangle's (u, v, w); the triangle's point if it does not converge),
+ *    the exact surface normal there (two-sided:
  *    turned to face the eye), ndl = N . (centre - P) / |centre - P|, and
  *    the fraction of the light visible from P: a point light one shadow
  *    ray (0 when N . L <= 0); an area light takes light_samples / spp of the
@@ -14,12 +17,13 @@
  *    each jittered in its cell, a sample behind the tangent plane at P
  *    (N . (S - P) <= 0) counting as hidden.  vis and ndl are averaged
  *    over the pixel's hits, RGB summed over its rays / spp (premultiplied).
- *  - Shadow-ray offset: a ray starts at P + eps Ng (Ng the hit triangle's
- *    normal on the eye's side) with eps = 1e-5 of the scene's control-point
- *    box diagonal (about 1/100 pixel for the shipped scenes), far above
- *    float's rounding of the hit point (~1e-7 relative) and below every
- *    gap between surfaces the test scenes hold; it runs to the light
- *    sample (tfar = 1 along S - origin).
+ *  - Shadow rays: from P + eps N with eps = 1e-5 of the scene's control-point
+ *    box diagonal (about 1/100 pixel for the shipped scenes), below every
+ *    gap between surfaces the test scenes hold; to the light sample
+ *    (tfar = 1 along S - origin).  A tessellation hit blocks the ray only
+ *    when Newton's method takes it to a crossing of the surface itself
+ *    (occluded): where the light grazes, the chords' normals (off by up to
+ *    ~0.04 rad at 1/8-pixel chords) would decide the terminator instead.
  *  - Randomness: splitmix64 of (seed, pixel index): the image does not
  *    depend on the number of threads.
  *
@@ -38,6 +42,7 @@
 
 #define STEPS_CAP 256 /* triangles per patch: 2 * 256^2 */
 #define SPP_MAX 256
+#define OCCLUDE_HITS_MAX 64 /* tessellation hits a shadow ray may pass */
 
 void zo_options_default(zo_options *o)
 {
@@ -55,7 +60,7 @@ typedef struct {
     zo_camera cam;
     zo_vec (*bez)[16];
     int steps, spp_n, ls_n, next_row;
-    double eps;
+    double eps, tol; /* shadow-ray offset; Newton's tolerance (world units) */
     pthread_mutex_t lock;
 } job;
 
@@ -146,17 +151,38 @@ static void hit_uv(int n, unsigned prim, float bu, float bv, double *u, double *
         *u = (a + bu) / n, *v = (b + bu + bv) / n;
 }
 
-static int occluded(RTCScene scn, zo_vec org, zo_vec to)
+/* Whether the bicubic surfaces (not their tessellation) cross the segment
+ * org -> to: every tessellation hit along it, nearest first, refined on its
+ * patch by Newton's method (zo_patch_ray); a hit that does not converge to
+ * a crossing inside the segment is the tessellation's alone (its chords stand
+ * off the surface where it bends toward the ray, as where a light grazes a
+ * saddle) and the ray goes on past it. */
+static int occluded(const job *j, zo_vec org, zo_vec to)
 {
-    struct RTCIntersectContext ctx;
-    struct RTCRay r;
     zo_vec d = zo_sub(to, org);
-    rtcInitIntersectContext(&ctx);
-    r.org_x = (float)org.x, r.org_y = (float)org.y, r.org_z = (float)org.z;
-    r.dir_x = (float)d.x, r.dir_y = (float)d.y, r.dir_z = (float)d.z;
-    r.tnear = 0, r.tfar = 1, r.time = 0, r.mask = 0xFFFFFFFFu, r.id = 0, r.flags = 0;
-    rtcOccluded1(scn, &ctx, &r);
-    return r.tfar < 0; /* Embree sets tfar to -inf on a hit */
+    float tn = 0;
+    for (int k = 0; k < OCCLUDE_HITS_MAX; k++) {
+        struct RTCIntersectContext ctx;
+        struct RTCRayHit rh;
+        double u, v, t;
+        memset(&rh, 0, sizeof rh);
+        rtcInitIntersectContext(&ctx);
+        rh.ray.org_x = (float)org.x, rh.ray.org_y = (float)org.y, rh.ray.org_z = (float)org.z;
+        rh.ray.dir_x = (float)d.x, rh.ray.dir_y = (float)d.y, rh.ray.dir_z = (float)d.z;
+        rh.ray.tnear = tn, rh.ray.tfar = 1, rh.ray.mask = 0xFFFFFFFFu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(j->scn, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+            return 0;
+        hit_uv(j->steps, rh.hit.primID, rh.hit.u, rh.hit.v, &u, &v);
+        t = rh.ray.tfar;
+        if (zo_patch_ray(j->bez[rh.hit.geomID], org, d, 0.5 / j->steps, j->tol, &u, &v, &t) && t > 0 && t < 1)
+            return 1;
+        /* past it by more than Embree's rounding of t (near the origin a
+         * one-ulp step met the same triangle again) */
+        tn = rh.ray.tfar + fmaxf(rh.ray.tfar * 1e-4f, 1e-7f);
+    }
+    return 1; /* a ray through so many surfaces: take it as blocked */
 }
 
 /* One eye ray's hit: its light visibilities, cosines and colour. */
@@ -179,13 +205,13 @@ static void shade_hit(const job *j, zo_vec p, zo_vec n, zo_vec org, const int *s
         zo_vec c = zo_light_centre(li);
         double cs = zo_dot(n, zo_norm(zo_sub(c, p))), vis = 0;
         if (zo_light_is_point(li)) {
-            vis = cs > 0 && !occluded(j->scn, org, c);
+            vis = cs > 0 && !occluded(j, org, c);
         } else {
             int seen = 0;
             for (int i = 0; i < ns; i++) {
                 zo_vec q = zo_light_sample(li, p, j->ls_n, strata[i] % j->ls_n, strata[i] / j->ls_n, uniform(rng),
                                            uniform(rng));
-                seen += zo_dot(n, zo_sub(q, p)) > 0 && !occluded(j->scn, org, q);
+                seen += zo_dot(n, zo_sub(q, p)) > 0 && !occluded(j, org, q);
             }
             vis = (double)seen / ns;
         }
@@ -218,7 +244,7 @@ static void render_pixel(const job *j, int x, int y, int *perm)
         struct RTCRayHit rh;
         zo_vec d = zo_camera_ray(&j->cam, x + (i % sn + uniform(&rng)) / sn, y + (i / sn + uniform(&rng)) / sn);
         zo_vec p, pu, pv, n, ng, org;
-        double u, v;
+        double u, v, w;
         memset(&rh, 0, sizeof rh);
         rh.ray.org_x = (float)j->cam.eye.x, rh.ray.org_y = (float)j->cam.eye.y, rh.ray.org_z = (float)j->cam.eye.z;
         rh.ray.dir_x = (float)d.x, rh.ray.dir_y = (float)d.y, rh.ray.dir_z = (float)d.z;
@@ -227,23 +253,31 @@ static void render_pixel(const job *j, int x, int y, int *perm)
         rtcIntersect1(j->scn, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
             continue;
-        hits[nh].w = rh.ray.tfar;
-        hits[nh].patch = rh.hit.geomID;
-        p = zo_add(j->cam.eye, zo_scale(d, rh.ray.tfar));
         hit_uv(j->steps, rh.hit.primID, rh.hit.u, rh.hit.v, &u, &v);
+        w = rh.ray.tfar;
+        ng = zo_norm(zo_v(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+        if (zo_dot(ng, d) > 0)
+            ng = zo_scale(ng, -1);
+        {
+            /* the surface's own point: Newton from the triangle's (u, v, w);
+             * else (no convergence) the triangle's point */
+            double ur = u, vr = v, wr = w;
+            if (zo_patch_ray(j->bez[rh.hit.geomID], j->cam.eye, d, 0.5 / j->steps, j->tol, &ur, &vr, &wr) && wr > 0)
+                u = ur, v = vr, w = wr;
+        }
+        p = zo_add(j->cam.eye, zo_scale(d, w));
+        hits[nh].w = w;
+        hits[nh].patch = rh.hit.geomID;
         {
             zo_vec q;
             zo_patch_eval(j->bez[rh.hit.geomID], u, v, &q, &pu, &pv);
         }
-        ng = zo_norm(zo_v(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-        if (zo_dot(ng, d) > 0)
-            ng = zo_scale(ng, -1);
         n = zo_norm(zo_cross(pu, pv));
         if (zo_dot(n, n) == 0) /* a degenerate point (a patch's pole): the triangle's */
             n = ng;
         if (zo_dot(n, d) > 0)
             n = zo_scale(n, -1);
-        org = zo_add(p, zo_scale(ng, j->eps));
+        org = zo_add(p, zo_scale(n, j->eps));
         shade_hit(j, p, n, org, perm + i * per, per, &rng, rh.hit.geomID, &hits[nh]);
         if (front < 0 || hits[nh].w < hits[front].w)
             front = nh;
@@ -364,6 +398,7 @@ int zo_render(const za_scene *s, const zo_options *o, zo_image *img)
         }
     }
     j.eps = 1e-5 * sqrt(zo_dot(zo_sub(hi, lo), zo_sub(hi, lo)));
+    j.tol = 1e-3 * j.eps;
     j.steps = grid_steps(&j);
     dev = rtcNewDevice(NULL);
     if (!dev) {
