@@ -516,8 +516,18 @@ static void test_scene(void **state)
     x2 = own(slurp(again, &n2));
     assert_non_null(x1);
     assert_non_null(x2);
-    if (n1 != n2 || memcmp(x1, x2, n1) != 0)
-        fail_msg("%s: two renders differ (%zu and %zu bytes)", scn, n1, n2);
+    if (n1 != n2 || memcmp(x1, x2, n1) != 0) {
+        /* Both kept beside the temporary folder (which clean() empties):
+         * the difference is rare, and the two files are what tells which
+         * channels or bytes differ. */
+        char keep1[PATH_LEN + 300], keep2[PATH_LEN + 300]; /* tmpdir, stem[256] */
+        snprintf(keep1, sizeof keep1, "%s.%s.1.exr", tmpdir, stem);
+        snprintf(keep2, sizeof keep2, "%s.%s.2.exr", tmpdir, stem);
+        if (rename(out, keep1) != 0 || rename(again, keep2) != 0)
+            fail_msg("%s: two renders differ (%zu and %zu bytes)", scn, n1, n2);
+        fail_msg("%s: two renders differ (%zu and %zu bytes): kept as %s and %s", scn, n1, n2,
+                 keep1, keep2);
+    }
     remove_all();
 }
 
