@@ -123,12 +123,15 @@ static uint32_t texel_at(const uint32_t *layer, int x, int y)
  * do not meet there). */
 static int64_t rim_offset(const za_light_buf *b, int x, int y, int ux, int uy, uint32_t tag)
 {
-    uint32_t a0 = texel_at(b->upper, x, y), a1 = texel_at(b->upper, x - ux, y - uy);
-    uint32_t b1 = texel_at(b->lower, x - ux, y - uy), b2 = texel_at(b->lower, x - 2 * ux, y - 2 * uy);
-    uint32_t out = texel_at(b->upper, x + ux, y + uy), bt = b1 & ZA_TAG_BITS;
+    uint32_t a0, a1, b1, b2, bt;
     int64_t ga, gb, d, s;
-    if ((a1 & ZA_TAG_BITS) != tag || (out & ZA_TAG_BITS) == tag || za_layer_code(b1) == 0 || za_layer_code(b2) == 0 ||
-        (b2 & ZA_TAG_BITS) != bt || ((bt ^ tag) & ZA_TAG_PATCH) == 0)
+    /* inside its surface (the texel outwards shows it too), the common case: no rim, and no other texel read */
+    if ((texel_at(b->upper, x + ux, y + uy) & ZA_TAG_BITS) == tag)
+        return HALF_TEXEL;
+    a0 = texel_at(b->upper, x, y), a1 = texel_at(b->upper, x - ux, y - uy);
+    b1 = texel_at(b->lower, x - ux, y - uy), b2 = texel_at(b->lower, x - 2 * ux, y - 2 * uy), bt = b1 & ZA_TAG_BITS;
+    if ((a1 & ZA_TAG_BITS) != tag || za_layer_code(b1) == 0 || za_layer_code(b2) == 0 || (b2 & ZA_TAG_BITS) != bt ||
+        ((bt ^ tag) & ZA_TAG_PATCH) == 0)
         return HALF_TEXEL;
     ga = (int64_t)za_layer_code(a0) - za_layer_code(a1);
     gb = (int64_t)za_layer_code(b1) - za_layer_code(b2);
