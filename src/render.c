@@ -254,7 +254,6 @@ static budget budget_of(const za_scene *s, const za_options *opt)
     return b;
 }
 
-/* Build light l's buffers from pos within its share of what the eye left. */
 /* Plan light l's view from pos within its share of what the eye left. */
 static za_status light_plan(int l, const za_scene *s, const za_vec3 *pos, const za_vec3 *seen, int n_seen,
                             const light_frame *f, const budget *b, za_stats *stats)

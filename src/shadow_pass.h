@@ -92,10 +92,12 @@ typedef struct {
  *
  * Not drawn (the alias-free test, whose walks cut only the pieces over its
  * receivers): no sizing walk; every patch gets the first level for half
- * the allowance (b->lazy), *plan its bound n * 4^level.  A walk at those
- * caps that meets no piece left open at them (za_sizing.open) cuts what it
- * would cut at za_plan_light's depths, every one at least that level,
- * piece for piece; one that does has the plan sized by
+ * the allowance (b->lazy), deepened level by level where
+ * za_subdiv_depth_guess asks while the bound sum(4^cap) stays within that
+ * half, *plan that bound.  A walk at those caps that meets no piece left
+ * open at them (za_sizing.open) cuts what it would cut at za_plan_light's
+ * depths (when the budget does not cut those short), piece for piece; one
+ * that does has the plan sized by
  * za_shadow_plan_exact within the other half, and walks again.  `index`
  * is the light's, for the statistics. */
 za_status za_shadow_plan(za_light_buf *b, const za_scene *s, const za_vec3 *pos, const za_vec3 *fit, int n,

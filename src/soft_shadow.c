@@ -977,6 +977,15 @@ static int descend(const receiver *rc, int k, int nx0, int nx1, int ny0, int ny1
     return 0;
 }
 
+/* The texel (column or row) of light position q (Q.8 texels), clamped to
+ * [lo, hi] while still 64-bit, so that a reach far outside the buffer does
+ * not wrap in the conversion to int (bounds beyond the buffer by a whole
+ * buffer: every result the callers test is the unclamped one). */
+static int texel_of(int64_t q, int lo, int hi)
+{
+    return (int)za_min64(za_max64(za_asr64(q, 8), lo), hi);
+}
+
 /* Visit every blocker texel of both layers that can reach the light,
  * through the depth pyramid (its nodes, tiles, then cells); stop when the
  * mask is full. */
@@ -991,10 +1000,10 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
         return;
     rx = scale_x(sl, cmax - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cmax - rc->cr)) + TEXEL;
-    x0 = (int)za_max64(za_asr64(rc->pos_x - rx, 8), 0);
-    x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1);
-    y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0);
-    y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1);
+    x0 = texel_of(rc->pos_x - rx, 0, ZA_LIGHT_SIZE);
+    x1 = texel_of(rc->pos_x + rx, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1);
+    y0 = texel_of(rc->pos_y - ry, 0, ZA_LIGHT_SIZE);
+    y1 = texel_of(rc->pos_y + ry, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1);
     if (x0 > x1 || y0 > y1)
         return;
     /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
@@ -1429,10 +1438,10 @@ static void thin_blockers(const receiver *rc, uint16_t *mask)
         return;
     rx = scale_x(sl, t->max_near - rc->cr) + TEXEL;
     ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, t->max_near - rc->cr)) + TEXEL;
-    x0 = (int)za_max64(za_asr64(rc->pos_x - rx, 8), 0) / ZA_THIN_TILE;
-    x1 = (int)za_min64(za_asr64(rc->pos_x + rx, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
-    y0 = (int)za_max64(za_asr64(rc->pos_y - ry, 8), 0) / ZA_THIN_TILE;
-    y1 = (int)za_min64(za_asr64(rc->pos_y + ry, 8), ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    x0 = texel_of(rc->pos_x - rx, 0, ZA_LIGHT_SIZE) / ZA_THIN_TILE;
+    x1 = texel_of(rc->pos_x + rx, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
+    y0 = texel_of(rc->pos_y - ry, 0, ZA_LIGHT_SIZE) / ZA_THIN_TILE;
+    y1 = texel_of(rc->pos_y + ry, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1) / ZA_THIN_TILE;
     for (int ty = y0; ty <= y1; ty++)
         for (int tx = x0; tx <= x1; tx++) {
             const int k = ty * ZA_THIN_TILES + tx;
