@@ -36,64 +36,82 @@ static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *
     return 0;
 }
 
-/* Texel (tx, ty)'s record of tag `tag` grows by a piece of codes [far,
- * near] whose spine crosses it from end a to end b (formats.h): the span
- * grows, and the spine becomes the longest of the four ends' pairs (the
- * pieces of a surface seen edge-on lie along one line).  A new record only
- * where the layers drawn so far do not stand for it already (near_layers:
- * the test again at the end, when they are whole, so that records a
- * grazing surface would leave do not fill the table: soft_tube's wall
- * lost 44,037). */
-static void add(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, int32_t tx, int32_t ty, uint32_t tag,
-                int32_t near, int32_t far, uint32_t a, uint32_t b)
+/* The slot of pos (a texel and tag, formats.h): its record, or the empty
+ * slot where it would go. */
+static za_thin *slot(za_thin_set *t, uint32_t pos)
 {
-    uint32_t pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
     uint32_t h = (pos * 0x9E3779B1u) >> 16 & (ZA_THIN_SLOTS - 1);
-    for (;; h = (h + 1) & (ZA_THIN_SLOTS - 1)) {
-        za_thin *r = &t->rec[h];
-        if (r->near == 0) {
-            const za_thin fresh = {pos, za_texel(near, a), za_texel(far, b)};
-            if (near_layers(&fresh, upper, lower))
-                return;
-            if (t->n >= FULL) {
-                t->lost++;
-                return;
+    while (t->rec[h].near != 0 && t->rec[h].pos != pos)
+        h = (h + 1) & (ZA_THIN_SLOTS - 1);
+    return &t->rec[h];
+}
+
+/* Record r (slot's) grows by a piece of codes [far, near] whose spine
+ * crosses its texel from end a to end b (formats.h): the span grows, and
+ * the spine becomes the longest of the four ends' pairs (the pieces of a
+ * surface seen edge-on lie along one line).  An empty slot takes a new
+ * record (its near_layers test done by the caller) while the table has
+ * room. */
+static void add(za_thin_set *t, za_thin *r, uint32_t pos, int32_t near, int32_t far, uint32_t a, uint32_t b)
+{
+    if (r->near == 0) {
+        if (t->n >= FULL) {
+            t->lost++;
+            return;
+        }
+        t->n++;
+        r->pos = pos, r->near = za_texel(near, a), r->far = za_texel(far, b);
+        return;
+    }
+    {
+        const uint32_t e[4] = {r->near & ZA_TAG_BITS, r->far & ZA_TAG_BITS, a, b};
+        int best = -1, bi = 0, bj = 1;
+        for (int i = 0; i < 4; i++)
+            for (int j = i + 1; j < 4; j++) {
+                int dx = za_thin_x(e[i]) - za_thin_x(e[j]), dy = za_thin_y(e[i]) - za_thin_y(e[j]);
+                if (dx * dx + dy * dy > best)
+                    best = dx * dx + dy * dy, bi = i, bj = j;
             }
-            t->n++;
-            *r = fresh;
-            return;
-        }
-        if (r->pos == pos) {
-            const uint32_t e[4] = {r->near & ZA_TAG_BITS, r->far & ZA_TAG_BITS, a, b};
-            int best = -1, bi = 0, bj = 1;
-            for (int i = 0; i < 4; i++)
-                for (int j = i + 1; j < 4; j++) {
-                    int dx = za_thin_x(e[i]) - za_thin_x(e[j]), dy = za_thin_y(e[i]) - za_thin_y(e[j]);
-                    if (dx * dx + dy * dy > best)
-                        best = dx * dx + dy * dy, bi = i, bj = j;
-                }
-            r->near = za_texel(za_max32(za_layer_code(r->near), near), e[bi]);
-            r->far = za_texel(za_min32(za_layer_code(r->far), far), e[bj]);
-            return;
-        }
+        r->near = za_texel(za_max32(za_layer_code(r->near), near), e[bi]);
+        r->far = za_texel(za_min32(za_layer_code(r->far), far), e[bj]);
     }
 }
 
-/* Whether triangle (a, b, c) of corners x, y (relative, Q.7) touches the
- * texel square [x0, x0 + 1] x [y0, y0 + 1] (Q.7): on each edge's normal the
- * square's projection meets the triangle's (the third vertex's side of
- * the edge).  A degenerate triangle is its segment (or point): the same
- * test on its line's normal, the boxes having been checked. */
-static int touches(const int32_t *x, const int32_t *y, int a, int b, int c, int32_t x0, int32_t y0)
+/* One edge i -> j of a triangle (i, j, o) of corners x, y (relative,
+ * Q.7) on its normal n: the triangle projects onto [min(p, q), max(p, q)]
+ * (p = n.i, q = n.o), a texel square [x0, x0 + 1] x [y0, y0 + 1] (Q.7)
+ * onto n.(x0, y0) plus [sum of min(n, 0), sum of max(n, 0)]; they meet
+ * when n.(x0, y0) lies in [lo, hi].  Set up once a piece, not a texel. */
+typedef struct {
+    int64_t nx, ny, lo, hi;
+} slab;
+
+static void slab_setup(slab *e, const int32_t *x, const int32_t *y, int i, int j, int o)
 {
-    const int v[3] = {a, b, c};
+    int64_t p, q;
+    e->nx = -(int64_t)(y[j] - y[i]), e->ny = (int64_t)(x[j] - x[i]);
+    p = e->nx * x[i] + e->ny * y[i], q = e->nx * x[o] + e->ny * y[o];
+    e->lo = za_min64(p, q) - (za_max64(e->nx, 0) + za_max64(e->ny, 0)) * ZA_SUBPX_ONE;
+    e->hi = za_max64(p, q) - (za_min64(e->nx, 0) + za_min64(e->ny, 0)) * ZA_SUBPX_ONE;
+}
+
+/* Triangle (a, b, c)'s three slabs. */
+static void tri_slabs(slab e[3], const int32_t *x, const int32_t *y, int a, int b, int c)
+{
+    slab_setup(&e[0], x, y, a, b, c);
+    slab_setup(&e[1], x, y, b, c, a);
+    slab_setup(&e[2], x, y, c, a, b);
+}
+
+/* Whether the triangle of slabs e touches the texel square at (x0, y0)
+ * (Q.7): on each edge's normal their projections meet.  A degenerate
+ * triangle is its segment (or point): the same test on its line's
+ * normal, the boxes having been checked. */
+static int touches(const slab e[3], int32_t x0, int32_t y0)
+{
     for (int k = 0; k < 3; k++) {
-        int i = v[k], j = v[(k + 1) % 3], o = v[(k + 2) % 3];
-        int64_t nx = -(int64_t)(y[j] - y[i]), ny = (int64_t)(x[j] - x[i]);
-        int64_t p = nx * x[i] + ny * y[i], q = nx * x[o] + ny * y[o], s = nx * x0 + ny * y0;
-        int64_t s_lo = s + za_min64(nx, 0) * ZA_SUBPX_ONE + za_min64(ny, 0) * ZA_SUBPX_ONE;
-        int64_t s_hi = s + za_max64(nx, 0) * ZA_SUBPX_ONE + za_max64(ny, 0) * ZA_SUBPX_ONE;
-        if (s_hi < za_min64(p, q) || s_lo > za_max64(p, q))
+        int64_t s = e[k].nx * x0 + e[k].ny * y0;
+        if (s < e[k].lo || s > e[k].hi)
             return 0;
     }
     return 1;
@@ -163,6 +181,7 @@ void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower,
 {
     int32_t bx[2], by[2], rx[4], ry[4], sa[2] = {0, 0}, sb[2] = {0, 0}, near = z[0], far = z[0];
     int line;
+    slab tri[2][3];
     corner_box(x, y, bx, by);
     for (int i = 0; i < 4; i++) { /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
         rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
@@ -181,15 +200,30 @@ void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower,
     /* a box one texel wide or tall: the piece (connected) touches each of its texels */
     line = za_asr32(bx[0], ZA_SUBPX_BITS) == za_asr32(bx[1], ZA_SUBPX_BITS) ||
            za_asr32(by[0], ZA_SUBPX_BITS) == za_asr32(by[1], ZA_SUBPX_BITS);
+    if (!line) {
+        tri_slabs(tri[0], rx, ry, 0, 1, 2);
+        tri_slabs(tri[1], rx, ry, 0, 2, 3);
+    }
     for (int32_t ty = za_max32(za_asr32(by[0], ZA_SUBPX_BITS), 0);
          ty <= za_min32(za_asr32(by[1], ZA_SUBPX_BITS), SIZE - 1); ty++)
         for (int32_t tx = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0);
              tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
             int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
-            uint32_t ea, eb;
-            if ((line || touches(rx, ry, 0, 1, 2, ox, oy) || touches(rx, ry, 0, 2, 3, ox, oy)) &&
+            uint32_t ea, eb, pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
+            za_thin *r = slot(t, pos);
+            /* a new record only where the layers drawn so far do not stand
+             * for it already (near_layers, before the texel's geometry:
+             * the test again at the end, when they are whole, so that
+             * records a grazing surface would leave do not fill the
+             * table: soft_tube's wall lost 44,037) */
+            if (r->near == 0) {
+                const za_thin fresh = {pos, za_texel(near, 0), za_texel(far, 0)};
+                if (near_layers(&fresh, upper, lower))
+                    continue;
+            }
+            if ((line || touches(tri[0], ox, oy) || touches(tri[1], ox, oy)) &&
                 clip_spine(sa, sb, ox, oy, &ea, &eb))
-                add(t, upper, lower, tx, ty, tag, near, far, ea, eb);
+                add(t, r, pos, near, far, ea, eb);
         }
 }
 

@@ -7,8 +7,17 @@
 #define TEXELS ZA_LIGHT_TEXELS
 #define SAME_SURFACE_TEXELS 2 /* depth slope over this many texels is one surface */
 
+/* The depth codes of the corners last seen, by their w (a pure function
+ * of it for one light): a piece's corners are its neighbours' (2 KiB on
+ * the stack; code 0: an empty slot, codes being >= 1). */
+#define CODE_MEMO_BITS 8
+typedef struct {
+    int32_t w[1 << CODE_MEMO_BITS], code[1 << CODE_MEMO_BITS];
+} code_memo;
+
 typedef struct {
     za_light_buf *b;
+    code_memo memo;
     uint32_t *upper, *lower;
     uint32_t leaves;
     int max_depth;
@@ -149,11 +158,20 @@ void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4
         z[i] = za_shadow_code(b, za_view_h_to_q16(&b->view, l->hp->c[2][za_corner_index[i]]));
 }
 
-/* A light piece's corner codes and its same-surface tolerance (codes). */
-static int32_t leaf_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
+static int32_t corner_code(build_ctx *c, int32_t w)
+{
+    uint32_t i = ((uint32_t)w * 0x9E3779B1u) >> (32 - CODE_MEMO_BITS);
+    if (c->memo.code[i] == 0 || c->memo.w[i] != w) {
+        c->memo.w[i] = w;
+        c->memo.code[i] = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, w));
+    }
+    return c->memo.code[i];
+}
+
+/* A light piece's same-surface tolerance (codes) from its corner codes. */
+static int32_t tolerance(const za_leaf *l, const int32_t z[4])
 {
     int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
-    za_shadow_corner_codes(b, l, z);
     for (int i = 0; i < 4; i++) {
         lo = za_min64(lo, z[i]);
         hi = za_max64(hi, z[i]);
@@ -184,19 +202,21 @@ static void build_leaf(void *ctx, const za_leaf *l)
     int32_t z[4];
     int32_t tol;
     uint32_t tag;
-    int hold, thin, n = 0;
+    int hold, n = 0;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     c->leaves++;
     hold = holds_centre(l);
-    thin = za_thin_is(l->sx, l->sy);
-    if (!hold && !thin)
+    if (!hold && !za_thin_is(l->sx, l->sy))
         return;
-    tol = leaf_codes(c->b, l, z);
+    for (int i = 0; i < 4; i++) /* za_shadow_corner_codes through the memo */
+        z[i] = corner_code(c, l->hp->c[2][za_corner_index[i]]);
+    tol = tolerance(l, z);
     tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
     if (hold)
         n = raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2) + raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
-    if (thin && n == 0)
+    /* the thin test only for a piece that took no sample (most take some) */
+    if (n == 0 && (!hold || za_thin_is(l->sx, l->sy)))
         za_thin_piece(&c->b->thin, c->upper, c->lower, l->sx, l->sy, z, tag);
 }
 
@@ -207,6 +227,8 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
     c->lower = b->lower;
     c->leaves = 0;
     c->max_depth = 0;
+    for (int i = 0; i < 1 << CODE_MEMO_BITS; i++)
+        c->memo.code[i] = 0;
     b->drawn_box[0] = b->drawn_box[2] = ZA_LIGHT_SIZE, b->drawn_box[1] = b->drawn_box[3] = -1;
     for (int i = 0; i < TEXELS; i++)
         c->upper[i] = c->lower[i] = 0;
@@ -319,8 +341,10 @@ static void cover_leaf(void *ctx, const za_leaf *l)
 {
     cover_ctx *c = ctx;
     za_cover cv;
-    int32_t z[4], tol = leaf_codes(c->b, l, z);
-    int32_t mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
+    int32_t z[4], tol, mid;
+    za_shadow_corner_codes(c->b, l, z);
+    tol = tolerance(l, z);
+    mid = (int32_t)(((int64_t)z[0] + z[1] + z[2] + z[3]) / 4);
     c->leaves++;
     if (!za_cover_polygon(l->sx, l->sy, 4, &cv))
         return;
