@@ -556,8 +556,9 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
          * foot, where its rim texel is too near the receiver to block;
          * where every row it may reach is full, nothing to do */
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
-        if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL), za_max64(ey1, cy + side_y * TEXEL)))
-            return;
+        if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL) - (rim_y0 ? 2 * SEG_BAND : 0),
+                          za_max64(ey1, cy + side_y * TEXEL) + (rim_y1 ? 2 * SEG_BAND : 0)))
+            return; /* (the rows it may reach: its bridges' and a rim's widening below too) */
         bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
         bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
         sample_range(lo, hi, SEG_N, rc->jx, &cb_lo, &cb_hi);
