@@ -170,10 +170,13 @@ static void square_to_axis(const za_scene *s, const za_vec3 *pos, const za_vec3 
 {
     int64_t a[3], f[3], p[3], uu, fu;
     za_q2_30 pn[3];
-    unsigned sh = za_fit_shift3(axis_u, fwd, 15); /* the products below stay under 2^49 */
+    /* each shifted on its own (p's direction does not depend on either's
+     * length), so a short segment keeps 15 bits: the products below stay
+     * under 2^49 */
+    unsigned sa = za_fit_shift3(axis_u, NULL, 15), sf = za_fit_shift3(fwd, NULL, 15);
     for (int k = 0; k < 3; k++) {
-        a[k] = za_asr64(axis_u[k], sh);
-        f[k] = za_asr64(fwd[k], sh);
+        a[k] = za_asr64(axis_u[k], sa);
+        f[k] = za_asr64(fwd[k], sf);
     }
     uu = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
     fu = f[0] * a[0] + f[1] * a[1] + f[2] * a[2];
