@@ -259,10 +259,13 @@ static void render_pixel(const job *j, int x, int y, int *perm)
         if (zo_dot(ng, d) > 0)
             ng = zo_scale(ng, -1);
         {
-            /* the surface's own point: Newton from the triangle's (u, v, w);
-             * else (no convergence) the triangle's point */
-            double ur = u, vr = v, wr = w;
-            if (zo_patch_ray(j->bez[rh.hit.geomID], j->cam.eye, d, 0.5 / j->steps, j->tol, &ur, &vr, &wr) && wr > 0)
+            /* the surface's own point: Newton from the triangle's (u, v, w),
+             * kept within a grid cell of it (the crossing the triangle
+             * stands for, not another sheet of the patch at a contour);
+             * else the triangle's point */
+            double ur = u, vr = v, wr = w, cell = 1.0 / j->steps;
+            if (zo_patch_ray(j->bez[rh.hit.geomID], j->cam.eye, d, 0.5 / j->steps, j->tol, &ur, &vr, &wr) && wr > 0 &&
+                fabs(ur - u) <= cell && fabs(vr - v) <= cell)
                 u = ur, v = vr, w = wr;
         }
         p = zo_add(j->cam.eye, zo_scale(d, w));
