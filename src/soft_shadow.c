@@ -153,6 +153,31 @@ static int has_rim(const za_light_buf *b, int x, int y)
     return 0;
 }
 
+/* rims' and tile_rims' bits: RIM_FOUND, a rim rim_offset finds in it;
+ * RIM_OPEN, it is not ringed by its patch (block_cell reads its texels). */
+#define RIM_FOUND 1u
+#define RIM_OPEN 2u
+
+/* Whether the upper texels around the square of `size` at texel (gx, gy)
+ * all show patch `tag` (patch bits; the buffer's edge counts as it): a
+ * square at its surface's rim is not taken whole (block_cell), since there
+ * its bound's excess, up to a mask cell, is the penumbra's error itself
+ * (its texels and quarters, EDGE_SPREAD, instead; oracle, penumbra RMSE:
+ * contact_rect 0.0481 -> 0.0464, soft_panel 0.0141 -> 0.0138,
+ * test_soft_tube 0.0227 -> 0.0218; test_soft_panel 0.0193 -> 0.0196).
+ * Found once a light (za_soft_setup: RIM_OPEN), not per receiver. */
+static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
+{
+    for (int k = -1; k <= size; k++) {
+        const int xs[4] = {gx + k, gx + k, gx - 1, gx + size}, ys[4] = {gy - 1, gy + size, gy + k, gy + k};
+        for (int j = 0; j < 4; j++)
+            if (xs[j] >= 0 && ys[j] >= 0 && xs[j] < ZA_LIGHT_SIZE && ys[j] < ZA_LIGHT_SIZE &&
+                (b->upper[ys[j] * ZA_LIGHT_SIZE + xs[j]] & ZA_TAG_PATCH) != tag)
+                return 0;
+    }
+    return 1;
+}
+
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
 {
@@ -213,14 +238,16 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 t.far = za_layer_code(t.up);
                 t.lo = b->lower[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1;
                 merge_bound(d, &t);
-                sl->rims[c] = (uint8_t)(sl->rims[c] || has_rim(b, x, y));
+                sl->rims[c] = (uint8_t)(sl->rims[c] | (has_rim(b, x, y) ? RIM_FOUND : 0u));
             }
+        if (!ringed(b, x0, y0, ZA_SOFT_CELL, d->up & ZA_TAG_BITS))
+            sl->rims[c] |= RIM_OPEN;
     }
     for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
         const int per = ZA_SOFT_TILE / ZA_SOFT_CELL, c0 = (t / ZA_SOFT_TILES) * per * ZA_SOFT_CELLS + (t % ZA_SOFT_TILES) * per;
         sl->tile_rims[t] = 0;
         for (int c = 0; c < per * per; c++)
-            sl->tile_rims[t] = (uint8_t)(sl->tile_rims[t] | sl->rims[c0 + (c / per) * ZA_SOFT_CELLS + c % per]);
+            sl->tile_rims[t] = (uint8_t)(sl->tile_rims[t] | (sl->rims[c0 + (c / per) * ZA_SOFT_CELLS + c % per] & RIM_FOUND));
     }
     for (int k = 1; k < ZA_SOFT_LEVELS; k++) {
         const int n = ZA_SOFT_NODES(k), nc = ZA_SOFT_NODES(k - 1);
@@ -235,6 +262,10 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 sl->max_code = za_max32(sl->max_code, za_layer_code(d->up));
         }
     }
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
+        if (!ringed(b, (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, (t / ZA_SOFT_TILES) * ZA_SOFT_TILE, ZA_SOFT_TILE,
+                    sl->tile[t].up & ZA_TAG_BITS))
+            sl->tile_rims[t] |= RIM_OPEN;
     return 1;
 }
 
@@ -486,7 +517,7 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         tag = 0x100u; /* matches no neighbour */
     }
     int rim_y0 = 0, rim_y1 = 0; /* a solid's rim across a segment, found sub-texel */
-    if (side == 1 && side_y == 1 && cover == 255 && sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL]) {
+    if (side == 1 && side_y == 1 && cover == 255 && sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL] & RIM_FOUND) {
         int64_t r;
         ex0 += HALF_TEXEL - rim_offset(rc->b, x, y, -1, 0, tag);
         ex1 -= HALF_TEXEL - rim_offset(rc->b, x, y, 1, 0, tag);
@@ -696,25 +727,6 @@ static int block_square(const receiver *rc, int32_t cn, int32_t cf, int gx, int 
     return 1;
 }
 
-/* Whether the upper texels around the square of `size` at texel (gx, gy)
- * all show patch `tag` (patch bits; the buffer's edge counts as it): a
- * square at its surface's rim is not taken whole (block_cell), since there
- * its bound's excess, up to a mask cell, is the penumbra's error itself
- * (its texels and quarters, EDGE_SPREAD, instead; oracle, penumbra RMSE:
- * contact_rect 0.0481 -> 0.0464, soft_panel 0.0141 -> 0.0138,
- * test_soft_tube 0.0227 -> 0.0218; test_soft_panel 0.0193 -> 0.0196). */
-static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
-{
-    for (int k = -1; k <= size; k++) {
-        const int xs[4] = {gx + k, gx + k, gx - 1, gx + size}, ys[4] = {gy - 1, gy + size, gy + k, gy + k};
-        for (int j = 0; j < 4; j++)
-            if (xs[j] >= 0 && ys[j] >= 0 && xs[j] < ZA_LIGHT_SIZE && ys[j] < ZA_LIGHT_SIZE &&
-                (b->upper[ys[j] * ZA_LIGHT_SIZE + xs[j]] & ZA_TAG_PATCH) != tag)
-                return 0;
-    }
-    return 1;
-}
-
 /* A square of `size` texels at texel (gx, gy), bounded by bd (a cell or a
  * tile), whose upper texels all block and whose lower layer holds no
  * blocker (layer_may_block), as one square blocker (block_square).  Every
@@ -729,9 +741,8 @@ static int block_cell(const receiver *rc, const za_soft_bound *bd, int gx, int g
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
         layer_may_block(rc, bd->lo, gx, gy, size) ||
         (size == ZA_SOFT_CELL ? rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL]
-                              : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]) ||
-        !ringed(rc->b, gx, gy, size, tag))
-        return 0;
+                              : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
+        return 0; /* a rim in it, or not ringed by its patch */
     return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, COARSE_SPREAD, mask);
 }
 
@@ -745,7 +756,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
     const uint32_t *up = rc->b->upper;
     uint32_t tag = up[gy * ZA_LIGHT_SIZE + gx] & ZA_TAG_PATCH;
     int32_t cn = 0, cf = ZA_CODE_MAX;
-    if (tag == rc->patch_tag || rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL])
+    if (tag == rc->patch_tag || rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL] & RIM_FOUND)
         return 0;
     for (int k = 0; k < 4; k++) {
         int x = gx + (k & 1), y = gy + (k >> 1);

@@ -101,7 +101,8 @@ typedef struct {
     za_soft_bound sq256[ZA_SOFT_NODES(3) * ZA_SOFT_NODES(3)];  /* level 3, 48 B */
     int32_t max_code;       /* the nearest code of all */
     /* per cell and per tile: whether it holds a solid's rim found sub-texel
-     * (soft_shadow.c rim_offset), read texel by texel; 17 KiB */
+     * (soft_shadow.c rim_offset), read texel by texel, and whether its patch
+     * rings it (ringed); 17 KiB */
     uint8_t rims[ZA_SOFT_CELLS * ZA_SOFT_CELLS], tile_rims[ZA_SOFT_TILES * ZA_SOFT_TILES];
     /* [hy 16 + hx][row]: which samples belong to the light under each
      * digital shift of the sample pattern (soft_shadow.c), 8 KiB */
