@@ -39,7 +39,8 @@
  *     segment of it the wall hides, integrated along the other axis).  At
  *     the wall's foot, where the wall hides the whole light, no pixel may
  *     see more than a tenth of it (light leaking under the wall), and the
- *     error's RMS over the floor by the wall is bounded.
+ *     error's RMS over the floor by the wall is bounded; by the wall's
+ *     ends' feet too (a known limit, kept from getting worse).
  *  i. A penumbra narrower than a pixel: a plate 0.05 above the floor, a
  *     rectangular light off to its side; its shadow's edge on the floor,
  *     0.015 wide, lies in 0.03-unit pixels clear of the plate's rim.  Per
@@ -746,10 +747,18 @@ static void floor_and_wall(void)
     kit_quad(&sc, a, b, c, d, kd);
 }
 
+/* The floor within H_END of one of the wall's ends and of its plane,
+ * where the end's penumbra narrows to the foot. */
+#define H_END 0.25
+static int by_an_end(const double p[3])
+{
+    return p[2] <= H_END && (fabs(p[0] - H_X0) <= H_END || fabs(p[0] - H_X1) <= H_END);
+}
+
 static void test_soft_contact(void **state)
 {
-    double se = 0, worst_foot = 0;
-    int n = 0, foot = 0, leaks = 0;
+    double se = 0, worst_foot = 0, se_end = 0, worst_end = 0;
+    int n = 0, foot = 0, leaks = 0, n_end = 0, bright_end = 0;
     kit_image im = {0};
     kit_camera cam;
     za_light *l;
@@ -777,14 +786,30 @@ static void test_soft_contact(void **state)
                 leaks += got > H_LEAK;
                 worst_foot = fmax(worst_foot, got);
             }
+            if (by_an_end(p)) {
+                n_end++;
+                se_end += (got - want) * (got - want);
+                bright_end += got - want > 0.1;
+                worst_end = fmax(worst_end, got - want);
+            }
         }
     kit_free(&im);
     printf("soft contact: %d floor pixels in front of the wall, RMS %.4f; at its foot %d in the umbra, %d see more "
-           "than %.2f of the light (at most %.3f)\n",
-           n, sqrt(se / n), foot, leaks, H_LEAK, worst_foot);
-    assert_true(n > 8000 && foot > 400);
+           "than %.2f of the light (at most %.3f); by its ends' feet %d, RMS %.4f, %d too bright by > 0.1 (worst "
+           "%.3f)\n",
+           n, sqrt(se / n), foot, leaks, H_LEAK, worst_foot, n_end, sqrt(se_end / n_end), bright_end, worst_end);
+    assert_true(n > 8000 && foot > 400 && n_end > 400);
     assert_int_equal(leaks, 0);
     assert_true(sqrt(se / n) <= 0.05);
+    /* by the ends' feet, a known limit kept from getting worse: a free rim
+     * (the end) is known to half a texel only, and at the foot that half
+     * texel holds the whole light.  Measured: RMS 0.0394, 9 pixels too
+     * bright by > 0.1 (worst 0.664), all within a pixel of an end.
+     * contact_planes' half-plane ANDed with the plane through the end's
+     * texel edge gave 0.0358 here but worse oracle figures
+     * (contact_segment penumbra 0.0548 -> 0.0562: that rim is half a texel
+     * off, and sharp). */
+    assert_true(sqrt(se_end / n_end) <= 0.045 && bright_end <= 12 && worst_end <= 0.75);
 }
 
 /* ------------------------------------------------------------ i. a sub-pixel penumbra */
