@@ -12,13 +12,15 @@
 #define SAME_SURFACE_MAX ((int64_t)1 << 30)  /* cap: 1/4 of the depth range */
 #define TAG_BITS ZA_TAG_BITS                 /* low bits of zf: patch tag and orientation */
 
-static uint32_t eye_zf[PIX];
+uint32_t za_eye_zf[PIX];
 static uint16_t eye_zb[PIX];
 static uint16_t eye_tf[PIX], eye_tb[PIX]; /* each layer's same-surface tolerance: its pieces' largest, Q0.16 */
-static za_q1_15 eye_af[PIX], eye_ab[PIX];
+za_q1_15 za_eye_af[PIX];
+static za_q1_15 eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
-static uint32_t eye_sd[PIX], eye_sn[PIX]; /* the surface at the pixel centre (formats.h) */
-static uint16_t eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
+uint32_t za_eye_sd[PIX]; /* the surface at the pixel centre (formats.h) */
+static uint32_t eye_sn[PIX];
+uint16_t za_eye_fc[PIX]; /* 0, or when that surface is the back layer's the front's depth there (Q0.16, >= 1) */
 static int eye_w, eye_h;
 /* Per row, the columns [lo, hi) the visibility pass's pieces reached (lo
  * = hi: none): outside them every buffer above is as cleared, so the
@@ -68,12 +70,12 @@ void za_eye_clear(int width, int height)
     for (int y = 0; y < ZA_MAX_H; y++) {
         size_t i = (size_t)y * ZA_MAX_W + (size_t)span_lo[y];
         int n = span_hi[y] - span_lo[y];
-        ZERO_RUN(eye_af, i, n);
+        ZERO_RUN(za_eye_af, i, n);
         ZERO_RUN(eye_ab, i, n);
         ZERO_RUN(eye_rgb[0], i, n);
         ZERO_RUN(eye_rgb[1], i, n);
         ZERO_RUN(eye_rgb[2], i, n);
-        ZERO_RUN(eye_fc, i, n);
+        ZERO_RUN(za_eye_fc, i, n);
         span_lo[y] = span_hi[y] = 0;
     }
     eye_w = width;
@@ -96,7 +98,7 @@ void za_eye_row_span(int y, int *lo, int *hi)
     *hi = span_hi[y];
 }
 
-za_q1_15 za_eye_front_coverage(int x, int y) { return eye_af[y * ZA_MAX_W + x]; }
+za_q1_15 za_eye_front_coverage(int x, int y) { return za_eye_af[y * ZA_MAX_W + x]; }
 
 /* Depth code (Q0.32 of [w_lo, w_hi]) of homogeneous w, clamped. */
 static uint32_t depth_code(const za_view *v, int64_t w)
@@ -377,30 +379,28 @@ uint32_t za_eye_plane_normal(const za_view *eye, const za_hpatch *hp)
     return oct_encode(n);
 }
 
-static int sd_back(size_t i) { return eye_fc[i] != 0; }
-static int sd_held(size_t i) { return (int)(eye_sd[i] & ZA_SD_HELD); }
-/* A depth code (Q0.32) as eye_fc keeps it: Q0.16 rounded to nearest, at
+/* A depth code (Q0.32) as za_eye_fc keeps it: Q0.16 rounded to nearest, at
  * least 1 (1/65536 of the range, well under a pixel's Z). */
 static uint16_t fc_of(uint32_t code)
 {
     return (uint16_t)za_clamp32((int32_t)((code >> 16) + (code >> 15 & 1)), 1, 0xFFFF);
 }
-/* eye_fc of pixel i when a back piece takes its record: the front's depth
+/* za_eye_fc of pixel i when a back piece takes its record: the front's depth
  * at the centre, from the record the front layer had */
-static uint16_t fc_front(size_t i) { return sd_back(i) ? eye_fc[i] : fc_of(eye_sd[i] & ZA_SD_CODE); }
+static uint16_t fc_front(size_t i) { return za_eye_back_at(i) ? za_eye_fc[i] : fc_of(za_eye_sd[i] & ZA_SD_CODE); }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's surface:
  * its depth at the centre and its normal there; fc: 0 for a front layer's
- * piece, else the front's depth (eye_fc). */
+ * piece, else the front's depth (za_eye_fc). */
 static ZA_ALWAYS_INLINE void record(const za_eye_ctx *e, const za_leaf *l, centre_setup *cs, size_t i, uint32_t code,
                                     int held, uint16_t fc)
 {
     /* the code truncated to 24 bits (2^-24 of the range, far under the
      * same-surface tolerance), the piece's own patch, whether it holds the
      * centre */
-    eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
+    za_eye_sd[i] = (code & ZA_SD_CODE) | (uint32_t)(e->patch & 0x7F) << 1 | (uint32_t)held;
     eye_sn[i] = e->plane_sn ? e->plane_sn : centre_normal(e->eye, l, cs);
-    eye_fc[i] = fc;
+    za_eye_fc[i] = fc;
 }
 
 /* The far side of a fold of the front layer's own patch (see eye_pass.h). */
@@ -412,7 +412,7 @@ static int fold_far_side(uint32_t zf, uint32_t tag)
 /* Whether a piece of tag `tag` is of another patch than pixel i's front
  * layer: a surface behind a silhouette, not one surface split in two
  * layers by its slope (a wall's foot against the floor). */
-static int other_patch(size_t i, uint32_t tag) { return (eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
+static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
 
 /* Keep the piece (its code without the tag, tolerance and coverage) for
  * the paint; once one does not fit, none is kept. */
@@ -489,17 +489,17 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
             if (x < 0 || x >= eye_w || cov == 0)
                 continue;
             i = (size_t)y * ZA_MAX_W + (size_t)x;
-            zf = eye_zf[i] & ~TAG_BITS;
-            if (eye_af[i] == 0) {
+            zf = za_eye_zf[i] & ~TAG_BITS;
+            if (za_eye_af[i] == 0) {
                 uint32_t sd;
-                eye_zf[i] = code | tag;
-                eye_af[i] = add_sat(0, cov);
+                za_eye_zf[i] = code | tag;
+                za_eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
             } else if (near32(code, zf, front_tol(tol, i))) {
                 uint32_t sd;
-                eye_af[i] = add_sat(eye_af[i], cov);
+                za_eye_af[i] = add_sat(za_eye_af[i], cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way);
@@ -507,35 +507,35 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * misses the centre (a silhouette pixel: it borrows,
                  * shadow_pixels.c) */
                 if (centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                    (sd_back(i) || sd < (eye_sd[i] & ZA_SD_CODE) || (!sd_held(i) && !fold_far_side(eye_zf[i], tag))))
+                    (za_eye_back_at(i) || sd < (za_eye_sd[i] & ZA_SD_CODE) || (!za_eye_held_at(i) && !fold_far_side(za_eye_zf[i], tag))))
                     record(e, l, &cs, i, sd, 1, 0);
             } else if (code < zf) { /* a nearer surface: front becomes back */
                 uint32_t sd;
                 eye_zb[i] = (uint16_t)(zf >> 16);
-                eye_ab[i] = eye_af[i];
+                eye_ab[i] = za_eye_af[i];
                 eye_tb[i] = eye_tf[i];
-                eye_zf[i] = code | tag;
-                eye_af[i] = add_sat(0, cov);
+                za_eye_zf[i] = code | tag;
+                za_eye_af[i] = add_sat(0, cov);
                 eye_tf[i] = tol16;
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                if (!held && sd_held(i) && !sd_back(i) && (eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
-                    eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back */
+                if (!held && za_eye_held_at(i) && !za_eye_back_at(i) && (za_eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
+                    za_eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back */
                 else
                     record(e, l, &cs, i, sd, held, 0);
-            } else if (fold_far_side(eye_zf[i], tag)) {
+            } else if (fold_far_side(za_eye_zf[i], tag)) {
                 continue;
             } else if (eye_ab[i] == 0 || code16 < eye_zb[i] - back_tol(tol16, i)) {
                 uint32_t sd;
                 eye_zb[i] = code16;
                 eye_ab[i] = add_sat(0, cov);
                 eye_tb[i] = tol16;
-                if ((!sd_held(i) || sd_back(i)) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
+                if ((!za_eye_held_at(i) || za_eye_back_at(i)) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
                     record(e, l, &cs, i, sd, 1, fc_front(i));
             } else if (near32(code16, eye_zb[i], back_tol(tol16, i))) {
                 uint32_t sd;
                 eye_ab[i] = add_sat(eye_ab[i], cov);
                 eye_tb[i] = max16(eye_tb[i], tol16);
-                if (!sd_held(i) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
+                if (!za_eye_held_at(i) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
                     record(e, l, &cs, i, sd, 1, fc_front(i));
             }
         }
@@ -553,25 +553,23 @@ static size_t back_source(size_t i)
 
 /* The depth code of pixel i's surface's layer: the front's, or the
  * surface's own when it is the back layer's. */
-static uint32_t surface_code(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_CODE : eye_zf[i] & ~TAG_BITS; }
+static uint32_t surface_code(size_t i) { return za_eye_back_at(i) ? za_eye_sd[i] & ZA_SD_CODE : za_eye_zf[i] & ~TAG_BITS; }
 /* The patch bits of that layer's tag, or the surface's own (the same bits, formats.h). */
-static uint32_t surface_patch(size_t i) { return sd_back(i) ? eye_sd[i] & ZA_SD_PATCH : eye_zf[i] & ZA_TAG_PATCH; }
-
 /* Whether pixel j's surface can stand for pixel i's front layer: a surface
  * of that layer's patch holding j's centre (as borrow_silhouettes takes). */
-static int front_like(size_t j, size_t i) { return sd_held(j) && surface_patch(j) == (eye_zf[i] & ZA_TAG_PATCH); }
+static int front_like(size_t j, size_t i) { return za_eye_held_at(j) && za_eye_patch_at(j) == (za_eye_zf[i] & ZA_TAG_PATCH); }
 
 void za_eye_back_sources(void)
 {
     for (int y = 0; y < eye_h; y++)
         for (int x = span_lo[y]; x < span_hi[y]; x++) { /* elsewhere nothing is seen */
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            int back = sd_back(i);
+            int back = za_eye_back_at(i);
             /* the layer wanted: the back, or the front when the surface is the back's */
-            int32_t zl = back ? (int32_t)(eye_zf[i] >> 16) : eye_zb[i], best;
+            int32_t zl = back ? (int32_t)(za_eye_zf[i] >> 16) : eye_zb[i], best;
             unsigned pick = 0;
             eye_sn[i] &= ~ZA_BACK_BITS;
-            if (eye_ab[i] == 0 || (eye_af[i] >= ONE15 && !back))
+            if (eye_ab[i] == 0 || (za_eye_af[i] >= ONE15 && !back))
                 continue;
             best = za_max32((int32_t)(surface_code(i) >> 16) - zl, zl - (int32_t)(surface_code(i) >> 16));
             for (unsigned n = 1; n < 9; n++) {
@@ -581,7 +579,7 @@ void za_eye_back_sources(void)
                 if (nx < 0 || ny < 0 || nx >= eye_w || ny >= eye_h)
                     continue;
                 j = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                if (eye_af[j] == 0 || (back ? !front_like(j, i) : sd_back(j)))
+                if (za_eye_af[j] == 0 || (back ? !front_like(j, i) : za_eye_back_at(j)))
                     continue;
                 d = za_max32((int32_t)(surface_code(j) >> 16) - zl, zl - (int32_t)(surface_code(j) >> 16));
                 if (d < best)
@@ -591,15 +589,7 @@ void za_eye_back_sources(void)
         }
 }
 
-int za_eye_centre_held(int x, int y) { return sd_held((size_t)y * ZA_MAX_W + (size_t)x); }
-
 uint32_t za_eye_front_code(int x, int y) { return surface_code((size_t)y * ZA_MAX_W + (size_t)x); }
-
-uint32_t za_eye_patch_tag(int x, int y)
-{
-    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    return eye_af[i] ? surface_patch(i) : UINT32_MAX;
-}
 
 /* t (Q16.16) that moves the eye-space point e along its ray onto the
  * plane through c with eye-space normal ne (Q2.30): 1 + ne.(c - e) / ne.e,
@@ -621,10 +611,10 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_q16 c[3], e[3];
-    if (eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
+    if (za_eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)(eye_sd[i] & ZA_SD_CODE) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)(za_eye_sd[i] & ZA_SD_CODE) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
     c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
     c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
     if (ox || oy) {
@@ -643,7 +633,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
             c[k] = (za_q16)(((int64_t)e[k] * t) >> 16); /* truncated: well under the depth tolerance */
     }
     za_view_world_q16(v, c, &s->p);
-    s->patch = (int)((eye_sd[i] & ZA_SD_PATCH) >> 1);
+    s->patch = (int)((za_eye_sd[i] & ZA_SD_PATCH) >> 1);
     return 1;
 }
 
@@ -653,7 +643,7 @@ int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_ey
  * their upper halves) matches: 1 front, 2 back, 0 none. */
 static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16)
 {
-    if (eye_af[i] > 0 && near32(code, eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+    if (za_eye_af[i] > 0 && near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
         return 1;
     if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
         return 2;
@@ -693,8 +683,8 @@ static void colour_cache_for(const za_eye_ctx *e)
  * coverage cov; returns whether it added anything (a weight > 0). */
 static ZA_ALWAYS_INLINE int paint_pixel(const za_eye_ctx *e, size_t i, int layer, int32_t cov)
 {
-    int32_t af = eye_af[i], w, *col;
-    size_t src = (layer == 2) != sd_back(i) ? back_source(i) : i, slot; /* the layer's surface's pixel */
+    int32_t af = za_eye_af[i], w, *col;
+    size_t src = (layer == 2) != za_eye_back_at(i) ? back_source(i) : i, slot; /* the layer's surface's pixel */
     /* (a layer's coverage of at most 1 divides by 1: no division) */
     if (layer == 1)
         w = af <= ONE15 ? cov : (int32_t)(((int64_t)cov * ONE15) / af);
@@ -820,7 +810,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
         lo = span_lo[y], hi = span_hi[y];
         for (int x = lo; x < hi; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-            int32_t af = za_min32(eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
+            int32_t af = za_min32(za_eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
             int32_t bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
             size_t j;
             r[x] = eye_rgb[0][i];
@@ -834,18 +824,18 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                 continue;
             }
             /* the front surface at the centre */
-            z[x] = depth_q16(eye, sd_back(i) ? (uint64_t)eye_fc[i] << 16 : eye_sd[i] & ZA_SD_CODE);
+            z[x] = depth_q16(eye, za_eye_back_at(i) ? (uint64_t)za_eye_fc[i] << 16 : za_eye_sd[i] & ZA_SD_CODE);
             j = back_source(i);
             /* visibility of the surfaces seen, weighted as their colours, not
              * premultiplied; with the front layer alone that weighted mean
              * (af v + af / 2) / af is v itself */
             if (bw == 0) {
                 for (int l = 0; l < n_lights; l++)
-                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[sd_back(i) ? j : i], ONE15);
+                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[za_eye_back_at(i) ? j : i], ONE15);
                 continue;
             }
             for (int l = 0; l < n_lights; l++) {
-                size_t f = sd_back(i) ? j : i, b = sd_back(i) ? i : j;
+                size_t f = za_eye_back_at(i) ? j : i, b = za_eye_back_at(i) ? i : j;
                 int64_t num = (int64_t)af * lights[l].vis[f] + (int64_t)bw * lights[l].vis[b];
                 vis[l][x] = (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15);
             }

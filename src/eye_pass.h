@@ -132,14 +132,33 @@ void za_eye_size(int *width, int *height);
 /* Row y's columns [*lo, *hi) that the visibility pass's pieces reached
  * (*lo = *hi: none): no pixel of the row outside them shows a surface. */
 void za_eye_row_span(int y, int *lo, int *hi);
+/* The buffers zf, af, sd, fc above (index y * ZA_MAX_W + x), eye_pass.c's:
+ * read-only elsewhere, through the inline accessors below, which the
+ * shadow and soft passes call for every pixel and its neighbours. */
+extern uint32_t za_eye_zf[], za_eye_sd[];
+extern za_q1_15 za_eye_af[];
+extern uint16_t za_eye_fc[];
+/* Whether pixel i's surface is the back layer's; whether its piece holds
+ * the centre; its patch (the front tag's patch bits, or the surface's when
+ * that is the back layer's). */
+static inline int za_eye_back_at(size_t i) { return za_eye_fc[i] != 0; }
+static inline int za_eye_held_at(size_t i) { return (int)(za_eye_sd[i] & ZA_SD_HELD); }
+static inline uint32_t za_eye_patch_at(size_t i)
+{
+    return za_eye_back_at(i) ? za_eye_sd[i] & ZA_SD_PATCH : za_eye_zf[i] & ZA_TAG_PATCH;
+}
 /* The patch bits of pixel (x, y)'s front layer tag (formats.h), or its
  * surface's patch when that is the back layer's; UINT32_MAX where nothing
  * is seen. */
-uint32_t za_eye_patch_tag(int x, int y);
+static inline uint32_t za_eye_patch_tag(int x, int y)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return za_eye_af[i] ? za_eye_patch_at(i) : UINT32_MAX;
+}
 /* Whether the piece of pixel (x, y)'s surface holds its centre (else it is
  * a silhouette pixel), and the front layer's depth code (formats.h), or
  * its surface's when that is the back layer's. */
-int za_eye_centre_held(int x, int y);
+static inline int za_eye_centre_held(int x, int y) { return za_eye_held_at((size_t)y * ZA_MAX_W + (size_t)x); }
 uint32_t za_eye_front_code(int x, int y);
 /* The surface of pixel (x, y) (above); 0 when nothing is seen there or the
  * surface has no normal. */
