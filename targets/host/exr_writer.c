@@ -474,12 +474,32 @@ static int exrw_line_done(exrw *w)
     return 0;
 }
 
+/* Whether every channel but A is 0 over [lo, hi). */
+static int exrw_zero_run(const za_scanline *line, int lo, int hi)
+{
+    uint32_t bits = 0;
+    int x, v;
+    for (x = lo; x < hi; x++)
+        bits |= (uint32_t)(line->r[x] | line->g[x] | line->b[x]) | (uint32_t)line->z[x];
+    for (v = 0; v < line->n_vis; v++)
+        for (x = lo; x < hi; x++)
+            bits |= line->vis[v][x];
+    return bits == 0;
+}
+
+/* Zeros outside [lo, hi) of a row of width elements of size bytes. */
+static void exrw_zero_outside(void *row, size_t size, int lo, int hi, int width)
+{
+    memset(row, 0, (size_t)lo * size);
+    memset((uint8_t *)row + (size_t)hi * size, 0, (size_t)(width - hi) * size);
+}
+
 int exrw_sink(void *ctx, const za_scanline *line)
 {
     exrw *w = ctx;
     uint16_t *r, *g, *b, *a;
     float *z;
-    int x, v;
+    int x, v, lo = 0, hi;
 
     if (w->failed || w->closed)
         return 1;
@@ -495,7 +515,21 @@ int exrw_sink(void *ctx, const za_scanline *line)
     b = exrw_row(w, CH_B, line->y);
     a = exrw_row(w, CH_A, line->y);
     z = exrw_row(w, CH_Z, line->y);
-    for (x = 0; x < w->width; x++) {
+    /* most of a frame is empty: convert only between the first and the
+     * last pixel with A > 0 when every channel is 0 outside them (its
+     * half is 0 bits, half_of_*[0], as is 0.0f), else the whole row */
+    for (hi = w->width; hi > 0 && line->a[hi - 1] == 0; hi--)
+        ;
+    while (lo < hi && line->a[lo] == 0)
+        lo++;
+    if (!exrw_zero_run(line, 0, lo) || !exrw_zero_run(line, hi, w->width))
+        lo = 0, hi = w->width;
+    exrw_zero_outside(r, sizeof *r, lo, hi, w->width);
+    exrw_zero_outside(g, sizeof *g, lo, hi, w->width);
+    exrw_zero_outside(b, sizeof *b, lo, hi, w->width);
+    exrw_zero_outside(a, sizeof *a, lo, hi, w->width);
+    exrw_zero_outside(z, sizeof *z, lo, hi, w->width);
+    for (x = lo; x < hi; x++) {
         r[x] = q3_13_to_half(line->r[x]);
         g[x] = q3_13_to_half(line->g[x]);
         b[x] = q3_13_to_half(line->b[x]);
@@ -504,7 +538,8 @@ int exrw_sink(void *ctx, const za_scanline *line)
     }
     for (v = 0; v < w->n_vis; v++) {
         uint16_t *out = exrw_row(w, CH_VIS0 + v, line->y);
-        for (x = 0; x < w->width; x++)
+        exrw_zero_outside(out, sizeof *out, lo, hi, w->width);
+        for (x = lo; x < hi; x++)
             out[x] = q1_15_to_half(line->vis[v][x]);
     }
     return exrw_line_done(w) != 0;
