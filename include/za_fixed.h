@@ -10,9 +10,10 @@
  *
  * Rounding, stated once: za_mul_* and za_div_* round to nearest, ties away
  * from zero; za_asr is a floor shift (toward minus infinity) on every
- * compiler: ">>" on a negative int, whose result C99 leaves to the
- * implementation, only where GCC or clang define it as that floor.  Products go through 64-bit intermediates; callers keep
- * operands in range (UBSan checks that in `make test`).
+ * compiler (it uses ">>" on a negative int, whose result C99 leaves to the
+ * implementation, only where GCC or clang define it as that floor).
+ * Products go through 64-bit intermediates; callers keep operands in range
+ * (UBSan checks that in `make test`).
  */
 #ifndef ZA_FIXED_H
 #define ZA_FIXED_H

@@ -16,9 +16,10 @@
  *   pos   the texel's index (y * ZA_LIGHT_MAP_SIZE + x) << 8 | the tag
  *   near  the piece's nearest code << 8 | one end of its spine in the texel
  *   far   its farthest code << 8 | the other end
- *   end   x << 4 | y, each 0..15 in 1/15 of the texel from its top-left
- *         corner: the spine (the segment between the piece's two corners
- *         farthest apart) clipped to the texel, rounded to nearest
+ * where an end (the low byte of near and far) is x << 4 | y, each 0..15
+ * in 1/15 of the texel from its top-left corner: the spine (the segment
+ * between the piece's two corners farthest apart) clipped to the texel,
+ * rounded to nearest
  *
  * Eye depth codes, of [w_lo, w_hi] (the eye view's depth range, homogeneous)
  *   Q0.32 depth code         uint32, the full code (eye_pass.c depth_code)

@@ -17,7 +17,7 @@ void za_thin_clear(za_thin_set *t)
 /* Whether the layers stand for record r already: at its texel or one of
  * its eight neighbours they show its surface (its patch: there the
  * surface has area in the buffer, and its texels with their bridges,
- * soft_shadow.c, follow it more closely than the record's box swept over
+ * soft_shadow.c, follow it more closely than the record's spine swept over
  * its depth span, which would widen its rims by up to a texel), or a
  * surface about as near as its nearest point (within a quarter of its
  * span: a box's side face edge-on beside its top), beyond which its sweep

@@ -31,6 +31,7 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
 static inline void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit, int32_t col[3])
 {
     int64_t r = k->ambient[0], g = k->ambient[1], b = k->ambient[2];
+    /* light (kd x colour x intensity, Q16.16) and lit are >= 0: >> is exact */
     for (int l = 0; l < k->n_lights; l++) {
         r += k->light[l][0] * lit[l] >> 15;
         g += k->light[l][1] * lit[l] >> 15;

@@ -22,7 +22,7 @@
  * when they are blockers of the same patch, so a surface seen nearly edge-on
  * leaves no gaps between its texels' images.
  * A surface with no area in the buffer (edge-on from the light's centre)
- * is its thin records (light_thin.h): each record's box swept over its
+ * is its thin records (light_thin.h): each record's spine swept over its
  * depth span, the union of its images on the light (thin_blockers).
  * Every receiver is evaluated directly at its own position and depth.  The
  * neighbourhood is bounded per 16x16 tile by the tile's nearest depth.
