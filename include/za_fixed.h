@@ -76,12 +76,14 @@ static inline int64_t za_round_shift64_b62(int64_t x, unsigned n)
     return za_asr64(x + ((int64_t)1 << (n - 1)) - (x < 0), n);
 }
 
+/* |v| (exact for every int64_t: INT64_MIN's is 2^63). */
+static inline uint64_t za_magnitude64(int64_t v) { return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v; }
+
 /* a / b rounded to nearest, ties away from zero; b != 0. */
 static inline int64_t za_div_round64(int64_t a, int64_t b)
 {
     int neg = (a < 0) != (b < 0);
-    uint64_t ua = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
-    uint64_t ub = b < 0 ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
+    uint64_t ua = za_magnitude64(a), ub = za_magnitude64(b);
     uint64_t q = (ua + ub / 2) / ub;
     return neg ? -(int64_t)q : (int64_t)q;
 }
@@ -138,21 +140,23 @@ static inline unsigned za_bit_length64(uint64_t x)
 #endif
 }
 
+/* The right shift that brings values whose magnitudes are at most m, or
+ * OR to m (the same bit length), below 2^bits. */
+static inline unsigned za_shift_below(uint64_t m, unsigned bits)
+{
+    unsigned sh = za_bit_length64(m);
+    return sh > bits ? sh - bits : 0;
+}
+
 /* The right shift that brings every component of the 3-vectors a and b
  * (b may be NULL) below 2^bits in magnitude, so that their products fit:
  * shift by it (za_asr64) before a cross or dot product. */
 static inline unsigned za_fit_shift3(const int64_t a[3], const int64_t b[3], unsigned bits)
 {
     uint64_t m = 0;
-    unsigned sh;
-    for (int i = 0; i < 3; i++) {
-        uint64_t x = a[i] < 0 ? (uint64_t)0 - (uint64_t)a[i] : (uint64_t)a[i];
-        uint64_t y = !b ? 0 : b[i] < 0 ? (uint64_t)0 - (uint64_t)b[i] : (uint64_t)b[i];
-        m = x > m ? x : m;
-        m = y > m ? y : m;
-    }
-    sh = za_bit_length64(m);
-    return sh > bits ? sh - bits : 0;
+    for (int i = 0; i < 3; i++)
+        m |= za_magnitude64(a[i]) | (b ? za_magnitude64(b[i]) : 0);
+    return za_shift_below(m, bits);
 }
 
 /* floor(sqrt(x)), exact for every uint64_t. */

@@ -291,13 +291,10 @@ static inline za_q2_30 scaled_unit(int64_t v, uint64_t a, uint64_t y, uint64_t h
     return v < 0 ? -(za_q2_30)q : (za_q2_30)q;
 }
 
-/* |v| (v > INT64_MIN). */
-static inline uint64_t magnitude64(int64_t v) { return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v; }
-
 int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
 {
     /* written out per component: a loop costs as much as its work here */
-    uint64_t a0 = magnitude64(v[0]), a1 = magnitude64(v[1]), a2 = magnitude64(v[2]), s, y, half;
+    uint64_t a0 = za_magnitude64(v[0]), a1 = za_magnitude64(v[1]), a2 = za_magnitude64(v[2]), s, y, half;
     unsigned n = za_bit_length64(a0 | a1 | a2), e; /* the largest a_i's */
     if (n == 0) {
         out[0] = out[1] = out[2] = 0;

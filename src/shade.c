@@ -38,16 +38,11 @@ static ZA_ALWAYS_INLINE void tangent(const za_hpatch *p, int a, int b, int c, in
     t[2] = (int64_t)p->c[2][a] + p->c[2][b] - p->c[2][c] - p->c[2][d];
 }
 
-/* |x| (x > INT64_MIN). */
-static uint64_t magnitude(int64_t x) { return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x; }
 /* The OR of v's magnitudes: its bit length is the largest's (so the OR of
  * several vectors' gives za_fit_shift3's shift over all of them). */
-static ZA_ALWAYS_INLINE uint64_t mag3(const int64_t v[3]) { return magnitude(v[0]) | magnitude(v[1]) | magnitude(v[2]); }
-/* The right shift that brings values whose magnitudes OR to m below 2^30. */
-static unsigned shift30(uint64_t m)
+static ZA_ALWAYS_INLINE uint64_t mag3(const int64_t v[3])
 {
-    unsigned b = za_bit_length64(m);
-    return b > 30 ? b - 30 : 0;
+    return za_magnitude64(v[0]) | za_magnitude64(v[1]) | za_magnitude64(v[2]);
 }
 
 /* c = (du >> sh) x (dv >> sh). */
@@ -88,21 +83,21 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
     unsigned sh;
     tangent(leaf, 3, 15, 0, 12, t[8]), tangent(leaf, 12, 15, 0, 3, t[9]);
     if (flat) { /* every corner the mid-edge normal (c[0..3] stay 0) */
-        sh = shift30(mag3(t[8]) | mag3(t[9]));
+        sh = za_shift_below(mag3(t[8]) | mag3(t[9]), 30);
         cross_shifted(t[8], t[9], sh, c[4]);
-        shift3(c[4], shift30(mag3(c[4])));
+        shift3(c[4], za_shift_below(mag3(c[4]), 30));
     } else {
         tangent(leaf, 1, 1, 0, 0, t[0]), tangent(leaf, 4, 4, 0, 0, t[1]);
         tangent(leaf, 3, 3, 2, 2, t[2]), tangent(leaf, 7, 7, 3, 3, t[3]);
         tangent(leaf, 15, 15, 14, 14, t[4]), tangent(leaf, 15, 15, 11, 11, t[5]);
         tangent(leaf, 13, 13, 12, 12, t[6]), tangent(leaf, 12, 12, 8, 8, t[7]);
         /* one scale for all (the largest pair's): the corners' lengths compare */
-        sh = shift30(mag3(t[0]) | mag3(t[1]) | mag3(t[2]) | mag3(t[3]) | mag3(t[4]) | mag3(t[5]) | mag3(t[6]) |
-                     mag3(t[7]) | mag3(t[8]) | mag3(t[9]));
+        sh = za_shift_below(mag3(t[0]) | mag3(t[1]) | mag3(t[2]) | mag3(t[3]) | mag3(t[4]) | mag3(t[5]) | mag3(t[6]) |
+                     mag3(t[7]) | mag3(t[8]) | mag3(t[9]), 30);
         cross_shifted(t[0], t[1], sh, c[0]), cross_shifted(t[2], t[3], sh, c[1]);
         cross_shifted(t[4], t[5], sh, c[2]), cross_shifted(t[6], t[7], sh, c[3]);
         cross_shifted(t[8], t[9], sh, c[4]);
-        sh = shift30(mag3(c[0]) | mag3(c[1]) | mag3(c[2]) | mag3(c[3]) | mag3(c[4]));
+        sh = za_shift_below(mag3(c[0]) | mag3(c[1]) | mag3(c[2]) | mag3(c[3]) | mag3(c[4]), 30);
         shift3(c[0], sh), shift3(c[1], sh), shift3(c[2], sh), shift3(c[3], sh), shift3(c[4], sh); /* < 2^30: dot products fit */
     }
     if (!c[4][0] && !c[4][1] && !c[4][2])
