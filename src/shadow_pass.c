@@ -22,6 +22,9 @@ typedef struct {
     uint32_t leaves;
     int max_depth;
     int patch;
+    const za_leaf *leaf; /* the piece being drawn, its corner codes */
+    const int32_t *z;
+    int32_t tol;         /* its tolerance (tolerance()) once found, else -1 */
 } build_ctx;
 
 int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16)
@@ -44,23 +47,40 @@ za_q16 za_shadow_depth(const za_light_buf *b, int32_t code)
     return (za_q16)za_div_round64((int64_t)1 << 48, a);
 }
 
-/* Top-left rule: a sample exactly on edge a->b belongs to the triangle when
- * the edge points down, or right along a row; the reversed edge of the
- * neighbouring triangle then does not, so no sample is taken twice or lost. */
-static int owns_edge(int32_t ax, int32_t ay, int32_t bx, int32_t by)
+/* A light piece's same-surface tolerance (codes) from its corner codes. */
+static int32_t tolerance(const za_leaf *l, const int32_t z[4])
 {
-    return by > ay || (by == ay && bx > ax);
+    int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
+    for (int i = 0; i < 4; i++) {
+        lo = za_min64(lo, z[i]);
+        hi = za_max64(hi, z[i]);
+    }
+    slope = za_leaf_slope(l, z);
+    tol = slope >= 0 ? slope * SAME_SURFACE_TEXELS : 2 * (hi - lo);
+    return (int32_t)za_min64(tol + 16, ZA_CODE_MAX);
+}
+
+/* The piece's same-surface tolerance, found the first time a sample
+ * lands on a texel already drawn (most land on empty ones). */
+static int32_t piece_tolerance(build_ctx *c)
+{
+    if (c->tol < 0)
+        c->tol = tolerance(c->leaf, c->z);
+    return c->tol;
 }
 
 /* One depth sample into the two layers: the nearest surface on top, the
- * nearest different surface (beyond tol) below. */
-static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint32_t tag)
+ * nearest different surface (beyond the piece's tolerance) below. */
+static inline void deposit(build_ctx *c, uint32_t *up, uint32_t *lo, int32_t code, uint32_t tag)
 {
-    int32_t u = za_layer_code(*up);
+    int32_t u = za_layer_code(*up), tol;
     uint32_t t = za_texel(code, tag);
     if (u == 0) {
         *up = t;
-    } else if (code > u + tol) { /* a nearer surface: the upper moves down */
+        return;
+    }
+    tol = piece_tolerance(c);
+    if (code > u + tol) { /* a nearer surface: the upper moves down */
         *lo = *up;
         *up = t;
     } else if (code >= u - tol) { /* the same surface: keep the nearest */
@@ -71,25 +91,12 @@ static void deposit(uint32_t *up, uint32_t *lo, int32_t code, int32_t tol, uint3
     }
 }
 
-/* One edge a->b of a triangle, stepped over the texel centres of a box:
- * e = za_edge_fn(a, b, sample) now, and its changes one texel right and one
- * down.  A sample is inside when e >= bias: e > 0, or e == 0 on an edge
- * the fill rule gives this triangle. */
-typedef struct {
-    int64_t e, dx, dy, bias;
-} edge;
-
-static void edge_setup(edge *g, int32_t ax, int32_t ay, int32_t bx, int32_t by, int32_t px, int32_t py)
-{
-    g->e = za_edge_fn(ax, ay, bx, by, px, py);
-    g->dx = -(int64_t)(by - ay) * ZA_SUBPX_ONE;
-    g->dy = (int64_t)(bx - ax) * ZA_SUBPX_ONE;
-    g->bias = !owns_edge(ax, ay, bx, by);
-}
-
 /* Triangles wider or taller than this (Q.7: 2048 texels, four times the
- * buffer) are not drawn: below it, every edge value in the box is under
- * 2 * 2^36 and, inside, the depth numerator under 2^37 * 2^24 < 2^63. */
+ * buffer) are not drawn: below it, the corners of the triangles drawn lie
+ * within 2^19 of every centre of their box, each edge value (a cross
+ * product) is under 2^39, and inside a triangle the depth numerator is
+ * under its doubled area 2^36 times the codes' 2^24 (the other corners,
+ * up to 2^28 away in Q24.7, keep theirs under 2^57). */
 #define RASTER_EXTENT_MAX ((int32_t)1 << 18)
 
 /* The texels whose centres (at + 1/2) lie in [lo, hi] (Q.7), clipped to
@@ -103,51 +110,112 @@ static int32_t last_centre(int32_t hi)
     return za_min32(za_asr32(hi - ZA_SUBPX_ONE / 2, ZA_SUBPX_BITS), ZA_LIGHT_SIZE - 1);
 }
 
-/* Point-sampled at the texel centres in its box: the edge values stepped
- * by adds, the depth round((e0 z0 + e1 z1 + e2 z2) / area) divided out
- * where a sample falls inside (1/z is affine on screen, so barycentric
- * interpolation is exact; inside, the numerator is >= 0 and this is
- * za_div_round64's rounding).  A piece within 3x3 texels holds a few
- * samples, so stepping the depth too would cost more than it saves.
- * Returns the samples it took. */
-static int raster_triangle(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
-                            int32_t tol, uint32_t tag, int i0, int i1, int i2)
+/* Top-left rule: a sample exactly on edge a->b belongs to the triangle when
+ * the edge points down, or right along a row; the reversed edge of the
+ * neighbouring triangle then does not, so no sample is taken twice or lost. */
+static int owns_edge(const int32_t *x, const int32_t *y, int a, int b)
 {
-    int32_t box[4], xmin, xmax, ymin, ymax, px, py;
-    edge g[3];
-    /* positive, so the fill rule sees one orientation */
-    int64_t area = za_tri_setup(x, y, i0, &i1, &i2, RASTER_EXTENT_MAX, box);
-    int n = 0;
-    if (area == 0)
+    return y[b] > y[a] || (y[b] == y[a] && x[b] > x[a]);
+}
+
+/* One triangle (a, b, c) of a piece: its texel centres' box x0, x1, y0,
+ * y1, its doubled area (positive, Q.14), s = +1 when a, b, c go round
+ * it positively, else -1, and its edges' biases. */
+typedef struct {
+    int32_t box[4];
+    int64_t area, s;
+    int64_t b[3]; /* its edges' biases (bias()) */
+} tri;
+
+/* t for (a, b, c) of doubled signed area `area`: 0 when it holds no
+ * centre (no area, wider than RASTER_EXTENT_MAX, or none in its box). */
+static int tri_box(tri *t, const int32_t *x, const int32_t *y, int a, int b, int c, int64_t area)
+{
+    int32_t x0 = za_min32(x[a], za_min32(x[b], x[c])), x1 = za_max32(x[a], za_max32(x[b], x[c]));
+    int32_t y0 = za_min32(y[a], za_min32(y[b], y[c])), y1 = za_max32(y[a], za_max32(y[b], y[c]));
+    if (area == 0 || (int64_t)x1 - x0 > RASTER_EXTENT_MAX || (int64_t)y1 - y0 > RASTER_EXTENT_MAX)
         return 0;
-    xmin = first_centre(box[0]);
-    xmax = last_centre(box[1]);
-    ymin = first_centre(box[2]);
-    ymax = last_centre(box[3]);
-    if (xmin > xmax || ymin > ymax)
+    t->s = area > 0 ? 1 : -1;
+    t->area = area * t->s;
+    t->box[0] = first_centre(x0), t->box[1] = last_centre(x1);
+    t->box[2] = first_centre(y0), t->box[3] = last_centre(y1);
+    return t->box[0] <= t->box[1] && t->box[2] <= t->box[3];
+}
+
+/* The bias of the edge a->b (owned as `own`) taken in direction s (+1:
+ * a->b, -1: b->a), so that it has a sample of value e when s e - bias
+ * >= 0: s e > 0, or 0 on an edge the rule gives this side (the reversed
+ * edge is owned when a->b is not, the corners being apart). */
+static int64_t bias(int64_t s, int own)
+{
+    return s > 0 ? !own : own;
+}
+
+/* The depth code of a sample inside t: round(num / area) of num =
+ * s (sum of each edge's value times the code at the corner opposite) +
+ * area / 2 (1/z is affine on screen, so barycentric interpolation is
+ * exact; inside, num >= 0 and this is za_div_round64's rounding). */
+static inline int32_t tri_code(const tri *t, int64_t sum)
+{
+    return za_max32((int32_t)((uint64_t)(t->s * sum + t->area / 2) / (uint64_t)t->area), 1);
+}
+
+/* A piece's two triangles (P00 P03 P33, P00 P33 P30) point-sampled at the
+ * texel centres of their box: at each, the five edges (the diagonal
+ * shared) as cross products of the corners relative to it.  Pieces
+ * within 3x3 texels hold a few centres (testbed_soft: 3.4 in the box, 2.5
+ * inside), so evaluating each costs less than setting up stepped edges.
+ * A texel inside both (a folded piece) takes the first triangle's
+ * sample first, as two passes would.  Returns the samples it took. */
+static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z, int64_t area0,
+                        uint32_t tag)
+{
+    tri t[2];
+    int32_t xmin = ZA_LIGHT_SIZE, xmax = -1, ymin = ZA_LIGHT_SIZE, ymax = -1;
+    int32_t *db = c->b->drawn_box;
+    /* the canonical edges 0->1, 1->2, 2->0 (the diagonal), 2->3, 3->0 */
+    int o20 = owns_edge(x, y, 2, 0), n = 0, in[2];
+    in[0] = tri_box(&t[0], x, y, 0, 1, 2, area0);
+    in[1] = tri_box(&t[1], x, y, 0, 2, 3, za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]));
+    if (in[0]) /* its edges 1-2, 2-0, 0-1 */
+        t[0].b[0] = bias(t[0].s, owns_edge(x, y, 1, 2)), t[0].b[1] = bias(t[0].s, o20),
+        t[0].b[2] = bias(t[0].s, owns_edge(x, y, 0, 1));
+    if (in[1]) /* 2-3, 3-0, 0-2 */
+        t[1].b[0] = bias(t[1].s, owns_edge(x, y, 2, 3)), t[1].b[1] = bias(t[1].s, owns_edge(x, y, 3, 0)),
+        t[1].b[2] = bias(-t[1].s, o20);
+    for (int i = 0; i < 2; i++)
+        if (in[i]) {
+            xmin = za_min32(xmin, t[i].box[0]), xmax = za_max32(xmax, t[i].box[1]);
+            ymin = za_min32(ymin, t[i].box[2]), ymax = za_max32(ymax, t[i].box[3]);
+        }
+    if (xmin > xmax)
         return 0;
-    c->b->drawn_box[0] = za_min32(c->b->drawn_box[0], xmin), c->b->drawn_box[1] = za_max32(c->b->drawn_box[1], xmax);
-    c->b->drawn_box[2] = za_min32(c->b->drawn_box[2], ymin), c->b->drawn_box[3] = za_max32(c->b->drawn_box[3], ymax);
-    px = xmin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    py = ymin * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    edge_setup(&g[0], x[i1], y[i1], x[i2], y[i2], px, py);
-    edge_setup(&g[1], x[i2], y[i2], x[i0], y[i0], px, py);
-    edge_setup(&g[2], x[i0], y[i0], x[i1], y[i1], px, py);
+    db[0] = za_min32(db[0], xmin), db[1] = za_max32(db[1], xmax);
+    db[2] = za_min32(db[2], ymin), db[3] = za_max32(db[3], ymax);
     for (int32_t ty = ymin; ty <= ymax; ty++) {
-        int64_t e0 = g[0].e, e1 = g[1].e, e2 = g[2].e;
+        const int32_t py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+        const int64_t v0 = y[0] - py, v1 = y[1] - py, v2 = y[2] - py, v3 = y[3] - py;
         uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
         for (int32_t tx = xmin; tx <= xmax; tx++) {
-            if (e0 >= g[0].bias && e1 >= g[1].bias && e2 >= g[2].bias) {
-                uint64_t num = (uint64_t)(e0 * z[i0] + e1 * z[i1] + e2 * z[i2] + area / 2);
-                deposit(&up[tx], &lo[tx], za_max32((int32_t)(num / (uint64_t)area), 1), tol, tag);
-                n++;
+            const int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+            const int64_t u0 = x[0] - px, u1 = x[1] - px, u2 = x[2] - px, u3 = x[3] - px;
+            /* za_edge_fn(a, b, p) = (a - p) x (b - p) */
+            const int64_t e01 = u0 * v1 - v0 * u1, e12 = u1 * v2 - v1 * u2, e20 = u2 * v0 - v2 * u0;
+            if (in[0]) {
+                const int64_t s = t[0].s;
+                if (((s * e12 - t[0].b[0]) | (s * e20 - t[0].b[1]) | (s * e01 - t[0].b[2])) >= 0) {
+                    deposit(c, &up[tx], &lo[tx], tri_code(&t[0], e12 * z[0] + e20 * z[1] + e01 * z[2]), tag);
+                    n++;
+                }
             }
-            e0 += g[0].dx;
-            e1 += g[1].dx;
-            e2 += g[2].dx;
+            if (in[1]) {
+                const int64_t s = t[1].s, e23 = u2 * v3 - v2 * u3, e30 = u3 * v0 - v3 * u0;
+                if (((s * e23 - t[1].b[0]) | (s * e30 - t[1].b[1]) | (-s * e20 - t[1].b[2])) >= 0) {
+                    deposit(c, &up[tx], &lo[tx], tri_code(&t[1], e23 * z[0] + e30 * z[2] - e20 * z[3]), tag);
+                    n++;
+                }
+            }
         }
-        for (int k = 0; k < 3; k++)
-            g[k].e += g[k].dy;
     }
     return n;
 }
@@ -168,21 +236,8 @@ static int32_t corner_code(build_ctx *c, int32_t w)
     return c->memo.code[i];
 }
 
-/* A light piece's same-surface tolerance (codes) from its corner codes. */
-static int32_t tolerance(const za_leaf *l, const int32_t z[4])
-{
-    int64_t slope, lo = ZA_CODE_MAX, hi = 0, tol;
-    for (int i = 0; i < 4; i++) {
-        lo = za_min64(lo, z[i]);
-        hi = za_max64(hi, z[i]);
-    }
-    slope = za_leaf_slope(l, z);
-    tol = slope >= 0 ? slope * SAME_SURFACE_TEXELS : 2 * (hi - lo);
-    return (int32_t)za_min64(tol + 16, ZA_CODE_MAX);
-}
-
 /* Whether the box of a piece's corners holds a texel centre of the
- * buffer: else neither triangle samples one (raster_triangle), and its
+ * buffer: else neither triangle samples one (raster_piece), and its
  * depth codes need not be found. */
 static int holds_centre(const za_leaf *l)
 {
@@ -200,7 +255,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
 {
     build_ctx *c = ctx;
     int32_t z[4];
-    int32_t tol;
+    int64_t area0; /* doubled, of P00 P03 P33 */
     uint32_t tag;
     int hold, n = 0;
     if (l->depth > c->max_depth)
@@ -211,10 +266,11 @@ static void build_leaf(void *ctx, const za_leaf *l)
         return;
     for (int i = 0; i < 4; i++) /* za_shadow_corner_codes through the memo */
         z[i] = corner_code(c, l->hp->c[2][za_corner_index[i]]);
-    tol = tolerance(l, z);
-    tag = za_tag(c->patch, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]) > 0);
+    c->leaf = l, c->z = z, c->tol = -1;
+    area0 = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]);
+    tag = za_tag(c->patch, area0 > 0);
     if (hold)
-        n = raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 1, 2) + raster_triangle(c, l->sx, l->sy, z, tol, tag, 0, 2, 3);
+        n = raster_piece(c, l->sx, l->sy, z, area0, tag);
     /* the thin test only for a piece that took no sample (most take some) */
     if (n == 0 && (!hold || za_thin_is(l->sx, l->sy)))
         za_thin_piece(&c->b->thin, c->upper, c->lower, l->sx, l->sy, z, tag);
