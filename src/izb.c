@@ -107,6 +107,8 @@ void za_izb_add(za_izb_list *r, za_light_buf *b, const za_vec3 *p, int patch, za
     za_q16 e[3];
     int64_t px, py, lim = (int64_t)ZA_IZB_VIEW << POS_FRAC;
     za_view_eye_q16(v, p, e);
+    if (j == 0) /* a batch starts: its receivers fill the layers from the front */
+        za_shadow_layers_used(b);
     b->cover[0][j] = (uint8_t)note, b->cover[1][j] = (uint8_t)(note >> 8);
     b->lower[j] = 0; /* not binned: outside the light's image, lit */
     if (e[2] <= 0)

@@ -210,19 +210,20 @@ void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower,
              tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
             int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
             uint32_t ea, eb, pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
-            za_thin *r = slot(t, pos);
+            za_thin *r;
+            if (!line && !touches(tri[0], ox, oy) && !touches(tri[1], ox, oy))
+                continue; /* the cheapest test first */
+            r = slot(t, pos);
             /* a new record only where the layers drawn so far do not stand
-             * for it already (near_layers, before the texel's geometry:
-             * the test again at the end, when they are whole, so that
-             * records a grazing surface would leave do not fill the
-             * table: soft_tube's wall lost 44,037) */
+             * for it already (near_layers, and again at the end, when they
+             * are whole, so that records a grazing surface would leave do
+             * not fill the table: soft_tube's wall lost 44,037) */
             if (r->near == 0) {
                 const za_thin fresh = {pos, za_texel(near, 0), za_texel(far, 0)};
                 if (near_layers(&fresh, upper, lower))
                     continue;
             }
-            if ((line || touches(tri[0], ox, oy) || touches(tri[1], ox, oy)) &&
-                clip_spine(sa, sb, ox, oy, &ea, &eb))
+            if (clip_spine(sa, sb, ox, oy, &ea, &eb))
                 add(t, r, pos, near, far, ea, eb);
         }
 }

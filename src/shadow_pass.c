@@ -127,13 +127,12 @@ typedef struct {
     int64_t b[3]; /* its edges' biases (bias()) */
 } tri;
 
-/* t for (a, b, c) of doubled signed area `area`: 0 when it holds no
+/* t of box [x0, x1] x [y0, y1] (Q.7; corners within 2^27, so the
+ * differences fit) and doubled signed area `area`: 0 when it holds no
  * centre (no area, wider than RASTER_EXTENT_MAX, or none in its box). */
-static int tri_box(tri *t, const int32_t *x, const int32_t *y, int a, int b, int c, int64_t area)
+static inline int tri_box(tri *t, int32_t x0, int32_t x1, int32_t y0, int32_t y1, int64_t area)
 {
-    int32_t x0 = za_min32(x[a], za_min32(x[b], x[c])), x1 = za_max32(x[a], za_max32(x[b], x[c]));
-    int32_t y0 = za_min32(y[a], za_min32(y[b], y[c])), y1 = za_max32(y[a], za_max32(y[b], y[c]));
-    if (area == 0 || (int64_t)x1 - x0 > RASTER_EXTENT_MAX || (int64_t)y1 - y0 > RASTER_EXTENT_MAX)
+    if (area == 0 || x1 - x0 > RASTER_EXTENT_MAX || y1 - y0 > RASTER_EXTENT_MAX)
         return 0;
     t->s = area > 0 ? 1 : -1;
     t->area = area * t->s;
@@ -170,13 +169,17 @@ static inline int32_t tri_code(const tri *t, int64_t sum)
 static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z, int64_t area0,
                         uint32_t tag)
 {
-    tri t[2];
+    tri t[2] = {0}; /* (what a triangle that holds no centre keeps is never read) */
     int32_t xmin = ZA_LIGHT_SIZE, xmax = -1, ymin = ZA_LIGHT_SIZE, ymax = -1;
     int32_t *db = c->b->drawn_box;
     /* the canonical edges 0->1, 1->2, 2->0 (the diagonal), 2->3, 3->0 */
     int o20 = owns_edge(x, y, 2, 0), n = 0, in[2];
-    in[0] = tri_box(&t[0], x, y, 0, 1, 2, area0);
-    in[1] = tri_box(&t[1], x, y, 0, 2, 3, za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]));
+    /* the boxes of (0, 1, 2) and (0, 2, 3) from that of the diagonal */
+    const int32_t lx = za_min32(x[0], x[2]), hx = za_max32(x[0], x[2]), ly = za_min32(y[0], y[2]),
+                  hy = za_max32(y[0], y[2]);
+    in[0] = tri_box(&t[0], za_min32(lx, x[1]), za_max32(hx, x[1]), za_min32(ly, y[1]), za_max32(hy, y[1]), area0);
+    in[1] = tri_box(&t[1], za_min32(lx, x[3]), za_max32(hx, x[3]), za_min32(ly, y[3]), za_max32(hy, y[3]),
+                    za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]));
     if (in[0]) /* its edges 1-2, 2-0, 0-1 */
         t[0].b[0] = bias(t[0].s, owns_edge(x, y, 1, 2)), t[0].b[1] = bias(t[0].s, o20),
         t[0].b[2] = bias(t[0].s, owns_edge(x, y, 0, 1));
@@ -218,6 +221,11 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
         }
     }
     return n;
+}
+
+void za_shadow_layers_used(za_light_buf *b)
+{
+    b->drawn_box[0] = b->drawn_box[2] = 0, b->drawn_box[1] = b->drawn_box[3] = ZA_LIGHT_SIZE - 1;
 }
 
 void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4])
@@ -285,9 +293,12 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
     c->max_depth = 0;
     for (int i = 0; i < 1 << CODE_MEMO_BITS; i++)
         c->memo.code[i] = 0;
+    /* only where the last drawing (or other use, za_shadow_layers_used)
+     * left texels: a static buffer starts empty, its box at texel (0, 0) */
+    for (int32_t y = b->drawn_box[2]; y <= b->drawn_box[3]; y++)
+        for (int32_t x = b->drawn_box[0]; x <= b->drawn_box[1]; x++)
+            c->upper[y * ZA_LIGHT_SIZE + x] = c->lower[y * ZA_LIGHT_SIZE + x] = 0;
     b->drawn_box[0] = b->drawn_box[2] = ZA_LIGHT_SIZE, b->drawn_box[1] = b->drawn_box[3] = -1;
-    for (int i = 0; i < TEXELS; i++)
-        c->upper[i] = c->lower[i] = 0;
     za_thin_clear(&b->thin);
 }
 

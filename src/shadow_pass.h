@@ -69,7 +69,8 @@ typedef struct {
     int drawn;                         /* the plan drew the layers: za_shadow_draw need not walk again */
     uint32_t drawn_leaves, drawn_dropped; /* what that walk cut and dropped, for the draw's stats */
     int drawn_depth;                   /* its deepest leaf */
-    int32_t drawn_box[4];              /* x0, x1, y0, y1: the layers' texels outside are empty (x0 > x1: all) */
+    int32_t drawn_box[4];              /* x0, x1, y0, y1: the layers' texels outside are empty (x0 > x1: all), and
+                                          the next drawing clears inside only */
     za_thin_set thin;                  /* the texels of pieces thinner than a texel, with their depth spans */
 } za_light_buf;
 
@@ -117,6 +118,10 @@ za_status za_shadow_draw(za_light_buf *b, const za_scene *s, za_stats *stats, za
  * depth matches, so that a blocker covering part of its texel can block
  * only that part. */
 void za_shadow_coverage(za_light_buf *b, const za_scene *s, za_stats *stats);
+
+/* b's layers hold something else now (the alias-free test's receivers):
+ * the next drawing clears them whole, not only its last drawn_box. */
+void za_shadow_layers_used(za_light_buf *b);
 
 /* A light piece's corner codes z[] (in za_leaf's order). */
 void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4]);

@@ -80,7 +80,7 @@ void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
  * plane) with the whole box inside shows it for every descendant, whose
  * control points lie in that box (each is a floored midpoint of the
  * node's: never below their least nor above their greatest). */
-enum { IN_LEFT = 1, IN_RIGHT = 2, IN_TOP = 4, IN_BOTTOM = 8, IN_FRONT = 16 };
+enum { IN_LEFT = 1, IN_RIGHT = 2, IN_TOP = 4, IN_BOTTOM = 8, IN_FRONT = 16, IN_ALL = 31 };
 
 /* Whether every control point has a * c[k] + b * w < 0: decided by the
  * box when the form's extremes over it (a linear form is extreme at a
@@ -177,7 +177,7 @@ static int classify(const za_view *v, const za_hpatch *p, int64_t fits, int *in)
 {
     int32_t lo[3], hi[3];
     za_hull_box(p, lo, hi);
-    if (outside(v, p, lo, hi, in))
+    if (*in != IN_ALL && outside(v, p, lo, hi, in)) /* (inside every plane: most nodes) */
         return NODE_CULL;
     if (!(*in & IN_FRONT)) {
         if (lo[2] <= v->w_near)
@@ -256,21 +256,39 @@ int za_piece_culled(const za_view *v, const za_hpatch *p)
     return za_piece_culled_box(v, p, lo, hi);
 }
 
-int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
-                    int32_t *sy)
+/* Q16.16 -> Q24.7, rounded to nearest */
+static inline int32_t to_subpx(int64_t q16)
+{
+    return (int32_t)za_round_shift64(q16, 16 - ZA_SUBPX_BITS);
+}
+
+/* za_piece_vertex, inlined into the light walk's leaf (four a leaf). */
+static inline int piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py,
+                               int32_t *sx, int32_t *sy)
 {
     if (w <= v->w_near)
         return 0;
     za_view_project(v, x, y, w, px, py);
     if (*px < -CORNER_MAX || *px > CORNER_MAX || *py < -CORNER_MAX || *py > CORNER_MAX)
         return 0;
-    /* Q16.16 -> Q24.7, rounded to nearest */
-    *sx = (int32_t)za_round_shift64(*px, 16 - ZA_SUBPX_BITS);
-    *sy = (int32_t)za_round_shift64(*py, 16 - ZA_SUBPX_BITS);
+    *sx = to_subpx(*px);
+    *sy = to_subpx(*py);
     return 1;
 }
 
-static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, void *ctx,
+int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
+                    int32_t *sy)
+{
+    return piece_vertex(v, x, y, w, px, py, sx, sy);
+}
+
+/* A leaf's corners, cut and passed to fn.  `in` == IN_ALL: its hull lies
+ * in front of the near plane and inside the four planes px = 0, px =
+ * width, py = 0, py = height (outside), so each corner, a control point,
+ * projects inside the image (px = cx + f x / w with f x + cx w >= 0
+ * truncates to >= 0, and likewise at the other planes): none is dropped
+ * and none lies off the image, untested. */
+static void leaf(const za_view *v, const za_hpatch *p, int d, int in, za_leaf_fn fn, void *ctx,
                  uint32_t *dropped)
 {
     za_leaf l;
@@ -278,7 +296,13 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
     for (int i = 0; i < 4; i++) {
         int j = za_corner_index[i];
         int64_t px, py;
-        if (!za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
+        if (in == IN_ALL) {
+            za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
+            l.sx[i] = to_subpx(px);
+            l.sy[i] = to_subpx(py);
+            continue;
+        }
+        if (!piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
             ++*dropped;
             return;
         }
@@ -287,7 +311,7 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, za_leaf_fn fn, voi
         y0 = za_min64(y0, py);
         y1 = za_max64(y1, py);
     }
-    if (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16))
+    if (in != IN_ALL && (x1 < 0 || y1 < 0 || x0 > ((int64_t)v->width << 16) || y0 > ((int64_t)v->height << 16)))
         return;
     l.hp = p;
     l.depth = d;
@@ -320,7 +344,7 @@ static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
     if (k == NODE_FITS || d == w->cap) {
         za_sizing *out = w->out;
         if (w->fn)
-            leaf(w->v, p, d, w->fn, w->ctx, w->dropped);
+            leaf(w->v, p, d, in, w->fn, w->ctx, w->dropped);
         out->leaves++;
         if (k == NODE_STRADDLE) { /* at the cap clipped, else it would split on */
             out->open += d < ZA_SUBDIV_MAX_DEPTH;
