@@ -160,8 +160,8 @@ static inline int32_t tri_code(const tri *t, int64_t sum)
 }
 
 /* A piece's two triangles (P00 P03 P33, P00 P33 P30) point-sampled at the
- * texel centres of their box: at each, the five edges (the diagonal
- * shared) as cross products of the corners relative to it.  Pieces
+ * texel centres of their box: at each, the edges (the diagonal shared) as
+ * cross products of the corners relative to it.  Pieces
  * within 3x3 texels hold a few centres (testbed_soft: 3.4 in the box, 2.5
  * inside), so evaluating each costs less than setting up stepped edges.
  * A texel inside both (a folded piece) takes the first triangle's
@@ -173,7 +173,7 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
     int32_t xmin = ZA_LIGHT_SIZE, xmax = -1, ymin = ZA_LIGHT_SIZE, ymax = -1;
     int32_t *db = c->b->drawn_box;
     /* the canonical edges 0->1, 1->2, 2->0 (the diagonal), 2->3, 3->0 */
-    int o20 = owns_edge(x, y, 2, 0), n = 0, in[2];
+    int o20 = owns_edge(x, y, 2, 0), n = 0, in[2], one;
     /* the boxes of (0, 1, 2) and (0, 2, 3) from that of the diagonal */
     const int32_t lx = za_min32(x[0], x[2]), hx = za_max32(x[0], x[2]), ly = za_min32(y[0], y[2]),
                   hy = za_max32(y[0], y[2]);
@@ -195,6 +195,10 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
         return 0;
     db[0] = za_min32(db[0], xmin), db[1] = za_max32(db[1], xmax);
     db[2] = za_min32(db[2], ymin), db[3] = za_max32(db[3], ymax);
+    /* both drawn, in the same orientation (a convex piece, most): the
+     * diagonal's two tests (bias(s) + bias(-s) = 1) take each centre for
+     * exactly one side, so only that triangle's edges are found there */
+    one = in[0] && in[1] && t[0].s == t[1].s;
     for (int32_t ty = ymin; ty <= ymax; ty++) {
         const int32_t py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
         const int64_t v0 = y[0] - py, v1 = y[1] - py, v2 = y[2] - py, v3 = y[3] - py;
@@ -203,15 +207,16 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
             const int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
             const int64_t u0 = x[0] - px, u1 = x[1] - px, u2 = x[2] - px, u3 = x[3] - px;
             /* za_edge_fn(a, b, p) = (a - p) x (b - p) */
-            const int64_t e01 = u0 * v1 - v0 * u1, e12 = u1 * v2 - v1 * u2, e20 = u2 * v0 - v2 * u0;
-            if (in[0]) {
-                const int64_t s = t[0].s;
+            const int64_t e20 = u2 * v0 - v2 * u0;
+            const int first = !one || t[0].s * e20 - t[0].b[1] >= 0;
+            if (in[0] && first) {
+                const int64_t s = t[0].s, e01 = u0 * v1 - v0 * u1, e12 = u1 * v2 - v1 * u2;
                 if (((s * e12 - t[0].b[0]) | (s * e20 - t[0].b[1]) | (s * e01 - t[0].b[2])) >= 0) {
                     deposit(c, &up[tx], &lo[tx], tri_code(&t[0], e12 * z[0] + e20 * z[1] + e01 * z[2]), tag);
                     n++;
                 }
             }
-            if (in[1]) {
+            if (in[1] && (!one || !first)) {
                 const int64_t s = t[1].s, e23 = u2 * v3 - v2 * u3, e30 = u3 * v0 - v3 * u0;
                 if (((s * e23 - t[1].b[0]) | (s * e30 - t[1].b[1]) | (-s * e20 - t[1].b[2])) >= 0) {
                     deposit(c, &up[tx], &lo[tx], tri_code(&t[1], e23 * z[0] + e30 * z[2] - e20 * z[3]), tag);
