@@ -27,12 +27,14 @@ typedef struct {
     int32_t x0, y0; /* pixel of cell [0][0] */
     int nx, ny;     /* cells used */
     int orient;     /* +1 when the corners run counter-clockwise on screen (y down), else -1 */
+    int32_t lo[2], hi[2]; /* the polygon's box: its least and greatest x, y (Q24.7) */
     int32_t c[ZA_COVER_CELLS][ZA_COVER_CELLS]; /* [row][column] coverage, Q1.15 (0..65536) */
 } za_cover;
 
-/* Coverage of the closed polygon sx/sy (n corners, Q24.7; n <= 128 keeps
- * every cell's sums far inside int32).  Returns 0 when the piece is empty
- * (zero area) or larger than ZA_COVER_CELLS. */
+/* Coverage of the closed polygon sx/sy (n corners, Q24.7; n <=
+ * ZA_LEAF_MAX_VERTS = 128 keeps every cell's sums far inside int32).
+ * Returns 0 when the piece is empty (zero area), larger than
+ * ZA_COVER_CELLS or of more corners. */
 int za_cover_polygon(const int32_t *sx, const int32_t *sy, int n, za_cover *out);
 
 /* The cells za_cover_polygon would use for that polygon: pixel x0, y0 of

@@ -172,7 +172,7 @@ typedef struct {
     int64_t wmin[2];       /* the least w of each triangle's corners */
     int64_t ratio[2][3];   /* 2^30 wmin / w per corner, in tri's order */
     uint32_t mean_code;    /* depth_code of the corners' mean w (piece_depth's code, set by the caller) */
-    int32_t x0, x1, y0, y1; /* box of the outline (Q24.7): no centre outside it lies inside */
+    int32_t x0, x1, y0, y1; /* box of the outline (Q24.7, set by the caller): no centre outside it lies inside */
     int wshift[2];         /* per triangle: its doubled area >> wshift <= 2^16 */
     int tri;               /* the last centre's triangle and its corners' weights: */
     int64_t weight[3];     /* barycentric >> wshift, each <= 2^16 (the corners' mean: 2^14 each) */
@@ -183,7 +183,8 @@ typedef struct {
 static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
 
 /* Triangle t's part: its doubled area's sign and weight shift, its
- * corners' (w in tri's order) least w and ratios. */
+ * corners' (w in tri's order) least w and ratios (triangle 1 after 0:
+ * their shared corners' ratios are 0's when their least w is). */
 static ZA_ALWAYS_INLINE void centre_setup_tri(centre_setup *cs, int t, int64_t area, int32_t wa, int32_t wb, int32_t wc)
 {
     int64_t a = area < 0 ? -area : area, wmin = za_min32(wa, za_min32(wb, wc));
@@ -193,8 +194,13 @@ static ZA_ALWAYS_INLINE void centre_setup_tri(centre_setup *cs, int t, int64_t a
     cs->wshift[t] = a <= (int64_t)1 << 16 ? 0 : (int)za_bit_length64((uint64_t)a) - 17;
     cs->wshift[t] += a >> cs->wshift[t] > (int64_t)1 << 16;
     cs->wmin[t] = wmin;
-    cs->ratio[t][0] = (wmin << 30) / wa;
-    cs->ratio[t][1] = (wmin << 30) / wb;
+    if (t == 1 && wmin == cs->wmin[0]) { /* P00 and P33 as in triangle 0 */
+        cs->ratio[1][0] = cs->ratio[0][0];
+        cs->ratio[1][1] = cs->ratio[0][2];
+    } else {
+        cs->ratio[t][0] = (wmin << 30) / wa;
+        cs->ratio[t][1] = (wmin << 30) / wb;
+    }
     cs->ratio[t][2] = (wmin << 30) / wc;
 }
 
@@ -204,14 +210,6 @@ static void centre_setup_leaf(const za_leaf *l, centre_setup *cs)
     const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
     centre_setup_tri(cs, 0, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]), w0, w1, w2);
     centre_setup_tri(cs, 1, za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], l->sx[3], l->sy[3]), w0, w2, w3);
-    cs->x0 = cs->x1 = l->px[0];
-    cs->y0 = cs->y1 = l->py[0];
-    for (int i = 1; i < l->n; i++) {
-        cs->x0 = za_min32(cs->x0, l->px[i]);
-        cs->x1 = za_max32(cs->x1, l->px[i]);
-        cs->y0 = za_min32(cs->y0, l->py[i]);
-        cs->y1 = za_max32(cs->y1, l->py[i]);
-    }
     cs->ready = 1;
 }
 
@@ -248,10 +246,10 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
     int64_t d, a0, a1, a2, b0, b1, b2, m0, m1, e0, e1, e2, sum, s;
     const int64_t *ratio;
     int t, inside;
-    if (!cs->ready)
-        centre_setup_leaf(l, cs);
     if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
         return 0;
+    if (!cs->ready)
+        centre_setup_leaf(l, cs);
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0: a) and 2-3,
      * 3-0, 0-2 (triangle 1: b), the diagonal's shared with a sign; written
      * out, as everything below (a loop costs as much again) */
@@ -495,6 +493,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     cs.ready = cs.normals = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
+    cs.x0 = cv.lo[0], cs.x1 = cv.hi[0], cs.y0 = cv.lo[1], cs.y1 = cv.hi[1];
     piece_depth(e->eye, l, &code, &tol);
     cs.mean_code = code;
     tag = piece_tag(e, &cv);
@@ -508,11 +507,11 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
         if (y < 0 || y >= eye_h)
             continue;
         span_add(y, za_max32(cv.x0, 0), za_min32(cv.x0 + cv.nx, eye_w));
-        for (int c = 0; c < cv.nx; c++) {
+        for (int c = za_max32(-cv.x0, 0), end = za_min32(cv.nx, eye_w - cv.x0); c < end; c++) { /* on the image */
             int32_t x = cv.x0 + c, cov = cv.c[r][c];
             size_t i;
             uint32_t zf;
-            if (x < 0 || x >= eye_w || cov == 0)
+            if (cov == 0)
                 continue;
             i = (size_t)y * ZA_MAX_W + (size_t)x;
             zf = za_eye_zf[i] & ~TAG_BITS;

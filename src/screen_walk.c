@@ -43,12 +43,16 @@ static int curve_splits(const za_view *v, const int32_t *const c[3], const int a
     int64_t px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
-    for (int i = 0; i < 4; i++) {
-        int32_t w = c[2][at[i]];
-        if (w <= v->w_near)
+    for (int i = 0; i < 4; i++)
+        if (c[2][at[i]] <= v->w_near)
             return 1;
-        za_view_project(v, c[0][at[i]], c[1][at[i]], w, &px[i], &py[i]);
-    }
+    /* the ends first: the box is at least as wide as they are apart */
+    za_view_project(v, c[0][at[0]], c[1][at[0]], c[2][at[0]], &px[0], &py[0]);
+    za_view_project(v, c[0][at[3]], c[1][at[3]], c[2][at[3]], &px[3], &py[3]);
+    if (abs64(px[3] - px[0]) > EYE_CURVE_Q16 || abs64(py[3] - py[0]) > EYE_CURVE_Q16)
+        return 1;
+    za_view_project(v, c[0][at[1]], c[1][at[1]], c[2][at[1]], &px[1], &py[1]);
+    za_view_project(v, c[0][at[2]], c[1][at[2]], c[2][at[2]], &px[2], &py[2]);
     size = za_max64(za_max64(za_max64(px[0], px[1]), za_max64(px[2], px[3])) -
                         za_min64(za_min64(px[0], px[1]), za_min64(px[2], px[3])),
                     za_max64(za_max64(py[0], py[1]), za_max64(py[2], py[3])) -

@@ -474,16 +474,33 @@ static int exrw_line_done(exrw *w)
     return 0;
 }
 
+/* The OR of n samples from p: in blocks of EXRW_BLOCK (vectorized), then
+ * one at a time. */
+#define EXRW_OR_RUN(type, p, n, bits)                                   \
+    do {                                                                \
+        const type *q_ = (p);                                           \
+        type acc_[EXRW_BLOCK] = {0};                                    \
+        int k_ = 0;                                                     \
+        for (; k_ + EXRW_BLOCK <= (n); k_ += EXRW_BLOCK)                \
+            for (int j_ = 0; j_ < EXRW_BLOCK; j_++)                     \
+                acc_[j_] |= q_[k_ + j_];                                \
+        for (; k_ < (n); k_++)                                          \
+            acc_[0] |= q_[k_];                                          \
+        for (int j_ = 0; j_ < EXRW_BLOCK; j_++)                         \
+            (bits) |= (uint32_t)acc_[j_];                               \
+    } while (0)
+
 /* Whether every channel but A is 0 over [lo, hi). */
 static int exrw_zero_run(const za_scanline *line, int lo, int hi)
 {
     uint32_t bits = 0;
-    int x, v;
-    for (x = lo; x < hi; x++)
-        bits |= (uint32_t)(line->r[x] | line->g[x] | line->b[x]) | (uint32_t)line->z[x];
+    int n = hi - lo, v;
+    EXRW_OR_RUN(za_q3_13, line->r + lo, n, bits);
+    EXRW_OR_RUN(za_q3_13, line->g + lo, n, bits);
+    EXRW_OR_RUN(za_q3_13, line->b + lo, n, bits);
+    EXRW_OR_RUN(za_q16, line->z + lo, n, bits);
     for (v = 0; v < line->n_vis; v++)
-        for (x = lo; x < hi; x++)
-            bits |= line->vis[v][x];
+        EXRW_OR_RUN(za_q1_15, line->vis[v] + lo, n, bits);
     return bits == 0;
 }
 
