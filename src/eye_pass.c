@@ -442,7 +442,7 @@ static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_P
  * the paint; once one does not fit, none is kept. */
 static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cover *cv)
 {
-    uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny);
+    uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny), over = 0;
     uint16_t *w = store + store_len;
     if (store_full || store_len + n > store_cap || cv->x0 < -STORE_OFFSET || cv->y0 < -STORE_OFFSET ||
         cv->x0 >= STORE_OFFSET || cv->y0 >= STORE_OFFSET) {
@@ -460,12 +460,13 @@ static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cove
     w += STORE_HEAD;
     for (int r = 0; r < cv->ny; r++)
         for (int c = 0; c < cv->nx; c++) {
-            if (cv->c[r][c] > 0xFFFF) {
-                store_full = 1;
-                return;
-            }
+            over |= (uint32_t)cv->c[r][c];
             *w++ = (uint16_t)cv->c[r][c];
         }
+    if (over > 0xFFFF) { /* a cell of 2.0 (cells are at most 2.0 = 65536) */
+        store_full = 1;
+        return;
+    }
     store_len += n;
 }
 

@@ -103,10 +103,14 @@ static void half_tables(void)
 {
     if (half_tables_ready)
         return;
-    for (uint32_t v = 0; v < 65536; v++) {
+    for (uint32_t v = 0; v < 65536; v++)
         half_of_q3_13[v] = imath_float_to_half((float)v / 8192.0f);
-        half_of_q1_15[v] = imath_float_to_half((float)v / 32768.0f);
-    }
+    /* v / 32768 is v / 8192 a quarter: for v >= 2 both halves are normal
+     * (>= 2^-14), rounded alike, their exponents 2 apart */
+    half_of_q1_15[0] = 0;
+    half_of_q1_15[1] = imath_float_to_half(1.0f / 32768.0f); /* a subnormal half */
+    for (uint32_t v = 2; v < 65536; v++)
+        half_of_q1_15[v] = (uint16_t)(half_of_q3_13[v] - (2u << 10));
     half_tables_ready = 1;
 }
 
