@@ -569,7 +569,11 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 uint32_t sd;
                 eye_ab[i] = add_sat(eye_ab[i], cov);
                 eye_tb[i] = max16(eye_tb[i], tol16);
-                if (!za_eye_held_at(i) && other_patch(i, tag) && centre_depth(e->eye, l, &cs, 0, x, y, &sd))
+                /* the centre's surface: a back piece holding it, unless the
+                 * record is already a nearer one's */
+                if ((!za_eye_held_at(i) || za_eye_back_at(i)) && other_patch(i, tag) &&
+                    centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
+                    (!za_eye_held_at(i) || sd < (za_eye_sd[i] & ZA_SD_CODE)))
                     record(e, l, &cs, i, sd, 1, fc_front(i));
             }
         }

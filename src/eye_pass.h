@@ -34,7 +34,8 @@
  * point's screen weights in its triangle (shade.h; a planar patch's pieces
  * all take the patch's one normal).  (A back piece holding the centre
  * pushed out by a nearer back piece that does not keeps its record: the
- * centre still shows it.)
+ * centre still shows it; until a piece of the new back layer that holds
+ * the centre, nearer, takes it.)
  *
  * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
  * surface of every pixel.  The layer the surface is not of (at a

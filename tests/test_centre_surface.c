@@ -9,7 +9,12 @@
  * else a floor pixel that the plate covers by a sliver takes the floor's
  * shadow from the next pixel out (test_soft_panel.scn: 0.30 against the
  * oracle's 0.03 at the panel's edge).  Both patch orders (plate pushing
- * the floor to the back, floor landing behind the plate).
+ * the floor to the back, floor landing behind the plate), and a third with
+ * a shelf at half the plate's height over the whole floor, walked last: at
+ * the outline it takes the back layer from the floor that the plate pushed
+ * there, and its piece holding the centre, which need not be the first of
+ * its pieces at the pixel, must take the record from the floor's, now
+ * hidden (main at d6d3503: the floor's kept, 0.50 below the shelf).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -33,7 +38,9 @@
 static za_scene sc;
 static double plate[4][3]; /* corners a, b, c, d as kit_quad takes them */
 
-static void build(int plate_first)
+enum { FLOOR_FIRST, PLATE_FIRST, SHELF_LAST };
+
+static void build(int order)
 {
     const double eye[3] = {0.2, 6, 5}, look[3] = {0, 0, 0}, up[3] = {0, 1, 0};
     const double kd[3] = {0.8, 0.8, 0.8}, kp[3] = {0.4, 0.6, 0.8};
@@ -46,11 +53,13 @@ static void build(int plate_first)
     }
     kit_begin(&sc, 160, 120, eye, look, up, 40);
     kit_light(&sc, "key", ZA_LIGHT_POINT, 0, 5, 0);
-    if (plate_first)
+    if (order == PLATE_FIRST)
         kit_quad(&sc, plate[0], plate[1], plate[2], plate[3], kp);
     kit_flat(&sc, -4, 4, -4, 4, 0, kd);
-    if (!plate_first)
+    if (order != PLATE_FIRST)
         kit_quad(&sc, plate[0], plate[1], plate[2], plate[3], kp);
+    if (order == SHELF_LAST)
+        kit_flat(&sc, -4, 4, -4, 4, H / 2, kd);
 }
 
 /* Signed distance of (x, z) inside the plate's outline a b d c (> 0 inside). */
@@ -70,7 +79,7 @@ static double inside_by(double x, double z)
     return best;
 }
 
-static void centre_surface(int plate_first)
+static void centre_surface(int order)
 {
     kit_image im = {0};
     kit_camera cam;
@@ -78,7 +87,8 @@ static void centre_surface(int plate_first)
     double ox[4], oy[4];
     int checked = 0, floor_px = 0;
     static const int ring[4] = {0, 1, 3, 2};
-    build(plate_first);
+    double below = order == SHELF_LAST ? H / 2 : 0; /* the height seen beside the plate */
+    build(order);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_HARD, &im), ZA_OK);
     assert_int_equal(za_view_camera(&eye, &sc), ZA_OK);
     kit_camera_of(&sc, &cam);
@@ -96,17 +106,17 @@ static void centre_surface(int plate_first)
             in = inside_by(q[0], q[2]);
             if (fabs(in) < MARGIN)
                 continue;
-            want = in > 0 ? H : 0;
+            want = in > 0 ? H : below;
             assert_true(za_eye_surface(&eye, x, y, &s));
             if (fabs(s.p.y / 65536.0 - want) > H / 4)
                 printf("pixel %d %d: plate covers %.3f, the centre shows the %s, the surface is at height %.3f\n", x,
-                       y, f, in > 0 ? "plate" : "floor", s.p.y / 65536.0);
+                       y, f, in > 0 ? "plate" : "floor or shelf", s.p.y / 65536.0);
             assert_true(fabs(s.p.y / 65536.0 - want) <= H / 4);
             checked++;
             floor_px += in < 0;
         }
-    printf("%s first: %d outline pixels, %d of them showing the floor at their centre\n",
-           plate_first ? "plate" : "floor", checked, floor_px);
+    printf("%s: %d outline pixels, %d of them showing the floor or the shelf at their centre\n",
+           order == PLATE_FIRST ? "plate first" : order == FLOOR_FIRST ? "floor first" : "shelf last", checked, floor_px);
     assert_true(floor_px >= 40 && checked - floor_px >= 40);
     kit_free(&im);
 }
@@ -114,13 +124,19 @@ static void centre_surface(int plate_first)
 static void test_floor_first(void **state)
 {
     (void)state;
-    centre_surface(0);
+    centre_surface(FLOOR_FIRST);
 }
 
 static void test_plate_first(void **state)
 {
     (void)state;
-    centre_surface(1);
+    centre_surface(PLATE_FIRST);
+}
+
+static void test_shelf_last(void **state)
+{
+    (void)state;
+    centre_surface(SHELF_LAST);
 }
 
 int main(void)
@@ -128,6 +144,7 @@ int main(void)
     struct CMUnitTest tests[] = {
         cmocka_unit_test(test_floor_first),
         cmocka_unit_test(test_plate_first),
+        cmocka_unit_test(test_shelf_last),
     };
     return zt_run_group_tests("test_centre_surface", tests);
 }
