@@ -15,6 +15,7 @@
 uint32_t za_eye_zf[PIX];
 static uint16_t eye_zb[PIX];
 static uint16_t eye_tf[PIX], eye_tb[PIX]; /* each layer's same-surface tolerance: its pieces' largest, Q0.16 */
+static uint16_t eye_flo[PIX], eye_fhi[PIX]; /* the front layer's depths: its pieces' corners' least and greatest, Q0.16 */
 za_q1_15 za_eye_af[PIX];
 static za_q1_15 eye_ab[PIX];
 static za_q3_13 eye_rgb[3][PIX];
@@ -116,27 +117,30 @@ static uint32_t depth_code(const za_view *v, int64_t w)
 /* A piece's depth (mean of its corners) and same-surface tolerance: how
  * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
- * extent alone says little), plus a floor for numerical noise. */
-static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol)
+ * extent alone says little), plus a floor for numerical noise; and when
+ * range is not NULL its corners' least and greatest codes' upper halves. */
+static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol,
+                                         uint16_t range[2])
 {
     /* the corners P00 P03 P33 P30 (za_corner_index) */
     const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
     const uint32_t c[4] = {depth_code(v, w0), depth_code(v, w1), depth_code(v, w2), depth_code(v, w3)};
     /* the codes' top 24 bits, for the slope */
     const int32_t c8[4] = {(int32_t)(c[0] >> 8), (int32_t)(c[1] >> 8), (int32_t)(c[2] >> 8), (int32_t)(c[3] >> 8)};
+    uint32_t lo = c[0], hi = c[0];
     int64_t t;
+    for (int i = 1; i < 4; i++) {
+        lo = c[i] < lo ? c[i] : lo;
+        hi = c[i] > hi ? c[i] : hi;
+    }
+    if (range)
+        range[0] = (uint16_t)(lo >> 16), range[1] = (uint16_t)(hi >> 16);
     *code = depth_code(v, ((int64_t)w0 + w1 + w2 + w3) / 4);
     t = za_leaf_slope(l, c8);
-    if (t >= 0) {
+    if (t >= 0)
         t = za_min64(t * 256 * SAME_SURFACE_PX, SAME_SURFACE_MAX);
-    } else { /* both triangles degenerate: the depth extent */
-        uint32_t lo = c[0], hi = c[0];
-        for (int i = 1; i < 4; i++) {
-            lo = c[i] < lo ? c[i] : lo;
-            hi = c[i] > hi ? c[i] : hi;
-        }
+    else /* both triangles degenerate: the depth extent */
         t = 2 * (int64_t)(hi - lo);
-    }
     *tol = (uint32_t)za_min64(t + SAME_SURFACE_EPS, UINT32_MAX);
 }
 
@@ -152,6 +156,28 @@ static uint32_t front_tol(uint32_t tol, size_t i)
 }
 static uint16_t back_tol(uint16_t tol16, size_t i) { return tol16 > eye_tb[i] ? tol16 : eye_tb[i]; }
 static uint16_t max16(uint16_t a, uint16_t b) { return a > b ? a : b; }
+static uint16_t min16(uint16_t a, uint16_t b) { return a < b ? a : b; }
+
+/* Whether a piece of tag `tag` is of another patch than pixel i's front
+ * layer's first piece. */
+static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
+
+/* Whether a piece (depth code, tolerance tol, tol16 its upper half + 1, its
+ * corners' depths range[0..1], Q0.16) joins pixel i's front layer: within
+ * front_tol, and when of another patch than the layer's first piece, where
+ * its depths and the layer's meet within the lesser tolerance (eye_pass.h:
+ * not a surface seen past a contour, whose slivers' slope takes in
+ * anything behind them). */
+static int front_joins(size_t i, uint32_t code, uint32_t tol, uint16_t tol16, const uint16_t range[2], uint32_t tag)
+{
+    int32_t gap;
+    if (!near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+        return 0;
+    if (!other_patch(i, tag))
+        return 1;
+    gap = za_max32((int32_t)range[0] - eye_fhi[i], (int32_t)eye_flo[i] - range[1]);
+    return gap <= (int32_t)min16(tol16, eye_tf[i]);
+}
 
 static za_q1_15 add_sat(za_q1_15 a, int32_t b)
 {
@@ -435,11 +461,6 @@ static uint16_t fp_join(uint16_t fp, uint32_t zf, uint32_t tag, int32_t cov)
     return (uint16_t)((fp & ~(0xFFu << shift)) | (c > 0xFFu ? 0xFFu : c) << shift);
 }
 
-/* Whether a piece of tag `tag` is of another patch than pixel i's front
- * layer: a surface behind a silhouette, not one surface split in two
- * layers by its slope (a wall's foot against the floor). */
-static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
-
 /* Keep the piece (its code without the tag, tolerance and coverage) for
  * the paint; once one does not fit, none is kept. */
 static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cover *cv)
@@ -490,12 +511,12 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     za_eye_ctx *e = ctx;
     za_cover cv;
     uint32_t code, tol, tag;
-    uint16_t code16, tol16;
+    uint16_t code16, tol16, range[2];
     centre_setup cs;
     cs.ready = cs.normals = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
-    piece_depth(e->eye, l, &code, &tol);
+    piece_depth(e->eye, l, &code, &tol, range);
     cs.mean_code = code;
     tag = piece_tag(e, &cv);
     code &= ~TAG_BITS;
@@ -523,14 +544,16 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_fo[i] = fo_join(0, tag, cov, 1);
                 eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
+                eye_flo[i] = range[0], eye_fhi[i] = range[1];
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
-            } else if (near32(code, zf, front_tol(tol, i))) {
+            } else if (front_joins(i, code, tol, tol16, range, tag)) {
                 uint32_t sd;
                 int rec;
                 za_eye_af[i] = add_sat(za_eye_af[i], cov);
                 eye_fp[i] = fp_join(eye_fp[i], za_eye_zf[i], tag, cov);
                 eye_tf[i] = max16(eye_tf[i], tol16);
+                eye_flo[i] = min16(eye_flo[i], range[0]), eye_fhi[i] = max16(eye_fhi[i], range[1]);
                 /* the piece holding the centre; where a fold puts two
                  * there, the nearer (the far side's normal is the wrong way);
                  * the fold's far side never behind a nearer piece that
@@ -551,6 +574,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_fo[i] = fo_join(0, tag, cov, 1);
                 eye_fp[i] = fp_join(0, tag, tag, cov);
                 eye_tf[i] = tol16;
+                eye_flo[i] = range[0], eye_fhi[i] = range[1];
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 if (!held && za_eye_held_at(i) && !za_eye_back_at(i) && (za_eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
                     za_eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back */
@@ -702,9 +726,11 @@ int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_ey
 
 /* The layer of pixel i that a piece of depth code (tol; code16, tol16
  * their upper halves) matches: 1 front, 2 back, 0 none. */
-static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16)
+static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16, uint32_t tag)
 {
-    if (za_eye_af[i] > 0 && near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+    /* another patch's piece that joined the front lies within its depths */
+    if (za_eye_af[i] > 0 && near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)) &&
+        (!other_patch(i, tag) || (code16 >= eye_flo[i] && code16 <= eye_fhi[i])))
         return 1;
     if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
         return 2;
@@ -715,7 +741,7 @@ static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code1
  * y0) that the piece matches, 0 off the image; returns whether any does.
  * Done before the coverage: a piece that matches no layer (hidden) costs
  * no coverage. */
-static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol,
+static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol, uint32_t tag,
                         uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
     uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
@@ -726,7 +752,7 @@ static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, u
             m[r][c] = 0;
             if (x < 0 || x >= eye_w || y < 0 || y >= eye_h)
                 continue;
-            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16);
+            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16, tag);
             any |= m[r][c];
         }
     return any;
@@ -783,9 +809,10 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     int nx, ny, any = 0;
     uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
     colour_cache_for(e);
-    piece_depth(e->eye, l, &code, &tol);
+    piece_depth(e->eye, l, &code, &tol, NULL);
     code &= ~TAG_BITS;
-    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) || !paint_layers(x0, y0, nx, ny, code, tol, layer) ||
+    if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) ||
+        !paint_layers(x0, y0, nx, ny, code, tol, za_tag(e->patch, 0), layer) ||
         !za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     for (int r = 0; r < cv.ny; r++)
@@ -825,7 +852,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
                 int layer;
                 if (w[c] == 0 || x < 0 || x >= eye_w)
                     continue;
-                layer = layer_of(i, code, tol, code16, tol16);
+                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0));
                 if (layer)
                     any |= paint_pixel(e, i, layer, w[c]);
             }

@@ -1,6 +1,6 @@
 /* eye_pass.h - the eye's z and alpha buffers, the paint, and the resolve.
  *
- * Buffers, per pixel (24 bytes, 6 MiB at 512x512):
+ * Buffers, per pixel (28 bytes, 7 MiB at 512x512):
  *   zf  uint32  front layer: depth in the top 24 bits (Q0.24 of the view's
  *               [w_lo, w_hi]), then a 7-bit tag of its first piece's patch
  *               and 1 bit of that piece's orientation on screen
@@ -8,6 +8,9 @@
  *   tf, tb uint16  each layer's same-surface tolerance, Q0.16: the largest
  *               of its pieces' (a piece matches a layer within the larger
  *               of its own and the layer's, in both passes)
+ *   flo, fhi uint16  the front layer's depths: its pieces' corners' least
+ *               and greatest, Q0.16 (another patch's piece joins it only
+ *               where they meet, below)
  *   af  Q1.15   front layer coverage (sum of its pieces' areas, saturating at 2)
  *   ab  Q1.15   back layer coverage
  *   fo  uint16  front layer's orientations on screen (formats.h): its
@@ -52,7 +55,15 @@
  *     larger of the piece's and the layer's tolerance, a piece's being its
  *     depth slope over 4 pixels + 1/4096 of the range: the same surface); a nearer
  *     surface pushes the front layer to the back, a farther one lands in the
- *     back layer or is hidden.  A farther piece of the front layer's own
+ *     back layer or is hidden.  A piece of another patch than the front's
+ *     first piece's joins the front only where its depths (its corners'
+ *     least to greatest) and the front pieces' meet, within the lesser
+ *     tolerance: patches meet at a seam, faces at a crease, a wall's foot
+ *     the floor, but a surface seen just past a contour (the teapot's lid
+ *     beyond its rim) does not, though the contour's slivers, planes all but
+ *     edge-on, have a slope that takes in anything behind them.  The paint
+ *     takes such a piece as the front's where its depth lies within the
+ *     front's.  A farther piece of the front layer's own
  *     patch that faces the other way on screen is the far side of a fold
  *     (a silhouette of that patch) and is hidden: it must not push a third
  *     surface (say a floor behind the silhouette) out of the back layer.

@@ -20,6 +20,16 @@
  * 15 off with the fold's far side counted (main at 74b1e9c), 0.0214 and 8
  * without it where the front's pieces overlap by more than the pixel,
  * 0.0086 and 1 without the overlap of the patch's two sheets anywhere.
+ *
+ * test_past_contour: a shelf (a plate beside the arch, not touching it)
+ * seen just past the shoulder's contour, in the shadow of a plate above
+ * the eye whose edge the light sees just beside the shoulder: the contour
+ * pixels mix the lit shoulder and the dark shelf.  The contour's pieces,
+ * slivers across the fold, have planes all but edge-on, so a tolerance
+ * from their slope took the shelf into the shoulder's layer: each pixel
+ * then the one surface at its centre, 0 or 1 (main at d6d3503: 298 pixels,
+ * mean 0.0445, 20 off; with another patch's pieces joining a layer only
+ * where their depths and its pieces' meet: 300, 0.0056, 0 off).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -43,9 +53,17 @@
 #define MAX_OFF_SHARE 0.015 /* of the contour's pixels */
 
 static const double CURVE[4][2] = {{-1, 0}, {-1, 1.8}, {1, 1.8}, {1, 0}}; /* x, y */
-static const double LIGHT[3] = {-2, 9, -2};
-/* horizontal rectangles: height, x0, x1, z0, z1 (the floor, the blocker) */
-static const double RECT[2][5] = {{-0.5, -8, 2, -10, 2}, {5, -8, -2.2, -10, -2.2}};
+/* A scene: the light and horizontal rectangles (height, x0, x1, z0, z1). */
+typedef struct {
+    double light[3];
+    int n_rect;
+    double rect[3][5];
+} fold_scene;
+/* the floor and a blocker above the eye */
+static const fold_scene FLOOR = {{-2, 9, -2}, 2, {{-0.5, -8, 2, -10, 2}, {5, -8, -2.2, -10, -2.2}}};
+/* the floor, a blocker whose edge the light sees beside the shoulder, the shelf */
+static const fold_scene SHELF = {{-1.2, 9, 0}, 3, {{-0.5, -8, 2, -10, 2}, {5, -8, -1.1, -10, 10}, {0.6, -8, -1.05, -10, 2}}};
+static const fold_scene *fs;
 static za_scene sc;
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -103,8 +121,8 @@ static double hit_arch(const double o[3], const double d[3], double smin, double
 static double hit_rect(const double o[3], const double d[3], double smin, double smax, int *which)
 {
     double best = 0;
-    for (int k = 0; k < 2; k++) {
-        const double *r = RECT[k];
+    for (int k = 0; k < fs->n_rect; k++) {
+        const double *r = fs->rect[k];
         double s = d[1] != 0 ? (r[0] - o[1]) / d[1] : 0, x = o[0] + s * d[0], z = o[2] + s * d[2];
         if (s > smin && s < smax && x >= r[1] && x <= r[2] && z >= r[3] && z <= r[4] && (best == 0 || s < best))
             best = s, *which = k;
@@ -118,7 +136,7 @@ static int sees_light(const double p[3], const double n[3])
     double d[3], q[3], nn[3];
     int which;
     for (int k = 0; k < 3; k++)
-        d[k] = LIGHT[k] - p[k];
+        d[k] = fs->light[k] - p[k];
     if (dot3(n, d) <= 0)
         return 0;
     for (int k = 0; k < 3; k++)
@@ -161,24 +179,27 @@ static void build(void)
     const double kd[3] = {0.7, 0.7, 0.7};
     double cp[16][3];
     kit_begin(&sc, W, H, eye, look, up, 40);
-    kit_light(&sc, "key", ZA_LIGHT_POINT, LIGHT[0], LIGHT[1], LIGHT[2]);
+    kit_light(&sc, "key", ZA_LIGHT_POINT, fs->light[0], fs->light[1], fs->light[2]);
     for (int r = 0; r < 4; r++)
         for (int k = 0; k < 4; k++)
             cp[r * 4 + k][0] = CURVE[k][0], cp[r * 4 + k][1] = CURVE[k][1], cp[r * 4 + k][2] = Z0 + (Z1 - Z0) * r / 3;
     kit_patch(&sc, ZA_BASIS_BEZIER, (const double(*)[3])cp, kd);
-    for (int k = 0; k < 2; k++)
-        kit_flat(&sc, RECT[k][1], RECT[k][2], RECT[k][3], RECT[k][4], RECT[k][0], kd);
+    for (int k = 0; k < fs->n_rect; k++)
+        kit_flat(&sc, fs->rect[k][1], fs->rect[k][2], fs->rect[k][3], fs->rect[k][4], fs->rect[k][0], kd);
 }
 
-static void test_contour_mix(void **state)
+/* Scene `scene` rendered: over the pixels whose rays meet both the arch
+ * and a plate (every ray a hit), how many (*n), their mean |vis error|
+ * (returned) and how many are off by more than OFF (*off). */
+static double contour_error(const fold_scene *scene, int *n, int *off)
 {
     static unsigned char mixed[H][W];
     kit_image im;
     kit_camera c;
     double err = 0;
-    int n = 0, off = 0;
-    (void)state;
+    *n = *off = 0;
     memset(&im, 0, sizeof im);
+    fs = scene;
     build();
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
     kit_camera_of(&sc, &c);
@@ -204,19 +225,38 @@ static void test_contour_mix(void **state)
             if (!arch || !fl || arch + fl < SUB * SUB || kit_a(&im, x, y) < 0.999)
                 continue;
             e = fabs(kit_vis(&im, 0, x, y) - t);
-            err += e, n++, off += e > OFF;
+            err += e, ++*n, *off += e > OFF;
         }
-    print_message("contour pixels %d: mean |vis error| %.4f, off by > %.2f: %d\n", n, n ? err / n : 0, OFF, off);
-    assert_true(n >= 40);
-    assert_true(err / n <= MEAN_ERR);
-    assert_true(off <= MAX_OFF_SHARE * n);
+    print_message("contour pixels %d: mean |vis error| %.4f, off by > %.2f: %d\n", *n, *n ? err / *n : 0, OFF, *off);
     kit_free(&im);
+    return *n ? err / *n : 0;
+}
+
+static void test_contour_mix(void **state)
+{
+    int n, off;
+    double err = contour_error(&FLOOR, &n, &off);
+    (void)state;
+    assert_true(n >= 40);
+    assert_true(err <= MEAN_ERR);
+    assert_true(off <= MAX_OFF_SHARE * n);
+}
+
+static void test_past_contour(void **state)
+{
+    int n, off;
+    double err = contour_error(&SHELF, &n, &off);
+    (void)state;
+    assert_true(n >= 40);
+    assert_true(err <= MEAN_ERR);
+    assert_true(off <= MAX_OFF_SHARE * n);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_contour_mix),
+        cmocka_unit_test(test_past_contour),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
