@@ -576,8 +576,10 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_tf[i] = tol16;
                 eye_flo[i] = range[0], eye_fhi[i] = range[1];
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
-                if (!held && za_eye_held_at(i) && !za_eye_back_at(i) && (za_eye_sd[i] & ZA_SD_PATCH) != (tag & ZA_TAG_PATCH))
-                    za_eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back */
+                if (!held && za_eye_held_at(i) && !za_eye_back_at(i))
+                    za_eye_fc[i] = fc_of(sd); /* the centre still shows the old front, now the back
+                                               * (of any patch: a fold's near sheet, a sliver of its
+                                               * own patch nearer) */
                 else
                     record(e, l, &cs, i, sd, held, 0);
             } else if (fold_far_side(za_eye_zf[i], tag)) {

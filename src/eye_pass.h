@@ -38,7 +38,9 @@
  * all take the patch's one normal).  (A back piece holding the centre
  * pushed out by a nearer back piece that does not keeps its record: the
  * centre still shows it; until a piece of the new back layer that holds
- * the centre, nearer, takes it.)
+ * the centre, nearer, takes it.  Likewise a front piece holding the centre
+ * pushed to the back by a nearer piece that misses it, of any patch: a
+ * fold's near sheet behind a sliver of its own.)
  *
  * The shadow pass (shadow_pixels.c) gives each light's lit and vis for the
  * surface of every pixel.  The layer the surface is not of (at a

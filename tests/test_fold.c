@@ -41,6 +41,7 @@
 
 #include <cmocka.h>
 
+#include "eye_pass.h"
 #include "scene_kit.h"
 
 #define W 160
@@ -252,11 +253,62 @@ static void test_past_contour(void **state)
     assert_true(off <= MAX_OFF_SHARE * n);
 }
 
+/* Whether the ray through image point (px, py) meets the arch first. */
+static int arch_first(const kit_camera *c, double px, double py)
+{
+    double d[3], n[3], sa, sf;
+    int which;
+    kit_ray(c, px, py, d);
+    sa = hit_arch(c->o, d, 1e-9, 1e9, n);
+    sf = hit_rect(c->o, d, 1e-9, 1e9, &which);
+    return sa > 0 && !(sf > 0 && sf < sa);
+}
+
+/* test_centre_held: a pixel whose centre, and the centres of its
+ * 4-neighbours, see the arch first has a surface whose piece holds its
+ * centre (za_eye_centre_held), else the shadow pass takes it for a
+ * silhouette pixel and it borrows a neighbour's light.  Where a fold's
+ * sheets share a layer, a sliver of the near sheet missing the centre,
+ * nearer than the layer by more than its tolerance, pushed the layer to
+ * the back and took the record from the near sheet's piece holding the
+ * centre (at eff09f7: 12 such pixels here; at the rim of teapot.scn's
+ * lid the surface left was then the far sheet's, in the near sheet's
+ * shadow: acne). */
+static void test_centre_held(void **state)
+{
+    kit_image im;
+    kit_camera c;
+    int inner = 0, unheld = 0;
+    (void)state;
+    memset(&im, 0, sizeof im);
+    fs = &FLOOR;
+    build();
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &c);
+    for (int y = 1; y + 1 < H; y++)
+        for (int x = 1; x + 1 < W; x++) {
+            if (!arch_first(&c, x + 0.5, y + 0.5) || !arch_first(&c, x - 0.5, y + 0.5) ||
+                !arch_first(&c, x + 1.5, y + 0.5) || !arch_first(&c, x + 0.5, y - 0.5) ||
+                !arch_first(&c, x + 0.5, y + 1.5))
+                continue;
+            inner++;
+            if (!za_eye_centre_held(x, y)) {
+                print_message("pixel %d %d: inside the arch, its surface's piece misses the centre\n", x, y);
+                unheld++;
+            }
+        }
+    print_message("pixels inside the arch: %d, %d of them not held\n", inner, unheld);
+    assert_true(inner >= 1000);
+    assert_int_equal(unheld, 0);
+    kit_free(&im);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_contour_mix),
         cmocka_unit_test(test_past_contour),
+        cmocka_unit_test(test_centre_held),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
