@@ -7,8 +7,8 @@
 
 #define PIX (ZA_MAX_W * ZA_MAX_H)
 #define ONE15 32768
-#define SAME_SURFACE_EPS ((uint32_t)1 << 20) /* 1/4096 of the depth range, Q0.32 */
-#define SAME_SURFACE_PX 4                    /* pixels of depth slope one surface may span */
+#define SAME_SURFACE_EPS ZA_SAME_SURFACE_EPS
+#define SAME_SURFACE_PX ZA_SAME_SURFACE_PX
 #define SAME_SURFACE_MAX ((int64_t)1 << 30)  /* cap: 1/4 of the depth range */
 #define TAG_BITS ZA_TAG_BITS                 /* low bits of zf: patch tag and orientation */
 
@@ -647,6 +647,12 @@ void za_eye_back_sources(void)
 }
 
 uint32_t za_eye_front_code(int x, int y) { return surface_code((size_t)y * ZA_MAX_W + (size_t)x); }
+
+int za_eye_in_front_layer(int x, int y, uint32_t code)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return za_eye_af[i] > 0 && near32(code & ~TAG_BITS, za_eye_zf[i] & ~TAG_BITS, (uint32_t)eye_tf[i] << 16);
+}
 
 /* t (Q16.16) that moves the eye-space point e along its ray onto the
  * plane through c with eye-space normal ne (Q2.30): 1 + ne.(c - e) / ne.e,

@@ -95,6 +95,12 @@
 #error "ZA_EYE_STORE_BYTES must be in [2, 2^31)"
 #endif
 
+/* A piece's same-surface tolerance (above): its depth slope over
+ * ZA_SAME_SURFACE_PX pixels plus ZA_SAME_SURFACE_EPS (1/4096 of the depth
+ * range, Q0.32 codes). */
+#define ZA_SAME_SURFACE_EPS ((uint32_t)1 << 20)
+#define ZA_SAME_SURFACE_PX 4
+
 /* Per-paint state shared with the leaf callbacks. */
 typedef struct {
     const za_view *eye;
@@ -167,11 +173,18 @@ static inline uint32_t za_eye_patch_tag(int x, int y)
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     return za_eye_af[i] ? za_eye_patch_at(i) : UINT32_MAX;
 }
+/* Pixel i's surface's own patch bits (formats.h: not the front tag's,
+ * which are its layer's first piece's) and its depth code. */
+static inline uint32_t za_eye_surface_patch(size_t i) { return za_eye_sd[i] & ZA_SD_PATCH; }
+static inline uint32_t za_eye_surface_code(size_t i) { return za_eye_sd[i] & ZA_SD_CODE; }
 /* Whether the piece of pixel (x, y)'s surface holds its centre (else it is
  * a silhouette pixel), and the front layer's depth code (formats.h), or
  * its surface's when that is the back layer's. */
 static inline int za_eye_centre_held(int x, int y) { return za_eye_held_at((size_t)y * ZA_MAX_W + (size_t)x); }
 uint32_t za_eye_front_code(int x, int y);
+/* Whether depth code `code` (formats.h) is within pixel (x, y)'s front
+ * layer's same-surface tolerance of its depth, as a piece joins it. */
+int za_eye_in_front_layer(int x, int y, uint32_t code);
 /* The surface of pixel (x, y) (above); 0 when nothing is seen there or the
  * surface has no normal. */
 int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);

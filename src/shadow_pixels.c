@@ -437,6 +437,130 @@ static void borrow_silhouettes(za_light_obj *L, int w, int h)
         }
 }
 
+/* Two sheets of the front layer in one pixel: pieces within the layer's
+ * same-surface tolerance join it whatever their patch (eye_pass.h), so a
+ * plate a hair above the floor, seen obliquely, is one layer with the
+ * floor beneath it, and at the plate's rim the pixel's one surface (the
+ * centre's) stands for both: vis 0 or 1 where the truth is a mean
+ * (near_touch.scn: penumbra RMSE 0.2189).  Where the front layer covers
+ * the pixel more than once (af > 1) and a 4-neighbour's surface, holding
+ * its centre, is another sheet of it (another patch facing the same way,
+ * normals within ~25 degrees, its depth within the layer's tolerance:
+ * stacked sheets, the farther going on under the nearer across the
+ * pixel), the nearer sheet covers
+ * min(af - 1, 1) of the pixel and the farther the rest: the pixel's vis
+ * and lit become that mean of its own and the neighbour's (of such, the
+ * nearest in depth), rounded to nearest, from the values before this
+ * pass.  Sheets meeting at an angle (a box's faces, a wall's foot) keep
+ * theirs: there the overlap is not the nearer's share (with them,
+ * contact_sphere's penumbra RMSE 0.0412 -> 0.0648).  The layer's
+ * tolerance is the largest of its pieces' (an edge-on sliver's can span
+ * the scene: a box's hidden side joins its top to the floor 0.8 below),
+ * so the sheets' gap is also bounded by twice the pixel's own surface's
+ * tolerance (the other sheet's pieces may be the steeper: 1.01 to 1.26
+ * times it for test_analytic's plate over the floor). */
+#define SHEET_COS (ZA_Q2_30_ONE / 10 * 9)
+
+/* Pixel i's surface's depth code at 4-neighbour (x + dx, y + dy) when
+ * that shows the same patch holding its centre: 1 and *c, else 0. */
+static int sheet_code(int x, int y, int dx, int dy, int w, int h, size_t i, int64_t *c)
+{
+    int nx = x + dx, ny = y + dy;
+    size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) == UINT32_MAX ||
+        !za_eye_centre_held(nx, ny) || za_eye_surface_patch(j) != za_eye_surface_patch(i))
+        return 0;
+    *c = za_eye_surface_code(j);
+    return 1;
+}
+
+/* The eye's same-surface tolerance (eye_pass.h) of pixel (x, y)'s own
+ * surface: its depth step a pixel along x plus along y (central where
+ * both neighbours show it, else one-sided, else 0) over
+ * ZA_SAME_SURFACE_PX pixels, plus ZA_SAME_SURFACE_EPS; codes. */
+static int64_t sheet_tolerance(int x, int y, int w, int h, size_t i)
+{
+    int64_t c = za_eye_surface_code(i), step = 0;
+    for (int k = 0; k < 2; k++) {
+        int64_t a, b;
+        int ha = sheet_code(x, y, -(k == 0), -(k == 1), w, h, i, &a), hb = sheet_code(x, y, k == 0, k == 1, w, h, i, &b);
+        int64_t d = ha && hb ? (b - a) / 2 : ha ? c - a : hb ? b - c : 0;
+        step += d < 0 ? -d : d;
+    }
+    return ZA_SAME_SURFACE_PX * step + ZA_SAME_SURFACE_EPS;
+}
+
+/* Whether 4-neighbour (nx, ny), of another patch holding its centre
+ * (other_patch_held), shows another sheet of pixel (x, y)'s front layer
+ * (above), the pixel's surface `own`, tolerance tol. */
+static int other_sheet(const za_view *eye, const za_surface *own, int64_t tol, int x, int y, int nx, int ny)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x, j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+    int64_t d = (int64_t)za_eye_surface_code(j) - za_eye_surface_code(i);
+    za_surface nb;
+    return za_eye_in_front_layer(x, y, za_eye_surface_code(j)) && (d < 0 ? -d : d) <= 2 * tol &&
+           za_eye_surface(eye, nx, ny, &nb) && za_dot30(own->n, nb.n) >= SHEET_COS;
+}
+
+/* Whether 4-neighbour (nx, ny) shows a surface of another patch than
+ * pixel i's that holds its centre (other_sheet's first test, the cheap one). */
+static int other_patch_held(size_t i, int nx, int ny, int w, int h)
+{
+    return nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_patch_tag(nx, ny) != UINT32_MAX &&
+           za_eye_centre_held(nx, ny) &&
+           za_eye_surface_patch((size_t)ny * ZA_MAX_W + (size_t)nx) != za_eye_surface_patch(i);
+}
+
+static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
+{
+    /* rows y - 1 and y as they were, row r in [r & 1] */
+    static za_q1_15 row_vis[2][ZA_MAX_W], row_lit[2][ZA_MAX_W];
+    static const int ox[4] = {-1, 1, 0, 0}, oy[4] = {0, 0, -1, 1};
+    for (int y = 0; y < h; y++) {
+        size_t r0 = (size_t)y * ZA_MAX_W;
+        memcpy(row_vis[y & 1] + row_lo[y], &L->vis[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_vis);
+        memcpy(row_lit[y & 1] + row_lo[y], &L->lit[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_lit);
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
+            size_t i = r0 + (size_t)x;
+            int32_t e = (int32_t)za_eye_front_coverage(x, y) - ZA_Q1_15_ONE, share;
+            uint32_t code = za_eye_surface_code(i), best = UINT32_MAX;
+            int pick = -1, cand = 0;
+            int64_t tol;
+            za_surface own;
+            if (e <= 0 || !za_eye_centre_held(x, y))
+                continue;
+            for (int k = 0; k < 4; k++)
+                cand |= other_patch_held(i, x + ox[k], y + oy[k], w, h) << k;
+            if (!cand || !za_eye_surface(eye, x, y, &own))
+                continue;
+            tol = sheet_tolerance(x, y, w, h, i);
+            for (int k = 0; k < 4; k++) {
+                int nx = x + ox[k], ny = y + oy[k];
+                uint32_t d;
+                if (!(cand >> k & 1) || !other_sheet(eye, &own, tol, x, y, nx, ny))
+                    continue;
+                d = za_eye_surface_code((size_t)ny * ZA_MAX_W + (size_t)nx);
+                d = d > code ? d - code : code - d;
+                if (d < best)
+                    best = d, pick = k;
+            }
+            if (pick < 0)
+                continue;
+            {
+                int nx = x + ox[pick], ny = y + oy[pick];
+                size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+                za_q1_15 nv = ny > y ? L->vis[j] : row_vis[ny & 1][nx], nl = ny > y ? L->lit[j] : row_lit[ny & 1][nx];
+                e = za_min32(e, ZA_Q1_15_ONE);
+                share = code < za_eye_surface_code(j) ? e : ZA_Q1_15_ONE - e; /* this pixel's sheet's */
+                L->vis[i] = (za_q1_15)(((int64_t)share * row_vis[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nv +
+                                        (1 << 14)) >> 15);
+                L->lit[i] = (za_q1_15)(((int64_t)share * row_lit[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nl +
+                                        (1 << 14)) >> 15);
+            }
+        }
+    }
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
@@ -459,6 +583,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         smooth_penumbra(L, box, w, h);
         soft_creases(L, eye, w, h);
         borrow_silhouettes(L, w, h);
+        blend_sheets(L, eye, w, h);
         return;
     }
     for (int y = 0; y < h; y++)

@@ -62,6 +62,15 @@
  *     not square to the segment slants its rows across it: light points
  *     off its centre see the wall's rim rows away, and the lit floor past
  *     the edge darkens).
+ *  l. A plate a hair (0.03) above the floor, a rectangular light behind
+ *     it: seen obliquely, the plate and the floor beneath it are one
+ *     layer of the eye (within its same-surface tolerance), and the
+ *     floor just past the plate's rim lies in the plate's shadow.  Per
+ *     pixel the mean over 8 x 8 rays (the plate, lit, where a ray meets
+ *     it; else the floor's exact visible fraction); the pixels the rim
+ *     crosses against it (the pixel's one surface at its centre gives 0
+ *     or 1 there: RMS 0.29; the two sheets blended, shadow_pixels.c's
+ *     blend_sheets, 0.032).
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
@@ -840,12 +849,21 @@ static void test_soft_contact(void **state)
 #define I_X1 0.5
 #define I_LX -2.5 /* the light's centre (I_LX, E_H, 0), edges E_LX x E_LZ */
 
-/* The fraction of the light seen from floor point (X, 0, Z) past the plate
- * (its shadow on the light's plane scaled by E_H / I_HP about the point). */
+/* The fraction of the light E_LX x E_LZ centred at (lx, E_H, lz) seen
+ * from floor point (X, 0, Z) past the horizontal rectangle b (its shadow
+ * on the light's plane scaled by E_H / b->y about the point). */
+static double past_flat(const flat *b, double lx, double lz, double X, double Z)
+{
+    double k = E_H / b->y, x0 = X + (b->x0 - X) * k, x1 = X + (b->x1 - X) * k, z0 = Z + (b->z0 - Z) * k,
+           z1 = Z + (b->z1 - Z) * k;
+    return 1 - overlap1(x0, x1, lx - E_LX / 2, lx + E_LX / 2) * overlap1(z0, z1, lz - E_LZ / 2, lz + E_LZ / 2) /
+                   (E_LX * E_LZ);
+}
+
 static double plate_vis(double X, double Z)
 {
-    double k = E_H / I_HP, x0 = X + (-2 - X) * k, x1 = X + (I_X1 - X) * k, z0 = Z + (-1 - Z) * k, z1 = Z + (1 - Z) * k;
-    return 1 - overlap1(x0, x1, I_LX - E_LX / 2, I_LX + E_LX / 2) * overlap1(z0, z1, -E_LZ / 2, E_LZ / 2) / (E_LX * E_LZ);
+    const flat plate = {-2, I_X1, -1, 1, I_HP, {0, 0, 0}};
+    return past_flat(&plate, I_LX, 0, X, Z);
 }
 
 static void test_sub_pixel_penumbra(void **state)
@@ -981,6 +999,53 @@ static void test_segment_square(void **state)
     assert_true(off <= n / 2000 && worst <= 0.2);
 }
 
+/* ------------------------------------------------------------ l. a plate's rim a hair above the floor */
+
+#define L_LZ -2.5 /* the light's centre (0, E_H, L_LZ), edges E_LX x E_LZ */
+static const flat l_plate = {-1, 1, -1, 1, 0.03, {0.6, 0.6, 0.6}}; /* a hair above the floor */
+
+static void test_plate_rim(void **state)
+{
+    const double kd[3] = {0.6, 0.6, 0.6}, eye[3] = {0.3, 2.4, 3.6}, look[3] = {0.2, 0, 1}, up[3] = {0, 1, 0};
+    double se = 0, rms;
+    int n = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    kit_begin(&sc, 96, 96, eye, look, up, 12);
+    l = kit_light(&sc, "panel", ZA_LIGHT_RECT, 0, E_H, L_LZ);
+    l->edge_u = kit_v3(E_LX, 0, 0);
+    l->edge_v = kit_v3(0, 0, E_LZ);
+    kit_flat(&sc, -4, 4, -4, 4, 0, kd);
+    add_flat(&l_plate);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double want = 0, p[3];
+            int on_plate = 0;
+            for (int r = 0; r < 64; r++) {
+                double px = x + (r % 8 + 0.5) / 8, py = y + (r / 8 + 0.5) / 8;
+                kit_hit_y(&cam, px, py, l_plate.y, p);
+                if (p[0] >= l_plate.x0 && p[0] <= l_plate.x1 && p[2] >= l_plate.z0 && p[2] <= l_plate.z1) {
+                    on_plate++, want += 1.0 / 64; /* nothing above the plate */
+                    continue;
+                }
+                kit_hit_y(&cam, px, py, 0, p);
+                want += past_flat(&l_plate, 0, L_LZ, p[0], p[2]) / 64;
+            }
+            if (on_plate > 0 && on_plate < 64 && kit_a(&im, x, y) == 1.0) { /* the rim over the floor */
+                double d = kit_vis(&im, 0, x, y) - want;
+                se += d * d, n++;
+            }
+        }
+    kit_free(&im);
+    rms = sqrt(se / n);
+    printf("plate rim: %d pixels the rim crosses, RMS %.4f\n", n, rms);
+    assert_true(n >= 60 && rms <= 0.1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -989,6 +1054,7 @@ int main(void)
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
         cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_soft_edge_on),
         cmocka_unit_test(test_sub_pixel_penumbra), cmocka_unit_test(test_segment_square),
+        cmocka_unit_test(test_plate_rim),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
