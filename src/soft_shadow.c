@@ -1182,28 +1182,141 @@ static int in_front(const receiver *rc, int32_t c, int64_t dx, int64_t dy)
     return c > rc->cr + plane_clamp((rc->pnx * dx - rc->pny * dy) * 256 / rc->pq);
 }
 
+/* Whether texel (u, v) shows the surface `tag` (either layer), or the
+ * receiver's own surface nearer than code pl, that surface's plane there
+ * (which the surface then meets on its way to the receiver); outside the
+ * buffer, neither. */
+static int meets(const receiver *rc, int u, int v, uint32_t tag, int64_t pl)
+{
+    uint32_t up, lo;
+    if (u < 0 || v < 0 || u >= ZA_LIGHT_SIZE || v >= ZA_LIGHT_SIZE)
+        return 0;
+    up = rc->b->upper[v * ZA_LIGHT_SIZE + u], lo = rc->b->lower[v * ZA_LIGHT_SIZE + u];
+    return (up & ZA_TAG_BITS) == tag || (lo & ZA_TAG_BITS) == tag ||
+           ((up & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(up) > pl) ||
+           ((lo & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(lo) > pl);
+}
+
+/* Whether texel (u, v) shows the surface `tag` (either layer). */
+static int shows(const receiver *rc, int u, int v, uint32_t tag)
+{
+    return u >= 0 && v >= 0 && u < ZA_LIGHT_SIZE && v < ZA_LIGHT_SIZE &&
+           ((rc->b->upper[v * ZA_LIGHT_SIZE + u] & ZA_TAG_BITS) == tag ||
+            (rc->b->lower[v * ZA_LIGHT_SIZE + u] & ZA_TAG_BITS) == tag);
+}
+
 /* Whether the surface of texel (x, y) (tag, code c, steps gx, gy a texel)
  * reaches the receiver: each of the 2x2 texels whose centres surround the
- * receiver, from (x0, y0), shows it too (either layer), or shows the
- * receiver's own surface nearer than its plane there, which it then meets
- * on its way (a wall's foot on the floor); a free rim between them (a
- * plate's edge over the floor, a wall's end, a box's corner) ends it short
- * of the receiver. */
+ * receiver, from (x0, y0), meets it (a wall's foot on the floor); a free
+ * rim between them (a plate's edge over the floor, a wall's end, a box's
+ * corner) ends it short of the receiver. */
 static int reaches(const receiver *rc, int x0, int y0, int x, int y, uint32_t tag, int32_t c, int64_t gx, int64_t gy)
 {
     for (int k = 0; k < 4; k++) {
         int u = x0 + (k & 1), v = y0 + (k >> 1);
-        int64_t pl = c + gx * (u - x) + gy * (v - y); /* the plane at its centre */
-        uint32_t up, lo;
-        if (u < 0 || v < 0 || u >= ZA_LIGHT_SIZE || v >= ZA_LIGHT_SIZE)
-            return 0;
-        up = rc->b->upper[v * ZA_LIGHT_SIZE + u], lo = rc->b->lower[v * ZA_LIGHT_SIZE + u];
-        if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag &&
-            !((up & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(up) > pl) &&
-            !((lo & ZA_TAG_PATCH) == rc->patch_tag && za_layer_code(lo) > pl))
+        if (!meets(rc, u, v, tag, c + gx * (u - x) + gy * (v - y)))
             return 0;
     }
     return 1;
+}
+
+/* The free rim that ends a contact plane short of the receiver (a wall's
+ * end, standing on the floor), found sub-texel: within END_R texels of
+ * the 2x2 texels around it, every pair of 4-neighbours of which one shows
+ * the surface and the other does not meet it (meets; its code c at texel
+ * (x, y), steps gx, gy) has the rim between their centres (the pairs of
+ * the receiver's own surface along the plane's line past the rim are not
+ * such); the line fitted through those midpoints (their principal axis,
+ * the mean truncated) is the rim, straight over so few texels, and known
+ * better than the half texel of any one pair where it steps across the
+ * buffer's axes.  Returns 0 when it is not found so, else the line
+ * n . (e - m) = 0 (n towards the surface, |n| about 2^12; e, m offsets
+ * from the receiver, Q.8) as n and nm = n . m. */
+#define END_R 3
+#define END_STEPS 2
+static int end_rim(const receiver *rc, int x0, int y0, int x, int y, uint32_t tag, int32_t c, int64_t gx, int64_t gy,
+                   int64_t n[2], int64_t *nm)
+{
+    int64_t k = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, ox = 0, oy = 0, a, b, cc, lam, len;
+    int64_t lo[2] = {INT64_MAX, INT64_MAX}, hi[2] = {INT64_MIN, INT64_MIN};
+    for (int v = y0 - END_R; v <= y0 + 1 + END_R; v++)
+        for (int u = x0 - END_R; u <= x0 + 1 + END_R; u++) {
+            const int in = shows(rc, u, v, tag), out = !meets(rc, u, v, tag, c + gx * (u - x) + gy * (v - y));
+            for (int j = 0; j < 2; j++) { /* the neighbours right and below */
+                int u2 = u + (j == 0), v2 = v + (j == 1);
+                int64_t hx = u + u2 - 2 * x0, hy = v + v2 - 2 * y0; /* midpoint, half texels from texel (x0, y0) */
+                if (u2 > x0 + 1 + END_R || v2 > y0 + 1 + END_R ||
+                    !(in ? !meets(rc, u2, v2, tag, c + gx * (u2 - x) + gy * (v2 - y)) : out && shows(rc, u2, v2, tag)))
+                    continue;
+                k++, sx += hx, sy += hy, sxx += hx * hx, sxy += hx * hy, syy += hy * hy;
+                lo[0] = za_min64(lo[0], hx), hi[0] = za_max64(hi[0], hx);
+                lo[1] = za_min64(lo[1], hy), hi[1] = za_max64(hi[1], hy);
+                ox += in ? -(j == 0) : (j == 0), oy += in ? -(j == 1) : (j == 1); /* towards the surface */
+            }
+        }
+    if (k == 0)
+        return 0;
+    a = k * sxx - sx * sx, b = k * sxy - sx * sy, cc = k * syy - sy * sy; /* k^2 times the covariance */
+    lam = (a + cc) / 2 + (int64_t)za_isqrt64((uint64_t)(((a - cc) / 2) * ((a - cc) / 2) + b * b));
+    if (a >= cc) /* the axis (lam - cc, b), its normal */
+        n[0] = -b, n[1] = lam - cc;
+    else
+        n[0] = -(lam - a), n[1] = b;
+    /* across the rim's steeper axis its midpoints sit on half texels: a
+     * rim that steps over fewer than END_STEPS texels of it in the window
+     * is known no better than the half texel of its squares (a box's
+     * corner along the buffer's axes): left to them */
+    if ((n[0] < 0 ? -n[0] : n[0]) >= (n[1] < 0 ? -n[1] : n[1]) ? hi[0] - lo[0] < 2 * END_STEPS
+                                                               : hi[1] - lo[1] < 2 * END_STEPS)
+        return 0;
+    if (n[0] * ox + n[1] * oy < 0)
+        n[0] = -n[0], n[1] = -n[1];
+    len = (int64_t)za_isqrt64((uint64_t)(n[0] * n[0] + n[1] * n[1]));
+    if (len == 0)
+        return 0;
+    n[0] = n[0] * 4096 / len, n[1] = n[1] * 4096 / len;
+    /* the mean midpoint, Q.8 from the receiver */
+    *nm = n[0] * (sx * HALF_TEXEL / k + (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x) +
+          n[1] * (sy * HALF_TEXEL / k + (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y);
+    return 1;
+}
+
+/* Reduce k (three coefficients of a half-plane of the light) by common
+ * shifts to under 2^32, behind_plane's range: the same half-plane. */
+static void half_plane_fit(int64_t kk[3])
+{
+    int64_t big = za_max64(za_max64(kk[0] < 0 ? -kk[0] : kk[0], kk[1] < 0 ? -kk[1] : kk[1]), kk[2] < 0 ? -kk[2] : kk[2]);
+    while (big >= ((int64_t)1 << 32))
+        big >>= 1, kk[0] = za_asr64(kk[0], 1), kk[1] = za_asr64(kk[1], 1), kk[2] = za_asr64(kk[2], 1);
+}
+
+/* A contact plane (kk: the samples whose rays meet it within reach,
+ * contact_planes; dcp codes nearer than the receiver there, sg its sign,
+ * its slopes on the light G_x, G_y as kk[1], kk[2] before sg) ended by a
+ * free rim (end_rim: n . (e - m) >= 0 on the surface): of those samples,
+ * the ones whose rays meet the plane on the surface's side of the rim.
+ * The ray to light point (a, b) meets the plane at e = dc (a S_x, -b S_y),
+ * dc = dcp / (1 - G . (a, b)), S the light's half-size per code; times
+ * 1 - G . (a, b), of dcp's sign there, n . (e - m) >= 0 is linear in
+ * (a, b): sg (n_x a S_x dcp - n_y b S_y dcp - nm (1 - G . (a, b))) >= 0. */
+static void ended_plane(const receiver *rc, const int64_t kk[3], int64_t dcp, int64_t sg, const int64_t n[2],
+                        int64_t nm, uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    const int64_t gxl = sg * kk[1], gyl = sg * kk[2]; /* G_x, G_y, Q16.16 */
+    const int64_t ad = dcp < 0 ? -dcp : dcp;
+    uint16_t on[N] = {0}, side[N] = {0};
+    int64_t ke[3], kc[3] = {kk[0], kk[1], kk[2]};
+    /* hidden where -sg (...) <= 0 */
+    ke[0] = sg * nm * 65536;
+    ke[1] = -sg * (n[0] * scale_x(sl, ad) * (dcp < 0 ? -65536 : 65536) + nm * gxl);
+    ke[2] = sl->kind == ZA_LIGHT_SEGMENT ? 0 : -sg * (-n[1] * scale_y(sl, ad) * (dcp < 0 ? -65536 : 65536) + nm * gyl);
+    half_plane_fit(kc);
+    half_plane_fit(ke);
+    behind_plane(rc, kc[0], kc[1], kc[2], on);
+    behind_plane(rc, ke[0], ke[1], ke[2], side);
+    for (int i = 0; i < N; i++)
+        mask[i] |= on[i] & side[i];
 }
 
 /* Blockers at contact judged by their own geometry (a wall's foot on the
@@ -1237,7 +1350,7 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
         const uint32_t *layer = layers[k >> 2];
         uint32_t t, tag;
         int ok = 1;
-        int64_t gx, gy, dcp, sg, kk[3], big;
+        int64_t gx, gy, dcp, sg, kk[3], n[2], nm;
         if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
             continue;
         t = layer[y * ZA_LIGHT_SIZE + x];
@@ -1251,8 +1364,6 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
         gy = layer_step(layer, x, y, 0, 1, tag, &ok);
         if (!ok)
             continue;
-        if (!reaches(rc, x0, y0, x, y, tag, za_layer_code(t), gx, gy))
-            continue;
         /* the plane at the receiver, codes nearer than it */
         dcp = (int64_t)za_layer_code(t) - rc->cr +
               za_asr64(gx * (rc->pos_x - (int64_t)x * TEXEL - HALF_TEXEL) +
@@ -1263,10 +1374,13 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
         kk[0] = sg * (dcp * 65536 / d - 65536);
         kk[1] = sg * slope_on_light(sl, gx, sl->fx_q8);
         kk[2] = sl->kind == ZA_LIGHT_SEGMENT ? 0 : -sg * slope_on_light(sl, gy, sl->fy_q8);
-        big = za_max64(za_max64(kk[0] < 0 ? -kk[0] : kk[0], kk[1] < 0 ? -kk[1] : kk[1]), kk[2] < 0 ? -kk[2] : kk[2]);
-        while (big >= ((int64_t)1 << 32)) /* within behind_plane's range: the same half-plane */
-            big >>= 1, kk[0] = za_asr64(kk[0], 1), kk[1] = za_asr64(kk[1], 1), kk[2] = za_asr64(kk[2], 1);
-        behind_plane(rc, kk[0], kk[1], kk[2], mask);
+        if (reaches(rc, x0, y0, x, y, tag, za_layer_code(t), gx, gy)) {
+            half_plane_fit(kk);
+            behind_plane(rc, kk[0], kk[1], kk[2], mask);
+        } else if (kk[0] <= (kk[1] < 0 ? -kk[1] : kk[1]) + (kk[2] < 0 ? -kk[2] : kk[2]) &&
+                   end_rim(rc, x0, y0, x, y, tag, za_layer_code(t), gx, gy, n, &nm)) {
+            ended_plane(rc, kk, dcp, sg, n, nm, mask); /* a sample it may hide, short of the receiver */
+        }
     }
 }
 

@@ -832,15 +832,18 @@ static void test_soft_contact(void **state)
     assert_true(n > 8000 && foot > 400 && n_end > 400);
     assert_int_equal(leaks, 0);
     assert_true(sqrt(se / n) <= 0.05);
-    /* by the ends' feet, a known limit kept from getting worse: a free rim
-     * (the end) is known to half a texel only, and at the foot that half
-     * texel holds the whole light.  Measured: RMS 0.0394, 9 pixels too
-     * bright by > 0.1 (worst 0.664), all within a pixel of an end.
-     * contact_planes' half-plane ANDed with the plane through the end's
-     * texel edge gave 0.0358 here but worse oracle figures
-     * (contact_segment penumbra 0.0548 -> 0.0562: that rim is half a texel
-     * off, and sharp). */
-    assert_true(sqrt(se_end / n_end) <= 0.045 && bright_end <= 12 && worst_end <= 0.75);
+    /* by the ends' feet: a free rim (the end) ends the wall's contact
+     * plane short of the receiver; fitted through its staircase of texels
+     * (end_rim) where that steps enough to be known better than the half
+     * texel of one (at the foot that half texel holds the whole light).
+     * Measured: RMS 0.0394, 9 pixels too bright by > 0.1 (worst 0.664)
+     * with the plane dropped there; 0.0390, 8 (0.664) with the fitted rim.
+     * The remaining error is within a pixel of an end, where this light's
+     * buffer shows the ends nearly along its axes (no staircase).  The
+     * plane ANDed with the end's texel edge instead gave 0.0358 here but
+     * worse oracle figures (contact_segment penumbra 0.0548 -> 0.0562:
+     * that rim is half a texel off, and sharp). */
+    assert_true(sqrt(se_end / n_end) <= 0.0392 && bright_end <= 8 && worst_end <= 0.75);
 }
 
 /* ------------------------------------------------------------ i. a sub-pixel penumbra */
