@@ -1,12 +1,13 @@
 /* cortex-m7.ld - an illustrative Cortex-M7 memory map for start.c: one
- * 32 MiB RAM region (external SDRAM, e.g. an i.MX RT's SEMC at 0x80000000)
- * that the whole ELF is loaded into by a debugger or boot ROM.  The core's
- * static buffers (~16 MiB at ZA_MAX_LIGHTS = 4) do not fit any on-chip
- * SRAM. */
+ * 64 MiB RAM region (external SDRAM at 0x80000000, where an i.MX RT's SEMC
+ * maps it) that the whole ELF is loaded into by a debugger or boot ROM.
+ * The core's static buffers at the default configuration (~33 MiB: 512^2
+ * image and light maps, 4 lights) fit no on-chip SRAM; README "Size" lists
+ * the compile-time choices that fit 32 MiB or less. */
 ENTRY(Reset_Handler)
 MEMORY
 {
-    RAM (rwx) : ORIGIN = 0x80000000, LENGTH = 32M
+    RAM (rwx) : ORIGIN = 0x80000000, LENGTH = 64M
 }
 /* Code read-only and executable, data writable: two segments, the second
  * on its own page (qemu-user maps segments by page). */
