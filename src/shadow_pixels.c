@@ -152,14 +152,16 @@ static int convex_crease(const za_view *eye, const za_surface *a, const za_surfa
     return ea[2] < eb[2] && within_px(eye, (int64_t)eb[2] - ea[2], eb[2], CREASE_PX);
 }
 
-/* Whether q lies behind (not on the eye's side of) the plane of surface s:
- * (q - s.p) . s.n < 0, on the normal's upper 16 bits. */
-static int behind(const za_vec3 *q, const za_surface *s)
+/* (q - s.p) . s.n, on the normal's upper 16 bits (Q16.16 times Q2.16:
+ * Q.32, the plane's side and distance). */
+static int64_t plane_offset(const za_vec3 *q, const za_surface *s)
 {
     return ((int64_t)q->x - s->p.x) * za_asr32(s->n[0], 14) + ((int64_t)q->y - s->p.y) * za_asr32(s->n[1], 14) +
-               ((int64_t)q->z - s->p.z) * za_asr32(s->n[2], 14) <
-           0;
+           ((int64_t)q->z - s->p.z) * za_asr32(s->n[2], 14);
 }
+
+/* Whether q lies behind (not on the eye's side of) the plane of surface s. */
+static int behind(const za_vec3 *q, const za_surface *s) { return plane_offset(q, s) < 0; }
 
 /* Whether a neighbour's surface a (pixel (nx, ny)), seen at the
  * sub-position of surface b (pixel (x, y)), is the face seen there: the two
@@ -508,15 +510,33 @@ static void take_row(const za_light_obj *L, int y, int w)
         r[x] = (uint8_t)st_of(L, x, y);
 }
 
+/* Whether pixel (nx, ny) shows another surface than (x, y)'s: its centre's
+ * point lies off (x, y)'s tangent plane by over a pixel's footprint there
+ * (a surface behind a contour, not the next patch of the same one). */
+static int apart(const za_view *eye, int x, int y, int nx, int ny)
+{
+    za_surface a, b;
+    za_q16 e[3];
+    if (!za_eye_surface(eye, x, y, &b) || !za_eye_surface(eye, nx, ny, &a))
+        return 0;
+    za_view_eye_q16(eye, &b.p, e);
+    return !within_px(eye, plane_offset(&a.p, &b) >> 16, e[2], 1); /* Q.32 to Q16.16, floored */
+}
+
 /* Pixel (x, y) as an edge for the second pass: 0 none (as refine_edges:
  * it shows a surface, and whether its centre is lit differs from a
  * 4-neighbour's that shows one); 1 at the terminator alone (no shadowed
  * centre in or beside it: its sub-positions are taken as lit); 2 at a
- * shadow's edge (they are tested). */
-static int edge_kind(const za_light_obj *L, int x, int y, int w, int h)
+ * shadow's edge (they are tested), or shadowed beside another surface
+ * (apart): that neighbour's centre says nothing of this surface, whose
+ * part of the pixel by its contour may be lit between the centres
+ * (teapot's lid below its contour over the shadowed rim). */
+static int edge_kind(const za_light_obj *L, const za_view *eye, int x, int y, int w, int h)
 {
+    static const int8_t dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
     const uint8_t *cur = row_st[y & 1], *up = row_st[(y + 1) & 1];
-    int sc = cur[x], nb[4], edge = 0, dark = sc == ST_DARK;
+    uint32_t tag = za_eye_patch_tag(x, y);
+    int sc = cur[x], nb[4], edge = 0, other = 0, dark = sc == ST_DARK;
     if (sc == ST_NONE)
         return 0;
     nb[0] = x > 0 ? cur[x - 1] : ST_NONE;
@@ -526,9 +546,13 @@ static int edge_kind(const za_light_obj *L, int x, int y, int w, int h)
     for (int k = 0; k < 4; k++)
         if (nb[k] != ST_NONE) {
             edge |= (nb[k] == ST_LIT) != (sc == ST_LIT);
+            other |= sc == ST_DARK && za_eye_patch_tag(x + dx[k], y + dy[k]) != tag &&
+                     apart(eye, x, y, x + dx[k], y + dy[k]);
             dark |= nb[k] == ST_DARK;
         }
-    return !edge ? 0 : dark ? 2 : 1;
+    if (edge)
+        return dark ? 2 : 1;
+    return other ? 2 : 0;
 }
 
 /* One walk of L's pieces over list r; every walk after the first is
@@ -733,7 +757,7 @@ static void izb_edges(za_light_obj *L, const za_scene *s, const za_view *eye, za
                 take_row(L, c.y, w);
                 taken = c.y;
             }
-            kind = edge_kind(L, c.x, c.y, w, h);
+            kind = edge_kind(L, eye, c.x, c.y, w, h);
             if (kind)
                 izb_sub(L, &r, eye, bias, c.x, c.y, w, h, kind == 2 ? SUB_ADD : SUB_LIT);
         }

@@ -12,6 +12,16 @@
  * light (the alias-free test) and for a sphere, a rectangle and a segment
  * (the soft mask); the far edge's pixels, where the rays meet both the top
  * and the floor, must be among them.
+ *
+ * A sliver beside a contour: seen from above, a plate's edge over a floor
+ * its own shadow darkens, the plate shadowed by a bar out of view but for
+ * a band along the edge narrower than the edge pixels' half (from 0.55 to
+ * 0.9 of the row, centres dark).  Every pixel's centre and 4-neighbours'
+ * centres are then dark, yet each edge pixel is a third lit: the floor
+ * beyond is another surface and says nothing of the plate.  The edge
+ * pixels' vis must be within SLIVER_ERR of the answer (SLIVER_SUB rows of
+ * rays a pixel, in double): vis 0 (an error of 0.35, every one off) when a
+ * dark pixel beside another surface was not taken as an edge.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -313,6 +323,67 @@ static void check_light(za_light_kind kind, const char *what)
     assert_true(kind == ZA_LIGHT_POINT || crease <= CREASE_ERR);
 }
 
+#define SLIVER_SUB 32  /* rows of rays a pixel */
+#define SLIVER_ERR 0.2 /* the largest |vis error| of an edge pixel */
+#define SLIVER_ROW 100 /* the edge pixels' row */
+static void test_sliver(void **state)
+{
+    const double right[3] = {1, 0, 0}, grey[3] = {0.7, 0.7, 0.7}, blue[3] = {0.4, 0.55, 0.8};
+    const double o_floor[3] = {-4, 0, 4}, x10[3] = {10, 0, 0}, zm8[3] = {0, 0, -8}, x8[3] = {8, 0, 0};
+    const double yb = 2, k = (LIGHT_C[1] - 0.5) / (LIGHT_C[1] - yb); /* the bar's shadow on the plate, scaled */
+    const int occ[2] = {TOP, FRONT};
+    double p_edge[3], p_shadow[3], worst = 0;
+    kit_camera cam;
+    kit_image im = {0};
+    int n = 0;
+    (void)state;
+    kit_begin_down(&sc, W, W, 1, 0, 6, 1, right);
+    kit_light(&sc, "key", ZA_LIGHT_POINT, LIGHT_C[0], LIGHT_C[1], LIGHT_C[2]);
+    kit_camera_of(&sc, &cam);
+    /* image rows run along +z: the plate ends at 0.9 of row SLIVER_ROW, the
+     * bar's shadow at 0.55 of it */
+    kit_hit_y(&cam, W / 2, SLIVER_ROW + 0.9, 0.5, p_edge);
+    kit_hit_y(&cam, W / 2, SLIVER_ROW + 0.55, 0.5, p_shadow);
+    {
+        const double o_plate[3] = {-3, 0.5, p_edge[2]}, zp[3] = {0, 0, -1 - p_edge[2]};
+        const double zb = LIGHT_C[2] + (p_shadow[2] - LIGHT_C[2]) / k;
+        const double o_bar[3] = {-3, yb, zb}, zr[3] = {0, 0, -2.8 - zb};
+        set_face(&faces[FLOOR], o_floor, x10, zm8);
+        set_face(&faces[TOP], o_plate, x8, zp);
+        set_face(&faces[FRONT], o_bar, x8, zr);
+    }
+    add_face(&faces[FLOOR], grey);
+    add_face(&faces[TOP], blue);
+    add_face(&faces[FRONT], blue);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    for (int x = 0; x < W; x++) {
+        double t = 0;
+        for (int r = 0; r < SLIVER_SUB; r++) {
+            double d[3], p[3], lt[3], best = 1e30;
+            int bf = -1, open = 1;
+            kit_ray(&cam, x + 0.5, SLIVER_ROW + (r + 0.5) / SLIVER_SUB, d);
+            for (int f = 0; f < 3; f++) {
+                int fi = f ? occ[f - 1] : FLOOR;
+                double h = hit(&faces[fi], cam.o, d, 1e-9, 1e30);
+                if (h > 0 && h < best)
+                    best = h, bf = fi;
+            }
+            assert_true(bf >= 0);
+            for (int j = 0; j < 3; j++)
+                p[j] = cam.o[j] + best * d[j], lt[j] = LIGHT_C[j] - p[j];
+            for (int f = 0; f < 2 && open; f++)
+                open = occ[f] == bf || hit(&faces[occ[f]], p, lt, 1e-9, 1) < 0;
+            t += (double)open / SLIVER_SUB; /* every face faces the light */
+        }
+        assert_true(t > 0.3 && t < 0.4); /* the band, as built */
+        worst = fmax(worst, fabs(kit_vis(&im, 0, x, SLIVER_ROW) - t));
+        n++;
+    }
+    kit_free(&im);
+    printf("sliver: %d edge pixels, |vis error| at most %.3f\n", n, worst);
+    assert_true(worst <= SLIVER_ERR);
+}
+
 typedef struct {
     za_light_kind kind;
     const char *what;
@@ -333,6 +404,7 @@ int main(void)
         {"sphere", test_light, NULL, NULL, &cases[1]},
         {"rect", test_light, NULL, NULL, &cases[2]},
         {"segment", test_light, NULL, NULL, &cases[3]},
+        cmocka_unit_test(test_sliver),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
