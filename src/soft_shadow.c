@@ -846,9 +846,9 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
  * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
- * sides (sides 1: every texel), of the layers from k0 (0: both, 1: the
- * lower); returns whether one blocked. */
-static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k0, uint16_t *mask, fossum_sum *f)
+ * sides (sides 1: every texel), of the layers in `which` (bit 0 the
+ * upper, bit 1 the lower); returns whether one blocked. */
+static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     /* the plane stepped along the row where every texel is read */
@@ -866,9 +866,9 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k
             int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
                              za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
             rc->sl->texels += 2;
-            for (int k = k0; k < 2; k++) {
+            for (int k = 0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
+                if (!(which >> k & 1) || !is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
                     continue;
                 int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
@@ -886,34 +886,32 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k
     return hit;
 }
 
-static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
-{
-    return scan_layers(rc, x0, x1, y0, y1, 0, mask, f);
-}
-
 /* The cell at texel (gx, gy), bounded by bd, within the search square
  * [x0, x1] x [y0, y1], texel by texel, but with a mask a quarter at a time where it is
  * whole in the square and one blocker (block_quad); returns whether one
- * blocked. */
-static int scan_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int x0, int x1, int y0, int y1,
-                     uint16_t *mask, fossum_sum *f)
+ * blocked.  `lower`: whether its lower layer may hold a blocker
+ * (layer_may_block); else only its upper one does (may_block): the layers
+ * that cannot are not read. */
+static int scan_cell(const receiver *rc, const za_soft_bound *bd, int lower, int gx, int gy, int x0, int x1, int y0,
+                     int y1, uint16_t *mask, fossum_sum *f)
 {
     int done = 0; /* bit 2 (qy / 2) + qx / 2: the quarter at (gx + qx, gy + qy) taken whole */
+    const unsigned which = !lower ? 1u : layer_may_block(rc, bd->up, gx, gy, ZA_SOFT_CELL) ? 3u : 2u;
     /* not in a cell of the receiver's own patch alone: no quarter of it is another's */
-    if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag &&
-        !layer_may_block(rc, bd->lo, gx, gy, ZA_SOFT_CELL))
+    if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag && !lower)
         for (int q = 0; q < 4; q++) {
             int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
             if (qx >= x0 && qx + 1 <= x1 && qy >= y0 && qy + 1 <= y1 && block_quad(rc, qx, qy, mask))
                 done |= 1 << q;
         }
     if (!done) /* the whole cell in one pass: the plane stepped along its rows */
-        return scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                           za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f);
+        return scan_layers(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
+                           za_min32(y1, gy + ZA_SOFT_CELL - 1), which, mask, f);
     for (int q = 0; q < 4; q++) {
         int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
         if (!(done >> q & 1))
-            scan_texels(rc, za_max32(x0, qx), za_min32(x1, qx + 1), za_max32(y0, qy), za_min32(y1, qy + 1), mask, f);
+            scan_layers(rc, za_max32(x0, qx), za_min32(x1, qx + 1), za_max32(y0, qy), za_min32(y1, qy + 1), which,
+                        mask, f);
     }
     return 1;
 }
@@ -933,8 +931,8 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
         int gx = za_max32(x0, tx * ZA_SOFT_TILE), gy = za_max32(y0, ty * ZA_SOFT_TILE);
         gx = x0 + (gx - x0 + rc->side - 1) / rc->side * rc->side;
         gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
-        return scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
-                           za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
+        return scan_layers(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
+                           za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), 3u, mask, f) &&
                mask && mask_full(rc, mask);
     }
     for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
@@ -954,12 +952,12 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
              * instructions: soft_sphere -39 %, stacked -48 %) */
             if (mask && block_upper(rc, bd, gx, gy, ZA_SOFT_CELL, lower ? COARSE_SPREAD / 2 : COARSE_SPREAD, mask)) {
                 if ((!lower || scan_layers(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                                           za_min32(y1, gy + ZA_SOFT_CELL - 1), 1, mask, f)) &&
+                                           za_min32(y1, gy + ZA_SOFT_CELL - 1), 2u, mask, f)) &&
                     mask_full(rc, mask))
                     return 1;
                 continue;
             }
-            if (scan_cell(rc, bd, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(rc, mask))
+            if (scan_cell(rc, bd, lower, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(rc, mask))
                 return 1;
         }
     return 0;
