@@ -43,11 +43,13 @@ static const uint8_t pop8[256] = {POP6(0), POP6(1), POP6(1), POP6(2)};
 
 static int popcount16(uint32_t x) { return pop8[x & 0xFFu] + pop8[x >> 8 & 0xFFu]; }
 
-/* The sum of the indices of the bits set in x (16 bits). */
-static int index_sum16(uint32_t x)
+/* The bits of x (16 bits) set in each of the masks of index bits 3, 2, 1, 0
+ * (p[k]: index bit 3 - k): their index sum is 8 p[0] + 4 p[1] + 2 p[2] + p[3]. */
+static void index_bits16(uint32_t x, int p[4])
 {
-    return popcount16(x & 0xAAAAu) + 2 * popcount16(x & 0xCCCCu) + 4 * popcount16(x & 0xF0F0u) +
-           8 * popcount16(x & 0xFF00u);
+    static const uint16_t bit_sets[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
+    for (int k = 0; k < 4; k++)
+        p[k] = popcount16(x & bit_sets[k]);
 }
 
 /* The samples u of row m of the mask (buffer y downwards, so light row
@@ -59,17 +61,18 @@ static int index_sum16(uint32_t x)
  * the samples hidden. */
 static int row_sums(int segment, int hx, int hy, int m, uint32_t u, int64_t *sa, int64_t *sb)
 {
-    /* the columns whose fine row has bit k set (rev4[c] ^ hy) */
-    static const uint16_t rev_bits[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
-    int n = popcount16(u), r = N - 1 - m;
+    int n = popcount16(u), r = N - 1 - m, p[4], index_sum;
     int64_t ty = 0;
+    index_bits16(u, p);
+    index_sum = 8 * p[0] + 4 * p[1] + 2 * p[2] + p[3];
     if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
-        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum16(u) * 2 * 65536;
+        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum * 2 * 65536;
         return n;
     }
+    /* bit k of column c's fine row (rev4[c] ^ hy) is bit 3 - k of c, flipped by bit k of hy */
     for (int k = 0; k < 4; k++)
-        ty += (int64_t)popcount16(u & (rev_bits[k] ^ (hy >> k & 1 ? 0xFFFFu : 0))) << k;
-    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum16(u) << 21);
+        ty += (int64_t)(hy >> k & 1 ? n - p[k] : p[k]) << k;
+    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum << 21);
     *sb += n * (((int64_t)r << 21) + 65536) + (ty << 17);
     return n;
 }
@@ -400,11 +403,18 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * depth is. */
 static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
-    if (is_blocker(rc, t, dx, dy, d, NULL))
+    int32_t c = za_layer_code(t);
+    int64_t pl;
+    if (!rc->has_plane || rc->pq == 0)
+        return is_blocker(rc, t, dx, dy, d, NULL);
+    /* is_blocker's tests with the plane, found once, the one without the
+     * margin before the one with it and its neighbours */
+    pl = plane_at(rc, dx, dy);
+    if (c > rc->c0_own + pl)
         return 1;
-    if (!rc->has_plane || rc->pq == 0 || (t & ZA_TAG_PATCH) == rc->patch_tag)
+    if ((t & ZA_TAG_PATCH) == rc->patch_tag)
         return 0;
-    return za_layer_code(t) > rc->cr + za_max64(plane_at(rc, dx, dy), 0);
+    return c > rc->cr + za_max64(pl, 0) || (c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t));
 }
 
 /* The code of a texel in the layer tagged like `tag` at the block of
@@ -413,16 +423,17 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
-    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    uint32_t t[2];
     x += rc->side / 2, y += rc->side_y / 2;
     if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
         return 0;
-    for (int k = 0; k < 2; k++) {
-        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-        if ((t & ZA_TAG_BITS) == tag &&
-            carries(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
-            return za_layer_code(t);
-    }
+    t[0] = rc->b->upper[y * ZA_LIGHT_SIZE + x], t[1] = rc->b->lower[y * ZA_LIGHT_SIZE + x];
+    if ((t[0] & ZA_TAG_BITS) != tag && (t[1] & ZA_TAG_BITS) != tag)
+        return 0;
+    for (int k = 0; k < 2; k++)
+        if ((t[k] & ZA_TAG_BITS) == tag &&
+            carries(rc, t[k], (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+            return za_layer_code(t[k]);
     return 0;
 }
 
@@ -863,8 +874,10 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
         for (int x = x0; x <= x1; x += rc->side) {
             int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1);
             int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
-            int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
-                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+            /* the distance in texels, for the threshold without the plane (is_blocker) */
+            int d = rc->has_plane ? 0
+                                  : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
             rc->sl->texels += 2;
             for (int k = 0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
@@ -1126,13 +1139,21 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
         /* sample (c, r) at light (a, b) = (X / 128 - 1, 1 - Y / 128), X, Y its
          * fine column and row plus (1 + j) / 2 (rev4, sample_range); times
          * 2^24, in half fine units Q16.16 */
-        int64_t col[N];
-        for (int c = 0; c < N; c++)
+        int64_t col[N], lo = INT64_MAX, hi = INT64_MIN;
+        for (int c = 0; c < N; c++) {
             col[c] = k1 * ((int64_t)c << 21) - k2 * ((int64_t)(rev4[c] ^ rc->hy) << 17);
+            lo = za_min64(lo, col[c]), hi = za_max64(hi, col[c]);
+        }
         for (int r = 0; r < N; r++) {
             int64_t base = k0 * HALF_Q24 + k1 * (((int64_t)(rev4[r] ^ rc->hx) << 17) + 65536 + rc->jx - HALF_Q24) +
                            k2 * (HALF_Q24 - ((int64_t)r << 21) - 65536 - rc->jy);
             uint32_t bits = 0;
+            if (base + lo > 0)
+                continue; /* the row in front */
+            if (base + hi <= 0) {
+                mask[N - 1 - r] = 0xFFFFu; /* the row behind */
+                continue;
+            }
             for (int c = 0; c < N; c++)
                 bits |= (uint32_t)(base + col[c] <= 0) << c;
             mask[N - 1 - r] |= (uint16_t)bits;
