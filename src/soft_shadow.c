@@ -22,6 +22,8 @@ static const uint8_t rev4[N] = {0, 8, 4, 12, 2, 10, 6, 14, 1, 9, 5, 13, 3, 11, 7
  * would not fit; saturates. */
 static int64_t mul_shr(int64_t a, int64_t b, int n)
 {
+    if (a < ((int64_t)1 << 31) && b < ((int64_t)1 << 31))
+        return (a * b) >> n; /* the common case, all bits kept: the loops below would not run */
     while (a >= ((int64_t)1 << 31) && n > 0) {
         a >>= 1;
         n--;
@@ -279,6 +281,13 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
 static int64_t scale_x(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32); }
 static int64_t scale_y(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
 
+/* Both (scale_x, scale_y), their common product once. */
+static void scale_xy(const za_soft_state *sl, int64_t dc, int64_t *sx, int64_t *sy)
+{
+    int64_t a = dc * sl->da_q16 >> 16;
+    *sx = mul_shr(a, sl->fx_q8, 32), *sy = mul_shr(a, sl->fy_q8, 32);
+}
+
 /* A boundary e (Q.8 texels from the receiver) on the light, as a fraction
  * of its half extent, Q16.16; s > 0. */
 static int64_t on_light(int64_t e, int64_t s) { return (e * 65536) / s; }
@@ -463,7 +472,7 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
 static uint32_t row_bits(const receiver *rc, int r, int k0, int k1, int l0, int l1)
 {
     const uint16_t *ge = rc->sl->fine_ge[rc->hy];
-    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
+    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = ((k1 - s + 16) >> 4) - 1; /* ceil, floor; >= 0 */
     uint32_t bits;
     if (lo > hi)
         return 0;
@@ -564,10 +573,11 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     const za_soft_state *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
     uint32_t tag = texel & ZA_TAG_BITS;
-    int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
+    int64_t sx, sy;
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
     int64_t ex1 = ex0 + side * TEXEL, ey1 = ey0 + side_y * TEXEL;
     int c_lo, c_hi, r_lo, r_hi, cb_lo, cb_hi, rb_lo, rb_hi;
+    scale_xy(sl, cb - rc->cr, &sx, &sy);
     if (cover < 255) {
         /* six-buffer variant: a partly covered texel blocks a square of its
          * covered area about its centre, and shares no edges */
@@ -734,8 +744,9 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     if (cu <= rc->c0)
         return 0; /* the lower layer is never nearer than the upper */
     /* the square's nearest blocker's light image (first: no division) */
-    rx = scale_x(sl, cu - rc->cr) + TEXEL;
-    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL;
+    scale_xy(sl, cu - rc->cr, &rx, &ry);
+    rx += TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : ry) + TEXEL;
     dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + size * TEXEL)), 0);
     dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + size * TEXEL)), 0);
     return dx <= rx && dy <= ry &&
