@@ -373,6 +373,15 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
     return 1;
 }
 
+/* is_blocker (below) with the plane (rc->pq != 0) at pl codes there. */
+static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
+{
+    int32_t c = za_layer_code(t);
+    if (c > rc->c0_own + pl)
+        return 1;
+    return (t & ZA_TAG_PATCH) != rc->patch_tag && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
+}
+
 /* A layer texel (at centre offset dx, dy, Q.8; distance d texels) that may
  * hide part of the light from the receiver.  With the tangent plane (soft):
  * a texel behind the plane can hide only what the plane hides already, so
@@ -384,22 +393,16 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
  * blocks from half a texel above the contact; at a blocker's rim the texel
  * square overstates the surface by up to half a texel, which so near the
  * receiver is the whole light.  Without the plane (fossum), other patches'
- * texels by the bias alone, own patch's by its slope over d.  pr, when not
- * NULL, holds the plane at (dx, dy). */
-static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d, const plane_row *pr)
+ * texels by the bias alone, own patch's by its slope over d. */
+static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
-    int64_t pl;
     if (!rc->has_plane)
         return own ? c > rc->c0 + rc->c1 * d : c > rc->c0;
     if (rc->pq == 0)
         return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
-    /* a step's offset truncated towards zero, as plane_at's division */
-    pl = pr ? plane_clamp(pr->q + (pr->q < 0 && pr->r != 0)) : plane_at(rc, dx, dy);
-    if (c > rc->c0_own + pl)
-        return 1;
-    return !own && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
+    return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
 }
 
 /* Whether a blocker's neighbouring texel t of the same surface (offset dx,
@@ -415,7 +418,7 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
     int32_t c = za_layer_code(t);
     int64_t pl;
     if (!rc->has_plane || rc->pq == 0)
-        return is_blocker(rc, t, dx, dy, d, NULL);
+        return is_blocker(rc, t, dx, dy, d);
     /* is_blocker's tests with the plane, found once, the one without the
      * margin before the one with it and its neighbours */
     pl = plane_at(rc, dx, dy);
@@ -858,7 +861,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
         /* d unused: the receiver has its plane (scan_cell) */
         if ((t & ZA_TAG_PATCH) != tag || c == 0 ||
             !is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
-                        0, NULL))
+                        0))
             return 0;
         cn = za_max32(cn, c), cf = za_min32(cf, c);
     }
@@ -879,7 +882,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     for (int y = y0; y <= y1; y += rc->side_y) {
         int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
         int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
-        plane_row pr;
+        plane_row pr = {0, 0, 1, 0, 0};
         if (step)
             plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
         for (int x = x0; x <= x1; x += rc->side) {
@@ -889,10 +892,15 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             int d = rc->has_plane ? 0
                                   : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
                                              za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+            /* with the plane stepped: its offset truncated towards zero (plane_at's
+             * division), and the code no blocker there exceeds (blocker_at) */
+            int64_t pl = step ? plane_clamp(pr.q + (pr.q < 0 && pr.r != 0)) : 0;
+            int64_t none = step ? za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0)) : 0;
             rc->sl->texels += 2;
             for (int k = 0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!(which >> k & 1) || !is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
+                if (!(which >> k & 1) ||
+                    (step ? za_layer_code(t) <= none || !blocker_at(rc, t, dx, dy, pl) : !is_blocker(rc, t, dx, dy, d)))
                     continue;
                 int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
