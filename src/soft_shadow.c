@@ -18,12 +18,9 @@
  * hides 1/256 of the light per fine column instead of 1/16 per column. */
 static const uint8_t rev4[N] = {0, 8, 4, 12, 2, 10, 6, 14, 1, 9, 5, 13, 3, 11, 7, 15};
 
-/* a * b >> n for a, b >= 0, dropping low bits first where the product
- * would not fit; saturates. */
-static int64_t mul_shr(int64_t a, int64_t b, int n)
+/* mul_shr (below) where a product would not fit: its low bits dropped first. */
+static int64_t mul_shr_wide(int64_t a, int64_t b, int n)
 {
-    if (a < ((int64_t)1 << 31) && b < ((int64_t)1 << 31))
-        return (a * b) >> n; /* the common case, all bits kept: the loops below would not run */
     while (a >= ((int64_t)1 << 31) && n > 0) {
         a >>= 1;
         n--;
@@ -35,6 +32,15 @@ static int64_t mul_shr(int64_t a, int64_t b, int n)
     if (a >= ((int64_t)1 << 31) || b >= ((int64_t)1 << 31))
         return INT64_MAX / 4;
     return (a * b) >> n;
+}
+
+/* a * b >> n for a, b >= 0, dropping low bits first where the product
+ * would not fit; saturates.  Inline: the common case, both under 2^31. */
+static inline int64_t mul_shr(int64_t a, int64_t b, int n)
+{
+    if (a < ((int64_t)1 << 31) && b < ((int64_t)1 << 31))
+        return (a * b) >> n;
+    return mul_shr_wide(a, b, n);
 }
 
 /* The bits set in each byte value: two lookups a 16-bit mask row. */
