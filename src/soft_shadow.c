@@ -18,9 +18,8 @@
  * hides 1/256 of the light per fine column instead of 1/16 per column. */
 static const uint8_t rev4[N] = {0, 8, 4, 12, 2, 10, 6, 14, 1, 9, 5, 13, 3, 11, 7, 15};
 
-/* a * b >> n for a, b >= 0, dropping low bits first where the product
- * would not fit; saturates. */
-static int64_t mul_shr(int64_t a, int64_t b, int n)
+/* mul_shr (below) where a product would not fit: its low bits dropped first. */
+static int64_t mul_shr_wide(int64_t a, int64_t b, int n)
 {
     while (a >= ((int64_t)1 << 31) && n > 0) {
         a >>= 1;
@@ -35,6 +34,15 @@ static int64_t mul_shr(int64_t a, int64_t b, int n)
     return (a * b) >> n;
 }
 
+/* a * b >> n for a, b >= 0, dropping low bits first where the product
+ * would not fit; saturates.  Inline: the common case, both under 2^31. */
+static inline int64_t mul_shr(int64_t a, int64_t b, int n)
+{
+    if (a < ((int64_t)1 << 31) && b < ((int64_t)1 << 31))
+        return (a * b) >> n;
+    return mul_shr_wide(a, b, n);
+}
+
 /* The bits set in each byte value: two lookups a 16-bit mask row. */
 #define POP2(n) n, n + 1, n + 1, n + 2
 #define POP4(n) POP2(n), POP2(n + 1), POP2(n + 1), POP2(n + 2)
@@ -43,11 +51,13 @@ static const uint8_t pop8[256] = {POP6(0), POP6(1), POP6(1), POP6(2)};
 
 static int popcount16(uint32_t x) { return pop8[x & 0xFFu] + pop8[x >> 8 & 0xFFu]; }
 
-/* The sum of the indices of the bits set in x (16 bits). */
-static int index_sum16(uint32_t x)
+/* The bits of x (16 bits) set in each of the masks of index bits 3, 2, 1, 0
+ * (p[k]: index bit 3 - k): their index sum is 8 p[0] + 4 p[1] + 2 p[2] + p[3]. */
+static void index_bits16(uint32_t x, int p[4])
 {
-    return popcount16(x & 0xAAAAu) + 2 * popcount16(x & 0xCCCCu) + 4 * popcount16(x & 0xF0F0u) +
-           8 * popcount16(x & 0xFF00u);
+    static const uint16_t bit_sets[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
+    for (int k = 0; k < 4; k++)
+        p[k] = popcount16(x & bit_sets[k]);
 }
 
 /* The samples u of row m of the mask (buffer y downwards, so light row
@@ -59,17 +69,18 @@ static int index_sum16(uint32_t x)
  * the samples hidden. */
 static int row_sums(int segment, int hx, int hy, int m, uint32_t u, int64_t *sa, int64_t *sb)
 {
-    /* the columns whose fine row has bit k set (rev4[c] ^ hy) */
-    static const uint16_t rev_bits[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
-    int n = popcount16(u), r = N - 1 - m;
+    int n = popcount16(u), r = N - 1 - m, p[4], index_sum;
     int64_t ty = 0;
+    index_bits16(u, p);
+    index_sum = 8 * p[0] + 4 * p[1] + 2 * p[2] + p[3];
     if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
-        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum16(u) * 2 * 65536;
+        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum * 2 * 65536;
         return n;
     }
+    /* bit k of column c's fine row (rev4[c] ^ hy) is bit 3 - k of c, flipped by bit k of hy */
     for (int k = 0; k < 4; k++)
-        ty += (int64_t)popcount16(u & (rev_bits[k] ^ (hy >> k & 1 ? 0xFFFFu : 0))) << k;
-    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum16(u) << 21);
+        ty += (int64_t)(hy >> k & 1 ? n - p[k] : p[k]) << k;
+    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum << 21);
     *sb += n * (((int64_t)r << 21) + 65536) + (ty << 17);
     return n;
 }
@@ -276,6 +287,13 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
 static int64_t scale_x(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fx_q8, 32); }
 static int64_t scale_y(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
 
+/* Both (scale_x, scale_y), their common product once. */
+static inline void scale_xy(const za_soft_state *sl, int64_t dc, int64_t *sx, int64_t *sy)
+{
+    int64_t a = dc * sl->da_q16 >> 16;
+    *sx = mul_shr(a, sl->fx_q8, 32), *sy = mul_shr(a, sl->fy_q8, 32);
+}
+
 /* A boundary e (Q.8 texels from the receiver) on the light, as a fraction
  * of its half extent, Q16.16; s > 0. */
 static int64_t on_light(int64_t e, int64_t s) { return (e * 65536) / s; }
@@ -361,6 +379,15 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
     return 1;
 }
 
+/* is_blocker (below) with the plane (rc->pq != 0) at pl codes there. */
+static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
+{
+    int32_t c = za_layer_code(t);
+    if (c > rc->c0_own + pl)
+        return 1;
+    return (t & ZA_TAG_PATCH) != rc->patch_tag && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
+}
+
 /* A layer texel (at centre offset dx, dy, Q.8; distance d texels) that may
  * hide part of the light from the receiver.  With the tangent plane (soft):
  * a texel behind the plane can hide only what the plane hides already, so
@@ -372,22 +399,16 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
  * blocks from half a texel above the contact; at a blocker's rim the texel
  * square overstates the surface by up to half a texel, which so near the
  * receiver is the whole light.  Without the plane (fossum), other patches'
- * texels by the bias alone, own patch's by its slope over d.  pr, when not
- * NULL, holds the plane at (dx, dy). */
-static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d, const plane_row *pr)
+ * texels by the bias alone, own patch's by its slope over d. */
+static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
-    int64_t pl;
     if (!rc->has_plane)
         return own ? c > rc->c0 + rc->c1 * d : c > rc->c0;
     if (rc->pq == 0)
         return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
-    /* a step's offset truncated towards zero, as plane_at's division */
-    pl = pr ? plane_clamp(pr->q + (pr->q < 0 && pr->r != 0)) : plane_at(rc, dx, dy);
-    if (c > rc->c0_own + pl)
-        return 1;
-    return !own && c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t);
+    return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
 }
 
 /* Whether a blocker's neighbouring texel t of the same surface (offset dx,
@@ -400,11 +421,18 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * depth is. */
 static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
-    if (is_blocker(rc, t, dx, dy, d, NULL))
+    int32_t c = za_layer_code(t);
+    int64_t pl;
+    if (!rc->has_plane || rc->pq == 0)
+        return is_blocker(rc, t, dx, dy, d);
+    /* is_blocker's tests with the plane, found once, the one without the
+     * margin before the one with it and its neighbours */
+    pl = plane_at(rc, dx, dy);
+    if (c > rc->c0_own + pl)
         return 1;
-    if (!rc->has_plane || rc->pq == 0 || (t & ZA_TAG_PATCH) == rc->patch_tag)
+    if ((t & ZA_TAG_PATCH) == rc->patch_tag)
         return 0;
-    return za_layer_code(t) > rc->cr + za_max64(plane_at(rc, dx, dy), 0);
+    return c > rc->cr + za_max64(pl, 0) || (c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t));
 }
 
 /* The code of a texel in the layer tagged like `tag` at the block of
@@ -413,16 +441,17 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
-    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    uint32_t t[2];
     x += rc->side / 2, y += rc->side_y / 2;
     if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
         return 0;
-    for (int k = 0; k < 2; k++) {
-        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-        if ((t & ZA_TAG_BITS) == tag &&
-            carries(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
-            return za_layer_code(t);
-    }
+    t[0] = rc->b->upper[y * ZA_LIGHT_SIZE + x], t[1] = rc->b->lower[y * ZA_LIGHT_SIZE + x];
+    if ((t[0] & ZA_TAG_BITS) != tag && (t[1] & ZA_TAG_BITS) != tag)
+        return 0;
+    for (int k = 0; k < 2; k++)
+        if ((t[k] & ZA_TAG_BITS) == tag &&
+            carries(rc, t[k], (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
+            return za_layer_code(t[k]);
     return 0;
 }
 
@@ -452,7 +481,7 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
 static uint32_t row_bits(const receiver *rc, int r, int k0, int k1, int l0, int l1)
 {
     const uint16_t *ge = rc->sl->fine_ge[rc->hy];
-    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = (k1 - s + 16) / 16 - 1; /* ceil, floor; >= 0 */
+    int s = rev4[r] ^ rc->hx, lo = (k0 - s + 15) >> 4, hi = ((k1 - s + 16) >> 4) - 1; /* ceil, floor; >= 0 */
     uint32_t bits;
     if (lo > hi)
         return 0;
@@ -553,10 +582,11 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     const za_soft_state *sl = rc->sl;
     int32_t cb = za_layer_code(texel);
     uint32_t tag = texel & ZA_TAG_BITS;
-    int64_t dc = cb - rc->cr, sx = scale_x(sl, dc), sy = scale_y(sl, dc);
+    int64_t sx, sy;
     int64_t ex0 = (int64_t)x * TEXEL - rc->pos_x, ey0 = (int64_t)y * TEXEL - rc->pos_y;
     int64_t ex1 = ex0 + side * TEXEL, ey1 = ey0 + side_y * TEXEL;
     int c_lo, c_hi, r_lo, r_hi, cb_lo, cb_hi, rb_lo, rb_hi;
+    scale_xy(sl, cb - rc->cr, &sx, &sy);
     if (cover < 255) {
         /* six-buffer variant: a partly covered texel blocks a square of its
          * covered area about its centre, and shares no edges */
@@ -723,8 +753,9 @@ static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0
     if (cu <= rc->c0)
         return 0; /* the lower layer is never nearer than the upper */
     /* the square's nearest blocker's light image (first: no division) */
-    rx = scale_x(sl, cu - rc->cr) + TEXEL;
-    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : scale_y(sl, cu - rc->cr)) + TEXEL;
+    scale_xy(sl, cu - rc->cr, &rx, &ry);
+    rx += TEXEL;
+    ry = (sl->kind == ZA_LIGHT_SEGMENT ? 0 : ry) + TEXEL;
     dx = za_max64(za_max64(gx0 - rc->pos_x, rc->pos_x - (gx0 + size * TEXEL)), 0);
     dy = za_max64(za_max64(gy0 - rc->pos_y, rc->pos_y - (gy0 + size * TEXEL)), 0);
     return dx <= rx && dy <= ry &&
@@ -836,7 +867,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
         /* d unused: the receiver has its plane (scan_cell) */
         if ((t & ZA_TAG_PATCH) != tag || c == 0 ||
             !is_blocker(rc, t, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
-                        0, NULL))
+                        0))
             return 0;
         cn = za_max32(cn, c), cf = za_min32(cf, c);
     }
@@ -846,9 +877,9 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
  * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
- * sides (sides 1: every texel), of the layers from k0 (0: both, 1: the
- * lower); returns whether one blocked. */
-static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k0, uint16_t *mask, fossum_sum *f)
+ * sides (sides 1: every texel), of the layers in `which` (bit 0 the
+ * upper, bit 1 the lower); returns whether one blocked. */
+static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     /* the plane stepped along the row where every texel is read */
@@ -857,18 +888,25 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k
     for (int y = y0; y <= y1; y += rc->side_y) {
         int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
         int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
-        plane_row pr;
+        plane_row pr = {0, 0, 1, 0, 0};
         if (step)
             plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
         for (int x = x0; x <= x1; x += rc->side) {
             int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1);
             int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
-            int d = za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
-                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+            /* the distance in texels, for the threshold without the plane (is_blocker) */
+            int d = rc->has_plane ? 0
+                                  : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+            /* with the plane stepped: its offset truncated towards zero (plane_at's
+             * division), and the code no blocker there exceeds (blocker_at) */
+            int64_t pl = step ? plane_clamp(pr.q + (pr.q < 0 && pr.r != 0)) : 0;
+            int64_t none = step ? za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0)) : 0;
             rc->sl->texels += 2;
-            for (int k = k0; k < 2; k++) {
+            for (int k = 0; k < 2; k++) {
                 uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!is_blocker(rc, t, dx, dy, d, step ? &pr : NULL))
+                if (!(which >> k & 1) ||
+                    (step ? za_layer_code(t) <= none || !blocker_at(rc, t, dx, dy, pl) : !is_blocker(rc, t, dx, dy, d)))
                     continue;
                 int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
@@ -886,34 +924,98 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, int k
     return hit;
 }
 
-static int scan_texels(const receiver *rc, int x0, int x1, int y0, int y1, uint16_t *mask, fossum_sum *f)
+/* A cell's window (own_window): the texel columns [xa, xb] whose texels'
+ * images may reach the light along x, the rows [ya, yb] along y. */
+typedef struct {
+    int xa, xb, ya, yb;
+} reach_window;
+
+/* The texels [*a, *b] (one axis) whose squares, widened by half a texel
+ * each side (a rim's most, block_soft), reach [-s, s] about the receiver
+ * at pos (Q.8): t T - pos - T/2 <= s and (t + 1) T - pos + T/2 >= -s.
+ * Clamped to the buffer (+-1) while still 64-bit. */
+static void reach_span(int64_t s, int64_t pos, int *a, int *b)
 {
-    return scan_layers(rc, x0, x1, y0, y1, 0, mask, f);
+    int64_t lo = -za_asr64(s + HALF_TEXEL + TEXEL - pos, 8), hi = za_asr64(s + HALF_TEXEL + pos, 8);
+    *a = (int)za_max64(za_min64(lo, ZA_LIGHT_SIZE), -1), *b = (int)za_max64(za_min64(hi, ZA_LIGHT_SIZE), -1);
+}
+
+/* The window of a cell bounded by bd whose texels are all of the
+ * receiver's own patch (either layer), as a soft mask's texel by texel
+ * (not a segment's: its rows are another test): there a texel that draws
+ * nothing has no other effect (its code is not seen: seen_code is other
+ * patches'), so scan_layers need not read it.  NULL where none. */
+static const reach_window *own_window(const receiver *rc, const za_soft_bound *bd, int gx, int gy,
+                                      const uint16_t *mask, reach_window *w)
+{
+    int64_t sx, sy;
+    if (!mask || rc->sl->kind == ZA_LIGHT_SEGMENT || rc->side != 1 || rc->side_y != 1 ||
+        (bd->up & ZA_TAG_BITS) != rc->patch_tag || (za_layer_code(bd->lo) != 0 && (bd->lo & ZA_TAG_BITS) != rc->patch_tag))
+        return NULL;
+    /* the light's half-sizes at the cell's nearest code, in which its every
+     * texel's image lies (a nearer code has the larger image) */
+    scale_xy(rc->sl, za_layer_code(bd->up) - rc->cr, &sx, &sy);
+    if (sx <= 0 || sy <= 0) { /* block_soft draws none of its texels */
+        w->xa = gx + 1, w->xb = gx, w->ya = gy + 1, w->yb = gy;
+    } else {
+        reach_span(sx, rc->pos_x, &w->xa, &w->xb);
+        reach_span(sy, rc->pos_y, &w->ya, &w->yb);
+        if ((w->xa <= gx && w->xb >= gx + ZA_SOFT_CELL - 1) || (w->ya <= gy && w->yb >= gy + ZA_SOFT_CELL - 1))
+            return NULL; /* every column reaches the light along x, or every row along y: nothing left out */
+    }
+    /* nor an empty texel (code 0, patch 0: another's, seen) a blocker there */
+    return rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, ZA_SOFT_CELL, 0)) >= 0 ? w : NULL;
+}
+
+/* scan_layers over [x0, x1] x [y0, y1] within window w: the rows that
+ * may reach the light along y whole, the others in its columns only.  The
+ * final mask does not depend on the order of the blockers (each ORs its
+ * own image; block_soft skips only what is set already). */
+static int scan_window(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, const reach_window *w,
+                       uint16_t *mask)
+{
+    const int a = za_max32(x0, w->xa), b = za_min32(x1, w->xb), r0 = za_max32(y0, w->ya), r1 = za_min32(y1, w->yb);
+    int hit;
+    if (r0 > r1)
+        return a <= b && scan_layers(rc, a, b, y0, y1, which, mask, NULL);
+    hit = scan_layers(rc, x0, x1, r0, r1, which, mask, NULL);
+    if (a <= b) {
+        hit |= scan_layers(rc, a, b, y0, r0 - 1, which, mask, NULL);
+        hit |= scan_layers(rc, a, b, r1 + 1, y1, which, mask, NULL);
+    }
+    return hit;
 }
 
 /* The cell at texel (gx, gy), bounded by bd, within the search square
  * [x0, x1] x [y0, y1], texel by texel, but with a mask a quarter at a time where it is
  * whole in the square and one blocker (block_quad); returns whether one
- * blocked. */
-static int scan_cell(const receiver *rc, const za_soft_bound *bd, int gx, int gy, int x0, int x1, int y0, int y1,
-                     uint16_t *mask, fossum_sum *f)
+ * blocked.  `lower`: whether its lower layer may hold a blocker
+ * (layer_may_block); else only its upper one does (may_block): the layers
+ * that cannot are not read. */
+static int scan_cell(const receiver *rc, const za_soft_bound *bd, int lower, int gx, int gy, int x0, int x1, int y0,
+                     int y1, uint16_t *mask, fossum_sum *f)
 {
     int done = 0; /* bit 2 (qy / 2) + qx / 2: the quarter at (gx + qx, gy + qy) taken whole */
+    const unsigned which = !lower ? 1u : layer_may_block(rc, bd->up, gx, gy, ZA_SOFT_CELL) ? 3u : 2u;
+    reach_window w;
     /* not in a cell of the receiver's own patch alone: no quarter of it is another's */
-    if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag &&
-        !layer_may_block(rc, bd->lo, gx, gy, ZA_SOFT_CELL))
+    if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag && !lower)
         for (int q = 0; q < 4; q++) {
             int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
             if (qx >= x0 && qx + 1 <= x1 && qy >= y0 && qy + 1 <= y1 && block_quad(rc, qx, qy, mask))
                 done |= 1 << q;
         }
-    if (!done) /* the whole cell in one pass: the plane stepped along its rows */
-        return scan_texels(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                           za_min32(y1, gy + ZA_SOFT_CELL - 1), mask, f);
+    if (!done) { /* the whole cell in one pass: the plane stepped along its rows */
+        x0 = za_max32(x0, gx), x1 = za_min32(x1, gx + ZA_SOFT_CELL - 1);
+        y0 = za_max32(y0, gy), y1 = za_min32(y1, gy + ZA_SOFT_CELL - 1);
+        return own_window(rc, bd, gx, gy, mask, &w) ? scan_window(rc, x0, x1, y0, y1, which, &w, mask)
+                                                    : scan_layers(rc, x0, x1, y0, y1, which, mask, f);
+    }
     for (int q = 0; q < 4; q++) {
         int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
         if (!(done >> q & 1))
-            scan_texels(rc, za_max32(x0, qx), za_min32(x1, qx + 1), za_max32(y0, qy), za_min32(y1, qy + 1), mask, f);
+            scan_layers(rc, za_max32(x0, qx), za_min32(x1, qx + 1), za_max32(y0, qy), za_min32(y1, qy + 1), which,
+                        mask, f);
     }
     return 1;
 }
@@ -933,8 +1035,8 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
         int gx = za_max32(x0, tx * ZA_SOFT_TILE), gy = za_max32(y0, ty * ZA_SOFT_TILE);
         gx = x0 + (gx - x0 + rc->side - 1) / rc->side * rc->side;
         gy = y0 + (gy - y0 + rc->side_y - 1) / rc->side_y * rc->side_y;
-        return scan_texels(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
-                           za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), mask, f) &&
+        return scan_layers(rc, gx, za_min32(x1, tx * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), gy,
+                           za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), 3u, mask, f) &&
                mask && mask_full(rc, mask);
     }
     for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
@@ -954,12 +1056,12 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
              * instructions: soft_sphere -39 %, stacked -48 %) */
             if (mask && block_upper(rc, bd, gx, gy, ZA_SOFT_CELL, lower ? COARSE_SPREAD / 2 : COARSE_SPREAD, mask)) {
                 if ((!lower || scan_layers(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                                           za_min32(y1, gy + ZA_SOFT_CELL - 1), 1, mask, f)) &&
+                                           za_min32(y1, gy + ZA_SOFT_CELL - 1), 2u, mask, f)) &&
                     mask_full(rc, mask))
                     return 1;
                 continue;
             }
-            if (scan_cell(rc, bd, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(rc, mask))
+            if (scan_cell(rc, bd, lower, gx, gy, x0, x1, y0, y1, mask, f) && mask && mask_full(rc, mask))
                 return 1;
         }
     return 0;
@@ -1128,13 +1230,21 @@ static void behind_plane(const receiver *rc, int64_t k0, int64_t k1, int64_t k2,
         /* sample (c, r) at light (a, b) = (X / 128 - 1, 1 - Y / 128), X, Y its
          * fine column and row plus (1 + j) / 2 (rev4, sample_range); times
          * 2^24, in half fine units Q16.16 */
-        int64_t col[N];
-        for (int c = 0; c < N; c++)
+        int64_t col[N], lo = INT64_MAX, hi = INT64_MIN;
+        for (int c = 0; c < N; c++) {
             col[c] = k1 * ((int64_t)c << 21) - k2 * ((int64_t)(rev4[c] ^ rc->hy) << 17);
+            lo = za_min64(lo, col[c]), hi = za_max64(hi, col[c]);
+        }
         for (int r = 0; r < N; r++) {
             int64_t base = k0 * HALF_Q24 + k1 * (((int64_t)(rev4[r] ^ rc->hx) << 17) + 65536 + rc->jx - HALF_Q24) +
                            k2 * (HALF_Q24 - ((int64_t)r << 21) - 65536 - rc->jy);
             uint32_t bits = 0;
+            if (base + lo > 0)
+                continue; /* the row in front */
+            if (base + hi <= 0) {
+                mask[N - 1 - r] = 0xFFFFu; /* the row behind */
+                continue;
+            }
             for (int c = 0; c < N; c++)
                 bits |= (uint32_t)(base + col[c] <= 0) << c;
             mask[N - 1 - r] |= (uint16_t)bits;
