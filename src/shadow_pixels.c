@@ -411,27 +411,36 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
  * nearest in depth, when there is one (those are never changed here, so
  * one pass in place).  Every method's pass ends with it (the soft mask's
  * after its smoothing: contact_rect.scn's acne 10 -> 0). */
+size_t za_borrow_source(int x, int y, int w, int h)
+{
+    uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
+    if (tag == UINT32_MAX || za_eye_centre_held(x, y))
+        return i;
+    code = za_eye_front_code(x, y);
+    for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+            int nx = x + dx, ny = y + dy;
+            uint32_t d;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
+                !za_eye_centre_held(nx, ny))
+                continue;
+            d = za_eye_front_code(nx, ny);
+            d = d > code ? d - code : code - d;
+            if (d < best)
+                best = d, pick = (size_t)ny * ZA_MAX_W + (size_t)nx;
+        }
+    return pick;
+}
+
 static void borrow_silhouettes(za_light_obj *L, int w, int h)
 {
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
-            uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
-            if (tag == UINT32_MAX || za_eye_centre_held(x, y))
-                continue;
-            code = za_eye_front_code(x, y);
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dx = -1; dx <= 1; dx++) {
-                    int nx = x + dx, ny = y + dy;
-                    uint32_t d;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
-                        !za_eye_centre_held(nx, ny))
-                        continue;
-                    d = za_eye_front_code(nx, ny);
-                    d = d > code ? d - code : code - d;
-                    if (d < best)
-                        best = d, pick = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                }
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick;
+            if (za_eye_patch_tag(x, y) == UINT32_MAX || za_eye_centre_held(x, y))
+                continue; /* (the common case, without the call) */
+            pick = za_borrow_source(x, y, w, h);
             L->vis[i] = L->vis[pick];
             L->lit[i] = L->lit[pick];
         }

@@ -17,6 +17,13 @@
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first);
 
+/* The pixel (index y * ZA_MAX_W + x) whose vis and lit silhouette pixel
+ * (x, y) of the w x h image takes at the end of every method's pass: its
+ * 8-neighbour of the same patch whose front layer holds its centre, the
+ * nearest in depth; pixel (x, y) itself when it holds its centre, shows
+ * nothing, or has no such neighbour. */
+size_t za_borrow_source(int x, int y, int w, int h);
+
 /* Every light of lights[0..n_lights) whose method is ZA_METHOD_IZB, for
  * every pixel, by the alias-free test (izb.h): each pixel's centre (its
  * surface found once for all of them), then the 2x2 sub-positions (+-1/4

@@ -1,5 +1,6 @@
 /* soft_pixels.c - the soft shadow pass, adaptive on screen (see soft_pixels.h). */
 #include "soft_pixels.h"
+#include "shadow_pixels.h"
 
 #define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
 #define AGREE_COS (ZA_Q2_30_ONE / 10 * 9) /* normals within ~25 degrees */
@@ -35,8 +36,20 @@ typedef struct {
     za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
 } corner;
 
+/* Whether silhouette pixel (x, y) takes a neighbour's vis and lit at the
+ * end of the pass (shadow_pixels.c borrow_silhouettes), whatever it holds:
+ * nothing reads them before (the smoothing, the edges and the creases
+ * read only pixels that hold their centre, and no record that does not
+ * is interpolated from). */
+static int borrows(int x, int y)
+{
+    int w, h;
+    za_eye_size(&w, &h);
+    return za_borrow_source(x, y, w, h) != (size_t)y * ZA_MAX_W + (size_t)x;
+}
+
 /* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
- * mask; c (when not NULL) records it. */
+ * mask (0 where it borrows); c (when not NULL) records it. */
 static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, int x,
                              int y, corner *c)
 {
@@ -45,7 +58,7 @@ static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec
     L->vis[i] = L->lit[i] = 0;
     if (c)
         c->ok = 0;
-    if (!sf)
+    if (!sf || (!za_eye_centre_held(x, y) && borrows(x, y)))
         return;
     za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
