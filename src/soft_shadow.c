@@ -146,9 +146,16 @@ static int64_t rim_offset(const za_light_buf *b, int x, int y, int ux, int uy, u
  * finds sub-texel, along either axis. */
 static int has_rim(const za_light_buf *b, int x, int y)
 {
-    uint32_t tag = b->upper[y * ZA_LIGHT_SIZE + x] & ZA_TAG_BITS;
+    const uint32_t *up = &b->upper[y * ZA_LIGHT_SIZE + x];
+    uint32_t tag = *up & ZA_TAG_BITS;
     static const int ux[4] = {-1, 1, 0, 0}, uy[4] = {0, 0, -1, 1};
-    if (za_layer_code(b->upper[y * ZA_LIGHT_SIZE + x]) == 0)
+    if (za_layer_code(*up) == 0)
+        return 0;
+    /* its four neighbours show it too (inside its surface, the common
+     * case): rim_offset's first test for each, at once */
+    if (x > 0 && y > 0 && x + 1 < ZA_LIGHT_SIZE && y + 1 < ZA_LIGHT_SIZE &&
+        ((up[-1] ^ tag) & ZA_TAG_BITS) == 0 && ((up[1] ^ tag) & ZA_TAG_BITS) == 0 &&
+        ((up[-ZA_LIGHT_SIZE] ^ tag) & ZA_TAG_BITS) == 0 && ((up[ZA_LIGHT_SIZE] ^ tag) & ZA_TAG_BITS) == 0)
         return 0;
     for (int k = 0; k < 4; k++)
         if (rim_offset(b, x, y, ux[k], uy[k], tag) != HALF_TEXEL)
@@ -171,14 +178,43 @@ static int has_rim(const za_light_buf *b, int x, int y)
  * Found once a light (za_soft_setup: RIM_OPEN), not per receiver. */
 static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
 {
-    for (int k = -1; k <= size; k++) {
-        const int xs[4] = {gx + k, gx + k, gx - 1, gx + size}, ys[4] = {gy - 1, gy + size, gy + k, gy + k};
-        for (int j = 0; j < 4; j++)
-            if (xs[j] >= 0 && ys[j] >= 0 && xs[j] < ZA_LIGHT_SIZE && ys[j] < ZA_LIGHT_SIZE &&
-                (b->upper[ys[j] * ZA_LIGHT_SIZE + xs[j]] & ZA_TAG_PATCH) != tag)
-                return 0;
+    /* the ring's columns [x0, x1] within the buffer, its rows likewise */
+    const int x0 = za_max32(gx - 1, 0), x1 = za_min32(gx + size, ZA_LIGHT_SIZE - 1);
+    for (int y = za_max32(gy - 1, 0); y <= za_min32(gy + size, ZA_LIGHT_SIZE - 1); y++) {
+        const uint32_t *row = &b->upper[y * ZA_LIGHT_SIZE];
+        if (y == gy - 1 || y == gy + size) { /* its top or bottom row */
+            for (int x = x0; x <= x1; x++)
+                if ((row[x] & ZA_TAG_PATCH) != tag)
+                    return 0;
+        } else if ((gx > 0 && (row[gx - 1] & ZA_TAG_PATCH) != tag) ||
+                   (gx + size < ZA_LIGHT_SIZE && (row[gx + size] & ZA_TAG_PATCH) != tag)) {
+            return 0;
+        }
     }
     return 1;
+}
+
+/* Whether a disc keeps the sample of cell (c, r) under digital shift
+ * (hx, hy): its fine cell's centre is inside (rev4; doubled: 2 X + 1 -
+ * 256 in [-255, 255]). */
+static int in_disc(int c, int r, int hx, int hy)
+{
+    int a = 32 * c + 2 * (rev4[r] ^ hx) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ hy) + 1 - FINE;
+    return a * a + bb * bb <= FINE * FINE;
+}
+
+/* Whether a disc keeps the sample of cell (c, r) under every shift (1),
+ * none (0) or some (-1): the nearest and farthest of the doubled centres
+ * 32 c + 1 - 256 .. + 30 it can take, along each axis. */
+static int disc_cell(int c, int r)
+{
+    const int a0 = 32 * c + 1 - FINE, b0 = 32 * r + 1 - FINE;
+    const int a_far = za_max32(a0 < 0 ? -a0 : a0, a0 + 30 < 0 ? -(a0 + 30) : a0 + 30);
+    const int b_far = za_max32(b0 < 0 ? -b0 : b0, b0 + 30 < 0 ? -(b0 + 30) : b0 + 30);
+    const int a_near = a0 + 30 < 0 ? -(a0 + 30) : a0 > 0 ? a0 : 0, b_near = b0 + 30 < 0 ? -(b0 + 30) : b0 > 0 ? b0 : 0;
+    if (a_far * a_far + b_far * b_far <= FINE * FINE)
+        return 1;
+    return a_near * a_near + b_near * b_near > FINE * FINE ? 0 : -1;
 }
 
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
@@ -205,24 +241,24 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         for (int f = N - 1; f >= 0; f--) /* cell column rev4[f ^ hy] has its sample in fine row f */
             sl->fine_ge[hy][f] = (uint16_t)(sl->fine_ge[hy][f + 1] | 1u << rev4[f ^ hy]);
     }
-    for (int h = 0; h < N * N; h++) {
-        int hx = h % N, hy = h / N;
-        sl->n_shape[h] = 0;
-        sl->full_sa[h] = sl->full_sb[h] = 0;
-        for (int m = 0; m < N; m++) {
-            int r = N - 1 - m;
-            sl->shape[h][m] = 0;
-            for (int c = 0; c < N; c++) {
-                /* a disc keeps the samples whose fine cell's centre is inside
-                 * (rev4; doubled: 2 X + 1 - 256 in [-255, 255]) */
-                int a = 32 * c + 2 * (rev4[r] ^ hx) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ hy) + 1 - FINE;
-                if (kind != ZA_LIGHT_SPHERE || a * a + bb * bb <= FINE * FINE) {
-                    sl->shape[h][m] = (uint16_t)(sl->shape[h][m] | 1u << c);
-                    sl->n_shape[h]++;
-                }
-            }
-            row_sums(kind == ZA_LIGHT_SEGMENT, hx, hy, m, kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : sl->shape[h][m],
-                     &sl->full_sa[h], &sl->full_sb[h]);
+    for (int h = 0; h < N * N; h++)
+        sl->n_shape[h] = 0, sl->full_sa[h] = sl->full_sb[h] = 0;
+    for (int m = 0; m < N; m++) {
+        const int r = N - 1 - m;
+        uint32_t all = 0, some = 0; /* the cells of row m kept under every shift, under some */
+        for (int c = 0; c < N; c++) {
+            int k = kind == ZA_LIGHT_SPHERE ? disc_cell(c, r) : 1;
+            all |= (k > 0 ? 1u : 0u) << c, some |= (k < 0 ? 1u : 0u) << c;
+        }
+        for (int h = 0; h < N * N; h++) {
+            uint32_t u = all;
+            for (int c = 0; c < N; c++)
+                if (some >> c & 1 && in_disc(c, r, h % N, h / N))
+                    u |= 1u << c;
+            sl->shape[h][m] = (uint16_t)u;
+            sl->n_shape[h] = (int16_t)(sl->n_shape[h] + popcount16(u));
+            row_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, m, kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : u, &sl->full_sa[h],
+                     &sl->full_sb[h]);
         }
     }
     sl->max_code = 0;
@@ -265,10 +301,15 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 sl->max_code = za_max32(sl->max_code, za_layer_code(d->up));
         }
     }
-    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
-        if (!ringed(b, (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, (t / ZA_SOFT_TILES) * ZA_SOFT_TILE, ZA_SOFT_TILE,
-                    sl->tile[t].up & ZA_TAG_BITS))
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
+        const int gx = (t % ZA_SOFT_TILES) * ZA_SOFT_TILE, gy = (t / ZA_SOFT_TILES) * ZA_SOFT_TILE;
+        /* a tile whose ring misses the drawn box is empty and ringed by empty texels */
+        if (gx + ZA_SOFT_TILE < b->drawn_box[0] || gx - 1 > b->drawn_box[1] || gy + ZA_SOFT_TILE < b->drawn_box[2] ||
+            gy - 1 > b->drawn_box[3])
+            continue;
+        if (!ringed(b, gx, gy, ZA_SOFT_TILE, sl->tile[t].up & ZA_TAG_BITS))
             sl->tile_rims[t] |= RIM_OPEN;
+    }
     return 1;
 }
 
