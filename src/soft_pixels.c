@@ -34,6 +34,7 @@ typedef struct {
     za_q1_15 vis;
     int ok;         /* it has a surface that holds its centre */
     za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
+    int64_t search_q8; /* its search's half-width (za_soft_search; 0: unknown), lattice pixels only */
 } corner;
 
 /* Whether silhouette pixel (x, y) takes a neighbour's vis and lit at the
@@ -63,6 +64,7 @@ static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec
     za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
         c->seen = L->soft.seen;
+        c->search_q8 = 0;
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf->n[j];
@@ -84,33 +86,77 @@ static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from
  * and their smallest reach. */
 static za_soft_seen mean_seen(const corner *const *cs, int n)
 {
-    za_soft_seen m = {0, 0, INT64_MAX};
+    za_soft_seen m = {0, 0, INT64_MAX, 0, 0};
     for (int j = 0; j < n; j++)
         m.pos_x += cs[j]->seen.pos_x, m.pos_y += cs[j]->seen.pos_y, m.reach_q8 = za_min64(m.reach_q8, cs[j]->seen.reach_q8);
     m.pos_x = za_asr64(m.pos_x, n == 4 ? 2 : 1), m.pos_y = za_asr64(m.pos_y, n == 4 ? 2 : 1);
     return m;
 }
 
-/* Whether the n evaluated pixels cs around (x, y), whose surface is sf,
- * agree with it and with each other: one smooth surface, visibilities
- * within ZA_SOFT_SPREAD of each other, and at the coarse level (4 pixels
- * apart) every fully lit one's reach at least twice its distance in the
- * light's buffer from their mean (soft_pixels.h). */
-static int agree(const corner *const *cs, int n, int x, int y, const za_surface *sf, int coarse)
+/* Whether layer bound t holds nothing or patch tag alone. */
+static int alone(uint32_t t, uint32_t tag) { return za_layer_code(t) == 0 || (t & ZA_TAG_BITS) == tag; }
+
+/* Whether the light's buffer holds no texel of a patch other than tag
+ * (either layer) within twice the widest search of the n pixels cs
+ * around the box of their positions (the pyramid's bounds of its tiles,
+ * or of its squares of 64 or 256 where that box spans 8 tiles or more):
+ * then no pixel between them has a blocker of another patch. */
+static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, uint32_t tag)
+{
+    static const int side[3] = {ZA_SOFT_TILE, 64, 256}; /* levels 1, 2, 3 */
+    const za_soft_bound *bounds[3] = {sl->tile, sl->sq64, sl->sq256};
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, r = 0;
+    int tx0, tx1, ty0, ty1, k = 0;
+    for (int j = 0; j < n; j++) {
+        if (cs[j]->search_q8 <= 0)
+            return 0; /* unknown */
+        x0 = za_min64(x0, cs[j]->seen.pos_x), x1 = za_max64(x1, cs[j]->seen.pos_x);
+        y0 = za_min64(y0, cs[j]->seen.pos_y), y1 = za_max64(y1, cs[j]->seen.pos_y);
+        r = za_max64(r, za_min64(cs[j]->search_q8, (int64_t)ZA_LIGHT_SIZE * ZA_TEXEL_ONE));
+    }
+    r = 2 * r + ZA_TEXEL_ONE; /* (scan's square grows by a texel) */
+    tx0 = (int)za_max64(za_asr64(x0 - r, ZA_TEXEL_BITS), 0), tx1 = (int)za_min64(za_asr64(x1 + r, ZA_TEXEL_BITS), ZA_LIGHT_SIZE - 1);
+    ty0 = (int)za_max64(za_asr64(y0 - r, ZA_TEXEL_BITS), 0), ty1 = (int)za_min64(za_asr64(y1 + r, ZA_TEXEL_BITS), ZA_LIGHT_SIZE - 1);
+    if (tx0 > tx1 || ty0 > ty1)
+        return 1; /* off the buffer: nothing there */
+    while (k < 2 && za_max32(tx1 - tx0, ty1 - ty0) >= 8 * side[k])
+        k++;
+    for (int ty = ty0 / side[k]; ty <= ty1 / side[k]; ty++)
+        for (int tx = tx0 / side[k]; tx <= tx1 / side[k]; tx++) {
+            const za_soft_bound *b = &bounds[k][ty * ZA_SOFT_NODES(k + 1) + tx];
+            if (!alone(b->up, tag) || !alone(b->lo, tag))
+                return 0;
+        }
+    return 1;
+}
+
+/* Whether the n evaluated pixels cs around (x, y), s pixels apart, whose
+ * surface is sf, agree with it and with each other: one smooth surface,
+ * visibilities within ZA_SOFT_SPREAD of each other; at 4 pixels apart
+ * every fully lit one's reach at least twice its distance in the light's
+ * buffer from their mean; at 8, all fully lit or all fully hidden, and no
+ * other patch near them in the light's buffer (patch_alone) (soft_pixels.h). */
+static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, const za_surface *sf, int s)
 {
     uint32_t tag = za_eye_patch_tag(x, y);
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
-    za_soft_seen m = mean_seen(cs, n);
+    za_soft_seen m;
     if (!za_eye_centre_held(x, y))
         return 0;
+    if (s >= 4)
+        m = mean_seen(cs, n);
     for (int j = 0; j < n; j++) {
-        int64_t dx = cs[j]->seen.pos_x - m.pos_x, dy = cs[j]->seen.pos_y - m.pos_y;
-        int64_t d = za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy); /* Q.8 texels */
-        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS ||
-            (coarse && cs[j]->vis == ZA_Q1_15_ONE && cs[j]->seen.reach_q8 / 2 < d))
+        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS)
             return 0;
+        if (s >= 4 && cs[j]->vis == ZA_Q1_15_ONE) {
+            int64_t dx = cs[j]->seen.pos_x - m.pos_x, dy = cs[j]->seen.pos_y - m.pos_y;
+            if (cs[j]->seen.reach_q8 / 2 < za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy)) /* Q.8 texels */
+                return 0;
+        }
         lo = cs[j]->vis < lo ? cs[j]->vis : lo, hi = cs[j]->vis > hi ? cs[j]->vis : hi;
     }
+    if (s == 8)
+        return (lo == ZA_Q1_15_ONE || hi == 0) && patch_alone(sl, cs, n, tag);
     return hi - lo <= ZA_SOFT_SPREAD;
 }
 
@@ -118,7 +164,7 @@ static int agree(const corner *const *cs, int n, int x, int y, const za_surface 
  * visibility and mean aim where they agree, else evaluated; c, at the
  * coarse level only (else NULL), records it for the next level. */
 static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                 const corner *const *cs, int n, corner *c)
+                 const corner *const *cs, int n, int s, corner *c)
 {
     const int sh = n == 4 ? 2 : 1;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
@@ -129,7 +175,7 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
         evaluate_surface(L, NULL, from, bias, x, y, c);
         return;
     }
-    if (!agree(cs, n, x, y, &sf, c != NULL)) {
+    if (!agree(&L->soft, cs, n, x, y, &sf, s)) {
         evaluate_surface(L, &sf, from, bias, x, y, c);
         return;
     }
@@ -149,6 +195,7 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
         c->vis = L->vis[i];
         c->ok = 1; /* agree: its centre is held */
         c->seen = mean_seen(cs, n);
+        c->search_q8 = 0;
     }
 }
 
@@ -161,33 +208,46 @@ typedef struct {
     int x0, w; /* its columns [x0, w) (covered_box) */
 } pass;
 
-/* Row y's pixels of even x (records r, pixel x at [x / 2]) from the
- * lattice: x % 4 == 0 evaluated, x % 4 == 2 filled from those at x +- 2. */
-static void lattice_row(const pass *p, int y, corner *r)
+/* Row y's lattice pixels, x % s == 0 (s = 8, or 4 in the last rows),
+ * evaluated (records r, pixel x at [x / 2]). */
+static void lattice_row(const pass *p, int y, int s, corner *r)
 {
-    for (int x = p->x0; x < p->w; x += 4)
+    for (int x = p->x0; x < p->w; x += s) {
         evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
-    for (int x = p->x0 + 2; x < p->w; x += 4) {
-        const corner *ch[2] = {&r[x / 2 - 1], &r[x / 2 + 1]};
-        if (x + 2 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, &r[x / 2]);
+        if (s == 8 && r[x / 2].ok) /* (only the widest level asks) */
+            r[x / 2].search_q8 = za_soft_search(&p->L->soft);
+    }
+}
+
+/* Row y's pixels of x % s == s / 2 (records r, whose x % s == 0 are
+ * recorded) filled from those at x +- s / 2 (at the last column,
+ * evaluated). */
+static void halve_row(const pass *p, int y, int s, corner *r)
+{
+    const int d = s / 2;
+    for (int x = p->x0 + d; x < p->w; x += s) {
+        const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
+        if (x + d < p->w)
+            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, s, &r[x / 2]);
         else
             evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
     }
 }
 
-/* Row y's pixels of even x (records r) between rows y - 2 and y + 2 (up,
- * dn): x % 4 == 0 from the two above and below, x % 4 == 2 from the four
- * diagonal ones (at the last column, the two above and below). */
-static void between_row(const pass *p, int y, const corner *up, const corner *dn, corner *r)
+/* Row y's pixels of x % (s / 2) == 0 (records r) between rows y - s / 2
+ * and y + s / 2 (up, dn, recorded there): x % s == 0 from the two above
+ * and below, x % s == s / 2 from the four diagonal ones (at the last
+ * column, the two above and below). */
+static void between_row(const pass *p, int y, int s, const corner *up, const corner *dn, corner *r)
 {
-    for (int x = p->x0; x < p->w; x += 2) {
+    const int d = s / 2;
+    for (int x = p->x0; x < p->w; x += d) {
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
-        if (x % 4 == 2 && x + 2 < p->w) {
-            const corner *cs[4] = {&up[x / 2 - 1], &up[x / 2 + 1], &dn[x / 2 - 1], &dn[x / 2 + 1]};
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, &r[x / 2]);
+        if (x % s == d && x + d < p->w) {
+            const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
+            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, s, &r[x / 2]);
         } else {
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, &r[x / 2]);
+            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, s, &r[x / 2]);
         }
     }
 }
@@ -198,7 +258,7 @@ static void odd_columns(const pass *p, int y, const corner *r)
     for (int x = p->x0 + 1; x < p->w; x += 2) {
         const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
         if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, NULL);
+            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, 2, NULL);
         else
             evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL); /* the last column, none to its right */
     }
@@ -213,9 +273,9 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
         const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (x % 2 == 0)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, NULL);
+            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, 2, NULL);
         else if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, NULL);
+            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, 2, NULL);
         else
             evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
     }
@@ -230,27 +290,46 @@ static void evaluated_row(const pass *p, int y)
 
 /* The part of the w x h image the pass walks: columns [*x0, *x1) and
  * rows [*y0, *y1) holding every pixel that shows a surface (shown, as
- * za_soft_pixels has it), from lattice
- * columns and rows (multiples of 4) to the first lattice column and row
- * past them (or the image's edge).  The pass outside it would evaluate
- * empty pixels only, and its edges see empty lattice pixels beyond them
- * as the whole image's do: the same results, bit for bit.  Returns 0 when
+ * za_soft_pixels has it), from lattice columns and rows (multiples of 8)
+ * to the first lattice column and row past them (or the image's edge):
+ * the pass outside it would evaluate empty pixels only.  Returns 0 when
  * nothing is seen. */
 static int covered_box(const int shown[4], int w, int h, int *x0, int *x1, int *y0, int *y1)
 {
     if (shown[0] >= shown[1] || shown[2] >= shown[3])
         return 0;
-    *x0 = shown[0] & ~3, *x1 = za_min32(w, ((shown[1] - 1) & ~3) + 5);
-    *y0 = shown[2] & ~3, *y1 = za_min32(h, ((shown[3] - 1) & ~3) + 5);
+    *x0 = shown[0] & ~7, *x1 = za_min32(w, ((shown[1] - 1) & ~7) + 9);
+    *y0 = shown[2] & ~7, *y1 = za_min32(h, ((shown[3] - 1) & ~7) + 9);
     return 1;
+}
+
+/* The records of the even pixels of rows y0 .. y0 + 8, row y at
+ * [(y / 2) % RING]. */
+#define RING 5
+static corner rows[RING][ZA_MAX_W / 2 + 1];
+static corner *row_at(int y) { return rows[(y / 2) % RING]; }
+
+/* Rows y0 + 1 .. y0 + s between lattice rows y0 and y0 + s (s = 8 or 4),
+ * the records of row y0's even pixels made: row y0 + s's, then the rows
+ * between at s / 2 (s = 8), their even pixels at 2, their odd pixels. */
+static void band(const pass *p, int y0, int s)
+{
+    lattice_row(p, y0 + s, s, row_at(y0 + s));
+    for (int k = s; k >= 4; k /= 2) {
+        for (int y = y0 + k; y <= y0 + s; y += k)
+            halve_row(p, y, k, row_at(y));
+        for (int y = y0 + k / 2; y < y0 + s; y += k)
+            between_row(p, y, k, row_at(y - k / 2), row_at(y + k / 2), row_at(y));
+    }
+    for (int y = y0 + 2; y <= y0 + s; y += 2)
+        odd_columns(p, y, row_at(y));
+    for (int y = y0 + 1; y < y0 + s; y += 2)
+        odd_row(p, y, row_at(y - 1), row_at(y + 1));
 }
 
 void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
                     int box[4])
 {
-    /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
-     * at [(y / 2) % 3] */
-    static corner rows[3][ZA_MAX_W / 2 + 1];
     pass p = {L, eye, from, bias, 0, 0};
     int w, h, y0;
     za_eye_size(&w, &h);
@@ -258,21 +337,21 @@ void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za
     if (!covered_box(shown, w, h, &p.x0, &p.w, &y0, &h))
         return;
     box[0] = p.x0, box[1] = p.w, box[2] = y0, box[3] = h;
-    lattice_row(&p, y0, rows[(y0 / 2) % 3]);
-    odd_columns(&p, y0, rows[(y0 / 2) % 3]);
-    for (; y0 + 4 < h; y0 += 4) {
-        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3], *r4 = rows[(y0 / 2 + 2) % 3];
-        lattice_row(&p, y0 + 4, r4);
-        between_row(&p, y0 + 2, r0, r4, r2);
-        odd_columns(&p, y0 + 2, r2);
-        odd_columns(&p, y0 + 4, r4);
-        odd_row(&p, y0 + 1, r0, r2);
-        odd_row(&p, y0 + 3, r2, r4);
+    lattice_row(&p, y0, 8, row_at(y0));
+    halve_row(&p, y0, 8, row_at(y0));
+    halve_row(&p, y0, 4, row_at(y0));
+    odd_columns(&p, y0, row_at(y0));
+    for (; y0 + 8 < h; y0 += 8)
+        band(&p, y0, 8);
+    if (y0 + 4 < h) { /* 4 to 7 rows below the last lattice row y0 (at the image's edge) */
+        band(&p, y0, 4);
+        y0 += 4;
     }
     /* the last 1 to 3 rows below the last lattice row y0 */
     if (y0 + 2 < h) {
-        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3];
-        lattice_row(&p, y0 + 2, r2);
+        corner *r0 = row_at(y0), *r2 = row_at(y0 + 2);
+        lattice_row(&p, y0 + 2, 4, r2);
+        halve_row(&p, y0 + 2, 4, r2);
         odd_columns(&p, y0 + 2, r2);
         odd_row(&p, y0 + 1, r0, r2);
         if (y0 + 3 < h)

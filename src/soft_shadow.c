@@ -1533,6 +1533,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
                         : sl->kind == ZA_LIGHT_SEGMENT
                             ? 0
                             : za_min64(scale_x(sl, sl->seen_code - rc.cr), scale_y(sl, sl->seen_code - rc.cr));
+    sl->seen.code = rc.cr, sl->seen.threshold = rc.c0;
     /* the centre of the part of the light that is seen, as fractions of the
      * half extents (Q16.16), for the shading's direction to the light: the
      * whole light's sums less those of the rows' hidden samples */
@@ -1639,7 +1640,7 @@ za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const
     za_q16 e[3];
     int64_t pos_x, pos_y, bias, nl[3], plane[3];
     za_view_eye_q16(v, p, e);
-    sl->seen.reach_q8 = 0; /* until soft_direct has seen it */
+    sl->seen.reach_q8 = 0, sl->seen.threshold = ZA_CODE_MAX; /* until soft_direct has seen it */
     if (e[2] <= 0)
         return ZA_Q1_15_ONE;
     pos_x = (v->cx_q16 + v->focal_q16 * e[0] / e[2]) >> 8;
@@ -1667,6 +1668,14 @@ za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const
         }
         return vis;
     }
+}
+
+int64_t za_soft_search(const za_soft_state *sl)
+{
+    /* the wider of scale_x and scale_y (fy = 0 along a segment) at the nearest code of all */
+    if (sl->max_code <= sl->seen.threshold)
+        return 0;
+    return mul_shr(((int64_t)sl->max_code - sl->seen.code) * sl->da_q16 >> 16, za_max64(sl->fx_q8, sl->fy_q8), 32);
 }
 
 void za_soft_prepare(za_light_buf *b, za_soft_state *sl)

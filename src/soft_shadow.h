@@ -88,6 +88,7 @@ typedef struct {
  * its reach see the same blockers. */
 typedef struct {
     int64_t pos_x, pos_y, reach_q8;
+    int32_t code, threshold; /* its depth code, and the code a blocker of it must exceed */
 } za_soft_seen;
 
 /* One light's soft-shadow state (after its buffers are built). */
@@ -127,6 +128,12 @@ typedef struct {
  * shadows. */
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode);
+
+/* The half-width of the last receiver's search (soft: Q.8 texels,
+ * along its wider axis; 0 when nothing is nearer the light than it may
+ * block, or it is unknown): no texel farther from it can hide any of the
+ * light from it. */
+int64_t za_soft_search(const za_soft_state *sl);
 
 /* After za_soft_setup: the fossum method's per-texel visibilities, written
  * into the layers' tags. */
