@@ -37,30 +37,35 @@ typedef struct {
     int64_t search_q8; /* its search's half-width (za_soft_search; 0: unknown), lattice pixels only */
 } corner;
 
-/* Whether silhouette pixel (x, y) takes a neighbour's vis and lit at the
- * end of the pass (shadow_pixels.c borrow_silhouettes), whatever it holds:
- * nothing reads them before (the smoothing, the edges and the creases
- * read only pixels that hold their centre, and no record that does not
- * is interpolated from). */
-static int borrows(int x, int y)
-{
-    int w, h;
-    za_eye_size(&w, &h);
-    return za_borrow_source(x, y, w, h) != (size_t)y * ZA_MAX_W + (size_t)x;
-}
-
 /* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
- * mask (0 where it borrows); c (when not NULL) records it. */
-static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, int x,
-                             int y, corner *c)
+ * mask; c (when not NULL) records it.  A silhouette pixel that takes a
+ * neighbour's vis and lit at the end of the pass (shadow_pixels.c
+ * borrow_silhouettes) is not evaluated for itself (nothing reads its own
+ * before: the smoothing, the edges and the creases read only pixels that
+ * hold their centre), but, when recorded, at that neighbour's surface:
+ * the value it will show, and a record its neighbours can be
+ * interpolated from. */
+static void evaluate_surface(za_light_obj *L, const za_view *eye, const za_surface *sf, const za_vec3 *from,
+                             za_bias_mode bias, int x, int y, corner *c)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    za_surface source;
     za_vec3 aim;
     L->vis[i] = L->lit[i] = 0;
     if (c)
         c->ok = 0;
-    if (!sf || (!za_eye_centre_held(x, y) && borrows(x, y)))
+    if (!sf)
         return;
+    if (!za_eye_centre_held(x, y)) {
+        int w, h;
+        size_t j;
+        za_eye_size(&w, &h);
+        j = za_borrow_source(x, y, w, h);
+        if (j != i && (!c || !za_eye_surface(eye, (int)(j % ZA_MAX_W), (int)(j / ZA_MAX_W), &source)))
+            return;
+        if (j != i)
+            sf = &source;
+    }
     za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
         c->seen = L->soft.seen;
@@ -70,7 +75,7 @@ static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec
             c->n[j] = sf->n[j];
         c->tag = za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
-        c->ok = za_eye_centre_held(x, y);
+        c->ok = sf == &source || za_eye_centre_held(x, y);
     }
 }
 
@@ -79,7 +84,7 @@ static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from
                         corner *c)
 {
     za_surface sf;
-    evaluate_surface(L, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
+    evaluate_surface(L, eye, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
 }
 
 /* The mean of the n (2 or 4) pixels' positions in the light's buffer,
@@ -172,11 +177,11 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
     if (!za_eye_surface(eye, x, y, &sf)) {
-        evaluate_surface(L, NULL, from, bias, x, y, c);
+        evaluate_surface(L, eye, NULL, from, bias, x, y, c);
         return;
     }
     if (!agree(&L->soft, cs, n, x, y, &sf, s)) {
-        evaluate_surface(L, &sf, from, bias, x, y, c);
+        evaluate_surface(L, eye, &sf, from, bias, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)

@@ -10,7 +10,9 @@
  * the mean of the two or four around them at distance 2, and then every
  * other pixel the mean of the two or four even pixels around it (distance
  * 1), when they all agree: the same patch as it, every one holding its
- * pixel centre (no silhouette), normals within ~25 degrees of its own,
+ * pixel centre (no silhouette; a silhouette pixel that takes a
+ * neighbour's values at the end of the pass is evaluated at, and stands
+ * for, that neighbour's surface), normals within ~25 degrees of its own,
  * and visibilities within ZA_SOFT_SPREAD (1/16) of each other; at
  * distance 2 and 4 a fully lit one's reach (za_soft_seen: the light's
  * half-size at the farthest blocker texel of another patch it examined)
