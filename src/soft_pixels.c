@@ -26,16 +26,33 @@ void za_soft_pixel(za_light_obj *L, const za_surface *sf, const za_vec3 *from, z
         *aim = seen;
 }
 
-/* An evaluated pixel, as its neighbours see it. */
+/* An evaluated pixel, as its neighbours see it (44 bytes; four rows of
+ * them are kept). */
 typedef struct {
-    za_vec3 aim;    /* the centre of the part of the light it sees, Q16.16 world */
-    za_q2_30 n[3];  /* its normal */
-    uint32_t tag;   /* its patch (za_eye_patch_tag) */
+    za_vec3 aim;          /* the centre of the part of the light it sees, Q16.16 world */
+    za_q2_30 n[3];        /* its normal */
+    int32_t pos_x, pos_y; /* its position in the light's buffer (za_soft_seen), Q.8 texels */
+    int32_t reach_q8;     /* its reach (za_soft_seen), at most INT32_MAX: a smaller one only agrees less */
+    int32_t search_q8;    /* lattice pixels: za_soft_search, at most the buffer's width (else 0: unknown) */
     za_q1_15 vis;
-    int ok;         /* it has a surface that holds its centre */
-    za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
-    int64_t search_q8; /* its search's half-width (za_soft_search; 0: unknown), lattice pixels only */
+    uint8_t tag;          /* its patch (za_eye_patch_tag's patch bits) */
+    uint8_t ok;           /* it has a surface that holds its centre, within POS_MAX of the buffer's origin */
 } corner;
+
+/* A receiver seen farther out in the light's buffer (Q.8 texels) is not
+ * recorded: its neighbours are evaluated. */
+#define POS_MAX ((int64_t)1 << 30)
+
+/* Record c's position and reach from what the mask saw, s; 0 when the
+ * position lies beyond POS_MAX. */
+static int take_seen(corner *c, const za_soft_seen *s)
+{
+    if (s->pos_x < -POS_MAX || s->pos_x > POS_MAX || s->pos_y < -POS_MAX || s->pos_y > POS_MAX)
+        return 0;
+    c->pos_x = (int32_t)s->pos_x, c->pos_y = (int32_t)s->pos_y;
+    c->reach_q8 = (int32_t)za_max64(za_min64(s->reach_q8, INT32_MAX), INT32_MIN);
+    return 1;
+}
 
 /* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
  * mask; c (when not NULL) records it.  A silhouette pixel that takes a
@@ -68,14 +85,13 @@ static void evaluate_surface(za_light_obj *L, const za_view *eye, const za_surfa
     }
     za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
-        c->seen = L->soft.seen;
         c->search_q8 = 0;
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf->n[j];
-        c->tag = za_eye_patch_tag(x, y);
+        c->tag = (uint8_t)za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
-        c->ok = sf == &source || za_eye_centre_held(x, y);
+        c->ok = (sf == &source || za_eye_centre_held(x, y)) && take_seen(c, &L->soft.seen);
     }
 }
 
@@ -87,15 +103,14 @@ static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from
     evaluate_surface(L, eye, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
 }
 
-/* The mean of the n (2 or 4) pixels' positions in the light's buffer,
- * and their smallest reach. */
-static za_soft_seen mean_seen(const corner *const *cs, int n)
+/* The mean of the n (2 or 4) pixels' positions in the light's buffer
+ * (Q.8 texels, rounded down). */
+static void mean_pos(const corner *const *cs, int n, int64_t *mx, int64_t *my)
 {
-    za_soft_seen m = {0, 0, INT64_MAX, 0, 0};
+    int64_t sx = 0, sy = 0;
     for (int j = 0; j < n; j++)
-        m.pos_x += cs[j]->seen.pos_x, m.pos_y += cs[j]->seen.pos_y, m.reach_q8 = za_min64(m.reach_q8, cs[j]->seen.reach_q8);
-    m.pos_x = za_asr64(m.pos_x, n == 4 ? 2 : 1), m.pos_y = za_asr64(m.pos_y, n == 4 ? 2 : 1);
-    return m;
+        sx += cs[j]->pos_x, sy += cs[j]->pos_y;
+    *mx = za_asr64(sx, n == 4 ? 2 : 1), *my = za_asr64(sy, n == 4 ? 2 : 1);
 }
 
 /* Whether layer bound t holds nothing or patch tag alone. */
@@ -115,9 +130,9 @@ static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, 
     for (int j = 0; j < n; j++) {
         if (cs[j]->search_q8 <= 0)
             return 0; /* unknown */
-        x0 = za_min64(x0, cs[j]->seen.pos_x), x1 = za_max64(x1, cs[j]->seen.pos_x);
-        y0 = za_min64(y0, cs[j]->seen.pos_y), y1 = za_max64(y1, cs[j]->seen.pos_y);
-        r = za_max64(r, za_min64(cs[j]->search_q8, (int64_t)ZA_LIGHT_SIZE * ZA_TEXEL_ONE));
+        x0 = za_min64(x0, cs[j]->pos_x), x1 = za_max64(x1, cs[j]->pos_x);
+        y0 = za_min64(y0, cs[j]->pos_y), y1 = za_max64(y1, cs[j]->pos_y);
+        r = za_max64(r, cs[j]->search_q8);
     }
     r = 2 * r + ZA_TEXEL_ONE; /* (scan's square grows by a texel) */
     tx0 = (int)za_max64(za_asr64(x0 - r, ZA_TEXEL_BITS), 0), tx1 = (int)za_min64(za_asr64(x1 + r, ZA_TEXEL_BITS), ZA_LIGHT_SIZE - 1);
@@ -145,17 +160,17 @@ static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x,
 {
     uint32_t tag = za_eye_patch_tag(x, y);
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
-    za_soft_seen m;
+    int64_t mx = 0, my = 0;
     if (!za_eye_centre_held(x, y))
         return 0;
     if (s >= 4)
-        m = mean_seen(cs, n);
+        mean_pos(cs, n, &mx, &my);
     for (int j = 0; j < n; j++) {
         if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS)
             return 0;
         if (s >= 4 && cs[j]->vis == ZA_Q1_15_ONE) {
-            int64_t dx = cs[j]->seen.pos_x - m.pos_x, dy = cs[j]->seen.pos_y - m.pos_y;
-            if (cs[j]->seen.reach_q8 / 2 < za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy)) /* Q.8 texels */
+            int64_t dx = cs[j]->pos_x - mx, dy = cs[j]->pos_y - my;
+            if (cs[j]->reach_q8 / 2 < za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy)) /* Q.8 texels */
                 return 0;
         }
         lo = cs[j]->vis < lo ? cs[j]->vis : lo, hi = cs[j]->vis > hi ? cs[j]->vis : hi;
@@ -196,10 +211,15 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf.n[j];
-        c->tag = za_eye_patch_tag(x, y);
+        int64_t mx, my;
+        c->tag = (uint8_t)za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
         c->ok = 1; /* agree: its centre is held */
-        c->seen = mean_seen(cs, n);
+        mean_pos(cs, n, &mx, &my);
+        c->pos_x = (int32_t)mx, c->pos_y = (int32_t)my; /* (between theirs) */
+        c->reach_q8 = INT32_MAX;
+        for (int j = 0; j < n; j++)
+            c->reach_q8 = za_min32(c->reach_q8, cs[j]->reach_q8);
         c->search_q8 = 0;
     }
 }
@@ -220,7 +240,7 @@ static void lattice_row(const pass *p, int y, int s, corner *r)
     for (int x = p->x0; x < p->w; x += s) {
         evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
         if (s == 8 && r[x / 2].ok) /* (only the widest level asks) */
-            r[x / 2].search_q8 = za_soft_search(&p->L->soft);
+            r[x / 2].search_q8 = (int32_t)za_min64(za_soft_search(&p->L->soft), (int64_t)ZA_LIGHT_SIZE * ZA_TEXEL_ONE);
     }
 }
 
@@ -308,28 +328,32 @@ static int covered_box(const int shown[4], int w, int h, int *x0, int *x1, int *
     return 1;
 }
 
-/* The records of the even pixels of rows y0 .. y0 + 8, row y at
- * [(y / 2) % RING]. */
-#define RING 5
-static corner rows[RING][ZA_MAX_W / 2 + 1];
-static corner *row_at(int y) { return rows[(y / 2) % RING]; }
+/* The records of the even pixels of four rows: the lattice rows y0 and
+ * y0 + 8 (multiples of 8, alternately), y0 + 4, and y0 + 2 then y0 + 6
+ * (band takes them in that order). */
+static corner rows[4][ZA_MAX_W / 2 + 1];
+static corner *row_at(int y) { return y % 8 == 0 ? rows[(y / 8) % 2] : y % 8 == 4 ? rows[2] : rows[3]; }
 
 /* Rows y0 + 1 .. y0 + s between lattice rows y0 and y0 + s (s = 8 or 4),
- * the records of row y0's even pixels made: row y0 + s's, then the rows
- * between at s / 2 (s = 8), their even pixels at 2, their odd pixels. */
+ * the records of row y0's even pixels made: row y0 + s's lattice (and at
+ * s = 8 row y0 + 4's pixels of multiples of 4), then by bands of 4 rows
+ * their even pixels at 2 and their odd pixels (so that row y0 + 2's
+ * records are done with before row y0 + 6's are made). */
 static void band(const pass *p, int y0, int s)
 {
     lattice_row(p, y0 + s, s, row_at(y0 + s));
-    for (int k = s; k >= 4; k /= 2) {
-        for (int y = y0 + k; y <= y0 + s; y += k)
-            halve_row(p, y, k, row_at(y));
-        for (int y = y0 + k / 2; y < y0 + s; y += k)
-            between_row(p, y, k, row_at(y - k / 2), row_at(y + k / 2), row_at(y));
+    if (s == 8) {
+        halve_row(p, y0 + 8, 8, row_at(y0 + 8));
+        between_row(p, y0 + 4, 8, row_at(y0), row_at(y0 + 8), row_at(y0 + 4));
     }
-    for (int y = y0 + 2; y <= y0 + s; y += 2)
-        odd_columns(p, y, row_at(y));
-    for (int y = y0 + 1; y < y0 + s; y += 2)
-        odd_row(p, y, row_at(y - 1), row_at(y + 1));
+    for (int y = y0; y < y0 + s; y += 4) {
+        halve_row(p, y + 4, 4, row_at(y + 4));
+        between_row(p, y + 2, 4, row_at(y), row_at(y + 4), row_at(y + 2));
+        odd_columns(p, y + 2, row_at(y + 2));
+        odd_columns(p, y + 4, row_at(y + 4));
+        odd_row(p, y + 1, row_at(y), row_at(y + 2));
+        odd_row(p, y + 3, row_at(y + 2), row_at(y + 4));
+    }
 }
 
 void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
