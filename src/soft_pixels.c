@@ -150,6 +150,10 @@ static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, 
     return 1;
 }
 
+/* Whether normals a and b (unit within 2 LSB: their dot product is then
+ * above AGREE_COS) are the same: one planar piece's pixels share one. */
+static int same_normal(const za_q2_30 a[3], const za_q2_30 b[3]) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+
 /* Whether the n evaluated pixels cs around (x, y), s pixels apart, whose
  * surface is sf, agree with it and with each other: one smooth surface,
  * visibilities within ZA_SOFT_SPREAD of each other; at 4 pixels apart
@@ -166,7 +170,7 @@ static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x,
     if (s >= 4)
         mean_pos(cs, n, &mx, &my);
     for (int j = 0; j < n; j++) {
-        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS)
+        if (!cs[j]->ok || cs[j]->tag != tag || (!same_normal(cs[j]->n, sf->n) && za_dot30(cs[j]->n, sf->n) < AGREE_COS))
             return 0;
         if (s >= 4 && cs[j]->vis == ZA_Q1_15_ONE) {
             int64_t dx = cs[j]->pos_x - mx, dy = cs[j]->pos_y - my;
@@ -233,6 +237,20 @@ typedef struct {
     int x0, w; /* its columns [x0, w) (covered_box) */
 } pass;
 
+/* Whether pixel (x, y) shows nothing; then its vis and lit are 0 and c
+ * (when not NULL) records no surface, as evaluate_surface has them, at
+ * no call (half the covered box's pixels are empty on testbed_soft). */
+static int blank(const pass *p, int x, int y, corner *c)
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    if (za_eye_patch_tag(x, y) != UINT32_MAX)
+        return 0;
+    p->L->vis[i] = p->L->lit[i] = 0;
+    if (c)
+        c->ok = 0;
+    return 1;
+}
+
 /* Row y's lattice pixels, x % s == 0 (s = 8, or 4 in the last rows),
  * evaluated (records r, pixel x at [x / 2]). */
 static void lattice_row(const pass *p, int y, int s, corner *r)
@@ -252,6 +270,8 @@ static void halve_row(const pass *p, int y, int s, corner *r)
     const int d = s / 2;
     for (int x = p->x0 + d; x < p->w; x += s) {
         const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
+        if (blank(p, x, y, &r[x / 2]))
+            continue;
         if (x + d < p->w)
             fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, s, &r[x / 2]);
         else
@@ -268,6 +288,8 @@ static void between_row(const pass *p, int y, int s, const corner *up, const cor
     const int d = s / 2;
     for (int x = p->x0; x < p->w; x += d) {
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
+        if (blank(p, x, y, &r[x / 2]))
+            continue;
         if (x % s == d && x + d < p->w) {
             const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
             fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, s, &r[x / 2]);
@@ -282,6 +304,8 @@ static void odd_columns(const pass *p, int y, const corner *r)
 {
     for (int x = p->x0 + 1; x < p->w; x += 2) {
         const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
+        if (blank(p, x, y, NULL))
+            continue;
         if (x + 1 < p->w)
             fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, 2, NULL);
         else
@@ -297,6 +321,8 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
     for (int x = p->x0; x < p->w; x++) {
         const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
+        if (blank(p, x, y, NULL))
+            continue;
         if (x % 2 == 0)
             fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, 2, NULL);
         else if (x + 1 < p->w)
