@@ -54,6 +54,15 @@ static int take_seen(corner *c, const za_soft_seen *s)
     return 1;
 }
 
+/* One pass over a frame: its light, eye, point of view and bias. */
+typedef struct {
+    za_light_obj *L;
+    const za_view *eye;
+    const za_vec3 *from;
+    za_bias_mode bias;
+    int x0, w; /* its columns [x0, w) (covered_box) */
+} pass;
+
 /* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
  * mask; c (when not NULL) records it.  A silhouette pixel that takes a
  * neighbour's vis and lit at the end of the pass (shadow_pixels.c
@@ -62,9 +71,9 @@ static int take_seen(corner *c, const za_soft_seen *s)
  * hold their centre), but, when recorded, at that neighbour's surface:
  * the value it will show, and a record its neighbours can be
  * interpolated from. */
-static void evaluate_surface(za_light_obj *L, const za_view *eye, const za_surface *sf, const za_vec3 *from,
-                             za_bias_mode bias, int x, int y, corner *c)
+static void evaluate_surface(const pass *p, const za_surface *sf, int x, int y, corner *c)
 {
+    za_light_obj *L = p->L;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface source;
     za_vec3 aim;
@@ -78,12 +87,12 @@ static void evaluate_surface(za_light_obj *L, const za_view *eye, const za_surfa
         size_t j;
         za_eye_size(&w, &h);
         j = za_borrow_source(x, y, w, h);
-        if (j != i && (!c || !za_eye_surface(eye, (int)(j % ZA_MAX_W), (int)(j / ZA_MAX_W), &source)))
+        if (j != i && (!c || !za_eye_surface(p->eye, (int)(j % ZA_MAX_W), (int)(j / ZA_MAX_W), &source)))
             return;
         if (j != i)
             sf = &source;
     }
-    za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
+    za_soft_pixel(L, sf, p->from, p->bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
         c->search_q8 = 0;
         c->aim = aim;
@@ -96,11 +105,10 @@ static void evaluate_surface(za_light_obj *L, const za_view *eye, const za_surfa
 }
 
 /* Evaluate pixel (x, y) with the mask; c (when not NULL) records it. */
-static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                        corner *c)
+static void evaluate_at(const pass *p, int x, int y, corner *c)
 {
     za_surface sf;
-    evaluate_surface(L, eye, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
+    evaluate_surface(p, za_eye_surface(p->eye, x, y, &sf) ? &sf : NULL, x, y, c);
 }
 
 /* The mean of the n (2 or 4) pixels' positions in the light's buffer
@@ -187,20 +195,20 @@ static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x,
 /* Pixel (x, y) from the n (2 or 4) pixels cs around it: their mean
  * visibility and mean aim where they agree, else evaluated; c, at the
  * coarse level only (else NULL), records it for the next level. */
-static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                 const corner *const *cs, int n, int s, corner *c)
+static void fill(const pass *p, int x, int y, const corner *const *cs, int n, int s, corner *c)
 {
+    za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface sf;
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!za_eye_surface(eye, x, y, &sf)) {
-        evaluate_surface(L, eye, NULL, from, bias, x, y, c);
+    if (!za_eye_surface(p->eye, x, y, &sf)) {
+        evaluate_surface(p, NULL, x, y, c);
         return;
     }
     if (!agree(&L->soft, cs, n, x, y, &sf, s)) {
-        evaluate_surface(L, eye, &sf, from, bias, x, y, c);
+        evaluate_surface(p, &sf, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)
@@ -228,15 +236,6 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
     }
 }
 
-/* One pass over a frame: its light, eye, point of view and bias. */
-typedef struct {
-    za_light_obj *L;
-    const za_view *eye;
-    const za_vec3 *from;
-    za_bias_mode bias;
-    int x0, w; /* its columns [x0, w) (covered_box) */
-} pass;
-
 /* Whether pixel (x, y) shows nothing; then its vis and lit are 0 and c
  * (when not NULL) records no surface, as evaluate_surface has them, at
  * no call (half the covered box's pixels are empty on testbed_soft). */
@@ -256,7 +255,7 @@ static int blank(const pass *p, int x, int y, corner *c)
 static void lattice_row(const pass *p, int y, int s, corner *r)
 {
     for (int x = p->x0; x < p->w; x += s) {
-        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
+        evaluate_at(p, x, y, &r[x / 2]);
         if (s == 8 && r[x / 2].ok) /* (only the widest level asks) */
             r[x / 2].search_q8 = (int32_t)za_min64(za_soft_search(&p->L->soft), (int64_t)ZA_LIGHT_SIZE * ZA_TEXEL_ONE);
     }
@@ -273,9 +272,9 @@ static void halve_row(const pass *p, int y, int s, corner *r)
         if (blank(p, x, y, &r[x / 2]))
             continue;
         if (x + d < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, s, &r[x / 2]);
+            fill(p, x, y, ch, 2, s, &r[x / 2]);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
+            evaluate_at(p, x, y, &r[x / 2]);
     }
 }
 
@@ -292,9 +291,9 @@ static void between_row(const pass *p, int y, int s, const corner *up, const cor
             continue;
         if (x % s == d && x + d < p->w) {
             const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, s, &r[x / 2]);
+            fill(p, x, y, cs, 4, s, &r[x / 2]);
         } else {
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, s, &r[x / 2]);
+            fill(p, x, y, cv, 2, s, &r[x / 2]);
         }
     }
 }
@@ -307,9 +306,9 @@ static void odd_columns(const pass *p, int y, const corner *r)
         if (blank(p, x, y, NULL))
             continue;
         if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, 2, NULL);
+            fill(p, x, y, ch, 2, 2, NULL);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL); /* the last column, none to its right */
+            evaluate_at(p, x, y, NULL); /* the last column, none to its right */
     }
 }
 
@@ -324,11 +323,11 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
         if (blank(p, x, y, NULL))
             continue;
         if (x % 2 == 0)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, 2, NULL);
+            fill(p, x, y, cv, 2, 2, NULL);
         else if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, 2, NULL);
+            fill(p, x, y, cs, 4, 2, NULL);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+            evaluate_at(p, x, y, NULL);
     }
 }
 
@@ -336,7 +335,7 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
 static void evaluated_row(const pass *p, int y)
 {
     for (int x = p->x0; x < p->w; x++)
-        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+        evaluate_at(p, x, y, NULL);
 }
 
 /* The part of the w x h image the pass walks: columns [*x0, *x1) and
