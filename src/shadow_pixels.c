@@ -334,7 +334,8 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
 #define CREASE_DIFF (ZA_Q1_15_ONE / 32)
 #define CONTACT_PX 2 /* a diagonal neighbour at the edge lies within 1.5 pixels' footprint of it */
 
-static int far_apart(za_q1_15 a, za_q1_15 b) { return (a > b ? a - b : b - a) > CREASE_DIFF; }
+/* |a - b| > CREASE_DIFF without a branch: a - b + CREASE_DIFF outside [0, 2 CREASE_DIFF] */
+static int far_apart(za_q1_15 a, za_q1_15 b) { return (unsigned)((int)a - b + CREASE_DIFF) > 2u * CREASE_DIFF; }
 
 /* Whether the ray through sub-position (sx, sy) (+-1: a quarter pixel
  * each way) of pixel (x, y) meets its diagonal neighbour's face rather
@@ -382,7 +383,7 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
             int apart = 0, moved = 0;
             for (int k = 0; k < 4; k++) { /* first the diagonal neighbours that differ */
                 int nx = x + (k & 1 ? 1 : -1);
-                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) || far_apart(nl[k >> 1][nx], l)))
+                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) | far_apart(nl[k >> 1][nx], l)))
                     apart |= 1 << k;
             }
             if (!apart || !za_eye_centre_held(x, y))
