@@ -336,7 +336,8 @@ static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *fro
 #define CREASE_DIFF (ZA_Q1_15_ONE / 32)
 #define CONTACT_PX 2 /* a diagonal neighbour at the edge lies within 1.5 pixels' footprint of it */
 
-static int far_apart(za_q1_15 a, za_q1_15 b) { return (a > b ? a - b : b - a) > CREASE_DIFF; }
+/* |a - b| > CREASE_DIFF without a branch: a - b + CREASE_DIFF outside [0, 2 CREASE_DIFF] */
+static int far_apart(za_q1_15 a, za_q1_15 b) { return (unsigned)((int)a - b + CREASE_DIFF) > 2u * CREASE_DIFF; }
 
 /* Whether the ray through sub-position (sx, sy) (+-1: a quarter pixel
  * each way) of pixel (x, y) meets its diagonal neighbour's face rather
@@ -384,7 +385,7 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
             int apart = 0, moved = 0;
             for (int k = 0; k < 4; k++) { /* first the diagonal neighbours that differ */
                 int nx = x + (k & 1 ? 1 : -1);
-                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) || far_apart(nl[k >> 1][nx], l)))
+                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) | far_apart(nl[k >> 1][nx], l)))
                     apart |= 1 << k;
             }
             if (!apart || !za_eye_centre_held(x, y))
@@ -413,27 +414,36 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
  * nearest in depth, when there is one (those are never changed here, so
  * one pass in place).  Every method's pass ends with it (the soft mask's
  * after its smoothing: contact_rect.scn's acne 10 -> 0). */
+size_t za_borrow_source(int x, int y, int w, int h)
+{
+    uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
+    if (tag == UINT32_MAX || za_eye_centre_held(x, y))
+        return i;
+    code = za_eye_front_code(x, y);
+    for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+            int nx = x + dx, ny = y + dy;
+            uint32_t d;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
+                !za_eye_centre_held(nx, ny))
+                continue;
+            d = za_eye_front_code(nx, ny);
+            d = d > code ? d - code : code - d;
+            if (d < best)
+                best = d, pick = (size_t)ny * ZA_MAX_W + (size_t)nx;
+        }
+    return pick;
+}
+
 static void borrow_silhouettes(za_light_obj *L, int w, int h)
 {
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
-            uint32_t tag = za_eye_patch_tag(x, y), code, best = UINT32_MAX;
-            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick = i;
-            if (tag == UINT32_MAX || za_eye_centre_held(x, y))
-                continue;
-            code = za_eye_front_code(x, y);
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dx = -1; dx <= 1; dx++) {
-                    int nx = x + dx, ny = y + dy;
-                    uint32_t d;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != tag ||
-                        !za_eye_centre_held(nx, ny))
-                        continue;
-                    d = za_eye_front_code(nx, ny);
-                    d = d > code ? d - code : code - d;
-                    if (d < best)
-                        best = d, pick = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                }
+            size_t i = (size_t)y * ZA_MAX_W + (size_t)x, pick;
+            if (za_eye_patch_tag(x, y) == UINT32_MAX || za_eye_centre_held(x, y))
+                continue; /* (the common case, without the call) */
+            pick = za_borrow_source(x, y, w, h);
             L->vis[i] = L->vis[pick];
             L->lit[i] = L->lit[pick];
         }

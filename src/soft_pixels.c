@@ -1,5 +1,6 @@
 /* soft_pixels.c - the soft shadow pass, adaptive on screen (see soft_pixels.h). */
 #include "soft_pixels.h"
+#include "shadow_pixels.h"
 
 #define MIN_COS (ZA_Q2_30_ONE / 64) /* the bias of a point edge-on to a light's centre */
 #define AGREE_COS (ZA_Q2_30_ONE / 10 * 9) /* normals within ~25 degrees */
@@ -25,99 +26,189 @@ void za_soft_pixel(za_light_obj *L, const za_surface *sf, const za_vec3 *from, z
         *aim = seen;
 }
 
-/* An evaluated pixel, as its neighbours see it. */
+/* An evaluated pixel, as its neighbours see it (44 bytes; four rows of
+ * them are kept). */
 typedef struct {
-    za_vec3 aim;    /* the centre of the part of the light it sees, Q16.16 world */
-    za_q2_30 n[3];  /* its normal */
-    uint32_t tag;   /* its patch (za_eye_patch_tag) */
+    za_vec3 aim;          /* the centre of the part of the light it sees, Q16.16 world */
+    za_q2_30 n[3];        /* its normal */
+    int32_t pos_x, pos_y; /* its position in the light's buffer (za_soft_seen), Q.8 texels */
+    int32_t reach_q8;     /* its reach (za_soft_seen), at most INT32_MAX: a smaller one only agrees less */
+    int32_t search_q8;    /* lattice pixels: za_soft_search, at most the buffer's width (else 0: unknown) */
     za_q1_15 vis;
-    int ok;         /* it has a surface that holds its centre */
-    za_soft_seen seen; /* its position in the light's buffer and reach (soft_shadow.h) */
+    uint8_t tag;          /* its patch (za_eye_patch_tag's patch bits) */
+    uint8_t ok;           /* it has a surface that holds its centre, within POS_MAX of the buffer's origin */
 } corner;
 
-/* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
- * mask; c (when not NULL) records it. */
-static void evaluate_surface(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, int x,
-                             int y, corner *c)
+/* A receiver seen farther out in the light's buffer (Q.8 texels) is not
+ * recorded: its neighbours are evaluated. */
+#define POS_MAX ((int64_t)1 << 30)
+
+/* Record c's position and reach from what the mask saw, s; 0 when the
+ * position lies beyond POS_MAX. */
+static int take_seen(corner *c, const za_soft_seen *s)
 {
+    if (s->pos_x < -POS_MAX || s->pos_x > POS_MAX || s->pos_y < -POS_MAX || s->pos_y > POS_MAX)
+        return 0;
+    c->pos_x = (int32_t)s->pos_x, c->pos_y = (int32_t)s->pos_y;
+    c->reach_q8 = (int32_t)za_max64(za_min64(s->reach_q8, INT32_MAX), INT32_MIN);
+    return 1;
+}
+
+/* One pass over a frame: its light, eye, point of view and bias. */
+typedef struct {
+    za_light_obj *L;
+    const za_view *eye;
+    const za_vec3 *from;
+    za_bias_mode bias;
+    int x0, w; /* its columns [x0, w) (covered_box) */
+} pass;
+
+/* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
+ * mask; c (when not NULL) records it.  A silhouette pixel that takes a
+ * neighbour's vis and lit at the end of the pass (shadow_pixels.c
+ * borrow_silhouettes) is not evaluated for itself (nothing reads its own
+ * before: the smoothing, the edges and the creases read only pixels that
+ * hold their centre), but, when recorded, at that neighbour's surface:
+ * the value it will show, and a record its neighbours can be
+ * interpolated from. */
+static void evaluate_surface(const pass *p, const za_surface *sf, int x, int y, corner *c)
+{
+    za_light_obj *L = p->L;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    za_surface source;
     za_vec3 aim;
     L->vis[i] = L->lit[i] = 0;
     if (c)
         c->ok = 0;
     if (!sf)
         return;
-    za_soft_pixel(L, sf, from, bias, &L->vis[i], &L->lit[i], &aim);
+    if (!za_eye_centre_held(x, y)) {
+        int w, h;
+        size_t j;
+        za_eye_size(&w, &h);
+        j = za_borrow_source(x, y, w, h);
+        if (j != i && (!c || !za_eye_surface(p->eye, (int)(j % ZA_MAX_W), (int)(j / ZA_MAX_W), &source)))
+            return;
+        if (j != i)
+            sf = &source;
+    }
+    za_soft_pixel(L, sf, p->from, p->bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
-        c->seen = L->soft.seen;
+        c->search_q8 = 0;
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf->n[j];
-        c->tag = za_eye_patch_tag(x, y);
+        c->tag = (uint8_t)za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
-        c->ok = za_eye_centre_held(x, y);
+        c->ok = (sf == &source || za_eye_centre_held(x, y)) && take_seen(c, &L->soft.seen);
     }
 }
 
 /* Evaluate pixel (x, y) with the mask; c (when not NULL) records it. */
-static void evaluate_at(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                        corner *c)
+static void evaluate_at(const pass *p, int x, int y, corner *c)
 {
     za_surface sf;
-    evaluate_surface(L, za_eye_surface(eye, x, y, &sf) ? &sf : NULL, from, bias, x, y, c);
+    evaluate_surface(p, za_eye_surface(p->eye, x, y, &sf) ? &sf : NULL, x, y, c);
 }
 
-/* The mean of the n (2 or 4) pixels' positions in the light's buffer,
- * and their smallest reach. */
-static za_soft_seen mean_seen(const corner *const *cs, int n)
+/* The mean of the n (2 or 4) pixels' positions in the light's buffer
+ * (Q.8 texels, rounded down). */
+static void mean_pos(const corner *const *cs, int n, int64_t *mx, int64_t *my)
 {
-    za_soft_seen m = {0, 0, INT64_MAX};
+    int64_t sx = 0, sy = 0;
     for (int j = 0; j < n; j++)
-        m.pos_x += cs[j]->seen.pos_x, m.pos_y += cs[j]->seen.pos_y, m.reach_q8 = za_min64(m.reach_q8, cs[j]->seen.reach_q8);
-    m.pos_x = za_asr64(m.pos_x, n == 4 ? 2 : 1), m.pos_y = za_asr64(m.pos_y, n == 4 ? 2 : 1);
-    return m;
+        sx += cs[j]->pos_x, sy += cs[j]->pos_y;
+    *mx = za_asr64(sx, n == 4 ? 2 : 1), *my = za_asr64(sy, n == 4 ? 2 : 1);
 }
 
-/* Whether the n evaluated pixels cs around (x, y), whose surface is sf,
- * agree with it and with each other: one smooth surface, visibilities
- * within ZA_SOFT_SPREAD of each other, and at the coarse level (4 pixels
- * apart) every fully lit one's reach at least twice its distance in the
- * light's buffer from their mean (soft_pixels.h). */
-static int agree(const corner *const *cs, int n, int x, int y, const za_surface *sf, int coarse)
+/* Whether layer bound t holds nothing or patch tag alone. */
+static int alone(uint32_t t, uint32_t tag) { return za_layer_code(t) == 0 || (t & ZA_TAG_BITS) == tag; }
+
+/* Whether the light's buffer holds no texel of a patch other than tag
+ * (either layer) within twice the widest search of the n pixels cs
+ * around the box of their positions (the pyramid's bounds of its tiles,
+ * or of its squares of 64 or 256 where that box spans 8 tiles or more):
+ * then no pixel between them has a blocker of another patch. */
+static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, uint32_t tag)
+{
+    static const int side[3] = {ZA_SOFT_TILE, 64, 256}; /* levels 1, 2, 3 */
+    const za_soft_bound *bounds[3] = {sl->tile, sl->sq64, sl->sq256};
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN, r = 0;
+    int tx0, tx1, ty0, ty1, k = 0;
+    for (int j = 0; j < n; j++) {
+        if (cs[j]->search_q8 <= 0)
+            return 0; /* unknown */
+        x0 = za_min64(x0, cs[j]->pos_x), x1 = za_max64(x1, cs[j]->pos_x);
+        y0 = za_min64(y0, cs[j]->pos_y), y1 = za_max64(y1, cs[j]->pos_y);
+        r = za_max64(r, cs[j]->search_q8);
+    }
+    r = 2 * r + ZA_TEXEL_ONE; /* (scan's square grows by a texel) */
+    tx0 = (int)za_max64(za_asr64(x0 - r, ZA_TEXEL_BITS), 0), tx1 = (int)za_min64(za_asr64(x1 + r, ZA_TEXEL_BITS), ZA_LIGHT_SIZE - 1);
+    ty0 = (int)za_max64(za_asr64(y0 - r, ZA_TEXEL_BITS), 0), ty1 = (int)za_min64(za_asr64(y1 + r, ZA_TEXEL_BITS), ZA_LIGHT_SIZE - 1);
+    if (tx0 > tx1 || ty0 > ty1)
+        return 1; /* off the buffer: nothing there */
+    while (k < 2 && za_max32(tx1 - tx0, ty1 - ty0) >= 8 * side[k])
+        k++;
+    for (int ty = ty0 / side[k]; ty <= ty1 / side[k]; ty++)
+        for (int tx = tx0 / side[k]; tx <= tx1 / side[k]; tx++) {
+            const za_soft_bound *b = &bounds[k][ty * ZA_SOFT_NODES(k + 1) + tx];
+            if (!alone(b->up, tag) || !alone(b->lo, tag))
+                return 0;
+        }
+    return 1;
+}
+
+/* Whether normals a and b (unit within 2 LSB: their dot product is then
+ * above AGREE_COS) are the same: one planar piece's pixels share one. */
+static int same_normal(const za_q2_30 a[3], const za_q2_30 b[3]) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+
+/* Whether the n evaluated pixels cs around (x, y), s pixels apart, whose
+ * surface is sf, agree with it and with each other: one smooth surface,
+ * visibilities within ZA_SOFT_SPREAD of each other; at 4 pixels apart
+ * every fully lit one's reach at least twice its distance in the light's
+ * buffer from their mean; at 8, all fully lit or all fully hidden, and no
+ * other patch near them in the light's buffer (patch_alone) (soft_pixels.h). */
+static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, const za_surface *sf, int s)
 {
     uint32_t tag = za_eye_patch_tag(x, y);
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
-    za_soft_seen m = mean_seen(cs, n);
+    int64_t mx = 0, my = 0;
     if (!za_eye_centre_held(x, y))
         return 0;
+    if (s >= 4)
+        mean_pos(cs, n, &mx, &my);
     for (int j = 0; j < n; j++) {
-        int64_t dx = cs[j]->seen.pos_x - m.pos_x, dy = cs[j]->seen.pos_y - m.pos_y;
-        int64_t d = za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy); /* Q.8 texels */
-        if (!cs[j]->ok || cs[j]->tag != tag || za_dot30(cs[j]->n, sf->n) < AGREE_COS ||
-            (coarse && cs[j]->vis == ZA_Q1_15_ONE && cs[j]->seen.reach_q8 / 2 < d))
+        if (!cs[j]->ok || cs[j]->tag != tag || (!same_normal(cs[j]->n, sf->n) && za_dot30(cs[j]->n, sf->n) < AGREE_COS))
             return 0;
+        if (s >= 4 && cs[j]->vis == ZA_Q1_15_ONE) {
+            int64_t dx = cs[j]->pos_x - mx, dy = cs[j]->pos_y - my;
+            if (cs[j]->reach_q8 / 2 < za_max64(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy)) /* Q.8 texels */
+                return 0;
+        }
         lo = cs[j]->vis < lo ? cs[j]->vis : lo, hi = cs[j]->vis > hi ? cs[j]->vis : hi;
     }
+    if (s == 8)
+        return (lo == ZA_Q1_15_ONE || hi == 0) && patch_alone(sl, cs, n, tag);
     return hi - lo <= ZA_SOFT_SPREAD;
 }
 
 /* Pixel (x, y) from the n (2 or 4) pixels cs around it: their mean
  * visibility and mean aim where they agree, else evaluated; c, at the
  * coarse level only (else NULL), records it for the next level. */
-static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int x, int y,
-                 const corner *const *cs, int n, corner *c)
+static void fill(const pass *p, int x, int y, const corner *const *cs, int n, int s, corner *c)
 {
+    za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface sf;
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!za_eye_surface(eye, x, y, &sf)) {
-        evaluate_surface(L, NULL, from, bias, x, y, c);
+    if (!za_eye_surface(p->eye, x, y, &sf)) {
+        evaluate_surface(p, NULL, x, y, c);
         return;
     }
-    if (!agree(cs, n, x, y, &sf, c != NULL)) {
-        evaluate_surface(L, &sf, from, bias, x, y, c);
+    if (!agree(&L->soft, cs, n, x, y, &sf, s)) {
+        evaluate_surface(p, &sf, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)
@@ -132,49 +223,77 @@ static void fill(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bi
         c->aim = aim;
         for (int j = 0; j < 3; j++)
             c->n[j] = sf.n[j];
-        c->tag = za_eye_patch_tag(x, y);
+        int64_t mx, my;
+        c->tag = (uint8_t)za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
         c->ok = 1; /* agree: its centre is held */
-        c->seen = mean_seen(cs, n);
+        mean_pos(cs, n, &mx, &my);
+        c->pos_x = (int32_t)mx, c->pos_y = (int32_t)my; /* (between theirs) */
+        c->reach_q8 = INT32_MAX;
+        for (int j = 0; j < n; j++)
+            c->reach_q8 = za_min32(c->reach_q8, cs[j]->reach_q8);
+        c->search_q8 = 0;
     }
 }
 
-/* One pass over a frame: its light, eye, point of view and bias. */
-typedef struct {
-    za_light_obj *L;
-    const za_view *eye;
-    const za_vec3 *from;
-    za_bias_mode bias;
-    int x0, w; /* its columns [x0, w) (covered_box) */
-} pass;
-
-/* Row y's pixels of even x (records r, pixel x at [x / 2]) from the
- * lattice: x % 4 == 0 evaluated, x % 4 == 2 filled from those at x +- 2. */
-static void lattice_row(const pass *p, int y, corner *r)
+/* Whether pixel (x, y) shows nothing; then its vis and lit are 0 and c
+ * (when not NULL) records no surface, as evaluate_surface has them, at
+ * no call (half the covered box's pixels are empty on testbed_soft). */
+static int blank(const pass *p, int x, int y, corner *c)
 {
-    for (int x = p->x0; x < p->w; x += 4)
-        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
-    for (int x = p->x0 + 2; x < p->w; x += 4) {
-        const corner *ch[2] = {&r[x / 2 - 1], &r[x / 2 + 1]};
-        if (x + 2 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, &r[x / 2]);
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    if (za_eye_patch_tag(x, y) != UINT32_MAX)
+        return 0;
+    p->L->vis[i] = p->L->lit[i] = 0;
+    if (c)
+        c->ok = 0;
+    return 1;
+}
+
+/* Row y's lattice pixels, x % s == 0 (s = 8, or 4 in the last rows),
+ * evaluated (records r, pixel x at [x / 2]). */
+static void lattice_row(const pass *p, int y, int s, corner *r)
+{
+    for (int x = p->x0; x < p->w; x += s) {
+        evaluate_at(p, x, y, &r[x / 2]);
+        if (s == 8 && r[x / 2].ok) /* (only the widest level asks) */
+            r[x / 2].search_q8 = (int32_t)za_min64(za_soft_search(&p->L->soft), (int64_t)ZA_LIGHT_SIZE * ZA_TEXEL_ONE);
+    }
+}
+
+/* Row y's pixels of x % s == s / 2 (records r, whose x % s == 0 are
+ * recorded) filled from those at x +- s / 2 (at the last column,
+ * evaluated). */
+static void halve_row(const pass *p, int y, int s, corner *r)
+{
+    const int d = s / 2;
+    for (int x = p->x0 + d; x < p->w; x += s) {
+        const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
+        if (blank(p, x, y, &r[x / 2]))
+            continue;
+        if (x + d < p->w)
+            fill(p, x, y, ch, 2, s, &r[x / 2]);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, &r[x / 2]);
+            evaluate_at(p, x, y, &r[x / 2]);
     }
 }
 
-/* Row y's pixels of even x (records r) between rows y - 2 and y + 2 (up,
- * dn): x % 4 == 0 from the two above and below, x % 4 == 2 from the four
- * diagonal ones (at the last column, the two above and below). */
-static void between_row(const pass *p, int y, const corner *up, const corner *dn, corner *r)
+/* Row y's pixels of x % (s / 2) == 0 (records r) between rows y - s / 2
+ * and y + s / 2 (up, dn, recorded there): x % s == 0 from the two above
+ * and below, x % s == s / 2 from the four diagonal ones (at the last
+ * column, the two above and below). */
+static void between_row(const pass *p, int y, int s, const corner *up, const corner *dn, corner *r)
 {
-    for (int x = p->x0; x < p->w; x += 2) {
+    const int d = s / 2;
+    for (int x = p->x0; x < p->w; x += d) {
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
-        if (x % 4 == 2 && x + 2 < p->w) {
-            const corner *cs[4] = {&up[x / 2 - 1], &up[x / 2 + 1], &dn[x / 2 - 1], &dn[x / 2 + 1]};
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, &r[x / 2]);
+        if (blank(p, x, y, &r[x / 2]))
+            continue;
+        if (x % s == d && x + d < p->w) {
+            const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
+            fill(p, x, y, cs, 4, s, &r[x / 2]);
         } else {
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, &r[x / 2]);
+            fill(p, x, y, cv, 2, s, &r[x / 2]);
         }
     }
 }
@@ -184,10 +303,12 @@ static void odd_columns(const pass *p, int y, const corner *r)
 {
     for (int x = p->x0 + 1; x < p->w; x += 2) {
         const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
+        if (blank(p, x, y, NULL))
+            continue;
         if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, ch, 2, NULL);
+            fill(p, x, y, ch, 2, 2, NULL);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL); /* the last column, none to its right */
+            evaluate_at(p, x, y, NULL); /* the last column, none to its right */
     }
 }
 
@@ -199,12 +320,14 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
     for (int x = p->x0; x < p->w; x++) {
         const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
+        if (blank(p, x, y, NULL))
+            continue;
         if (x % 2 == 0)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cv, 2, NULL);
+            fill(p, x, y, cv, 2, 2, NULL);
         else if (x + 1 < p->w)
-            fill(p->L, p->eye, p->from, p->bias, x, y, cs, 4, NULL);
+            fill(p, x, y, cs, 4, 2, NULL);
         else
-            evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+            evaluate_at(p, x, y, NULL);
     }
 }
 
@@ -212,32 +335,55 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
 static void evaluated_row(const pass *p, int y)
 {
     for (int x = p->x0; x < p->w; x++)
-        evaluate_at(p->L, p->eye, p->from, p->bias, x, y, NULL);
+        evaluate_at(p, x, y, NULL);
 }
 
 /* The part of the w x h image the pass walks: columns [*x0, *x1) and
  * rows [*y0, *y1) holding every pixel that shows a surface (shown, as
- * za_soft_pixels has it), from lattice
- * columns and rows (multiples of 4) to the first lattice column and row
- * past them (or the image's edge).  The pass outside it would evaluate
- * empty pixels only, and its edges see empty lattice pixels beyond them
- * as the whole image's do: the same results, bit for bit.  Returns 0 when
+ * za_soft_pixels has it), from lattice columns and rows (multiples of 8)
+ * to the first lattice column and row past them (or the image's edge):
+ * the pass outside it would evaluate empty pixels only.  Returns 0 when
  * nothing is seen. */
 static int covered_box(const int shown[4], int w, int h, int *x0, int *x1, int *y0, int *y1)
 {
     if (shown[0] >= shown[1] || shown[2] >= shown[3])
         return 0;
-    *x0 = shown[0] & ~3, *x1 = za_min32(w, ((shown[1] - 1) & ~3) + 5);
-    *y0 = shown[2] & ~3, *y1 = za_min32(h, ((shown[3] - 1) & ~3) + 5);
+    *x0 = shown[0] & ~7, *x1 = za_min32(w, ((shown[1] - 1) & ~7) + 9);
+    *y0 = shown[2] & ~7, *y1 = za_min32(h, ((shown[3] - 1) & ~7) + 9);
     return 1;
+}
+
+/* The records of the even pixels of four rows: the lattice rows y0 and
+ * y0 + 8 (multiples of 8, alternately), y0 + 4, and y0 + 2 then y0 + 6
+ * (band takes them in that order). */
+static corner rows[4][ZA_MAX_W / 2 + 1];
+static corner *row_at(int y) { return y % 8 == 0 ? rows[(y / 8) % 2] : y % 8 == 4 ? rows[2] : rows[3]; }
+
+/* Rows y0 + 1 .. y0 + s between lattice rows y0 and y0 + s (s = 8 or 4),
+ * the records of row y0's even pixels made: row y0 + s's lattice (and at
+ * s = 8 row y0 + 4's pixels of multiples of 4), then by bands of 4 rows
+ * their even pixels at 2 and their odd pixels (so that row y0 + 2's
+ * records are done with before row y0 + 6's are made). */
+static void band(const pass *p, int y0, int s)
+{
+    lattice_row(p, y0 + s, s, row_at(y0 + s));
+    if (s == 8) {
+        halve_row(p, y0 + 8, 8, row_at(y0 + 8));
+        between_row(p, y0 + 4, 8, row_at(y0), row_at(y0 + 8), row_at(y0 + 4));
+    }
+    for (int y = y0; y < y0 + s; y += 4) {
+        halve_row(p, y + 4, 4, row_at(y + 4));
+        between_row(p, y + 2, 4, row_at(y), row_at(y + 4), row_at(y + 2));
+        odd_columns(p, y + 2, row_at(y + 2));
+        odd_columns(p, y + 4, row_at(y + 4));
+        odd_row(p, y + 1, row_at(y), row_at(y + 2));
+        odd_row(p, y + 3, row_at(y + 2), row_at(y + 4));
+    }
 }
 
 void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
                     int box[4])
 {
-    /* the records of the even pixels of rows y0, y0 + 2 and y0 + 4, row y
-     * at [(y / 2) % 3] */
-    static corner rows[3][ZA_MAX_W / 2 + 1];
     pass p = {L, eye, from, bias, 0, 0};
     int w, h, y0;
     za_eye_size(&w, &h);
@@ -245,21 +391,21 @@ void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za
     if (!covered_box(shown, w, h, &p.x0, &p.w, &y0, &h))
         return;
     box[0] = p.x0, box[1] = p.w, box[2] = y0, box[3] = h;
-    lattice_row(&p, y0, rows[(y0 / 2) % 3]);
-    odd_columns(&p, y0, rows[(y0 / 2) % 3]);
-    for (; y0 + 4 < h; y0 += 4) {
-        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3], *r4 = rows[(y0 / 2 + 2) % 3];
-        lattice_row(&p, y0 + 4, r4);
-        between_row(&p, y0 + 2, r0, r4, r2);
-        odd_columns(&p, y0 + 2, r2);
-        odd_columns(&p, y0 + 4, r4);
-        odd_row(&p, y0 + 1, r0, r2);
-        odd_row(&p, y0 + 3, r2, r4);
+    lattice_row(&p, y0, 8, row_at(y0));
+    halve_row(&p, y0, 8, row_at(y0));
+    halve_row(&p, y0, 4, row_at(y0));
+    odd_columns(&p, y0, row_at(y0));
+    for (; y0 + 8 < h; y0 += 8)
+        band(&p, y0, 8);
+    if (y0 + 4 < h) { /* 4 to 7 rows below the last lattice row y0 (at the image's edge) */
+        band(&p, y0, 4);
+        y0 += 4;
     }
     /* the last 1 to 3 rows below the last lattice row y0 */
     if (y0 + 2 < h) {
-        corner *r0 = rows[(y0 / 2) % 3], *r2 = rows[(y0 / 2 + 1) % 3];
-        lattice_row(&p, y0 + 2, r2);
+        corner *r0 = row_at(y0), *r2 = row_at(y0 + 2);
+        lattice_row(&p, y0 + 2, 4, r2);
+        halve_row(&p, y0 + 2, 4, r2);
         odd_columns(&p, y0 + 2, r2);
         odd_row(&p, y0 + 1, r0, r2);
         if (y0 + 3 < h)
