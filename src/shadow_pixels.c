@@ -377,15 +377,15 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
         /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
         const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
         const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
+        const int rows_in = (nv[0] ? 3 : 0) | (nv[1] ? 12 : 0); /* the diagonal neighbours k on the image's rows */
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
+            const int in = rows_in & (x > 0 ? 15 : 10) & (x + 1 < w ? 15 : 5); /* and columns */
             int32_t sv = 0, sl = 0;
             int apart = 0, moved = 0;
-            for (int k = 0; k < 4; k++) { /* first the diagonal neighbours that differ */
-                int nx = x + (k & 1 ? 1 : -1);
-                if (nv[k >> 1] && nx >= 0 && nx < w && (far_apart(nv[k >> 1][nx], v) | far_apart(nl[k >> 1][nx], l)))
+            for (int k = 0; k < 4; k++) /* first the diagonal neighbours that differ */
+                if (in >> k & 1 && (far_apart(nv[k >> 1][x + (k & 1 ? 1 : -1)], v) | far_apart(nl[k >> 1][x + (k & 1 ? 1 : -1)], l)))
                     apart |= 1 << k;
-            }
             if (!apart || !za_eye_centre_held(x, y))
                 continue;
             for (int k = 0; k < 4; k++) {
