@@ -288,7 +288,7 @@ static int64_t scale_x(const za_soft_state *sl, int64_t dc) { return mul_shr(dc 
 static int64_t scale_y(const za_soft_state *sl, int64_t dc) { return mul_shr(dc * sl->da_q16 >> 16, sl->fy_q8, 32); }
 
 /* Both (scale_x, scale_y), their common product once. */
-static void scale_xy(const za_soft_state *sl, int64_t dc, int64_t *sx, int64_t *sy)
+static inline void scale_xy(const za_soft_state *sl, int64_t dc, int64_t *sx, int64_t *sy)
 {
     int64_t a = dc * sl->da_q16 >> 16;
     *sx = mul_shr(a, sl->fx_q8, 32), *sy = mul_shr(a, sl->fy_q8, 32);
@@ -325,6 +325,7 @@ typedef struct {
     const uint16_t *shape; /* the samples of the light (rows of the mask), n_shape of them */
     int n_shape;
     int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
+    int windows;          /* own_window may apply: a mask (not a segment's) read texel by texel (scan) */
 } receiver;
 
 /* The receiver's tangent plane along a row of texels, in steps of one
@@ -924,6 +925,70 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     return hit;
 }
 
+/* A cell's window (own_window): the texel columns [xa, xb] whose texels'
+ * images may reach the light along x, the rows [ya, yb] along y. */
+typedef struct {
+    int xa, xb, ya, yb;
+} reach_window;
+
+/* The texels [*a, *b] (one axis) whose squares, widened by half a texel
+ * each side (a rim's most, block_soft), reach [-s, s] about the receiver
+ * at pos (Q.8): t T - pos - T/2 <= s and (t + 1) T - pos + T/2 >= -s.
+ * Clamped to the buffer (+-1) while still 64-bit. */
+static void reach_span(int64_t s, int64_t pos, int *a, int *b)
+{
+    int64_t lo = -za_asr64(s + HALF_TEXEL + TEXEL - pos, 8), hi = za_asr64(s + HALF_TEXEL + pos, 8);
+    *a = (int)za_max64(za_min64(lo, ZA_LIGHT_SIZE), -1), *b = (int)za_max64(za_min64(hi, ZA_LIGHT_SIZE), -1);
+}
+
+/* The window of a cell bounded by bd whose texels are all of the
+ * receiver's own patch (either layer), where rc->windows (a soft mask's
+ * texel by texel; not a segment's, whose rows are another test): a texel that draws
+ * nothing has no other effect (its code is not seen: seen_code is other
+ * patches'), so scan_layers need not read it.  NULL where none. */
+static const reach_window *own_window(const receiver *rc, const za_soft_bound *bd, int gx, int gy, reach_window *w)
+{
+    int64_t sx, sy;
+    if (!rc->windows || (bd->up & ZA_TAG_BITS) != rc->patch_tag ||
+        (za_layer_code(bd->lo) != 0 && (bd->lo & ZA_TAG_BITS) != rc->patch_tag))
+        return NULL;
+    /* the light's half-sizes at the cell's nearest code, in which its every
+     * texel's image lies (a nearer code has the larger image) */
+    scale_xy(rc->sl, za_layer_code(bd->up) - rc->cr, &sx, &sy);
+    if (sx <= 0 || sy <= 0) { /* block_soft draws none of its texels */
+        w->xa = gx + 1, w->xb = gx, w->ya = gy + 1, w->yb = gy;
+    } else {
+        /* its first column's (row's) square widened as by reach_span */
+        int64_t ex0 = (int64_t)gx * TEXEL - rc->pos_x - HALF_TEXEL, ey0 = (int64_t)gy * TEXEL - rc->pos_y - HALF_TEXEL;
+        if ((ex0 + (ZA_SOFT_CELL - 1) * TEXEL <= sx && ex0 + 2 * TEXEL >= -sx) ||
+            (ey0 + (ZA_SOFT_CELL - 1) * TEXEL <= sy && ey0 + 2 * TEXEL >= -sy))
+            return NULL; /* every column reaches the light along x, or every row along y: nothing left out */
+        reach_span(sx, rc->pos_x, &w->xa, &w->xb);
+        reach_span(sy, rc->pos_y, &w->ya, &w->yb);
+    }
+    /* nor an empty texel (code 0, patch 0: another's, seen) a blocker there */
+    return rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, ZA_SOFT_CELL, 0)) >= 0 ? w : NULL;
+}
+
+/* scan_layers over [x0, x1] x [y0, y1] within window w: the rows that
+ * may reach the light along y whole, the others in its columns only.  The
+ * final mask does not depend on the order of the blockers (each ORs its
+ * own image; block_soft skips only what is set already). */
+static int scan_window(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, const reach_window *w,
+                       uint16_t *mask)
+{
+    const int a = za_max32(x0, w->xa), b = za_min32(x1, w->xb), r0 = za_max32(y0, w->ya), r1 = za_min32(y1, w->yb);
+    int hit;
+    if (r0 > r1)
+        return a <= b && scan_layers(rc, a, b, y0, y1, which, mask, NULL);
+    hit = scan_layers(rc, x0, x1, r0, r1, which, mask, NULL);
+    if (a <= b) {
+        hit |= scan_layers(rc, a, b, y0, r0 - 1, which, mask, NULL);
+        hit |= scan_layers(rc, a, b, r1 + 1, y1, which, mask, NULL);
+    }
+    return hit;
+}
+
 /* The cell at texel (gx, gy), bounded by bd, within the search square
  * [x0, x1] x [y0, y1], texel by texel, but with a mask a quarter at a time where it is
  * whole in the square and one blocker (block_quad); returns whether one
@@ -935,6 +1000,7 @@ static int scan_cell(const receiver *rc, const za_soft_bound *bd, int lower, int
 {
     int done = 0; /* bit 2 (qy / 2) + qx / 2: the quarter at (gx + qx, gy + qy) taken whole */
     const unsigned which = !lower ? 1u : layer_may_block(rc, bd->up, gx, gy, ZA_SOFT_CELL) ? 3u : 2u;
+    reach_window w;
     /* not in a cell of the receiver's own patch alone: no quarter of it is another's */
     if (mask && !rc->sl->fine && rc->has_plane && !rc->b->has_cover && (bd->up & ZA_TAG_BITS) != rc->patch_tag && !lower)
         for (int q = 0; q < 4; q++) {
@@ -942,9 +1008,12 @@ static int scan_cell(const receiver *rc, const za_soft_bound *bd, int lower, int
             if (qx >= x0 && qx + 1 <= x1 && qy >= y0 && qy + 1 <= y1 && block_quad(rc, qx, qy, mask))
                 done |= 1 << q;
         }
-    if (!done) /* the whole cell in one pass: the plane stepped along its rows */
-        return scan_layers(rc, za_max32(x0, gx), za_min32(x1, gx + ZA_SOFT_CELL - 1), za_max32(y0, gy),
-                           za_min32(y1, gy + ZA_SOFT_CELL - 1), which, mask, f);
+    if (!done) { /* the whole cell in one pass: the plane stepped along its rows */
+        x0 = za_max32(x0, gx), x1 = za_min32(x1, gx + ZA_SOFT_CELL - 1);
+        y0 = za_max32(y0, gy), y1 = za_min32(y1, gy + ZA_SOFT_CELL - 1);
+        return own_window(rc, bd, gx, gy, &w) ? scan_window(rc, x0, x1, y0, y1, which, &w, mask)
+                                                    : scan_layers(rc, x0, x1, y0, y1, which, mask, f);
+    }
     for (int q = 0; q < 4; q++) {
         int qx = gx + 2 * (q & 1), qy = gy + (q & 2);
         if (!(done >> q & 1))
@@ -1057,6 +1126,7 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
     /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
     rc->side = rc->side_y =
         sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
+    rc->windows = mask && sl->kind != ZA_LIGHT_SEGMENT && rc->side == 1;
     {
         const int top = sl->flat ? 1 : ZA_SOFT_LEVELS - 1, n = ZA_SOFT_NODES(top);
         descend(rc, top, 0, n - 1, 0, n - 1, x0, x1, y0, y1, mask, f);
@@ -1071,6 +1141,7 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
     rc->patch_tag = za_tag(patch, 0);
     rc->b = b;
     rc->side = rc->side_y = 1;
+    rc->windows = 0;
     rc->sl = sl;
     rc->pos_x = pos_x;
     rc->pos_y = pos_y;
