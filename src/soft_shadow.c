@@ -366,6 +366,7 @@ typedef struct {
     const uint16_t *shape; /* the samples of the light (rows of the mask), n_shape of them */
     int n_shape;
     int side, side_y;     /* texels a block read as one (scan: bounded work), 1 1 but for wide searches */
+    int windows;          /* own_window may apply: a mask (not a segment's) read texel by texel (scan) */
 } receiver;
 
 /* The receiver's tangent plane along a row of texels, in steps of one
@@ -982,16 +983,15 @@ static void reach_span(int64_t s, int64_t pos, int *a, int *b)
 }
 
 /* The window of a cell bounded by bd whose texels are all of the
- * receiver's own patch (either layer), as a soft mask's texel by texel
- * (not a segment's: its rows are another test): there a texel that draws
+ * receiver's own patch (either layer), where rc->windows (a soft mask's
+ * texel by texel; not a segment's, whose rows are another test): a texel that draws
  * nothing has no other effect (its code is not seen: seen_code is other
  * patches'), so scan_layers need not read it.  NULL where none. */
-static const reach_window *own_window(const receiver *rc, const za_soft_bound *bd, int gx, int gy,
-                                      const uint16_t *mask, reach_window *w)
+static const reach_window *own_window(const receiver *rc, const za_soft_bound *bd, int gx, int gy, reach_window *w)
 {
     int64_t sx, sy;
-    if (!mask || rc->sl->kind == ZA_LIGHT_SEGMENT || rc->side != 1 || rc->side_y != 1 ||
-        (bd->up & ZA_TAG_BITS) != rc->patch_tag || (za_layer_code(bd->lo) != 0 && (bd->lo & ZA_TAG_BITS) != rc->patch_tag))
+    if (!rc->windows || (bd->up & ZA_TAG_BITS) != rc->patch_tag ||
+        (za_layer_code(bd->lo) != 0 && (bd->lo & ZA_TAG_BITS) != rc->patch_tag))
         return NULL;
     /* the light's half-sizes at the cell's nearest code, in which its every
      * texel's image lies (a nearer code has the larger image) */
@@ -999,10 +999,13 @@ static const reach_window *own_window(const receiver *rc, const za_soft_bound *b
     if (sx <= 0 || sy <= 0) { /* block_soft draws none of its texels */
         w->xa = gx + 1, w->xb = gx, w->ya = gy + 1, w->yb = gy;
     } else {
+        /* its first column's (row's) square widened as by reach_span */
+        int64_t ex0 = (int64_t)gx * TEXEL - rc->pos_x - HALF_TEXEL, ey0 = (int64_t)gy * TEXEL - rc->pos_y - HALF_TEXEL;
+        if ((ex0 + (ZA_SOFT_CELL - 1) * TEXEL <= sx && ex0 + 2 * TEXEL >= -sx) ||
+            (ey0 + (ZA_SOFT_CELL - 1) * TEXEL <= sy && ey0 + 2 * TEXEL >= -sy))
+            return NULL; /* every column reaches the light along x, or every row along y: nothing left out */
         reach_span(sx, rc->pos_x, &w->xa, &w->xb);
         reach_span(sy, rc->pos_y, &w->ya, &w->yb);
-        if ((w->xa <= gx && w->xb >= gx + ZA_SOFT_CELL - 1) || (w->ya <= gy && w->yb >= gy + ZA_SOFT_CELL - 1))
-            return NULL; /* every column reaches the light along x, or every row along y: nothing left out */
     }
     /* nor an empty texel (code 0, patch 0: another's, seen) a blocker there */
     return rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, ZA_SOFT_CELL, 0)) >= 0 ? w : NULL;
@@ -1049,7 +1052,7 @@ static int scan_cell(const receiver *rc, const za_soft_bound *bd, int lower, int
     if (!done) { /* the whole cell in one pass: the plane stepped along its rows */
         x0 = za_max32(x0, gx), x1 = za_min32(x1, gx + ZA_SOFT_CELL - 1);
         y0 = za_max32(y0, gy), y1 = za_min32(y1, gy + ZA_SOFT_CELL - 1);
-        return own_window(rc, bd, gx, gy, mask, &w) ? scan_window(rc, x0, x1, y0, y1, which, &w, mask)
+        return own_window(rc, bd, gx, gy, &w) ? scan_window(rc, x0, x1, y0, y1, which, &w, mask)
                                                     : scan_layers(rc, x0, x1, y0, y1, which, mask, f);
     }
     for (int q = 0; q < 4; q++) {
@@ -1164,6 +1167,7 @@ static void scan(receiver *rc, uint16_t *mask, fossum_sum *f)
     /* a segment's search is one row: at most 2 ZA_LIGHT_SIZE layer texels */
     rc->side = rc->side_y =
         sl->kind == ZA_LIGHT_SEGMENT ? 1 : (int)((za_max64(rx, ry) >> 8) + ZA_SOFT_R_MAX - 1) / ZA_SOFT_R_MAX;
+    rc->windows = mask && sl->kind != ZA_LIGHT_SEGMENT && rc->side == 1;
     {
         const int top = sl->flat ? 1 : ZA_SOFT_LEVELS - 1, n = ZA_SOFT_NODES(top);
         descend(rc, top, 0, n - 1, 0, n - 1, x0, x1, y0, y1, mask, f);
@@ -1178,6 +1182,7 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
     rc->patch_tag = za_tag(patch, 0);
     rc->b = b;
     rc->side = rc->side_y = 1;
+    rc->windows = 0;
     rc->sl = sl;
     rc->pos_x = pos_x;
     rc->pos_y = pos_y;
