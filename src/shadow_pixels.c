@@ -111,7 +111,9 @@ static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
 
 /* The normal a quarter pixel from (x, y)'s centre towards its neighbours
  * at (x + sx, y) and (x, y + sy): moved a quarter of the way to each of
- * theirs (of the same patch), so a terminator falls within the pixel. */
+ * theirs (of the same patch: the surfaces', since a pixel whose front tag
+ * names a patch over another's surface would bend it towards the wrong
+ * one), so a terminator falls within the pixel. */
 static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surface *sf)
 {
     int64_t m[3] = {4 * (int64_t)sf->n[0], 4 * (int64_t)sf->n[1], 4 * (int64_t)sf->n[2]};
@@ -121,8 +123,7 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
     for (int a = 0; a < 2; a++) {
         int nx = x + (a ? 0 : sx), ny = y + (a ? sy : 0);
         za_surface nb;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h || za_eye_patch_tag(nx, ny) != za_eye_patch_tag(x, y) ||
-            !za_eye_surface(eye, nx, ny, &nb))
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h || !za_eye_surface(eye, nx, ny, &nb) || nb.patch != sf->patch)
             continue;
         for (int j = 0; j < 3; j++)
             m[j] += (int64_t)nb.n[j] - sf->n[j];

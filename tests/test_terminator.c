@@ -16,7 +16,12 @@
  * four sub-positions give it in steps of 1/4 (main at 7cc77b4: mean error
  * 0.117, worst 0.305, 3 of 148 pixels off by > 0.25; with the corners'
  * normals interpolated and the terminator's share from the plane of N.L:
- * 0.0018 and 0.035).
+ * 0.0018 and 0.035).  The second case sets the ridge on a floor and the
+ * light where the terminator runs about a pixel from the ridge's far foot
+ * (the floor never hides the light from the ridge: the light is above it):
+ * pixels by the foot share a front layer with the floor's, whose normal a
+ * sub-position must not lean towards (main at e6171bb, neighbours by front
+ * tag: mean 0.0259, worst 0.250; by the surface's patch: 0.0028, 0.0195).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -37,8 +42,17 @@
 #define ROT 0.5       /* radians, u's axis from +x towards +z */
 #define WORST_MAX 0.1 /* the largest error over the terminator's pixels */
 #define MEAN_MAX 0.02 /* their mean error */
+/* The second light's height: N.L = 0 at u = 0.98, about a pixel from the
+ * ridge's far foot on the floor (h'(0.98) (-2 - 0.96) + h(0.98) = y). */
+#define BASE_Y 2.1606
 
-static const double LIGHT[3] = {2.6, 0.9, 1.1};
+
+
+
+
+static const double LOW[3] = {2.6, 0.9, 1.1};
+static double AT_BASE[3]; /* set by test_terminator_at_floor */
+static const double *LIGHT = LOW;
 static za_scene sc;
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -67,13 +81,15 @@ static int hit(const double o[3], const double d[3], double *u, double *v)
     return *u >= 0 && *u <= 1 && *v >= 0 && *v <= 1;
 }
 
-static void build(void)
+static void build(int floor)
 {
     const double kd[3] = {0.7, 0.7, 0.7}, right[3] = {1, 0, 0};
     double cp[16][3], au[3], av[3];
     axes(au, av);
     kit_begin_down(&sc, W, W, 0, 0, 6, 1.45, right);
     kit_light(&sc, "key", ZA_LIGHT_POINT, LIGHT[0], LIGHT[1], LIGHT[2]);
+    if (floor)
+        kit_flat(&sc, -2, 2, -2, 2, 0, kd);
     for (int r = 0; r < 4; r++) /* rows along v, columns along u; heights 0 K K 0 */
         for (int c = 0; c < 4; c++) {
             double u = c / 3.0 - 0.5, v = r / 3.0 - 0.5;
@@ -110,14 +126,13 @@ static double answer(const kit_camera *cam, int x, int y)
     return (double)facing / (SUB * SUB);
 }
 
-static void test_terminator(void **state)
+static void check(int floor)
 {
     kit_image im = {0};
     kit_camera cam;
     double sum = 0, worst = 0;
     int n = 0;
-    (void)state;
-    build();
+    build(floor);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
     kit_camera_of(&sc, &cam);
     for (int y = 0; y < W; y++)
@@ -130,14 +145,33 @@ static void test_terminator(void **state)
             worst = e > worst ? e : worst;
         }
     printf("terminator: %d pixels, mean error %.4f, worst %.4f\n", n, n ? sum / n : 0, worst);
-    assert_true(n > 100); /* the terminator crosses the image */
+    assert_true(n > (floor ? 40 : 100)); /* the terminator crosses the image */
     assert_true(worst <= WORST_MAX);
     assert_true(sum / n <= MEAN_MAX);
     kit_free(&im);
 }
 
+static void test_terminator(void **state)
+{
+    (void)state;
+    check(0);
+}
+
+static void test_terminator_at_floor(void **state)
+{
+    double au[3], av[3];
+    (void)state;
+    axes(au, av);
+    for (int k = 0; k < 3; k++) /* 2 units before the ridge along -u, 2.1606 up */
+        AT_BASE[k] = -2 * au[k];
+    AT_BASE[1] = BASE_Y;
+    LIGHT = AT_BASE;
+    check(1);
+    LIGHT = LOW;
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_terminator)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_terminator), cmocka_unit_test(test_terminator_at_floor)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
