@@ -516,6 +516,26 @@ static void bridge(const za_soft_state *sl, const receiver *rc, int32_t nb, int6
     *hi = za_max64(*hi, a);
 }
 
+/* Widen [*lo, *hi] to the image of a single texel's edge e (Q.8 from the
+ * receiver, the far side from its centre ec) at its surface's free end
+ * along this axis (no neighbour outwards carries it: nout 0), at the code
+ * extrapolated there from its centre cb and its neighbour inwards nin
+ * (1/z is affine on a plane): a surface seen at a slant from the light (a
+ * wall's top from above) is nearer the light at the edge than at the
+ * centre, and the centre's code shrinks the image by that half texel's
+ * share of the depth gap, more the farther the receiver (test_soft_tube's
+ * floor, 2.5 % of the ramp).  Only towards the light: a receding edge keeps
+ * its centre's image. */
+static void free_edge(const za_soft_state *sl, const receiver *rc, int32_t cb, int32_t nin, int32_t nout, int64_t ec,
+                      int64_t e, int axis, int64_t *lo, int64_t *hi)
+{
+    int64_t ce;
+    if (nout || !nin || nin >= cb)
+        return;
+    ce = za_min64(cb + ((int64_t)cb - nin) * (e > ec ? e - ec : ec - e) / TEXEL, ZA_CODE_MAX);
+    bridge(sl, rc, (int32_t)ce, e, axis, lo, hi);
+}
+
 /* The samples of mask row r (light row N - 1 - r) in fine columns [k0,
  * k1] and fine rows [l0, l1] (rev4): columns c with k0 <= 16 c + s <= k1,
  * s its column shift; at the first and last row, only the columns whose
@@ -662,8 +682,16 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL) - (rim_y0 ? 2 * SEG_BAND : 0),
                           za_max64(ey1, cy + side_y * TEXEL) + (rim_y1 ? 2 * SEG_BAND : 0)))
             return; /* (the rows it may reach: its bridges' and a rim's widening below too) */
-        bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &lo, &hi);
-        bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &lo, &hi);
+        {
+            int32_t nl = blocker_code(rc, x - side, y, d, tag), nr = blocker_code(rc, x + side, y, d, tag);
+            bridge(sl, rc, nl, cx - side * TEXEL, 0, &lo, &hi);
+            bridge(sl, rc, nr, cx + side * TEXEL, 0, &lo, &hi);
+            if (side == 1 && cover == 255) {
+                const int64_t tc = (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x; /* the texel's centre */
+                free_edge(sl, rc, cb, nl, nr, tc, ex1, 0, &lo, &hi);
+                free_edge(sl, rc, cb, nr, nl, tc, ex0, 0, &lo, &hi);
+            }
+        }
         sample_range(lo, hi, SEG_N, rc->jx, &cb_lo, &cb_hi);
         if (blocker_code(rc, x, y - side_y, d, tag))
             ey0 = za_min64(ey0, cy - side_y * TEXEL);

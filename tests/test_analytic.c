@@ -1049,6 +1049,65 @@ static void test_plate_rim(void **state)
     assert_true(n >= 60 && rms <= 0.1);
 }
 
+/* ------------------------------------------------------------ m. a segment across a wall's top */
+
+#define M_XW 0.3  /* the wall: x = M_XW, z in [-2, 2], M_HW high */
+#define M_HW 1.8
+#define M_SH 1.25 /* the segment: x in [-M_SH, M_SH] at height J_SY, z = 0 */
+
+/* The fraction of the segment seen from floor point (X, 0, Z), |Z| < 1:
+ * the segment and the point span a plane crossing the wall's top at
+ * height M_HW, where the segment's points on the far side of the wall
+ * beyond sx = M_XW + (M_XW - X) (J_SY - M_HW) / M_HW are hidden. */
+static double across_vis(double X)
+{
+    double sx = M_XW + (M_XW - X) * (J_SY - M_HW) / M_HW;
+    return 1 - (X > M_XW ? overlap1(-M_SH, sx, -M_SH, M_SH) : overlap1(sx, M_SH, -M_SH, M_SH)) / (2 * M_SH);
+}
+
+/* The wall is seen at a slant from the segment's centre: its top, the
+ * free end of its texels, is nearer the light than their centres, and the
+ * floor's ramp on either side is the image of that end (free_edge). */
+static void test_segment_across(void **state)
+{
+    const double kd[3] = {0.6, 0.6, 0.6}, a[3] = {M_XW, 0, -2}, b[3] = {M_XW, 0, 2}, c[3] = {M_XW, M_HW, -2},
+                 d[3] = {M_XW, M_HW, 2};
+    double sd = 0, se = 0;
+    int n = 0;
+    kit_image im = {0};
+    kit_camera cam;
+    za_light *l;
+    (void)state;
+    kit_begin_down(&sc, 200, 80, 0.3, 0, 8, 1.6, RIGHT_X);
+    l = kit_light(&sc, "tube", ZA_LIGHT_SEGMENT, -M_SH, J_SY, 0);
+    l->end = kit_v3(M_SH, J_SY, 0);
+    kit_flat(&sc, -4, 4, -4, 4, 0, kd);
+    kit_quad(&sc, a, b, c, d, kd);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &im), ZA_OK);
+    kit_camera_of(&sc, &cam);
+    for (int y = 0; y < im.h; y++)
+        for (int x = 0; x < im.w; x++) {
+            double want = 0, p[3], dv;
+            int floor = kit_a(&im, x, y) == 1.0;
+            for (int r = 0; r < 16 && floor; r++) {
+                double t = kit_hit_y(&cam, x + (r % 4 + 0.5) / 4, y + (r / 4 + 0.5) / 4, 0, p);
+                floor = fabs(p[0] - M_XW) > 0.05 && fabs(kit_z(&im, x, y) - t) < 1e-2 * t; /* the floor off the wall */
+                want += across_vis(p[0]) / 16;
+            }
+            if (!floor || want <= 0.05 || want >= 0.95)
+                continue; /* the ramps only */
+            dv = kit_vis(&im, 0, x, y) - want;
+            sd += dv, se += dv * dv, n++;
+        }
+    kit_free(&im);
+    printf("segment across a wall: %d floor pixels in its ramps, mean error %+.4f, RMS %.4f\n", n, sd / n, sqrt(se / n));
+    /* measured: mean +0.0048, RMS 0.0098 with the texels' centre codes (the
+     * error growing from +0.003 by the wall to +0.016 at the far end); the
+     * free ends' codes, -0.0006 and 0.0058 */
+    assert_true(n > 4000);
+    assert_true(fabs(sd / n) <= 0.002 && sqrt(se / n) <= 0.008);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1057,7 +1116,7 @@ int main(void)
         cmocka_unit_test(test_penumbra_stacked), cmocka_unit_test(test_hard_tilted), cmocka_unit_test(test_hard_contact),
         cmocka_unit_test(test_soft_contact),      cmocka_unit_test(test_soft_edge_on),
         cmocka_unit_test(test_sub_pixel_penumbra), cmocka_unit_test(test_segment_square),
-        cmocka_unit_test(test_plate_rim),
+        cmocka_unit_test(test_plate_rim),           cmocka_unit_test(test_segment_across),
     };
     if (getenv("ZA_ANALYTIC_ONLY")) /* a test name, * and ? allowed */
         cmocka_set_test_filter(getenv("ZA_ANALYTIC_ONLY"));
