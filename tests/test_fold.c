@@ -233,24 +233,26 @@ static double contour_error(const fold_scene *scene, int *n, int *off)
     return *n ? err / *n : 0;
 }
 
-static void test_contour_mix(void **state)
+/* The contour pixels of scene: enough of them, within the bounds. */
+static void assert_contour(const fold_scene *scene)
 {
     int n, off;
-    double err = contour_error(&FLOOR, &n, &off);
-    (void)state;
+    double err = contour_error(scene, &n, &off);
     assert_true(n >= 40);
     assert_true(err <= MEAN_ERR);
     assert_true(off <= MAX_OFF_SHARE * n);
 }
 
+static void test_contour_mix(void **state)
+{
+    (void)state;
+    assert_contour(&FLOOR);
+}
+
 static void test_past_contour(void **state)
 {
-    int n, off;
-    double err = contour_error(&SHELF, &n, &off);
     (void)state;
-    assert_true(n >= 40);
-    assert_true(err <= MEAN_ERR);
-    assert_true(off <= MAX_OFF_SHARE * n);
+    assert_contour(&SHELF);
 }
 
 /* Whether the ray through image point (px, py) meets the arch first. */
