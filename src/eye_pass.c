@@ -681,7 +681,7 @@ uint32_t za_eye_front_code(int x, int y) { return surface_code((size_t)y * ZA_MA
 int za_eye_in_front_layer(int x, int y, uint32_t code)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    return za_eye_af[i] > 0 && near32(code & ~TAG_BITS, za_eye_zf[i] & ~TAG_BITS, (uint32_t)eye_tf[i] << 16);
+    return za_eye_af[i] > 0 && near32(code & ~TAG_BITS, za_eye_zf[i] & ~TAG_BITS, front_tol(0, i));
 }
 
 /* t (Q16.16) that moves the eye-space point e along its ray onto the

@@ -282,7 +282,6 @@ static void refine_soft(za_light_obj *L, const za_view *eye, const za_vec3 *from
 static uint16_t row_lo[ZA_MAX_H], row_hi[ZA_MAX_H];
 static void find_spans(int h)
 {
-
     for (int y = 0; y < h; y++) {
         int lo, hi;
         za_eye_row_span(y, &lo, &hi); /* nothing is seen outside it */
@@ -672,7 +671,7 @@ static int edge_kind(const za_light_obj *L, const za_view *eye, int x, int y, in
     static const int8_t dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
     const uint8_t *cur = row_st[y & 1], *up = row_st[(y + 1) & 1];
     uint32_t tag = za_eye_patch_tag(x, y);
-    int sc = cur[x], nb[4], edge = 0, other = 0, dark = sc == ST_DARK;
+    int sc = cur[x], nb[4], edge = 0, dark = sc == ST_DARK;
     if (sc == ST_NONE)
         return 0;
     nb[0] = x > 0 ? cur[x - 1] : ST_NONE;
@@ -682,13 +681,18 @@ static int edge_kind(const za_light_obj *L, const za_view *eye, int x, int y, in
     for (int k = 0; k < 4; k++)
         if (nb[k] != ST_NONE) {
             edge |= (nb[k] == ST_LIT) != (sc == ST_LIT);
-            other |= sc == ST_DARK && za_eye_patch_tag(x + dx[k], y + dy[k]) != tag &&
-                     apart(eye, x, y, x + dx[k], y + dy[k]);
             dark |= nb[k] == ST_DARK;
         }
     if (edge)
         return dark ? 2 : 1;
-    return other ? 2 : 0;
+    /* a shadowed pixel beside a surface past a contour (apart: two surfaces
+     * decoded, so only once the cheap tests leave it open) */
+    if (sc == ST_DARK)
+        for (int k = 0; k < 4; k++)
+            if (nb[k] != ST_NONE && za_eye_patch_tag(x + dx[k], y + dy[k]) != tag &&
+                apart(eye, x, y, x + dx[k], y + dy[k]))
+                return 2;
+    return 0;
 }
 
 /* One walk of L's pieces over list r; every walk after the first is

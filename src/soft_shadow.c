@@ -635,6 +635,12 @@ static int segment_open(const uint16_t *mask, int64_t ey0, int64_t ey1)
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
+/* The rim marks (RIM_FOUND, RIM_OPEN) of the cell holding texel (x, y). */
+static uint8_t cell_rims(const za_soft_state *sl, int x, int y)
+{
+    return sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL];
+}
+
 /* The block of rc->side x rc->side_y texels from texel (x, y), its texel
  * `texel` (at + half the sides) a blocker, as one rectangle: its image ORed
  * into the mask, bridged to the neighbouring blocks' of the same patch. */
@@ -658,7 +664,7 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         tag = 0x100u; /* matches no neighbour */
     }
     int rim_y0 = 0, rim_y1 = 0; /* a solid's rim across a segment, found sub-texel */
-    if (side == 1 && side_y == 1 && cover == 255 && sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL] & RIM_FOUND) {
+    if (side == 1 && side_y == 1 && cover == 255 && cell_rims(sl, x, y) & RIM_FOUND) {
         int64_t r;
         ex0 += HALF_TEXEL - rim_offset(rc->b, x, y, -1, 0, tag);
         ex1 -= HALF_TEXEL - rim_offset(rc->b, x, y, 1, 0, tag);
@@ -905,7 +911,7 @@ static int block_upper(const receiver *rc, const za_soft_bound *bd, int gx, int 
     uint32_t tag = bd->up & ZA_TAG_BITS;
     if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
-        (size == ZA_SOFT_CELL ? rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL]
+        (size == ZA_SOFT_CELL ? cell_rims(rc->sl, gx, gy)
                               : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
         return 0; /* a rim in it, or not ringed by its patch */
     return block_square(rc, za_layer_code(bd->up), bd->far, gx, gy, size, spread, mask);
@@ -928,7 +934,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
     const uint32_t *up = rc->b->upper;
     uint32_t tag = up[gy * ZA_LIGHT_SIZE + gx] & ZA_TAG_PATCH;
     int32_t cn = 0, cf = ZA_CODE_MAX;
-    if (tag == rc->patch_tag || rc->sl->rims[gy / ZA_SOFT_CELL * ZA_SOFT_CELLS + gx / ZA_SOFT_CELL] & RIM_FOUND)
+    if (tag == rc->patch_tag || cell_rims(rc->sl, gx, gy) & RIM_FOUND)
         return 0;
     for (int k = 0; k < 4; k++) {
         int x = gx + (k & 1), y = gy + (k >> 1);
@@ -1721,7 +1727,6 @@ static void thin_record(const receiver *rc, const za_thin *r, uint16_t *mask)
         np = nn[0][0] * d[0][0] + nn[0][1] * d[0][1];
         if (np < 0)
             nn[0][0] = -nn[0][0], nn[0][1] = -nn[0][1];
-        thin_reduce(nn, 1);
         while (za_max64(nn[0][0] < 0 ? -nn[0][0] : nn[0][0], nn[0][1] < 0 ? -nn[0][1] : nn[0][1]) >= ((int64_t)1 << 16))
             nn[0][0] = za_asr64(nn[0][0], 1), nn[0][1] = za_asr64(nn[0][1], 1);
         q.n[0] = nn[0][0], q.n[1] = nn[0][1];
