@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "exr_writer.h"
+#include "huge_pages.h"
 #include "png_preview.h"
 #include "progress.h"
 #include "budget_note.h"
@@ -335,5 +336,6 @@ int main(int argc, char **argv)
         return 0;
     if (rc != 0)
         return rc;
+    huge_pages_advise();
     return render(&a);
 }
