@@ -43,45 +43,60 @@ static inline int64_t mul_shr(int64_t a, int64_t b, int n)
     return mul_shr_wide(a, b, n);
 }
 
-/* The bits set in each byte value: two lookups a 16-bit mask row. */
-#define POP2(n) n, n + 1, n + 1, n + 2
-#define POP4(n) POP2(n), POP2(n + 1), POP2(n + 1), POP2(n + 2)
-#define POP6(n) POP4(n), POP4(n + 1), POP4(n + 1), POP4(n + 2)
-static const uint8_t pop8[256] = {POP6(0), POP6(1), POP6(1), POP6(2)};
+/* Per byte value of a 16-bit mask row (its bits i = 0..7, or 8..15 of the
+ * row): how many bits are set (bits 0-7 of the entry), and how many of
+ * those i have bit 2, bit 1, bit 0 set (bits 8-15, 16-23, 24-31): the
+ * entries of N rows' low (or high) bytes summed do not carry (each field
+ * at most 8 N = 128). */
+#define IDX(i) (1u | ((i) >> 2 & 1u) << 8 | ((i) >> 1 & 1u) << 16 | ((i) & 1u) << 24)
+#define BITS1(b) b, b + IDX(0)
+#define BITS2(b) BITS1(b), BITS1(b + IDX(1))
+#define BITS3(b) BITS2(b), BITS2(b + IDX(2))
+#define BITS4(b) BITS3(b), BITS3(b + IDX(3))
+#define BITS5(b) BITS4(b), BITS4(b + IDX(4))
+#define BITS6(b) BITS5(b), BITS5(b + IDX(5))
+#define BITS7(b) BITS6(b), BITS6(b + IDX(6))
+static const uint32_t bits8[256] = {BITS7(0u), BITS7(IDX(7))};
 
-static int popcount16(uint32_t x) { return pop8[x & 0xFFu] + pop8[x >> 8 & 0xFFu]; }
-
-/* The bits of x (16 bits) set in each of the masks of index bits 3, 2, 1, 0
- * (p[k]: index bit 3 - k): their index sum is 8 p[0] + 4 p[1] + 2 p[2] + p[3]. */
-static void index_bits16(uint32_t x, int p[4])
-{
-    static const uint16_t bit_sets[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
-    for (int k = 0; k < 4; k++)
-        p[k] = popcount16(x & bit_sets[k]);
-}
-
-/* The samples u of row m of the mask (buffer y downwards, so light row
- * r = N - 1 - m) of a disc or a rectangle under digital shift (hx, hy),
- * or of word m of a segment's: how many, and the sums of their X and Y
+/* The samples u[m] of the rows m of a mask (buffer y downwards, so light
+ * row r = N - 1 - m) of a disc or a rectangle under digital shift (hx,
+ * hy), or of a segment's words m: how many, and the sums of their X and Y
  * without the per-receiver shifts jx, jy (in behind_plane's units; the
- * shifts add seen * jx, seen * jy).  Additive over disjoint u, so the
- * sums of the samples seen are those of the whole light less those of
- * the samples hidden. */
-static int row_sums(int segment, int hx, int hy, int m, uint32_t u, int64_t *sa, int64_t *sb)
+ * shifts add seen * jx, seen * jy).  Additive over disjoint samples, so
+ * the sums of the samples seen are those of the whole light less those of
+ * the samples hidden.  The sums are linear in each row's count and in its
+ * counts of the column indices' bits: those summed over the rows first. */
+static int mask_sums(int segment, int hx, int hy, const uint16_t u[N], int64_t *sa, int64_t *sb)
 {
-    int n = popcount16(u), r = N - 1 - m, p[4], index_sum;
+    uint32_t lo = 0, hi = 0; /* the rows' bits8 entries of their low bytes, of their high ones */
+    int64_t wa = 0, wb = 0;  /* the rows' counts weighted by their X, Y terms */
+    int n = 0, p[4], index_sum;
     int64_t ty = 0;
-    index_bits16(u, p);
+    for (int m = 0; m < N; m++) {
+        const uint32_t l = bits8[u[m] & 0xFFu], h = bits8[u[m] >> 8 & 0xFFu];
+        const int nm = (int)((l & 0xFFu) + (h & 0xFFu)), r = N - 1 - m;
+        lo += l, hi += h, n += nm;
+        if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
+            wa += (int64_t)nm * (32 * (m & 3) + 1 - SEG_N);
+        } else {
+            wa += (int64_t)nm * (rev4[r] ^ hx);
+            wb += (int64_t)nm * r;
+        }
+    }
+    /* p[k]: the samples whose column has bit 3 - k set (bit 3: the high bytes') */
+    p[0] = (int)(hi & 0xFFu);
+    for (int k = 1; k < 4; k++)
+        p[k] = (int)((lo >> 8 * k & 0xFFu) + (hi >> 8 * k & 0xFFu));
     index_sum = 8 * p[0] + 4 * p[1] + 2 * p[2] + p[3];
-    if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
-        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum * 2 * 65536;
+    if (segment) {
+        *sa = wa * 65536 + (int64_t)index_sum * 2 * 65536, *sb = 0;
         return n;
     }
     /* bit k of column c's fine row (rev4[c] ^ hy) is bit 3 - k of c, flipped by bit k of hy */
     for (int k = 0; k < 4; k++)
         ty += (int64_t)(hy >> k & 1 ? n - p[k] : p[k]) << k;
-    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum << 21);
-    *sb += n * (((int64_t)r << 21) + 65536) + (ty << 17);
+    *sa = (wa << 17) + (int64_t)n * 65536 + ((int64_t)index_sum << 21);
+    *sb = (wb << 21) + (int64_t)n * 65536 + (ty << 17);
     return n;
 }
 
@@ -252,8 +267,6 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         for (int f = N - 1; f >= 0; f--) /* cell column rev4[f ^ hy] has its sample in fine row f */
             sl->fine_ge[hy][f] = (uint16_t)(sl->fine_ge[hy][f + 1] | 1u << rev4[f ^ hy]);
     }
-    for (int h = 0; h < N * N; h++)
-        sl->n_shape[h] = 0, sl->full_sa[h] = sl->full_sb[h] = 0;
     for (int m = 0; m < N; m++) {
         const int r = N - 1 - m;
         uint32_t all = 0, some = 0; /* the cells of row m kept under every shift, under some */
@@ -267,11 +280,11 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
                 if (some >> c & 1 && in_disc(c, r, h % N, h / N))
                     u |= 1u << c;
             sl->shape[h][m] = (uint16_t)u;
-            sl->n_shape[h] = (int16_t)(sl->n_shape[h] + popcount16(u));
-            row_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, m, kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : u, &sl->full_sa[h],
-                     &sl->full_sb[h]);
         }
     }
+    for (int h = 0; h < N * N; h++) /* a segment's shape is whole */
+        sl->n_shape[h] = (int16_t)mask_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, sl->shape[h], &sl->full_sa[h],
+                                            &sl->full_sb[h]);
     sl->max_code = 0;
     for (int c = 0; c < ZA_SOFT_CELLS * ZA_SOFT_CELLS; c++) {
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
@@ -1781,7 +1794,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
 {
     receiver rc;
     uint16_t mask[N] = {0};
-    int blocked = 0;
+    int blocked;
     receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
@@ -1801,12 +1814,10 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
      * whole light's sums less those of the rows' hidden samples */
     {
         const int h = rc.hy * N + rc.hx, segment = sl->kind == ZA_LIGHT_SEGMENT;
-        int64_t sa = 0, sb = 0, seen;
-        for (int m = 0; m < N; m++) {
-            uint32_t u = mask[m] & rc.shape[m];
-            if (u)
-                blocked += row_sums(segment, rc.hx, rc.hy, m, u, &sa, &sb);
-        }
+        int64_t sa, sb, seen;
+        for (int m = 0; m < N; m++)
+            mask[m] &= rc.shape[m];
+        blocked = mask_sums(segment, rc.hx, rc.hy, mask, &sa, &sb);
         seen = rc.n_shape - blocked;
         sa = sl->full_sa[segment ? 0 : h] - sa + seen * rc.jx;
         sb = sl->full_sb[segment ? 0 : h] - sb + seen * rc.jy;
