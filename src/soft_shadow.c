@@ -190,7 +190,9 @@ static int has_rim(const za_light_buf *b, int x, int y)
 }
 
 /* rims' and tile_rims' bits: RIM_FOUND, a rim rim_offset finds in it;
- * RIM_OPEN, it is not ringed by its patch (block_upper reads its texels). */
+ * RIM_OPEN, it is not ringed by its patch (block_upper reads its texels),
+ * found only where block_upper asks, in a square whose every upper texel
+ * shows one patch (whole). */
 #define RIM_FOUND 1u
 #define RIM_OPEN 2u
 
@@ -220,13 +222,21 @@ static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
     return 1;
 }
 
-/* Whether a disc keeps the sample of cell (c, r) under digital shift
- * (hx, hy): its fine cell's centre is inside (rev4; doubled: 2 X + 1 -
- * 256 in [-255, 255]). */
-static int in_disc(int c, int r, int hx, int hy)
+/* Add cell (c, r) (of row m = N - 1 - r) to the disc's shapes under the
+ * digital shifts (hx, hy) that keep its sample: its fine cell's centre is
+ * inside (rev4; doubled: 2 X + 1 - 256 in [-255, 255]), its two squares
+ * found once a shift along each axis. */
+static void disc_column(za_soft_state *sl, int c, int r)
 {
-    int a = 32 * c + 2 * (rev4[r] ^ hx) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ hy) + 1 - FINE;
-    return a * a + bb * bb <= FINE * FINE;
+    int a2[N], b2[N];
+    for (int h = 0; h < N; h++) {
+        const int a = 32 * c + 2 * (rev4[r] ^ h) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ h) + 1 - FINE;
+        a2[h] = a * a, b2[h] = bb * bb;
+    }
+    for (int hy = 0; hy < N; hy++)
+        for (int hx = 0; hx < N; hx++)
+            if (a2[hx] + b2[hy] <= FINE * FINE)
+                sl->shape[hy * N + hx][N - 1 - r] |= (uint16_t)(1u << c);
 }
 
 /* Whether a disc keeps the sample of cell (c, r) under every shift (1),
@@ -242,6 +252,65 @@ static int disc_cell(int c, int r)
         return 1;
     return a_near * a_near + b_near * b_near > FINE * FINE ? 0 : -1;
 }
+
+/* The merged tag of a layer's texels (merge_texel) from the AND and the
+ * OR of its non-empty ones and its nearest code: 0 when all are empty,
+ * their patch when one holds them all, else 1. */
+static uint32_t merged_tag(uint32_t all, uint32_t any, int32_t code)
+{
+    return code == 0 ? 0u : ((all ^ any) & ZA_TAG_PATCH) == 0 ? all & ZA_TAG_PATCH : 1u;
+}
+
+/* Whether the upper texels beside the cell at texel (x0, y0) (above,
+ * below, left and right of it, its corners not) are all inside the buffer
+ * and show the tag `tag` (all its bits). */
+static int sides_show(const za_light_buf *b, int x0, int y0, uint32_t tag)
+{
+    const uint32_t *up = &b->upper[y0 * ZA_LIGHT_SIZE + x0];
+    uint32_t diff = 0;
+    if (x0 == 0 || y0 == 0 || x0 + ZA_SOFT_CELL >= ZA_LIGHT_SIZE || y0 + ZA_SOFT_CELL >= ZA_LIGHT_SIZE)
+        return 0;
+    for (int k = 0; k < ZA_SOFT_CELL; k++)
+        diff |= (up[k - ZA_LIGHT_SIZE] ^ tag) | (up[k + ZA_SOFT_CELL * ZA_LIGHT_SIZE] ^ tag) |
+                (up[k * ZA_LIGHT_SIZE - 1] ^ tag) | (up[k * ZA_LIGHT_SIZE + ZA_SOFT_CELL] ^ tag);
+    return (diff & ZA_TAG_BITS) == 0;
+}
+
+/* The bound of the cell at texel (x0, y0), inside the buffer: merge_bound
+ * over its texels' patch bits (merge_texel's tags at once, merged_tag);
+ * returns whether one of its texels has a rim (has_rim).  None has where
+ * every upper texel of it and beside it shows one tag (the common case,
+ * has_rim's first tests for all at once). */
+static int cell_bound(const za_light_buf *b, int x0, int y0, za_soft_bound *d)
+{
+    uint32_t up_all = ~0u, up_any = 0, lo_all = ~0u, lo_any = 0;
+    int32_t up = 0, lo = 0, far = ZA_CODE_MAX;
+    for (int y = y0; y < y0 + ZA_SOFT_CELL; y++) {
+        const uint32_t *ur = &b->upper[y * ZA_LIGHT_SIZE], *lr = &b->lower[y * ZA_LIGHT_SIZE];
+        for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
+            const int32_t cu = za_layer_code(ur[x]), cl = za_layer_code(lr[x]);
+            if (cu != 0)
+                up_all &= ur[x], up_any |= ur[x];
+            if (cl != 0)
+                lo_all &= lr[x], lo_any |= lr[x];
+            up = za_max32(up, cu), lo = za_max32(lo, cl), far = za_min32(far, cu);
+        }
+    }
+    d->up = za_texel(up, merged_tag(up_all, up_any, up));
+    d->lo = za_texel(lo, merged_tag(lo_all, lo_any, lo));
+    d->far = far;
+    if (far > 0 && ((up_all ^ up_any) & ZA_TAG_BITS) == 0 && sides_show(b, x0, y0, up_all & ZA_TAG_BITS))
+        return 0;
+    for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
+        for (int x = x0; x < x0 + ZA_SOFT_CELL; x++)
+            if (has_rim(b, x, y))
+                return 1;
+    return 0;
+}
+
+/* Whether every upper texel of a square bounded by bd shows one patch:
+ * where block_upper may take it whole, and reads its ring (RIM_OPEN). */
+static int whole(const za_soft_bound *bd) { return bd->far > 0 && (bd->up & ZA_TAG_BITS) != 1u; }
 
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
@@ -274,18 +343,18 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
             int k = kind == ZA_LIGHT_SPHERE ? disc_cell(c, r) : 1;
             all |= (k > 0 ? 1u : 0u) << c, some |= (k < 0 ? 1u : 0u) << c;
         }
-        for (int h = 0; h < N * N; h++) {
-            uint32_t u = all;
-            for (int c = 0; c < N; c++)
-                if (some >> c & 1 && in_disc(c, r, h % N, h / N))
-                    u |= 1u << c;
-            sl->shape[h][m] = (uint16_t)u;
-        }
+        for (int h = 0; h < N * N; h++)
+            sl->shape[h][m] = (uint16_t)all;
+        for (int c = 0; c < N; c++)
+            if (some >> c & 1)
+                disc_column(sl, c, r);
     }
     for (int h = 0; h < N * N; h++) /* a segment's shape is whole */
         sl->n_shape[h] = (int16_t)mask_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, sl->shape[h], &sl->full_sa[h],
                                             &sl->full_sb[h]);
     sl->max_code = 0;
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
+        sl->tile_rims[t] = 0;
     for (int c = 0; c < ZA_SOFT_CELLS * ZA_SOFT_CELLS; c++) {
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
@@ -294,23 +363,10 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         if (x0 > b->drawn_box[1] || x0 + ZA_SOFT_CELL <= b->drawn_box[0] || y0 > b->drawn_box[3] ||
             y0 + ZA_SOFT_CELL <= b->drawn_box[2])
             continue; /* empty texels only */
-        for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
-            for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
-                za_soft_bound t;
-                t.up = b->upper[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1; /* the patch bits only */
-                t.far = za_layer_code(t.up);
-                t.lo = b->lower[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1;
-                merge_bound(d, &t);
-                sl->rims[c] = (uint8_t)(sl->rims[c] | (has_rim(b, x, y) ? RIM_FOUND : 0u));
-            }
-        if (!ringed(b, x0, y0, ZA_SOFT_CELL, d->up & ZA_TAG_BITS))
+        sl->rims[c] = cell_bound(b, x0, y0, d) ? RIM_FOUND : 0u;
+        sl->tile_rims[y0 / ZA_SOFT_TILE * ZA_SOFT_TILES + x0 / ZA_SOFT_TILE] |= sl->rims[c]; /* a rim in the tile */
+        if (whole(d) && !ringed(b, x0, y0, ZA_SOFT_CELL, d->up & ZA_TAG_BITS))
             sl->rims[c] |= RIM_OPEN;
-    }
-    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
-        const int per = ZA_SOFT_TILE / ZA_SOFT_CELL, c0 = (t / ZA_SOFT_TILES) * per * ZA_SOFT_CELLS + (t % ZA_SOFT_TILES) * per;
-        sl->tile_rims[t] = 0;
-        for (int c = 0; c < per * per; c++)
-            sl->tile_rims[t] = (uint8_t)(sl->tile_rims[t] | (sl->rims[c0 + (c / per) * ZA_SOFT_CELLS + c % per] & RIM_FOUND));
     }
     for (int k = 1; k < ZA_SOFT_LEVELS; k++) {
         const int n = ZA_SOFT_NODES(k), nc = ZA_SOFT_NODES(k - 1);
@@ -331,7 +387,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         if (gx + ZA_SOFT_TILE < b->drawn_box[0] || gx - 1 > b->drawn_box[1] || gy + ZA_SOFT_TILE < b->drawn_box[2] ||
             gy - 1 > b->drawn_box[3])
             continue;
-        if (!ringed(b, gx, gy, ZA_SOFT_TILE, sl->tile[t].up & ZA_TAG_BITS))
+        if (whole(&sl->tile[t]) && !ringed(b, gx, gy, ZA_SOFT_TILE, sl->tile[t].up & ZA_TAG_BITS))
             sl->tile_rims[t] |= RIM_OPEN;
     }
     return 1;
@@ -922,7 +978,7 @@ static int block_upper(const receiver *rc, const za_soft_bound *bd, int gx, int 
                        uint16_t *mask)
 {
     uint32_t tag = bd->up & ZA_TAG_BITS;
-    if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
+    if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || !whole(bd) ||
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
         (size == ZA_SOFT_CELL ? cell_rims(rc->sl, gx, gy)
                               : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
