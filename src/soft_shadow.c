@@ -552,17 +552,20 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
-    uint32_t t[2];
-    x += rc->side / 2, y += rc->side_y / 2;
+    uint32_t up, lo;
+    int64_t dx, dy;
+    x += rc->side >> 1, y += rc->side_y >> 1; /* (sides >= 1) */
     if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
         return 0;
-    t[0] = rc->b->upper[y * ZA_LIGHT_SIZE + x], t[1] = rc->b->lower[y * ZA_LIGHT_SIZE + x];
-    if ((t[0] & ZA_TAG_BITS) != tag && (t[1] & ZA_TAG_BITS) != tag)
+    up = rc->b->upper[y * ZA_LIGHT_SIZE + x], lo = rc->b->lower[y * ZA_LIGHT_SIZE + x];
+    if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag)
         return 0;
-    for (int k = 0; k < 2; k++)
-        if ((t[k] & ZA_TAG_BITS) == tag &&
-            carries(rc, t[k], (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
-            return za_layer_code(t[k]);
+    dx = (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, dy = (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y;
+    for (int k = 0; k < 2; k++) {
+        const uint32_t t = k ? lo : up;
+        if ((t & ZA_TAG_BITS) == tag && carries(rc, t, dx, dy, d))
+            return za_layer_code(t);
+    }
     return 0;
 }
 
