@@ -1026,48 +1026,71 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
  * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
  * sides (sides 1: every texel), of the layers in `which` (bit 0 the
- * upper, bit 1 the lower); returns whether one blocked. */
+ * upper, bit 1 the lower); returns whether one blocked.  A row is read
+ * SCAN_RUN blocks at a time: first the texels that may block (with the
+ * plane stepped, those above the code no blocker there exceeds; else
+ * all), then those, in the same order, by is_blocker's whole test: the
+ * first loop stays short, and no test depends on the mask. */
+#define SCAN_RUN 32
 static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
-    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     /* the plane stepped along the row where every texel is read */
     const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
+    const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     int hit = 0;
+    if (x0 > x1)
+        return 0;
     for (int y = y0; y <= y1; y += rc->side_y) {
-        int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
-        int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
+        const int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
+        const int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
+        const uint32_t *rows[2] = {&rc->b->upper[sy * ZA_LIGHT_SIZE], &rc->b->lower[sy * ZA_LIGHT_SIZE]};
         plane_row pr = {0, 0, 1, 0, 0};
         if (step)
             plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
-        for (int x = x0; x <= x1; x += rc->side) {
-            int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1);
-            int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
-            /* the distance in texels, for the threshold without the plane (is_blocker) */
-            int d = rc->has_plane ? 0
-                                  : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
-                                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
-            /* with the plane stepped: its offset truncated towards zero (plane_at's
-             * division), and the code no blocker there exceeds (blocker_at) */
-            int64_t pl = step ? plane_clamp(pr.q + (pr.q < 0 && pr.r != 0)) : 0;
-            int64_t none = step ? za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0)) : 0;
-            rc->sl->texels += 2;
-            for (int k = 0; k < 2; k++) {
-                uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!(which >> k & 1) ||
-                    (step ? za_layer_code(t) <= none || !blocker_at(rc, t, dx, dy, pl) : !is_blocker(rc, t, dx, dy, d)))
+        for (int x = x0; x <= x1;) {
+            struct {
+                int x, k;
+                int64_t pl; /* the plane's offset there, when stepped */
+            } run[2 * SCAN_RUN];
+            int n = 0;
+            if (step) { /* (side 1: texel x itself) */
+                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
+                    /* the plane's offset truncated towards zero (plane_at's
+                     * division), and the code no blocker there exceeds (blocker_at) */
+                    const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
+                    const int64_t none = za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0));
+                    for (int k = k0; k <= k1; k++)
+                        if (za_layer_code(rows[k][x]) > none)
+                            run[n].x = x, run[n].k = k, run[n].pl = pl, n++;
+                    plane_row_step(&pr);
+                }
+            } else {
+                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x += rc->side)
+                    for (int k = k0; k <= k1; k++)
+                        run[n].x = x, run[n].k = k, run[n].pl = 0, n++;
+            }
+            for (int i = 0; i < n; i++) {
+                const int bx = run[i].x, k = run[i].k, sx = za_min32(bx + rc->side / 2, ZA_LIGHT_SIZE - 1);
+                const uint32_t t = rows[k][sx];
+                const int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
+                /* the distance in texels, for the threshold without the plane (is_blocker) */
+                const int d = rc->has_plane ? 0
+                                            : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                                                       za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+                int cover;
+                if (step ? !blocker_at(rc, t, dx, dy, run[i].pl) : !is_blocker(rc, t, dx, dy, d))
                     continue;
-                int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
+                cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
                 if ((t & ZA_TAG_PATCH) != rc->patch_tag) /* a smooth surface's own blockers stay near it */
                     rc->sl->seen_code = za_min32(rc->sl->seen_code, za_layer_code(t));
                 if (mask)
-                    block_soft(rc, x, y, d, t, cover, mask);
+                    block_soft(rc, bx, y, d, t, cover, mask);
                 else
-                    block_fossum(rc, x, y, t, cover, f);
+                    block_fossum(rc, bx, y, t, cover, f);
             }
-            if (step)
-                plane_row_step(&pr);
         }
+        rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1);
     }
     return hit;
 }
