@@ -73,6 +73,8 @@ static int mask_sums(int segment, int hx, int hy, const uint16_t u[N], int64_t *
     int n = 0, p[4], index_sum;
     int64_t ty = 0;
     for (int m = 0; m < N; m++) {
+        if (!u[m])
+            continue; /* (a lit receiver's rows, mostly) */
         const uint32_t l = bits8[u[m] & 0xFFu], h = bits8[u[m] >> 8 & 0xFFu];
         const int nm = (int)((l & 0xFFu) + (h & 0xFFu)), r = N - 1 - m;
         lo += l, hi += h, n += nm;
