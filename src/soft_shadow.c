@@ -2015,8 +2015,10 @@ za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const
     plane[2] = za_asr64(nl[1] * sl->hy_q16, 30);
     {
         int64_t off[2];
-        za_q1_15 vis = soft_direct(b, sl, patch, pos_x, pos_y, e, bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN),
-                                   nl, plane, off);
+        /* the slope's bias is the tan one: found once when that is the bias */
+        za_q1_15 vis = soft_direct(b, sl, patch, pos_x, pos_y, e, bias,
+                                   bias_mode == ZA_BIAS_TAN ? bias : za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN), nl,
+                                   plane, off);
         if (aim) { /* centre + a hx right + b hy up, world */
             int64_t ax = off[0] * sl->hx_q16 >> 16, by = off[1] * sl->hy_q16 >> 16;
             aim->x = (za_q16)(v->origin.x + za_asr64(ax * v->axis[0][0] + by * v->axis[1][0], 30));
