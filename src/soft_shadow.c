@@ -43,45 +43,62 @@ static inline int64_t mul_shr(int64_t a, int64_t b, int n)
     return mul_shr_wide(a, b, n);
 }
 
-/* The bits set in each byte value: two lookups a 16-bit mask row. */
-#define POP2(n) n, n + 1, n + 1, n + 2
-#define POP4(n) POP2(n), POP2(n + 1), POP2(n + 1), POP2(n + 2)
-#define POP6(n) POP4(n), POP4(n + 1), POP4(n + 1), POP4(n + 2)
-static const uint8_t pop8[256] = {POP6(0), POP6(1), POP6(1), POP6(2)};
+/* Per byte value of a 16-bit mask row (its bits i = 0..7, or 8..15 of the
+ * row): how many bits are set (bits 0-7 of the entry), and how many of
+ * those i have bit 2, bit 1, bit 0 set (bits 8-15, 16-23, 24-31): the
+ * entries of N rows' low (or high) bytes summed do not carry (each field
+ * at most 8 N = 128). */
+#define IDX(i) (1u | ((i) >> 2 & 1u) << 8 | ((i) >> 1 & 1u) << 16 | ((i) & 1u) << 24)
+#define BITS1(b) b, b + IDX(0)
+#define BITS2(b) BITS1(b), BITS1(b + IDX(1))
+#define BITS3(b) BITS2(b), BITS2(b + IDX(2))
+#define BITS4(b) BITS3(b), BITS3(b + IDX(3))
+#define BITS5(b) BITS4(b), BITS4(b + IDX(4))
+#define BITS6(b) BITS5(b), BITS5(b + IDX(5))
+#define BITS7(b) BITS6(b), BITS6(b + IDX(6))
+static const uint32_t bits8[256] = {BITS7(0u), BITS7(IDX(7))};
 
-static int popcount16(uint32_t x) { return pop8[x & 0xFFu] + pop8[x >> 8 & 0xFFu]; }
-
-/* The bits of x (16 bits) set in each of the masks of index bits 3, 2, 1, 0
- * (p[k]: index bit 3 - k): their index sum is 8 p[0] + 4 p[1] + 2 p[2] + p[3]. */
-static void index_bits16(uint32_t x, int p[4])
-{
-    static const uint16_t bit_sets[4] = {0xFF00u, 0xF0F0u, 0xCCCCu, 0xAAAAu};
-    for (int k = 0; k < 4; k++)
-        p[k] = popcount16(x & bit_sets[k]);
-}
-
-/* The samples u of row m of the mask (buffer y downwards, so light row
- * r = N - 1 - m) of a disc or a rectangle under digital shift (hx, hy),
- * or of word m of a segment's: how many, and the sums of their X and Y
+/* The samples u[m] of the rows m of a mask (buffer y downwards, so light
+ * row r = N - 1 - m) of a disc or a rectangle under digital shift (hx,
+ * hy), or of a segment's words m: how many, and the sums of their X and Y
  * without the per-receiver shifts jx, jy (in behind_plane's units; the
- * shifts add seen * jx, seen * jy).  Additive over disjoint u, so the
- * sums of the samples seen are those of the whole light less those of
- * the samples hidden. */
-static int row_sums(int segment, int hx, int hy, int m, uint32_t u, int64_t *sa, int64_t *sb)
+ * shifts add seen * jx, seen * jy).  Additive over disjoint samples, so
+ * the sums of the samples seen are those of the whole light less those of
+ * the samples hidden.  The sums are linear in each row's count and in its
+ * counts of the column indices' bits: those summed over the rows first. */
+static int mask_sums(int segment, int hx, int hy, const uint16_t u[N], int64_t *sa, int64_t *sb)
 {
-    int n = popcount16(u), r = N - 1 - m, p[4], index_sum;
+    uint32_t lo = 0, hi = 0; /* the rows' bits8 entries of their low bytes, of their high ones */
+    int64_t wa = 0, wb = 0;  /* the rows' counts weighted by their X, Y terms */
+    int n = 0, p[4], index_sum;
     int64_t ty = 0;
-    index_bits16(u, p);
+    for (int m = 0; m < N; m++) {
+        if (!u[m])
+            continue; /* (a lit receiver's rows, mostly) */
+        const uint32_t l = bits8[u[m] & 0xFFu], h = bits8[u[m] >> 8 & 0xFFu];
+        const int nm = (int)((l & 0xFFu) + (h & 0xFFu)), r = N - 1 - m;
+        lo += l, hi += h, n += nm;
+        if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
+            wa += (int64_t)nm * (32 * (m & 3) + 1 - SEG_N);
+        } else {
+            wa += (int64_t)nm * (rev4[r] ^ hx);
+            wb += (int64_t)nm * r;
+        }
+    }
+    /* p[k]: the samples whose column has bit 3 - k set (bit 3: the high bytes') */
+    p[0] = (int)(hi & 0xFFu);
+    for (int k = 1; k < 4; k++)
+        p[k] = (int)((lo >> 8 * k & 0xFFu) + (hi >> 8 * k & 0xFFu));
     index_sum = 8 * p[0] + 4 * p[1] + 2 * p[2] + p[3];
-    if (segment) { /* word m: samples 16 (m & 3) + c (row m / 4) */
-        *sa += n * ((int64_t)(32 * (m & 3) + 1 - SEG_N) * 65536) + (int64_t)index_sum * 2 * 65536;
+    if (segment) {
+        *sa = wa * 65536 + (int64_t)index_sum * 2 * 65536, *sb = 0;
         return n;
     }
     /* bit k of column c's fine row (rev4[c] ^ hy) is bit 3 - k of c, flipped by bit k of hy */
     for (int k = 0; k < 4; k++)
         ty += (int64_t)(hy >> k & 1 ? n - p[k] : p[k]) << k;
-    *sa += n * (((int64_t)(rev4[r] ^ hx) << 17) + 65536) + ((int64_t)index_sum << 21);
-    *sb += n * (((int64_t)r << 21) + 65536) + (ty << 17);
+    *sa = (wa << 17) + (int64_t)n * 65536 + ((int64_t)index_sum << 21);
+    *sb = (wb << 21) + (int64_t)n * 65536 + (ty << 17);
     return n;
 }
 
@@ -175,7 +192,9 @@ static int has_rim(const za_light_buf *b, int x, int y)
 }
 
 /* rims' and tile_rims' bits: RIM_FOUND, a rim rim_offset finds in it;
- * RIM_OPEN, it is not ringed by its patch (block_upper reads its texels). */
+ * RIM_OPEN, it is not ringed by its patch (block_upper reads its texels),
+ * found only where block_upper asks, in a square whose every upper texel
+ * shows one patch (whole). */
 #define RIM_FOUND 1u
 #define RIM_OPEN 2u
 
@@ -205,13 +224,21 @@ static int ringed(const za_light_buf *b, int gx, int gy, int size, uint32_t tag)
     return 1;
 }
 
-/* Whether a disc keeps the sample of cell (c, r) under digital shift
- * (hx, hy): its fine cell's centre is inside (rev4; doubled: 2 X + 1 -
- * 256 in [-255, 255]). */
-static int in_disc(int c, int r, int hx, int hy)
+/* Add cell (c, r) (of row m = N - 1 - r) to the disc's shapes under the
+ * digital shifts (hx, hy) that keep its sample: its fine cell's centre is
+ * inside (rev4; doubled: 2 X + 1 - 256 in [-255, 255]), its two squares
+ * found once a shift along each axis. */
+static void disc_column(za_soft_state *sl, int c, int r)
 {
-    int a = 32 * c + 2 * (rev4[r] ^ hx) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ hy) + 1 - FINE;
-    return a * a + bb * bb <= FINE * FINE;
+    int a2[N], b2[N];
+    for (int h = 0; h < N; h++) {
+        const int a = 32 * c + 2 * (rev4[r] ^ h) + 1 - FINE, bb = 32 * r + 2 * (rev4[c] ^ h) + 1 - FINE;
+        a2[h] = a * a, b2[h] = bb * bb;
+    }
+    for (int hy = 0; hy < N; hy++)
+        for (int hx = 0; hx < N; hx++)
+            if (a2[hx] + b2[hy] <= FINE * FINE)
+                sl->shape[hy * N + hx][N - 1 - r] |= (uint16_t)(1u << c);
 }
 
 /* Whether a disc keeps the sample of cell (c, r) under every shift (1),
@@ -227,6 +254,65 @@ static int disc_cell(int c, int r)
         return 1;
     return a_near * a_near + b_near * b_near > FINE * FINE ? 0 : -1;
 }
+
+/* The merged tag of a layer's texels (merge_texel) from the AND and the
+ * OR of its non-empty ones and its nearest code: 0 when all are empty,
+ * their patch when one holds them all, else 1. */
+static uint32_t merged_tag(uint32_t all, uint32_t any, int32_t code)
+{
+    return code == 0 ? 0u : ((all ^ any) & ZA_TAG_PATCH) == 0 ? all & ZA_TAG_PATCH : 1u;
+}
+
+/* Whether the upper texels beside the cell at texel (x0, y0) (above,
+ * below, left and right of it, its corners not) are all inside the buffer
+ * and show the tag `tag` (all its bits). */
+static int sides_show(const za_light_buf *b, int x0, int y0, uint32_t tag)
+{
+    const uint32_t *up = &b->upper[y0 * ZA_LIGHT_SIZE + x0];
+    uint32_t diff = 0;
+    if (x0 == 0 || y0 == 0 || x0 + ZA_SOFT_CELL >= ZA_LIGHT_SIZE || y0 + ZA_SOFT_CELL >= ZA_LIGHT_SIZE)
+        return 0;
+    for (int k = 0; k < ZA_SOFT_CELL; k++)
+        diff |= (up[k - ZA_LIGHT_SIZE] ^ tag) | (up[k + ZA_SOFT_CELL * ZA_LIGHT_SIZE] ^ tag) |
+                (up[k * ZA_LIGHT_SIZE - 1] ^ tag) | (up[k * ZA_LIGHT_SIZE + ZA_SOFT_CELL] ^ tag);
+    return (diff & ZA_TAG_BITS) == 0;
+}
+
+/* The bound of the cell at texel (x0, y0), inside the buffer: merge_bound
+ * over its texels' patch bits (merge_texel's tags at once, merged_tag);
+ * returns whether one of its texels has a rim (has_rim).  None has where
+ * every upper texel of it and beside it shows one tag (the common case,
+ * has_rim's first tests for all at once). */
+static int cell_bound(const za_light_buf *b, int x0, int y0, za_soft_bound *d)
+{
+    uint32_t up_all = ~0u, up_any = 0, lo_all = ~0u, lo_any = 0;
+    int32_t up = 0, lo = 0, far = ZA_CODE_MAX;
+    for (int y = y0; y < y0 + ZA_SOFT_CELL; y++) {
+        const uint32_t *ur = &b->upper[y * ZA_LIGHT_SIZE], *lr = &b->lower[y * ZA_LIGHT_SIZE];
+        for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
+            const int32_t cu = za_layer_code(ur[x]), cl = za_layer_code(lr[x]);
+            if (cu != 0)
+                up_all &= ur[x], up_any |= ur[x];
+            if (cl != 0)
+                lo_all &= lr[x], lo_any |= lr[x];
+            up = za_max32(up, cu), lo = za_max32(lo, cl), far = za_min32(far, cu);
+        }
+    }
+    d->up = za_texel(up, merged_tag(up_all, up_any, up));
+    d->lo = za_texel(lo, merged_tag(lo_all, lo_any, lo));
+    d->far = far;
+    if (far > 0 && ((up_all ^ up_any) & ZA_TAG_BITS) == 0 && sides_show(b, x0, y0, up_all & ZA_TAG_BITS))
+        return 0;
+    for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
+        for (int x = x0; x < x0 + ZA_SOFT_CELL; x++)
+            if (has_rim(b, x, y))
+                return 1;
+    return 0;
+}
+
+/* Whether every upper texel of a square bounded by bd shows one patch:
+ * where block_upper may take it whole, and reads its ring (RIM_OPEN). */
+static int whole(const za_soft_bound *bd) { return bd->far > 0 && (bd->up & ZA_TAG_BITS) != 1u; }
 
 int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, int64_t hx_q16, int64_t hy_q16,
                   za_shadow_mode mode)
@@ -252,8 +338,6 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         for (int f = N - 1; f >= 0; f--) /* cell column rev4[f ^ hy] has its sample in fine row f */
             sl->fine_ge[hy][f] = (uint16_t)(sl->fine_ge[hy][f + 1] | 1u << rev4[f ^ hy]);
     }
-    for (int h = 0; h < N * N; h++)
-        sl->n_shape[h] = 0, sl->full_sa[h] = sl->full_sb[h] = 0;
     for (int m = 0; m < N; m++) {
         const int r = N - 1 - m;
         uint32_t all = 0, some = 0; /* the cells of row m kept under every shift, under some */
@@ -261,18 +345,18 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
             int k = kind == ZA_LIGHT_SPHERE ? disc_cell(c, r) : 1;
             all |= (k > 0 ? 1u : 0u) << c, some |= (k < 0 ? 1u : 0u) << c;
         }
-        for (int h = 0; h < N * N; h++) {
-            uint32_t u = all;
-            for (int c = 0; c < N; c++)
-                if (some >> c & 1 && in_disc(c, r, h % N, h / N))
-                    u |= 1u << c;
-            sl->shape[h][m] = (uint16_t)u;
-            sl->n_shape[h] = (int16_t)(sl->n_shape[h] + popcount16(u));
-            row_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, m, kind == ZA_LIGHT_SEGMENT ? 0xFFFFu : u, &sl->full_sa[h],
-                     &sl->full_sb[h]);
-        }
+        for (int h = 0; h < N * N; h++)
+            sl->shape[h][m] = (uint16_t)all;
+        for (int c = 0; c < N; c++)
+            if (some >> c & 1)
+                disc_column(sl, c, r);
     }
+    for (int h = 0; h < N * N; h++) /* a segment's shape is whole */
+        sl->n_shape[h] = (int16_t)mask_sums(kind == ZA_LIGHT_SEGMENT, h % N, h / N, sl->shape[h], &sl->full_sa[h],
+                                            &sl->full_sb[h]);
     sl->max_code = 0;
+    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++)
+        sl->tile_rims[t] = 0;
     for (int c = 0; c < ZA_SOFT_CELLS * ZA_SOFT_CELLS; c++) {
         int x0 = (c % ZA_SOFT_CELLS) * ZA_SOFT_CELL, y0 = (c / ZA_SOFT_CELLS) * ZA_SOFT_CELL;
         za_soft_bound *d = &sl->cell[c];
@@ -281,23 +365,10 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         if (x0 > b->drawn_box[1] || x0 + ZA_SOFT_CELL <= b->drawn_box[0] || y0 > b->drawn_box[3] ||
             y0 + ZA_SOFT_CELL <= b->drawn_box[2])
             continue; /* empty texels only */
-        for (int y = y0; y < y0 + ZA_SOFT_CELL; y++)
-            for (int x = x0; x < x0 + ZA_SOFT_CELL; x++) {
-                za_soft_bound t;
-                t.up = b->upper[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1; /* the patch bits only */
-                t.far = za_layer_code(t.up);
-                t.lo = b->lower[y * ZA_LIGHT_SIZE + x] & ~(uint32_t)1;
-                merge_bound(d, &t);
-                sl->rims[c] = (uint8_t)(sl->rims[c] | (has_rim(b, x, y) ? RIM_FOUND : 0u));
-            }
-        if (!ringed(b, x0, y0, ZA_SOFT_CELL, d->up & ZA_TAG_BITS))
+        sl->rims[c] = cell_bound(b, x0, y0, d) ? RIM_FOUND : 0u;
+        sl->tile_rims[y0 / ZA_SOFT_TILE * ZA_SOFT_TILES + x0 / ZA_SOFT_TILE] |= sl->rims[c]; /* a rim in the tile */
+        if (whole(d) && !ringed(b, x0, y0, ZA_SOFT_CELL, d->up & ZA_TAG_BITS))
             sl->rims[c] |= RIM_OPEN;
-    }
-    for (int t = 0; t < ZA_SOFT_TILES * ZA_SOFT_TILES; t++) {
-        const int per = ZA_SOFT_TILE / ZA_SOFT_CELL, c0 = (t / ZA_SOFT_TILES) * per * ZA_SOFT_CELLS + (t % ZA_SOFT_TILES) * per;
-        sl->tile_rims[t] = 0;
-        for (int c = 0; c < per * per; c++)
-            sl->tile_rims[t] = (uint8_t)(sl->tile_rims[t] | (sl->rims[c0 + (c / per) * ZA_SOFT_CELLS + c % per] & RIM_FOUND));
     }
     for (int k = 1; k < ZA_SOFT_LEVELS; k++) {
         const int n = ZA_SOFT_NODES(k), nc = ZA_SOFT_NODES(k - 1);
@@ -318,7 +389,7 @@ int za_soft_setup(const za_light_buf *b, za_soft_state *sl, za_light_kind kind, 
         if (gx + ZA_SOFT_TILE < b->drawn_box[0] || gx - 1 > b->drawn_box[1] || gy + ZA_SOFT_TILE < b->drawn_box[2] ||
             gy - 1 > b->drawn_box[3])
             continue;
-        if (!ringed(b, gx, gy, ZA_SOFT_TILE, sl->tile[t].up & ZA_TAG_BITS))
+        if (whole(&sl->tile[t]) && !ringed(b, gx, gy, ZA_SOFT_TILE, sl->tile[t].up & ZA_TAG_BITS))
             sl->tile_rims[t] |= RIM_OPEN;
     }
     return 1;
@@ -483,17 +554,20 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * distance (for the threshold). */
 static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
-    uint32_t t[2];
-    x += rc->side / 2, y += rc->side_y / 2;
+    uint32_t up, lo;
+    int64_t dx, dy;
+    x += rc->side >> 1, y += rc->side_y >> 1; /* (sides >= 1) */
     if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
         return 0;
-    t[0] = rc->b->upper[y * ZA_LIGHT_SIZE + x], t[1] = rc->b->lower[y * ZA_LIGHT_SIZE + x];
-    if ((t[0] & ZA_TAG_BITS) != tag && (t[1] & ZA_TAG_BITS) != tag)
+    up = rc->b->upper[y * ZA_LIGHT_SIZE + x], lo = rc->b->lower[y * ZA_LIGHT_SIZE + x];
+    if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag)
         return 0;
-    for (int k = 0; k < 2; k++)
-        if ((t[k] & ZA_TAG_BITS) == tag &&
-            carries(rc, t[k], (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y, d))
-            return za_layer_code(t[k]);
+    dx = (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, dy = (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y;
+    for (int k = 0; k < 2; k++) {
+        const uint32_t t = k ? lo : up;
+        if ((t & ZA_TAG_BITS) == tag && carries(rc, t, dx, dy, d))
+            return za_layer_code(t);
+    }
     return 0;
 }
 
@@ -909,7 +983,7 @@ static int block_upper(const receiver *rc, const za_soft_bound *bd, int gx, int 
                        uint16_t *mask)
 {
     uint32_t tag = bd->up & ZA_TAG_BITS;
-    if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || tag == 1u || bd->far <= 0 ||
+    if (rc->sl->fine || !rc->has_plane || rc->b->has_cover || tag == rc->patch_tag || !whole(bd) ||
         bd->far <= rc->c0_own + (rc->pq == 0 ? 0 : plane_corner(rc, gx, gy, size, 1)) ||
         (size == ZA_SOFT_CELL ? cell_rims(rc->sl, gx, gy)
                               : rc->sl->tile_rims[gy / ZA_SOFT_TILE * ZA_SOFT_TILES + gx / ZA_SOFT_TILE]))
@@ -954,48 +1028,71 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 /* The blocks of rc->side x rc->side_y texels starting in [x0, x1] x
  * [y0, y1], on the grid from (x0, y0), each by its texel at + half the
  * sides (sides 1: every texel), of the layers in `which` (bit 0 the
- * upper, bit 1 the lower); returns whether one blocked. */
+ * upper, bit 1 the lower); returns whether one blocked.  A row is read
+ * SCAN_RUN blocks at a time: first the texels that may block (with the
+ * plane stepped, those above the code no blocker there exceeds; else
+ * all), then those, in the same order, by is_blocker's whole test: the
+ * first loop stays short, and no test depends on the mask. */
+#define SCAN_RUN 32
 static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
-    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     /* the plane stepped along the row where every texel is read */
     const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
+    const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     int hit = 0;
+    if (x0 > x1)
+        return 0;
     for (int y = y0; y <= y1; y += rc->side_y) {
-        int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
-        int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
+        const int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
+        const int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
+        const uint32_t *rows[2] = {&rc->b->upper[sy * ZA_LIGHT_SIZE], &rc->b->lower[sy * ZA_LIGHT_SIZE]};
         plane_row pr = {0, 0, 1, 0, 0};
         if (step)
             plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
-        for (int x = x0; x <= x1; x += rc->side) {
-            int sx = za_min32(x + rc->side / 2, ZA_LIGHT_SIZE - 1);
-            int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
-            /* the distance in texels, for the threshold without the plane (is_blocker) */
-            int d = rc->has_plane ? 0
-                                  : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
-                                             za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
-            /* with the plane stepped: its offset truncated towards zero (plane_at's
-             * division), and the code no blocker there exceeds (blocker_at) */
-            int64_t pl = step ? plane_clamp(pr.q + (pr.q < 0 && pr.r != 0)) : 0;
-            int64_t none = step ? za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0)) : 0;
-            rc->sl->texels += 2;
-            for (int k = 0; k < 2; k++) {
-                uint32_t t = layers[k][sy * ZA_LIGHT_SIZE + sx];
-                if (!(which >> k & 1) ||
-                    (step ? za_layer_code(t) <= none || !blocker_at(rc, t, dx, dy, pl) : !is_blocker(rc, t, dx, dy, d)))
+        for (int x = x0; x <= x1;) {
+            struct {
+                int x, k;
+                int64_t pl; /* the plane's offset there, when stepped */
+            } run[2 * SCAN_RUN];
+            int n = 0;
+            if (step) { /* (side 1: texel x itself) */
+                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
+                    /* the plane's offset truncated towards zero (plane_at's
+                     * division), and the code no blocker there exceeds (blocker_at) */
+                    const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
+                    const int64_t none = za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0));
+                    for (int k = k0; k <= k1; k++)
+                        if (za_layer_code(rows[k][x]) > none)
+                            run[n].x = x, run[n].k = k, run[n].pl = pl, n++;
+                    plane_row_step(&pr);
+                }
+            } else {
+                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x += rc->side)
+                    for (int k = k0; k <= k1; k++)
+                        run[n].x = x, run[n].k = k, run[n].pl = 0, n++;
+            }
+            for (int i = 0; i < n; i++) {
+                const int bx = run[i].x, k = run[i].k, sx = za_min32(bx + rc->side / 2, ZA_LIGHT_SIZE - 1);
+                const uint32_t t = rows[k][sx];
+                const int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
+                /* the distance in texels, for the threshold without the plane (is_blocker) */
+                const int d = rc->has_plane ? 0
+                                            : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                                                       za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
+                int cover;
+                if (step ? !blocker_at(rc, t, dx, dy, run[i].pl) : !is_blocker(rc, t, dx, dy, d))
                     continue;
-                int cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
+                cover = rc->b->has_cover ? rc->b->cover[k][sy * ZA_LIGHT_SIZE + sx] : 255;
                 hit = 1;
                 if ((t & ZA_TAG_PATCH) != rc->patch_tag) /* a smooth surface's own blockers stay near it */
                     rc->sl->seen_code = za_min32(rc->sl->seen_code, za_layer_code(t));
                 if (mask)
-                    block_soft(rc, x, y, d, t, cover, mask);
+                    block_soft(rc, bx, y, d, t, cover, mask);
                 else
-                    block_fossum(rc, x, y, t, cover, f);
+                    block_fossum(rc, bx, y, t, cover, f);
             }
-            if (step)
-                plane_row_step(&pr);
         }
+        rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1);
     }
     return hit;
 }
@@ -1781,7 +1878,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
 {
     receiver rc;
     uint16_t mask[N] = {0};
-    int blocked = 0;
+    int blocked;
     receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
@@ -1801,12 +1898,10 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
      * whole light's sums less those of the rows' hidden samples */
     {
         const int h = rc.hy * N + rc.hx, segment = sl->kind == ZA_LIGHT_SEGMENT;
-        int64_t sa = 0, sb = 0, seen;
-        for (int m = 0; m < N; m++) {
-            uint32_t u = mask[m] & rc.shape[m];
-            if (u)
-                blocked += row_sums(segment, rc.hx, rc.hy, m, u, &sa, &sb);
-        }
+        int64_t sa, sb, seen;
+        for (int m = 0; m < N; m++)
+            mask[m] &= rc.shape[m];
+        blocked = mask_sums(segment, rc.hx, rc.hy, mask, &sa, &sb);
         seen = rc.n_shape - blocked;
         sa = sl->full_sa[segment ? 0 : h] - sa + seen * rc.jx;
         sb = sl->full_sb[segment ? 0 : h] - sb + seen * rc.jy;
@@ -1920,8 +2015,10 @@ za_q1_15 za_soft_test(const za_light_buf *b, za_soft_state *sl, int patch, const
     plane[2] = za_asr64(nl[1] * sl->hy_q16, 30);
     {
         int64_t off[2];
-        za_q1_15 vis = soft_direct(b, sl, patch, pos_x, pos_y, e, bias, za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN),
-                                   nl, plane, off);
+        /* the slope's bias is the tan one: found once when that is the bias */
+        za_q1_15 vis = soft_direct(b, sl, patch, pos_x, pos_y, e, bias,
+                                   bias_mode == ZA_BIAS_TAN ? bias : za_shadow_bias(b, e[2], cos_nl, ZA_BIAS_TAN), nl,
+                                   plane, off);
         if (aim) { /* centre + a hx right + b hy up, world */
             int64_t ax = off[0] * sl->hx_q16 >> 16, by = off[1] * sl->hy_q16 >> 16;
             aim->x = (za_q16)(v->origin.x + za_asr64(ax * v->axis[0][0] + by * v->axis[1][0], 30));
