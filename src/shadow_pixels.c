@@ -104,7 +104,7 @@ static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
  * sub-position takes half of each face, the neighbour's on its own plane. */
 #define SUB_Q16 (ZA_Q16_ONE / 4)
 #define CREASE_COS (ZA_Q2_30_ONE / 2) /* normals 60 degrees apart */
-static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
+static ZA_ALWAYS_INLINE int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
 {
     return za_eye_patch_tag(x, y) != UINT32_MAX && row[x] != v;
 }
@@ -232,14 +232,23 @@ static void sub_mean(const int nk[4], const za_q1_15 *v, const za_q1_15 *l, za_q
  * refine_edges, without its crease rule: soft_creases does that after)
  * and takes their mean (near_touch penumbra RMSE 0.267 -> 0.219). */
 #define SHARP (ZA_Q1_15_ONE / 2)
-static int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+
+/* Whether a neighbour's value a and pixel value v can make an edge: soft,
+ * over SHARP apart; else different.  (Inline with soft constant: it is
+ * refine_edges' test of every pixel.) */
+static ZA_ALWAYS_INLINE int values_apart(int soft, za_q1_15 a, za_q1_15 v)
 {
-    return (row[x] > v ? row[x] - v : v - row[x]) > SHARP && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
+    return soft ? (a > v ? a - v : v - a) > SHARP : a != v;
+}
+
+static ZA_ALWAYS_INLINE int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return values_apart(1, row[x], v) && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
 }
 
 /* Pixel (x, y)'s 4-neighbour on row `row` as an edge of pixel value v:
  * soft, sharp; else it differs. */
-static int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+static ZA_ALWAYS_INLINE int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
 {
     return soft ? sharp(row, x, y, tag, v) : differs(row, x, y, v);
 }
@@ -296,17 +305,25 @@ static void find_spans(int h)
 }
 
 /* The edges' pixels evaluated again at their sub-positions: the hard
- * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
-static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
-                         int soft)
+ * test's (soft = 0) or the soft mask's sharp ones (soft = 1).  Inline at
+ * both calls, soft constant; the neighbours' values are compared first
+ * (values_apart, edge_with's necessary condition: most pixels stop
+ * there, before any look at the eye's store). */
+static ZA_ALWAYS_INLINE void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from,
+                                          za_bias_mode bias, int w, int h, int soft)
 {
     static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
         memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
-            uint32_t tag = za_eye_patch_tag(x, y);
             za_q1_15 v = cur[x];
+            uint32_t tag;
+            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && values_apart(soft, cur[x - 1], v)) ||
+                  (x + 1 < w && values_apart(soft, cur[x + 1], v)) || (y > 0 && values_apart(soft, prev[x], v)) ||
+                  (y + 1 < h && values_apart(soft, next[x], v))))
+                continue;
+            tag = za_eye_patch_tag(x, y);
             if (tag == UINT32_MAX)
                 continue;
             if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
