@@ -437,10 +437,11 @@ static za_status shadow_pass(const za_scene *s, const za_options *opt, const lig
                              za_progress_fn progress, void *pctx, int *done, int total)
 {
     za_shadow_pixels_izb(light_objs, s->n_lights, s, &frame_eye, opt->bias, stats); /* all at once */
+    za_shadow_pixels_soft(light_objs, s->n_lights, &frame_eye, opt->bias);           /* likewise */
     for (int l = 0; l < s->n_lights; l++) {
         za_light_obj *L = &light_objs[l];
         int k_n = reference_samples(opt);
-        if (L->method == ZA_METHOD_IZB)
+        if (L->method == ZA_METHOD_IZB || L->method == ZA_METHOD_SOFT)
             continue;
         if (opt->shadow != ZA_SHADOW_REFERENCE || !area[l]) {
             za_shadow_pixels(L, &frame_eye, &L->centre, opt->bias, ZA_Q1_15_ONE, 1);

@@ -600,21 +600,6 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->lit, 0, sizeof L->lit);
     }
     find_spans(h);
-    if (L->method == ZA_METHOD_SOFT) {
-        int shown[4] = {w, 0, h, 0}, box[4]; /* the spans' box */
-        for (int y = 0; y < h; y++)
-            if (row_lo[y] < row_hi[y]) {
-                shown[0] = za_min32(shown[0], row_lo[y]), shown[1] = za_max32(shown[1], row_hi[y]);
-                shown[2] = za_min32(shown[2], y), shown[3] = y + 1;
-            }
-        za_soft_pixels(L, eye, from, bias, shown, box);
-        refine_edges(L, eye, from, bias, w, h, 1);
-        smooth_penumbra(L, box, w, h);
-        soft_creases(L, eye, w, h);
-        borrow_silhouettes(L, w, h);
-        blend_sheets(L, eye, w, h);
-        return;
-    }
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
@@ -629,6 +614,45 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
         refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
         borrow_silhouettes(L, w, h);
+    }
+}
+
+/* The lights of lights[0..n_lights) whose method is m, into L (returns
+ * how many), their vis and lit cleared. */
+static int lights_of(za_light_obj *lights, int n_lights, za_light_method m, za_light_obj **L)
+{
+    int n = 0;
+    for (int l = 0; l < n_lights; l++)
+        if (lights[l].method == m) {
+            L[n++] = &lights[l];
+            memset(lights[l].vis, 0, sizeof lights[l].vis);
+            memset(lights[l].lit, 0, sizeof lights[l].lit);
+        }
+    return n;
+}
+
+void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *eye, za_bias_mode bias)
+{
+    za_light_obj *L[ZA_MAX_LIGHTS];
+    int w, h, n, shown[4], box[4];
+    za_eye_size(&w, &h);
+    n = lights_of(lights, n_lights, ZA_METHOD_SOFT, L);
+    if (!n)
+        return;
+    find_spans(h);
+    shown[0] = w, shown[1] = 0, shown[2] = h, shown[3] = 0; /* the spans' box */
+    for (int y = 0; y < h; y++)
+        if (row_lo[y] < row_hi[y]) {
+            shown[0] = za_min32(shown[0], row_lo[y]), shown[1] = za_max32(shown[1], row_hi[y]);
+            shown[2] = za_min32(shown[2], y), shown[3] = y + 1;
+        }
+    za_soft_pixels(L, n, eye, bias, shown, box);
+    for (int l = 0; l < n; l++) {
+        refine_edges(L[l], eye, &L[l]->centre, bias, w, h, 1);
+        smooth_penumbra(L[l], box, w, h);
+        soft_creases(L[l], eye, w, h);
+        borrow_silhouettes(L[l], w, h);
+        blend_sheets(L[l], eye, w, h);
     }
 }
 
@@ -937,14 +961,9 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
                           za_bias_mode bias, za_stats *stats)
 {
     za_light_obj *L[ZA_MAX_LIGHTS];
-    int w, h, n = 0, walks[ZA_MAX_LIGHTS] = {0};
+    int w, h, n, walks[ZA_MAX_LIGHTS] = {0};
     za_eye_size(&w, &h);
-    for (int l = 0; l < n_lights; l++)
-        if (lights[l].method == ZA_METHOD_IZB) {
-            L[n++] = &lights[l];
-            memset(lights[l].vis, 0, sizeof lights[l].vis);
-            memset(lights[l].lit, 0, sizeof lights[l].lit);
-        }
+    n = lights_of(lights, n_lights, ZA_METHOD_IZB, L);
     if (!n)
         return;
     find_spans(h);

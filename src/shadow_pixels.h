@@ -10,12 +10,19 @@
 
 #include "eye_pass.h"
 
-/* Evaluate light L for every pixel, shading from `from` (the light's
- * centre, or one of the reference's sample points), with weight `weight`
- * (Q1.15): replaces vis and lit when `first`, else adds to them (the
- * reference's samples, whose weights sum to 1). */
+/* Evaluate light L (hard or fossum method) for every pixel, shading from
+ * `from` (the light's centre, or one of the reference's sample points),
+ * with weight `weight` (Q1.15): replaces vis and lit when `first`, else
+ * adds to them (the reference's samples, whose weights sum to 1). */
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first);
+
+/* Every light of lights[0..n_lights) whose method is ZA_METHOD_SOFT, for
+ * every pixel, shading from its centre (soft_pixels.h: the lights side by
+ * side, each pixel's surface decoded once for all of them), replacing
+ * their vis and lit; then each one's sharp edges, smoothing, creases,
+ * silhouettes and sheets. */
+void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *eye, za_bias_mode bias);
 
 /* The pixel (index y * ZA_MAX_W + x) whose vis and lit silhouette pixel
  * (x, y) of the w x h image takes at the end of every method's pass: its

@@ -54,14 +54,41 @@ static int take_seen(corner *c, const za_soft_seen *s)
     return 1;
 }
 
-/* One pass over a frame: its light, eye, point of view and bias. */
+/* One light's pass over a frame: the light (shaded from its centre), its
+ * records (rows: the even pixels of four rows, row_at), the eye and bias,
+ * and whether other lights share its pixels' surfaces (surface). */
 typedef struct {
     za_light_obj *L;
+    corner (*rows)[ZA_MAX_W / 2 + 1];
     const za_view *eye;
-    const za_vec3 *from;
     za_bias_mode bias;
     int x0, w; /* its columns [x0, w) (covered_box) */
+    int shared;
 } pass;
+
+/* The surfaces of one row's pixels as the last light's pass met them (row
+ * key y + 1; 0: none yet this frame): with several lights, each step of
+ * the lattice (one row's pixels) is taken by every light in turn, the
+ * first decoding each pixel's surface (za_eye_surface: ~330 instructions)
+ * and the others reading it here. */
+static struct {
+    za_surface sf;
+    int32_t key;
+    int has;
+} seen_row[ZA_MAX_W];
+
+/* Pixel (x, y)'s surface (in *sf or the shared row), NULL when it has
+ * none. */
+static ZA_ALWAYS_INLINE const za_surface *surface(const pass *p, int x, int y, za_surface *sf)
+{
+    if (!p->shared)
+        return za_eye_surface(p->eye, x, y, sf) ? sf : NULL;
+    if (seen_row[x].key != y + 1) {
+        seen_row[x].has = za_eye_surface(p->eye, x, y, &seen_row[x].sf);
+        seen_row[x].key = y + 1;
+    }
+    return seen_row[x].has ? &seen_row[x].sf : NULL;
+}
 
 /* Evaluate pixel (x, y), whose surface is sf (NULL: none), with the
  * mask; c (when not NULL) records it.  A silhouette pixel that takes a
@@ -92,7 +119,7 @@ static void evaluate_surface(const pass *p, const za_surface *sf, int x, int y, 
         if (j != i)
             sf = &source;
     }
-    za_soft_pixel(L, sf, p->from, p->bias, &L->vis[i], &L->lit[i], &aim);
+    za_soft_pixel(L, sf, &L->centre, p->bias, &L->vis[i], &L->lit[i], &aim);
     if (c) {
         c->search_q8 = 0;
         c->aim = aim;
@@ -108,7 +135,7 @@ static void evaluate_surface(const pass *p, const za_surface *sf, int x, int y, 
 static void evaluate_at(const pass *p, int x, int y, corner *c)
 {
     za_surface sf;
-    evaluate_surface(p, za_eye_surface(p->eye, x, y, &sf) ? &sf : NULL, x, y, c);
+    evaluate_surface(p, surface(p, x, y, &sf), x, y, c);
 }
 
 /* The mean of the n (2 or 4) pixels' positions in the light's buffer
@@ -200,15 +227,12 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
     za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
-    za_surface sf;
+    za_surface own;
+    const za_surface *sf = surface(p, x, y, &own);
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!za_eye_surface(p->eye, x, y, &sf)) {
-        evaluate_surface(p, NULL, x, y, c);
-        return;
-    }
-    if (!agree(&L->soft, cs, n, x, y, &sf, s)) {
-        evaluate_surface(p, &sf, x, y, c);
+    if (!sf || !agree(&L->soft, cs, n, x, y, sf, s)) {
+        evaluate_surface(p, sf, x, y, c);
         return;
     }
     for (int j = 0; j < n; j++)
@@ -218,11 +242,11 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
     aim.y = (za_q16)za_asr64(a[1] + n / 2, sh);
     aim.z = (za_q16)za_asr64(a[2] + n / 2, sh);
     L->vis[i] = (za_q1_15)((v + n / 2) >> sh);
-    L->lit[i] = za_shade_lit(&sf.p, sf.n, &aim, L->vis[i]);
+    L->lit[i] = za_shade_lit(&sf->p, sf->n, &aim, L->vis[i]);
     if (c) {
         c->aim = aim;
         for (int j = 0; j < 3; j++)
-            c->n[j] = sf.n[j];
+            c->n[j] = sf->n[j];
         int64_t mx, my;
         c->tag = (uint8_t)za_eye_patch_tag(x, y);
         c->vis = L->vis[i];
@@ -252,8 +276,10 @@ static int blank(const pass *p, int x, int y, corner *c)
 
 /* Row y's lattice pixels, x % s == 0 (s = 8, or 4 in the last rows),
  * evaluated (records r, pixel x at [x / 2]). */
-static void lattice_row(const pass *p, int y, int s, corner *r)
+static void lattice_row(const pass *p, int y, int s, int up, int dn, int ri)
 {
+    corner *r = p->rows[ri];
+    (void)up, (void)dn;
     for (int x = p->x0; x < p->w; x += s) {
         evaluate_at(p, x, y, &r[x / 2]);
         if (s == 8 && r[x / 2].ok) /* (only the widest level asks) */
@@ -264,9 +290,11 @@ static void lattice_row(const pass *p, int y, int s, corner *r)
 /* Row y's pixels of x % s == s / 2 (records r, whose x % s == 0 are
  * recorded) filled from those at x +- s / 2 (at the last column,
  * evaluated). */
-static void halve_row(const pass *p, int y, int s, corner *r)
+static void halve_row(const pass *p, int y, int s, int up, int dn, int ri)
 {
     const int d = s / 2;
+    corner *r = p->rows[ri];
+    (void)up, (void)dn;
     for (int x = p->x0 + d; x < p->w; x += s) {
         const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
         if (blank(p, x, y, &r[x / 2]))
@@ -282,9 +310,11 @@ static void halve_row(const pass *p, int y, int s, corner *r)
  * and y + s / 2 (up, dn, recorded there): x % s == 0 from the two above
  * and below, x % s == s / 2 from the four diagonal ones (at the last
  * column, the two above and below). */
-static void between_row(const pass *p, int y, int s, const corner *up, const corner *dn, corner *r)
+static void between_row(const pass *p, int y, int s, int ui, int di, int ri)
 {
     const int d = s / 2;
+    const corner *up = p->rows[ui], *dn = p->rows[di];
+    corner *r = p->rows[ri];
     for (int x = p->x0; x < p->w; x += d) {
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (blank(p, x, y, &r[x / 2]))
@@ -299,8 +329,10 @@ static void between_row(const pass *p, int y, int s, const corner *up, const cor
 }
 
 /* Row y's pixels of odd x from those at x +- 1 (records r). */
-static void odd_columns(const pass *p, int y, const corner *r)
+static void odd_columns(const pass *p, int y, int s, int up, int dn, int ri)
 {
+    const corner *r = p->rows[ri];
+    (void)s, (void)up, (void)dn;
     for (int x = p->x0 + 1; x < p->w; x += 2) {
         const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
         if (blank(p, x, y, NULL))
@@ -315,8 +347,10 @@ static void odd_columns(const pass *p, int y, const corner *r)
 /* Row y, between rows y - 1 and y + 1 whose even pixels are recorded (up,
  * dn): even x from the two above and below, odd x from the four diagonal
  * ones. */
-static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
+static void odd_row(const pass *p, int y, int s, int ui, int di, int r)
 {
+    const corner *up = p->rows[ui], *dn = p->rows[di];
+    (void)s, (void)r;
     for (int x = p->x0; x < p->w; x++) {
         const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
         const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
@@ -332,8 +366,9 @@ static void odd_row(const pass *p, int y, const corner *up, const corner *dn)
 }
 
 /* Every pixel of row y evaluated (the last rows, none below them). */
-static void evaluated_row(const pass *p, int y)
+static void evaluated_row(const pass *p, int y, int s, int up, int dn, int r)
 {
+    (void)s, (void)up, (void)dn, (void)r;
     for (int x = p->x0; x < p->w; x++)
         evaluate_at(p, x, y, NULL);
 }
@@ -353,64 +388,83 @@ static int covered_box(const int shown[4], int w, int h, int *x0, int *x1, int *
     return 1;
 }
 
-/* The records of the even pixels of four rows: the lattice rows y0 and
- * y0 + 8 (multiples of 8, alternately), y0 + 4, and y0 + 2 then y0 + 6
- * (band takes them in that order). */
-static corner rows[4][ZA_MAX_W / 2 + 1];
-static corner *row_at(int y) { return y % 8 == 0 ? rows[(y / 8) % 2] : y % 8 == 4 ? rows[2] : rows[3]; }
+/* Each light's records of the even pixels of four rows: the lattice rows
+ * y0 and y0 + 8 (multiples of 8, alternately), y0 + 4, and y0 + 2 then
+ * y0 + 6 (band takes them in that order): row_at's index. */
+static corner rows[ZA_MAX_LIGHTS][4][ZA_MAX_W / 2 + 1];
+static int row_at(int y) { return y % 8 == 0 ? (y / 8) % 2 : y % 8 == 4 ? 2 : 3; }
+
+/* One step of the lattice: row y's pixels of one kind, from and into the
+ * records of rows up, dn and r (row_at's indices; those a step has no use
+ * for are ignored). */
+typedef void step(const pass *p, int y, int s, int up, int dn, int r);
+
+/* The step for each of the n lights' passes ps in turn (surface). */
+static void each(const pass *ps, int n, step *f, int y, int s, int up, int dn, int r)
+{
+    for (int l = 0; l < n; l++)
+        f(&ps[l], y, s, up, dn, r);
+}
 
 /* Rows y0 + 1 .. y0 + s between lattice rows y0 and y0 + s (s = 8 or 4),
  * the records of row y0's even pixels made: row y0 + s's lattice (and at
  * s = 8 row y0 + 4's pixels of multiples of 4), then by bands of 4 rows
  * their even pixels at 2 and their odd pixels (so that row y0 + 2's
- * records are done with before row y0 + 6's are made). */
-static void band(const pass *p, int y0, int s)
+ * records are done with before row y0 + 6's are made); each step for the
+ * n lights ps. */
+static void band(const pass *ps, int n, int y0, int s)
 {
-    lattice_row(p, y0 + s, s, row_at(y0 + s));
+    each(ps, n, lattice_row, y0 + s, s, 0, 0, row_at(y0 + s));
     if (s == 8) {
-        halve_row(p, y0 + 8, 8, row_at(y0 + 8));
-        between_row(p, y0 + 4, 8, row_at(y0), row_at(y0 + 8), row_at(y0 + 4));
+        each(ps, n, halve_row, y0 + 8, 8, 0, 0, row_at(y0 + 8));
+        each(ps, n, between_row, y0 + 4, 8, row_at(y0), row_at(y0 + 8), row_at(y0 + 4));
     }
     for (int y = y0; y < y0 + s; y += 4) {
-        halve_row(p, y + 4, 4, row_at(y + 4));
-        between_row(p, y + 2, 4, row_at(y), row_at(y + 4), row_at(y + 2));
-        odd_columns(p, y + 2, row_at(y + 2));
-        odd_columns(p, y + 4, row_at(y + 4));
-        odd_row(p, y + 1, row_at(y), row_at(y + 2));
-        odd_row(p, y + 3, row_at(y + 2), row_at(y + 4));
+        each(ps, n, halve_row, y + 4, 4, 0, 0, row_at(y + 4));
+        each(ps, n, between_row, y + 2, 4, row_at(y), row_at(y + 4), row_at(y + 2));
+        each(ps, n, odd_columns, y + 2, 2, 0, 0, row_at(y + 2));
+        each(ps, n, odd_columns, y + 4, 2, 0, 0, row_at(y + 4));
+        each(ps, n, odd_row, y + 1, 2, row_at(y), row_at(y + 2), 0);
+        each(ps, n, odd_row, y + 3, 2, row_at(y + 2), row_at(y + 4), 0);
     }
 }
 
-void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
+void za_soft_pixels(za_light_obj *const *L, int n, const za_view *eye, za_bias_mode bias, const int shown[4],
                     int box[4])
 {
-    pass p = {L, eye, from, bias, 0, 0};
-    int w, h, y0;
+    pass ps[ZA_MAX_LIGHTS];
+    int w, h, y0, x0, x1;
     za_eye_size(&w, &h);
     box[0] = box[1] = box[2] = box[3] = 0;
-    if (!covered_box(shown, w, h, &p.x0, &p.w, &y0, &h))
+    if (!covered_box(shown, w, h, &x0, &x1, &y0, &h))
         return;
-    box[0] = p.x0, box[1] = p.w, box[2] = y0, box[3] = h;
-    lattice_row(&p, y0, 8, row_at(y0));
-    halve_row(&p, y0, 8, row_at(y0));
-    halve_row(&p, y0, 4, row_at(y0));
-    odd_columns(&p, y0, row_at(y0));
+    box[0] = x0, box[1] = x1, box[2] = y0, box[3] = h;
+    for (int l = 0; l < n; l++) {
+        pass p = {L[l], rows[l], eye, bias, x0, x1, n > 1};
+        ps[l] = p;
+    }
+    for (int x = 0; n > 1 && x < w; x++)
+        seen_row[x].key = 0; /* (another frame's) */
+    each(ps, n, lattice_row, y0, 8, 0, 0, row_at(y0));
+    each(ps, n, halve_row, y0, 8, 0, 0, row_at(y0));
+    each(ps, n, halve_row, y0, 4, 0, 0, row_at(y0));
+    each(ps, n, odd_columns, y0, 2, 0, 0, row_at(y0));
     for (; y0 + 8 < h; y0 += 8)
-        band(&p, y0, 8);
+        band(ps, n, y0, 8);
     if (y0 + 4 < h) { /* 4 to 7 rows below the last lattice row y0 (at the image's edge) */
-        band(&p, y0, 4);
+        band(ps, n, y0, 4);
         y0 += 4;
     }
     /* the last 1 to 3 rows below the last lattice row y0 */
     if (y0 + 2 < h) {
-        corner *r0 = row_at(y0), *r2 = row_at(y0 + 2);
-        lattice_row(&p, y0 + 2, 4, r2);
-        halve_row(&p, y0 + 2, 4, r2);
-        odd_columns(&p, y0 + 2, r2);
-        odd_row(&p, y0 + 1, r0, r2);
+        int r0 = row_at(y0), r2 = row_at(y0 + 2);
+        each(ps, n, lattice_row, y0 + 2, 4, 0, 0, r2);
+        each(ps, n, halve_row, y0 + 2, 4, 0, 0, r2);
+        each(ps, n, odd_columns, y0 + 2, 2, 0, 0, r2);
+        each(ps, n, odd_row, y0 + 1, 2, r0, r2, 0);
         if (y0 + 3 < h)
-            evaluated_row(&p, y0 + 3);
+            each(ps, n, evaluated_row, y0 + 3, 2, 0, 0, 0);
     } else if (y0 + 1 < h) {
-        evaluated_row(&p, y0 + 1);
+        each(ps, n, evaluated_row, y0 + 1, 2, 0, 0, 0);
     }
 }

@@ -51,12 +51,14 @@
 void za_soft_pixel(za_light_obj *L, const za_surface *sf, const za_vec3 *from, za_bias_mode bias, za_q1_15 *vis,
                    za_q1_15 *lit, za_vec3 *aim);
 
-/* vis and lit of area light L for every pixel of the eye's image (soft
- * method), replacing them.  shown: the columns [shown[0], shown[1]) and
- * rows [shown[2], shown[3]) outside which no pixel shows a surface (empty:
- * none); box gets the part of the image the pass walked, which holds them
- * (the lattice's columns and rows around them). */
-void za_soft_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, const int shown[4],
+/* vis and lit of area lights L[0..n) (soft method, each shaded from its
+ * centre) for every pixel of the eye's image, replacing them; the lights
+ * side by side, each pixel's surface decoded once for all of them.
+ * shown: the columns [shown[0], shown[1]) and rows [shown[2], shown[3])
+ * outside which no pixel shows a surface (empty: none); box gets the part
+ * of the image the pass walked, which holds them (the lattice's columns
+ * and rows around them). */
+void za_soft_pixels(za_light_obj *const *L, int n, const za_view *eye, za_bias_mode bias, const int shown[4],
                     int box[4]);
 
 #endif
