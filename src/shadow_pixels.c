@@ -54,7 +54,7 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * 0.0213).  Only the pixels in box (x0, x1, y0, y1: za_soft_pixels', all
  * it sees). */
 #define SMOOTH_R 1
-static int tent_neighbour(int x, int y, int w, int h, uint32_t tag)
+static ZA_ALWAYS_INLINE int tent_neighbour(int x, int y, int w, int h, uint32_t tag)
 {
     return x >= 0 && y >= 0 && x < w && y < h && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
 }
