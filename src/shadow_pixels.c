@@ -384,27 +384,49 @@ static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
     return side < 0 ? d > 0 : d < 0;
 }
 
+/* Which diagonal pairs of rows y and y + 1 (their vis and lit v0, l0 and
+ * v1, l1) differ by more than CREASE_DIFF in vis or lit, for the pixels
+ * x of row y around both rows' spans: dr[x + 1] with (x + 1, y + 1),
+ * dl[x + 1] with (x - 1, y + 1) (0 where that is off the image).  Each
+ * pair is tested once, for both its pixels. */
+static void diagonal_pairs(const za_q1_15 *v0, const za_q1_15 *l0, const za_q1_15 *v1, const za_q1_15 *l1, int y,
+                           int w, uint8_t *dr, uint8_t *dl)
+{
+    int lo = w, hi = 0;
+    for (int r = y; r <= y + 1; r++)
+        if (row_lo[r] < row_hi[r])
+            lo = za_min32(lo, row_lo[r] - 1), hi = za_max32(hi, row_hi[r] + 1);
+    for (int x = za_max32(lo, 0); x < za_min32(hi, w); x++) {
+        dr[x + 1] = (uint8_t)(x + 1 < w && (far_apart(v0[x], v1[x + 1]) | far_apart(l0[x], l1[x + 1])));
+        dl[x + 1] = (uint8_t)(x > 0 && (far_apart(v0[x], v1[x - 1]) | far_apart(l0[x], l1[x - 1])));
+    }
+}
+
 static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
 {
     /* rows y - 1, y, y + 1 before this pass, row r at [r % 3] */
     static za_q1_15 vr[3][ZA_MAX_W], lr[3][ZA_MAX_W];
+    /* diagonal_pairs of rows r and r + 1 at [r & 1] (rows y - 1 and y) */
+    static uint8_t dr[2][ZA_MAX_W + 2], dl[2][ZA_MAX_W + 2];
     for (int y = 0; y < h; y++) {
         for (int r = y == 0 ? 0 : y + 1; r <= y + 1 && r < h; r++) {
             memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
             memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
         }
-        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
-        const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
+        if (y + 1 < h)
+            diagonal_pairs(vr[y % 3], lr[y % 3], vr[(y + 1) % 3], lr[(y + 1) % 3], y, w, dr[y & 1], dl[y & 1]);
+        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below) */
+        const za_q1_15 *nv[2] = {vr[(y + 2) % 3], vr[(y + 1) % 3]};
         const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
-        const int rows_in = (nv[0] ? 3 : 0) | (nv[1] ? 12 : 0); /* the diagonal neighbours k on the image's rows */
+        const uint8_t *ur = dr[(y + 1) & 1], *ul = dl[(y + 1) & 1], *cr = dr[y & 1], *cl = dl[y & 1];
+        const int rows_in = (y > 0 ? 3 : 0) | (y + 1 < h ? 12 : 0); /* the diagonal neighbours k on the image's rows */
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
             const int in = rows_in & (x > 0 ? 15 : 10) & (x + 1 < w ? 15 : 5); /* and columns */
             int32_t sv = 0, sl = 0;
-            int apart = 0, moved = 0;
-            for (int k = 0; k < 4; k++) /* first the diagonal neighbours that differ */
-                if (in >> k & 1 && (far_apart(nv[k >> 1][x + (k & 1 ? 1 : -1)], v) | far_apart(nl[k >> 1][x + (k & 1 ? 1 : -1)], l)))
-                    apart |= 1 << k;
+            /* first the diagonal neighbours that differ: k = 0 (x - 1, y - 1)
+             * is that pixel's dr pair, 1 (x + 1, y - 1) its dl pair */
+            int apart = (ur[x] | ul[x + 2] << 1 | cl[x + 1] << 2 | cr[x + 1] << 3) & in, moved = 0;
             if (!apart || !za_eye_centre_held(x, y))
                 continue;
             for (int k = 0; k < 4; k++) {
