@@ -68,22 +68,25 @@ static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
         memcpy(cl + box[0], &L->lit[(size_t)y * ZA_MAX_W + (size_t)box[0]], (size_t)(box[1] - box[0]) * sizeof *cl);
         for (int x = box[0]; x < box[1]; x++) {
             uint32_t tag = za_eye_patch_tag(x, y);
-            int64_t sv = 0, sl = 0, sw = 0;
+            const int self = (SMOOTH_R + 1) * (SMOOTH_R + 1);
+            int64_t sv = (int64_t)self * cv[x], sl = (int64_t)self * cl[x], sw = self;
             if (cv[x] == 0 || cv[x] >= ZA_Q1_15_ONE || tag == UINT32_MAX)
                 continue;
-            for (int dy = -SMOOTH_R; dy <= SMOOTH_R; dy++)
-                for (int dx = -SMOOTH_R; dx <= SMOOTH_R; dx++) {
-                    int nx = x + dx, ny = y + dy;
-                    int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
-                    za_q1_15 v, l;
-                    if ((dx || dy) &&
-                        (!tent_neighbour(nx, ny, w, h, tag) || !tent_neighbour(x - dx, y - dy, w, h, tag)))
-                        continue; /* a pair of opposite neighbours, or neither */
-                    if (dy <= 0)
-                        v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
-                    else
-                        v = L->vis[(size_t)ny * ZA_MAX_W + (size_t)nx], l = L->lit[(size_t)ny * ZA_MAX_W + (size_t)nx];
-                    sv += wt * v, sl += wt * l, sw += wt;
+            /* the neighbours by opposite pairs, both or neither: (x + dx, y + dy)
+             * on or below row y (dy > 0, or dy = 0 < dx), as they stand below
+             * it, and (x - dx, y - dy) on or above it, unfiltered */
+            for (int dy = 0; dy <= SMOOTH_R; dy++)
+                for (int dx = dy ? -SMOOTH_R : 1; dx <= SMOOTH_R; dx++) {
+                    int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - dy);
+                    const za_q1_15 *av, *al;
+                    size_t j;
+                    if (!tent_neighbour(x + dx, y + dy, w, h, tag) || !tent_neighbour(x - dx, y - dy, w, h, tag))
+                        continue;
+                    av = row_vis[(y - dy) % (SMOOTH_R + 1)], al = row_lit[(y - dy) % (SMOOTH_R + 1)];
+                    j = (size_t)(y + dy) * ZA_MAX_W + (size_t)(x + dx);
+                    sv += wt * ((int64_t)(dy ? L->vis[j] : cv[x + dx]) + av[x - dx]);
+                    sl += wt * ((int64_t)(dy ? L->lit[j] : cl[x + dx]) + al[x - dx]);
+                    sw += 2 * wt;
                 }
             /* sw >= (SMOOTH_R + 1)^2 (the pixel itself); rounded to nearest */
             L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + sw / 2) / sw);
