@@ -315,16 +315,26 @@ static void find_spans(int h)
 static ZA_ALWAYS_INLINE void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from,
                                           za_bias_mode bias, int w, int h, int soft)
 {
-    static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
+    /* rows y - 1 and y before refining, row y from [1] with its ends
+     * repeated beside it (a pixel is never apart from itself) */
+    static za_q1_15 prev[ZA_MAX_W], row[ZA_MAX_W + 2];
+    static uint8_t open[ZA_MAX_W]; /* row y's pixels some 4-neighbour's value is apart from */
+    const za_q1_15 *cur = row + 1;
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
-        memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
+        const za_q1_15 *up = y > 0 ? prev : cur, *dn = y + 1 < h ? next : cur; /* (likewise off the image) */
+        memcpy(row + 1, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *row);
+        row[0] = row[1], row[w + 1] = row[w];
+        for (int x = row_lo[y]; x < row_hi[y]; x++) { /* without a branch */
+            za_q1_15 v = cur[x];
+            open[x] = (uint8_t)((!soft & (v > 0) & (v < ZA_Q1_15_ONE)) | values_apart(soft, cur[x - 1], v) |
+                                values_apart(soft, cur[x + 1], v) | values_apart(soft, up[x], v) |
+                                values_apart(soft, dn[x], v));
+        }
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             za_q1_15 v = cur[x];
             uint32_t tag;
-            if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && values_apart(soft, cur[x - 1], v)) ||
-                  (x + 1 < w && values_apart(soft, cur[x + 1], v)) || (y > 0 && values_apart(soft, prev[x], v)) ||
-                  (y + 1 < h && values_apart(soft, next[x], v))))
+            if (!open[x])
                 continue;
             tag = za_eye_patch_tag(x, y);
             if (tag == UINT32_MAX)
