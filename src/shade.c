@@ -20,11 +20,6 @@ void za_shade_patch_setup(za_shade_patch *k, const za_scene *s, const za_vec3 *k
     }
 }
 
-za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
-{
-    return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
-}
-
 /* The tangents of the net at corner k (P00, P03, P33, P30), along u and
  * along v: its edges from that corner to the next control points (twice);
  * the mid-edge tangents ((P03 + P33) - (P00 + P30) and (P30 + P33) - (P00 + P03),

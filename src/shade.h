@@ -59,7 +59,11 @@ int za_shade_corner_normals(const za_hpatch *piece, int flat, int32_t out[4][3])
  * point faces away. */
 za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis);
 
-/* n . m, Q2.30, rounded. */
-za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3]);
+/* n . m, Q2.30, rounded (inline: a few instructions, called per pixel
+ * and neighbour). */
+static inline za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
+{
+    return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
+}
 
 #endif
