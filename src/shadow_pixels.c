@@ -54,7 +54,7 @@ static za_q1_15 weighted(za_q1_15 v, int32_t weight) { return (za_q1_15)(((int32
  * 0.0213).  Only the pixels in box (x0, x1, y0, y1: za_soft_pixels', all
  * it sees). */
 #define SMOOTH_R 1
-static int tent_neighbour(int x, int y, int w, int h, uint32_t tag)
+static ZA_ALWAYS_INLINE int tent_neighbour(int x, int y, int w, int h, uint32_t tag)
 {
     return x >= 0 && y >= 0 && x < w && y < h && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
 }
@@ -68,22 +68,25 @@ static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
         memcpy(cl + box[0], &L->lit[(size_t)y * ZA_MAX_W + (size_t)box[0]], (size_t)(box[1] - box[0]) * sizeof *cl);
         for (int x = box[0]; x < box[1]; x++) {
             uint32_t tag = za_eye_patch_tag(x, y);
-            int64_t sv = 0, sl = 0, sw = 0;
+            const int self = (SMOOTH_R + 1) * (SMOOTH_R + 1);
+            int64_t sv = (int64_t)self * cv[x], sl = (int64_t)self * cl[x], sw = self;
             if (cv[x] == 0 || cv[x] >= ZA_Q1_15_ONE || tag == UINT32_MAX)
                 continue;
-            for (int dy = -SMOOTH_R; dy <= SMOOTH_R; dy++)
-                for (int dx = -SMOOTH_R; dx <= SMOOTH_R; dx++) {
-                    int nx = x + dx, ny = y + dy;
-                    int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - (dy < 0 ? -dy : dy));
-                    za_q1_15 v, l;
-                    if ((dx || dy) &&
-                        (!tent_neighbour(nx, ny, w, h, tag) || !tent_neighbour(x - dx, y - dy, w, h, tag)))
-                        continue; /* a pair of opposite neighbours, or neither */
-                    if (dy <= 0)
-                        v = row_vis[ny % (SMOOTH_R + 1)][nx], l = row_lit[ny % (SMOOTH_R + 1)][nx];
-                    else
-                        v = L->vis[(size_t)ny * ZA_MAX_W + (size_t)nx], l = L->lit[(size_t)ny * ZA_MAX_W + (size_t)nx];
-                    sv += wt * v, sl += wt * l, sw += wt;
+            /* the neighbours by opposite pairs, both or neither: (x + dx, y + dy)
+             * on or below row y (dy > 0, or dy = 0 < dx), as they stand below
+             * it, and (x - dx, y - dy) on or above it, unfiltered */
+            for (int dy = 0; dy <= SMOOTH_R; dy++)
+                for (int dx = dy ? -SMOOTH_R : 1; dx <= SMOOTH_R; dx++) {
+                    int wt = (SMOOTH_R + 1 - (dx < 0 ? -dx : dx)) * (SMOOTH_R + 1 - dy);
+                    const za_q1_15 *av, *al;
+                    size_t j;
+                    if (!tent_neighbour(x + dx, y + dy, w, h, tag) || !tent_neighbour(x - dx, y - dy, w, h, tag))
+                        continue;
+                    av = row_vis[(y - dy) % (SMOOTH_R + 1)], al = row_lit[(y - dy) % (SMOOTH_R + 1)];
+                    j = (size_t)(y + dy) * ZA_MAX_W + (size_t)(x + dx);
+                    sv += wt * ((int64_t)(dy ? L->vis[j] : cv[x + dx]) + av[x - dx]);
+                    sl += wt * ((int64_t)(dy ? L->lit[j] : cl[x + dx]) + al[x - dx]);
+                    sw += 2 * wt;
                 }
             /* sw >= (SMOOTH_R + 1)^2 (the pixel itself); rounded to nearest */
             L->vis[(size_t)y * ZA_MAX_W + (size_t)x] = (za_q1_15)((sv + sw / 2) / sw);
@@ -104,7 +107,7 @@ static void smooth_penumbra(za_light_obj *L, const int box[4], int w, int h)
  * sub-position takes half of each face, the neighbour's on its own plane. */
 #define SUB_Q16 (ZA_Q16_ONE / 4)
 #define CREASE_COS (ZA_Q2_30_ONE / 2) /* normals 60 degrees apart */
-static int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
+static ZA_ALWAYS_INLINE int differs(const za_q1_15 *row, int x, int y, za_q1_15 v)
 {
     return za_eye_patch_tag(x, y) != UINT32_MAX && row[x] != v;
 }
@@ -232,14 +235,23 @@ static void sub_mean(const int nk[4], const za_q1_15 *v, const za_q1_15 *l, za_q
  * refine_edges, without its crease rule: soft_creases does that after)
  * and takes their mean (near_touch penumbra RMSE 0.267 -> 0.219). */
 #define SHARP (ZA_Q1_15_ONE / 2)
-static int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+
+/* Whether a neighbour's value a and pixel value v can make an edge: soft,
+ * over SHARP apart; else different.  (Inline with soft constant: it is
+ * refine_edges' test of every pixel.) */
+static ZA_ALWAYS_INLINE int values_apart(int soft, za_q1_15 a, za_q1_15 v)
 {
-    return (row[x] > v ? row[x] - v : v - row[x]) > SHARP && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
+    return soft ? (a > v ? a - v : v - a) > SHARP : a != v;
+}
+
+static ZA_ALWAYS_INLINE int sharp(const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+{
+    return values_apart(1, row[x], v) && za_eye_patch_tag(x, y) == tag && za_eye_centre_held(x, y);
 }
 
 /* Pixel (x, y)'s 4-neighbour on row `row` as an edge of pixel value v:
  * soft, sharp; else it differs. */
-static int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
+static ZA_ALWAYS_INLINE int edge_with(int soft, const za_q1_15 *row, int x, int y, uint32_t tag, za_q1_15 v)
 {
     return soft ? sharp(row, x, y, tag, v) : differs(row, x, y, v);
 }
@@ -296,17 +308,35 @@ static void find_spans(int h)
 }
 
 /* The edges' pixels evaluated again at their sub-positions: the hard
- * test's (soft = 0) or the soft mask's sharp ones (soft = 1). */
-static void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int w, int h,
-                         int soft)
+ * test's (soft = 0) or the soft mask's sharp ones (soft = 1).  Inline at
+ * both calls, soft constant; the neighbours' values are compared first
+ * (values_apart, edge_with's necessary condition: most pixels stop
+ * there, before any look at the eye's store). */
+static ZA_ALWAYS_INLINE void refine_edges(za_light_obj *L, const za_view *eye, const za_vec3 *from,
+                                          za_bias_mode bias, int w, int h, int soft)
 {
-    static za_q1_15 prev[ZA_MAX_W], cur[ZA_MAX_W]; /* rows y - 1 and y before refining */
+    /* rows y - 1 and y before refining, row y from [1] with its ends
+     * repeated beside it (a pixel is never apart from itself) */
+    static za_q1_15 prev[ZA_MAX_W], row[ZA_MAX_W + 2];
+    static uint8_t open[ZA_MAX_W]; /* row y's pixels some 4-neighbour's value is apart from */
+    const za_q1_15 *cur = row + 1;
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
-        memcpy(cur, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *cur);
-        for (int x = row_lo[y]; x < row_hi[y]; x++) {
-            uint32_t tag = za_eye_patch_tag(x, y);
+        const za_q1_15 *up = y > 0 ? prev : cur, *dn = y + 1 < h ? next : cur; /* (likewise off the image) */
+        memcpy(row + 1, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *row);
+        row[0] = row[1], row[w + 1] = row[w];
+        for (int x = row_lo[y]; x < row_hi[y]; x++) { /* without a branch */
             za_q1_15 v = cur[x];
+            open[x] = (uint8_t)((!soft & (v > 0) & (v < ZA_Q1_15_ONE)) | values_apart(soft, cur[x - 1], v) |
+                                values_apart(soft, cur[x + 1], v) | values_apart(soft, up[x], v) |
+                                values_apart(soft, dn[x], v));
+        }
+        for (int x = row_lo[y]; x < row_hi[y]; x++) {
+            za_q1_15 v = cur[x];
+            uint32_t tag;
+            if (!open[x])
+                continue;
+            tag = za_eye_patch_tag(x, y);
             if (tag == UINT32_MAX)
                 continue;
             if (!((!soft && v > 0 && v < ZA_Q1_15_ONE) || (x > 0 && edge_with(soft, cur, x - 1, y, tag, v)) ||
@@ -367,27 +397,49 @@ static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
     return side < 0 ? d > 0 : d < 0;
 }
 
+/* Which diagonal pairs of rows y and y + 1 (their vis and lit v0, l0 and
+ * v1, l1) differ by more than CREASE_DIFF in vis or lit, for the pixels
+ * x of row y around both rows' spans: dr[x + 1] with (x + 1, y + 1),
+ * dl[x + 1] with (x - 1, y + 1) (0 where that is off the image).  Each
+ * pair is tested once, for both its pixels. */
+static void diagonal_pairs(const za_q1_15 *v0, const za_q1_15 *l0, const za_q1_15 *v1, const za_q1_15 *l1, int y,
+                           int w, uint8_t *dr, uint8_t *dl)
+{
+    int lo = w, hi = 0;
+    for (int r = y; r <= y + 1; r++)
+        if (row_lo[r] < row_hi[r])
+            lo = za_min32(lo, row_lo[r] - 1), hi = za_max32(hi, row_hi[r] + 1);
+    for (int x = za_max32(lo, 0); x < za_min32(hi, w); x++) {
+        dr[x + 1] = (uint8_t)(x + 1 < w && (far_apart(v0[x], v1[x + 1]) | far_apart(l0[x], l1[x + 1])));
+        dl[x + 1] = (uint8_t)(x > 0 && (far_apart(v0[x], v1[x - 1]) | far_apart(l0[x], l1[x - 1])));
+    }
+}
+
 static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
 {
     /* rows y - 1, y, y + 1 before this pass, row r at [r % 3] */
     static za_q1_15 vr[3][ZA_MAX_W], lr[3][ZA_MAX_W];
+    /* diagonal_pairs of rows r and r + 1 at [r & 1] (rows y - 1 and y) */
+    static uint8_t dr[2][ZA_MAX_W + 2], dl[2][ZA_MAX_W + 2];
     for (int y = 0; y < h; y++) {
         for (int r = y == 0 ? 0 : y + 1; r <= y + 1 && r < h; r++) {
             memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
             memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
         }
-        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below), NULL off the image */
-        const za_q1_15 *nv[2] = {y > 0 ? vr[(y + 2) % 3] : NULL, y + 1 < h ? vr[(y + 1) % 3] : NULL};
+        if (y + 1 < h)
+            diagonal_pairs(vr[y % 3], lr[y % 3], vr[(y + 1) % 3], lr[(y + 1) % 3], y, w, dr[y & 1], dl[y & 1]);
+        /* rows y - 1 and y + 1 (k >> 1: 0 above, 1 below) */
+        const za_q1_15 *nv[2] = {vr[(y + 2) % 3], vr[(y + 1) % 3]};
         const za_q1_15 *nl[2] = {lr[(y + 2) % 3], lr[(y + 1) % 3]};
-        const int rows_in = (nv[0] ? 3 : 0) | (nv[1] ? 12 : 0); /* the diagonal neighbours k on the image's rows */
+        const uint8_t *ur = dr[(y + 1) & 1], *ul = dl[(y + 1) & 1], *cr = dr[y & 1], *cl = dl[y & 1];
+        const int rows_in = (y > 0 ? 3 : 0) | (y + 1 < h ? 12 : 0); /* the diagonal neighbours k on the image's rows */
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             const za_q1_15 v = vr[y % 3][x], l = lr[y % 3][x];
             const int in = rows_in & (x > 0 ? 15 : 10) & (x + 1 < w ? 15 : 5); /* and columns */
             int32_t sv = 0, sl = 0;
-            int apart = 0, moved = 0;
-            for (int k = 0; k < 4; k++) /* first the diagonal neighbours that differ */
-                if (in >> k & 1 && (far_apart(nv[k >> 1][x + (k & 1 ? 1 : -1)], v) | far_apart(nl[k >> 1][x + (k & 1 ? 1 : -1)], l)))
-                    apart |= 1 << k;
+            /* first the diagonal neighbours that differ: k = 0 (x - 1, y - 1)
+             * is that pixel's dr pair, 1 (x + 1, y - 1) its dl pair */
+            int apart = (ur[x] | ul[x + 2] << 1 | cl[x + 1] << 2 | cr[x + 1] << 3) & in, moved = 0;
             if (!apart || !za_eye_centre_held(x, y))
                 continue;
             for (int k = 0; k < 4; k++) {
@@ -583,21 +635,6 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         memset(L->lit, 0, sizeof L->lit);
     }
     find_spans(h);
-    if (L->method == ZA_METHOD_SOFT) {
-        int shown[4] = {w, 0, h, 0}, box[4]; /* the spans' box */
-        for (int y = 0; y < h; y++)
-            if (row_lo[y] < row_hi[y]) {
-                shown[0] = za_min32(shown[0], row_lo[y]), shown[1] = za_max32(shown[1], row_hi[y]);
-                shown[2] = za_min32(shown[2], y), shown[3] = y + 1;
-            }
-        za_soft_pixels(L, eye, from, bias, shown, box);
-        refine_edges(L, eye, from, bias, w, h, 1);
-        smooth_penumbra(L, box, w, h);
-        soft_creases(L, eye, w, h);
-        borrow_silhouettes(L, w, h);
-        blend_sheets(L, eye, w, h);
-        return;
-    }
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
@@ -612,6 +649,45 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
         refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
         borrow_silhouettes(L, w, h);
+    }
+}
+
+/* The lights of lights[0..n_lights) whose method is m, into L (returns
+ * how many), their vis and lit cleared. */
+static int lights_of(za_light_obj *lights, int n_lights, za_light_method m, za_light_obj **L)
+{
+    int n = 0;
+    for (int l = 0; l < n_lights; l++)
+        if (lights[l].method == m) {
+            L[n++] = &lights[l];
+            memset(lights[l].vis, 0, sizeof lights[l].vis);
+            memset(lights[l].lit, 0, sizeof lights[l].lit);
+        }
+    return n;
+}
+
+void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *eye, za_bias_mode bias)
+{
+    za_light_obj *L[ZA_MAX_LIGHTS];
+    int w, h, n, shown[4], box[4];
+    za_eye_size(&w, &h);
+    n = lights_of(lights, n_lights, ZA_METHOD_SOFT, L);
+    if (!n)
+        return;
+    find_spans(h);
+    shown[0] = w, shown[1] = 0, shown[2] = h, shown[3] = 0; /* the spans' box */
+    for (int y = 0; y < h; y++)
+        if (row_lo[y] < row_hi[y]) {
+            shown[0] = za_min32(shown[0], row_lo[y]), shown[1] = za_max32(shown[1], row_hi[y]);
+            shown[2] = za_min32(shown[2], y), shown[3] = y + 1;
+        }
+    za_soft_pixels(L, n, eye, bias, shown, box);
+    for (int l = 0; l < n; l++) {
+        refine_edges(L[l], eye, &L[l]->centre, bias, w, h, 1);
+        smooth_penumbra(L[l], box, w, h);
+        soft_creases(L[l], eye, w, h);
+        borrow_silhouettes(L[l], w, h);
+        blend_sheets(L[l], eye, w, h);
     }
 }
 
@@ -920,14 +996,9 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
                           za_bias_mode bias, za_stats *stats)
 {
     za_light_obj *L[ZA_MAX_LIGHTS];
-    int w, h, n = 0, walks[ZA_MAX_LIGHTS] = {0};
+    int w, h, n, walks[ZA_MAX_LIGHTS] = {0};
     za_eye_size(&w, &h);
-    for (int l = 0; l < n_lights; l++)
-        if (lights[l].method == ZA_METHOD_IZB) {
-            L[n++] = &lights[l];
-            memset(lights[l].vis, 0, sizeof lights[l].vis);
-            memset(lights[l].lit, 0, sizeof lights[l].lit);
-        }
+    n = lights_of(lights, n_lights, ZA_METHOD_IZB, L);
     if (!n)
         return;
     find_spans(h);
