@@ -37,13 +37,15 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * curve bent on screen: where it crosses a silhouette, a piece folds over
  * itself and its outline says little of what it covers), or a point not in
  * front of the near plane (it cannot be projected: pieces there are split
- * to the cap and dropped).  Symmetric in the curve's direction. */
-static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level)
+ * to the cap and dropped).  Symmetric in the curve's direction.  front: the
+ * points are known to lie in front of the near plane (a piece of
+ * stays_inside's), the test is skipped. */
+static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level, int front)
 {
     int64_t px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 4 && !front; i++)
         if (c[2][at[i]] <= v->w_near)
             return 1;
     /* the ends first: the box is at least as wide as they are apart */
@@ -87,7 +89,7 @@ static int curve_collapsed(const int32_t *const c[3], const int at[4])
 static int copy_splits(const za_view *v, const curve *e, int level)
 {
     const int32_t *const c[3] = {e->c[0], e->c[1], e->c[2]};
-    return curve_splits(v, c, in_order, level);
+    return curve_splits(v, c, in_order, level, 0);
 }
 
 static void split_curve(const curve *e, curve *lo, curve *hi)
@@ -107,14 +109,15 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 /* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v;
  * splits[s]: whether side s is halved (its tessellation's first step),
  * in and out: a side already known (>= 0, from the parent or a sibling
- * sharing the curve, see walk_rec) is not evaluated again. */
-static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
+ * sharing the curve, see walk_rec) is not evaluated again; inside: the
+ * piece is below a stays_inside one. */
+static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int inside, int splits[4])
 {
     const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
     int w = 0;
     for (int s = 0; s < 4; s++)
         if (splits[s] < 0)
-            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
+            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu, inside);
     /* a = 0: the sides along u, 0 and 2; one halved, the other too or a
      * pole (asked only then) */
     for (int a = 0; a < 2; a++)
@@ -176,11 +179,29 @@ static void tessellate(outline *o, const curve *e, int level, int splits)
     tessellate(o, &hi, level + 1, copy_splits(o->v, &hi, level + 1));
 }
 
-static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int splits[4], za_leaf_fn fn,
-                 void *ctx, uint32_t *dropped)
+/* A leaf; inside: below a stays_inside piece, whose corners (control
+ * points inside every view plane, as subdivide.c's leaves') project onto
+ * the image, none dropped: a quad (no side halved) is then cut without
+ * the outline's bookkeeping. */
+static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, int inside, const int splits[4],
+                 za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
     outline o;
     za_leaf l;
+    l.hp = p;
+    l.depth = za_max32(lu, lv);
+    if (inside && !(splits[0] | splits[1] | splits[2] | splits[3])) {
+        for (int s = 0; s < 4; s++) {
+            int j = za_corner_index[s];
+            int64_t px, py;
+            za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[s], &l.sy[s]);
+        }
+        l.n = 4;
+        l.px = l.sx;
+        l.py = l.sy;
+        fn(ctx, &l);
+        return;
+    }
     o.v = v;
     o.n = o.bad = 0;
     o.x0 = o.y0 = INT64_MAX;
@@ -208,8 +229,6 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
         l.sx[s] = o.sx[i];
         l.sy[s] = o.sy[i];
     }
-    l.hp = p;
-    l.depth = za_max32(lu, lv);
     l.n = o.n;
     l.px = o.sx;
     l.py = o.sy;
@@ -344,11 +363,11 @@ static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int c
         }
         inside = stays_inside(v, lo, hi);
     }
-    way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
+    way = wants_split(v, p, lu, lv, inside, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
         if (rec)
             memo_leaf(splits);
-        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        leaf(v, p, lu, lv, inside, splits, fn, ctx, dropped);
         return;
     }
     if (rec)
@@ -389,7 +408,7 @@ static void replay_rec(const za_view *v, const za_hpatch *p, int lu, int lv, za_
     if (sym == SYM_LEAF) {
         uint32_t bits = memo_get(1) ? memo_get(4) : 0;
         int splits[4] = {(int)(bits & 1u), (int)(bits >> 1 & 1u), (int)(bits >> 2 & 1u), (int)(bits >> 3 & 1u)};
-        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        leaf(v, p, lu, lv, 0, splits, fn, ctx, dropped);
         return;
     }
     if (way < 1 || way > 3) /* not a recording: nothing more */
