@@ -849,20 +849,21 @@ int za_eye_paint_stored(za_eye_ctx *e)
         uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
         int nx = (w[1] >> 8 & 7) + 1, ny = (w[1] >> 11 & 7) + 1, any = 0;
         int32_t x0 = (int32_t)w[4] - STORE_OFFSET, y0 = (int32_t)w[5] - STORE_OFFSET;
+        /* the cells on the image: rows [r0, r1), columns [c0, c1) */
+        int r0 = za_max32(-y0, 0), r1 = za_min32(ny, eye_h - y0), c0 = za_max32(-x0, 0), c1 = za_min32(nx, eye_w - x0);
         at += STORE_HEAD + (uint32_t)(nx * ny);
         w += STORE_HEAD;
-        for (int32_t y = y0; y < y0 + ny; y++, w += nx) {
-            if (y < 0 || y >= eye_h)
-                continue;
-            for (int c = 0; c < nx; c++) {
-                int32_t x = x0 + c;
-                size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+        for (int r = r0; r < r1; r++) {
+            const uint16_t *row = w + r * nx;
+            size_t y = (size_t)(y0 + r) * ZA_MAX_W;
+            for (int c = c0; c < c1; c++) {
+                size_t i = y + (size_t)(x0 + c);
                 int layer;
-                if (w[c] == 0 || x < 0 || x >= eye_w)
+                if (row[c] == 0)
                     continue;
                 layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0));
                 if (layer)
-                    any |= paint_pixel(e, i, layer, w[c]);
+                    any |= paint_pixel(e, i, layer, row[c]);
             }
         }
         e->leaves += (uint32_t)any;
