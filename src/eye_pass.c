@@ -48,11 +48,13 @@ static int store_full;    /* a piece did not fit: the paint walks again */
 static uint32_t store_cap = STORE_WORDS; /* words used (za_eye_store_limit) */
 
 /* The paint's colours of the current patch at source pixels, direct-mapped
- * on 16 x 16 tiles of the image: a pixel's pieces of one patch come one
+ * on 32 x 32 tiles of the image (16 KiB; a pixel on the line between two
+ * large parts of the walk is met again only after the first: 16 x 16
+ * tiles miss more, 64 x 64 gain little): a pixel's pieces of one patch come one
  * soon after the other, and its colour depends on the patch and the
  * source's lit values only.  Key: source pixel + 1 (0: empty), cleared
  * when the patch changes. */
-#define COLOUR_TILE 16
+#define COLOUR_TILE 32
 static uint32_t colour_key[COLOUR_TILE * COLOUR_TILE];
 static int32_t colour_val[COLOUR_TILE * COLOUR_TILE][3];
 static int colour_patch = -1;
