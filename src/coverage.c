@@ -17,6 +17,13 @@ typedef struct {
 
 static int32_t floor_cell(int32_t x) { return za_asr32(x, ZA_SUBPX_BITS); }
 
+/* floor(a / b) for b > 0 (za_div_floor64 without the divisor's sign). */
+static ZA_ALWAYS_INLINE int64_t floor_by_positive(int64_t a, int64_t b)
+{
+    int64_t q = a / b;
+    return q - (a % b < 0);
+}
+
 /* Every cell an edge reaches lies in the box: its rows run from its upper
  * end's to its lower end's, its row cuts lie between its ends' x (floors
  * of values there), and a row segment's columns from the one holding its
@@ -47,7 +54,7 @@ static ZA_ALWAYS_INLINE void row_segment(cell *row, int32_t xa, int32_t ya, int3
                 add(&row[col], sign * (yb - y), (x - col * ONE) + (xb - col * ONE));
                 return;
             }
-            yn = ya + (int32_t)za_div_floor64((int64_t)(xn - xa) * dy, dx);
+            yn = ya + (int32_t)((int64_t)(xn - xa) * dy / dx); /* >= 0 over > 0: the floor */
             add(&row[col], sign * (yn - y), (x - col * ONE) + ONE);
             x = xn;
             y = yn;
@@ -60,7 +67,7 @@ static ZA_ALWAYS_INLINE void row_segment(cell *row, int32_t xa, int32_t ya, int3
                 add(&row[col], sign * (yb - y), (x - col * ONE) + (xb - col * ONE));
                 return;
             }
-            yn = ya + (int32_t)za_div_floor64((int64_t)(xa - xn) * dy, dx);
+            yn = ya + (int32_t)((int64_t)(xa - xn) * dy / dx); /* >= 0 over > 0: the floor */
             add(&row[col], sign * (yn - y), x - col * ONE);
             x = xn;
             y = yn;
@@ -93,7 +100,7 @@ static ZA_ALWAYS_INLINE void edge(cell a[N][N], int32_t x0, int32_t y0, int32_t 
     last = floor_cell(y1 - 1);
     for (row = floor_cell(y0); row < last; row++) {
         int32_t yb = (row + 1) * ONE;
-        int32_t xb = x0 + (int32_t)za_div_floor64(dx * (yb - y0), dy);
+        int32_t xb = x0 + (int32_t)floor_by_positive(dx * (yb - y0), dy);
         row_segment(a[row], xa, ya, xb, yb, sign);
         xa = xb;
         ya = yb;
