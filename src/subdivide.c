@@ -238,9 +238,6 @@ void za_hbox_add(za_hbox *b, const za_hpatch *p)
     b->empty = 0;
 }
 
-/* corners beyond 2^20 pixels (Q16.16) would not fit Q24.7 arithmetic */
-#define CORNER_MAX ((int64_t)1 << 36)
-
 const int za_corner_index[4] = {0, 3, 15, 12};
 
 int za_piece_culled_box(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3])
@@ -254,32 +251,6 @@ int za_piece_culled(const za_view *v, const za_hpatch *p)
     int32_t lo[3], hi[3];
     za_hull_box(p, lo, hi);
     return za_piece_culled_box(v, p, lo, hi);
-}
-
-/* Q16.16 -> Q24.7, rounded to nearest */
-static inline int32_t to_subpx(int64_t q16)
-{
-    return (int32_t)za_round_shift64(q16, 16 - ZA_SUBPX_BITS);
-}
-
-/* za_piece_vertex, inlined into the light walk's leaf (four a leaf). */
-static inline int piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py,
-                               int32_t *sx, int32_t *sy)
-{
-    if (w <= v->w_near)
-        return 0;
-    za_view_project(v, x, y, w, px, py);
-    if (*px < -CORNER_MAX || *px > CORNER_MAX || *py < -CORNER_MAX || *py > CORNER_MAX)
-        return 0;
-    *sx = to_subpx(*px);
-    *sy = to_subpx(*py);
-    return 1;
-}
-
-int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
-                    int32_t *sy)
-{
-    return piece_vertex(v, x, y, w, px, py, sx, sy);
 }
 
 /* A leaf's corners, cut and passed to fn.  `in` == IN_ALL: its hull lies
@@ -298,11 +269,11 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, int in, za_leaf_fn
         int64_t px, py;
         if (in == IN_ALL) {
             za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
-            l.sx[i] = to_subpx(px);
-            l.sy[i] = to_subpx(py);
+            l.sx[i] = za_to_subpx(px);
+            l.sy[i] = za_to_subpx(py);
             continue;
         }
-        if (!piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
+        if (!za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
             ++*dropped;
             return;
         }

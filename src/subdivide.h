@@ -110,10 +110,25 @@ int za_piece_culled(const za_view *v, const za_hpatch *p);
 /* The same with p's za_hull_box already found (lo, hi). */
 int za_piece_culled_box(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3]);
 
+/* Q16.16 pixels to Q24.7, rounded to nearest. */
+static inline int32_t za_to_subpx(int64_t q16) { return (int32_t)za_round_shift64(q16, 16 - ZA_SUBPX_BITS); }
+
 /* A point of a piece in Q24.7 pixels (rounded to nearest), its Q16.16
  * projection in *px, *py; 0 when it is not in front of the near plane or
- * lies beyond 2^20 pixels (where Q24.7 arithmetic would not fit). */
-int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py, int32_t *sx,
-                    int32_t *sy);
+ * lies beyond 2^20 pixels (where Q24.7 arithmetic would not fit).  Inline:
+ * both walks' leaves call it for every corner. */
+#define ZA_CORNER_MAX ((int64_t)1 << 36)
+static inline int za_piece_vertex(const za_view *v, int32_t x, int32_t y, int32_t w, int64_t *px, int64_t *py,
+                                  int32_t *sx, int32_t *sy)
+{
+    if (w <= v->w_near)
+        return 0;
+    za_view_project(v, x, y, w, px, py);
+    if (*px < -ZA_CORNER_MAX || *px > ZA_CORNER_MAX || *py < -ZA_CORNER_MAX || *py > ZA_CORNER_MAX)
+        return 0;
+    *sx = za_to_subpx(*px);
+    *sy = za_to_subpx(*py);
+    return 1;
+}
 
 #endif
