@@ -40,7 +40,8 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * to the cap and dropped).  Symmetric in the curve's direction.  front: the
  * points are known to lie in front of the near plane (a piece of
  * stays_inside's), the test is skipped. */
-static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level, int front)
+static ZA_ALWAYS_INLINE int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level,
+                                         int front)
 {
     int64_t px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
