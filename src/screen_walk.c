@@ -511,14 +511,15 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
 /* What the view sees of a piece, into box: the piece itself when its
  * control points all project into the view or within ZA_LEAF_PX pixels (or
  * at the depth cap), else its quadrants that are not culled: the box is as
- * tight along the view's edges as pixel-sized pieces make it. */
-static void box_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box)
+ * tight along the view's edges as pixel-sized pieces make it.  visible:
+ * p is known not to be culled (bound_rec's piece). */
+static void box_rec(const za_view *v, const za_hpatch *p, int level, int visible, za_hbox *box)
 {
     const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
     za_hpatch q[4];
     int near = 0;
-    if (za_piece_culled(v, p))
+    if (!visible && za_piece_culled(v, p))
         return;
     for (int i = 0; i < 16 && !near; i++) {
         int64_t px, py;
@@ -540,7 +541,7 @@ static void box_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *bo
         return;
     za_split4(p, q);
     for (int i = 0; i < 4; i++)
-        box_rec(v, &q[i], level + 1, box);
+        box_rec(v, &q[i], level + 1, 0, box);
 }
 
 static void bound_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box, za_screen_bound *out)
@@ -561,7 +562,7 @@ static void bound_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *
         return;
     }
     if (box)
-        box_rec(v, p, level, box);
+        box_rec(v, p, level, 1, box); /* not culled: tested above */
     if (!bounded)
         k[0] = k[1] = ZA_SUBDIV_MAX_DEPTH;
     out->depth = za_max32(out->depth, za_min32(level + za_max32(k[0], k[1]), ZA_SUBDIV_MAX_DEPTH));
