@@ -544,24 +544,34 @@ static void box_rec(const za_view *v, const za_hpatch *p, int level, int visible
         box_rec(v, &q[i], level + 1, 0, box);
 }
 
-static void bound_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box, za_screen_bound *out)
+/* inside: p is below a stays_inside piece (not culled, and what the view
+ * sees of it is all of it). */
+static void bound_rec(const za_view *v, const za_hpatch *p, int level, int inside, za_hbox *box,
+                      za_screen_bound *out)
 {
     za_hpatch q[4];
     int k[2], bounded;
-    if (za_piece_culled(v, p)) { /* a coarser leaf may still reach over it */
-        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
-            out->leaves[c]++;
-        out->depth = za_max32(out->depth, level - 1);
-        return;
+    if (!inside) {
+        int32_t lo[3], hi[3];
+        za_hull_box(p, lo, hi);
+        if (za_piece_culled_box(v, p, lo, hi)) { /* a coarser leaf may still reach over it */
+            for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
+                out->leaves[c]++;
+            out->depth = za_max32(out->depth, level - 1);
+            return;
+        }
+        inside = stays_inside(v, lo, hi);
     }
     bounded = split_levels(v, p, k);
     if ((!bounded || k[0] + k[1] > BOUND_LEAVES_LOG2) && level < BOUND_LEVELS) {
         za_split4(p, q);
         for (int i = 0; i < 4; i++)
-            bound_rec(v, &q[i], level + 1, box, out);
+            bound_rec(v, &q[i], level + 1, inside, box, out);
         return;
     }
-    if (box)
+    if (box && inside) /* every control point projects into the view: box_rec's own choice */
+        za_hbox_add(box, p);
+    else if (box)
         box_rec(v, p, level, 1, box); /* not culled: tested above */
     if (!bounded)
         k[0] = k[1] = ZA_SUBDIV_MAX_DEPTH;
@@ -577,7 +587,7 @@ void za_screen_bound_patch(const za_view *v, const za_hpatch *p, za_hbox *box, z
     out->depth = -1;
     for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
         out->leaves[c] = 0;
-    bound_rec(v, p, 0, box, out);
+    bound_rec(v, p, 0, 0, box, out);
     for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) /* at most 2^c by 2^c pieces */
         out->leaves[c] = out->depth < 0 ? 0 : za_min64(out->leaves[c], (uint64_t)1 << (2 * c));
 }
