@@ -458,7 +458,7 @@ void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn
 static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
 {
     const int64_t tol = EYE_BENT_Q16; /* any curve may be bent */
-    int64_t q[2][16], far = 0, err;
+    int64_t q[2][16], far = 0, err, dw_u = 0, dw_v = 0;
     int32_t wmin = INT32_MAX, wmax = 0;
     for (int i = 0; i < 16; i++) {
         int32_t w = p->c[2][i];
@@ -476,6 +476,13 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
     err = 2 * (ROUND_LSB * (v->focal_q16 + far) / wmin + 1);
     if (2 * err >= tol)
         return 0;
+    /* D_w along a row (u) and a column (v), the same for both axes */
+    for (int m = 0; m < 4; m++)
+        for (int n = 0; n < 3; n++) {
+            int r = m * 4 + n, c = n * 4 + m;
+            dw_u = za_max64(dw_u, abs64((int64_t)p->c[2][r + 1] - p->c[2][r]));
+            dw_v = za_max64(dw_v, abs64((int64_t)p->c[2][c + 4] - p->c[2][c]));
+        }
     k[0] = k[1] = 0;
     for (int a = 0; a < 2; a++) {
         int64_t lo = INT64_MAX, hi = INT64_MIN, g[16], s;
@@ -490,13 +497,12 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
         for (int i = 0; i < 16; i++)
             g[i] = (int64_t)p->c[2][i] * (q[a][i] - (lo + s / 2));
         for (int d = 0; d < 2; d++) { /* d = 0: along a row (u), 1: along a column (v) */
-            int64_t dg = 0, dw = 0, b;
+            int64_t dg = 0, dw = d ? dw_v : dw_u, b;
             int r = 0;
             for (int m = 0; m < 4; m++)
                 for (int n = 0; n < 3; n++) {
                     int i = d ? n * 4 + m : m * 4 + n, j = i + (d ? 4 : 1);
                     dg = za_max64(dg, abs64(g[j] - g[i]));
-                    dw = za_max64(dw, abs64((int64_t)p->c[2][j] - p->c[2][i]));
                 }
             /* 3 (D_g + S/2 D_w) / w_min; g is off by up to w where q was truncated */
             b = 3 * ((dg + 2 * (int64_t)wmax + (s / 2 + 1) * dw) / wmin + 1);
