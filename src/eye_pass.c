@@ -204,6 +204,8 @@ typedef struct {
     int wshift[2];         /* per triangle: its doubled area >> wshift <= 2^16 */
     int tri;               /* the last centre's triangle and its corners' weights: */
     int64_t weight[3];     /* barycentric >> wshift, each <= 2^16 (the corners' mean: 2^14 each) */
+    int64_t ex[5], ey[5];  /* the edges 0-2, 1-2, 0-1, 2-3, 3-0 (Q24.7 differences) */
+    int64_t area[2];       /* the triangles' doubled areas (Q.14): the edges 1-2 and 2-3's values at P00 */
     int normals;           /* nc (eye space) set: 1, the piece has no normal: -1, 0 before */
     int32_t nc[4][3];      /* eye space, below 2^30 (za_shade_corner_normals) */
 } centre_setup;
@@ -236,8 +238,13 @@ static void centre_setup_leaf(const za_leaf *l, centre_setup *cs)
 {
     /* the corners P00 P03 P33 P30's w; the triangles as tri[] */
     const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
-    centre_setup_tri(cs, 0, za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]), w0, w1, w2);
-    centre_setup_tri(cs, 1, za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], l->sx[3], l->sy[3]), w0, w2, w3);
+    static const int from[5] = {0, 1, 0, 2, 3}, to[5] = {2, 2, 1, 3, 0};
+    cs->area[0] = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]);
+    cs->area[1] = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], l->sx[3], l->sy[3]);
+    centre_setup_tri(cs, 0, cs->area[0], w0, w1, w2);
+    centre_setup_tri(cs, 1, cs->area[1], w0, w2, w3);
+    for (int k = 0; k < 5; k++)
+        cs->ex[k] = l->sx[to[k]] - l->sx[from[k]], cs->ey[k] = l->sy[to[k]] - l->sy[from[k]];
     cs->ready = 1;
 }
 
@@ -271,7 +278,7 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
                                          int32_t y, uint32_t *code)
 {
     int32_t px = x * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2, py = y * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-    int64_t d, a0, a1, a2, b0, b1, b2, m0, m1, e0, e1, e2, sum, s;
+    int64_t dx, dy, d, a0, a1, a2, b0, b1, b2, m0, m1, e0, e1, e2, sum, s;
     const int64_t *ratio;
     int t, inside;
     if (!always && (px < cs->x0 || px > cs->x1 || py < cs->y0 || py > cs->y1))
@@ -280,13 +287,19 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
         centre_setup_leaf(l, cs);
     /* edge functions: of the sides 1-2, 2-0, 0-1 (triangle 0: a) and 2-3,
      * 3-0, 0-2 (triangle 1: b), the diagonal's shared with a sign; written
-     * out, as everything below (a loop costs as much again) */
-    d = za_edge_fn(l->sx[0], l->sy[0], l->sx[2], l->sy[2], px, py);
-    a0 = za_edge_fn(l->sx[1], l->sy[1], l->sx[2], l->sy[2], px, py);
+     * out, as everything below (a loop costs as much again).  Each from
+     * P00: an edge's function is affine, so its value at P00 (0 on the
+     * edges through it, a triangle's doubled area on 1-2 and 2-3) plus its
+     * steps from there, the same integers as from the edge's own start;
+     * corners and centres below 2^27 (Q24.7 of 2^20 pixels): products
+     * below 2^56 */
+    dx = px - l->sx[0], dy = py - l->sy[0];
+    d = cs->ex[0] * dy - cs->ey[0] * dx;
+    a0 = cs->ex[1] * dy - cs->ey[1] * dx + cs->area[0];
     a1 = -d;
-    a2 = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], px, py);
-    b0 = za_edge_fn(l->sx[2], l->sy[2], l->sx[3], l->sy[3], px, py);
-    b1 = za_edge_fn(l->sx[3], l->sy[3], l->sx[0], l->sy[0], px, py);
+    a2 = cs->ex[2] * dy - cs->ey[2] * dx;
+    b0 = cs->ex[3] * dy - cs->ey[3] * dx + cs->area[1];
+    b1 = cs->ex[4] * dy - cs->ey[4] * dx;
     b2 = d;
     if (cs->sign[0] < 0)
         a0 = -a0, a1 = -a1, a2 = -a2;
