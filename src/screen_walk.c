@@ -37,13 +37,16 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
  * curve bent on screen: where it crosses a silhouette, a piece folds over
  * itself and its outline says little of what it covers), or a point not in
  * front of the near plane (it cannot be projected: pieces there are split
- * to the cap and dropped).  Symmetric in the curve's direction. */
-static int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level)
+ * to the cap and dropped).  Symmetric in the curve's direction.  front: the
+ * points are known to lie in front of the near plane (a piece of
+ * stays_inside's), the test is skipped. */
+static ZA_ALWAYS_INLINE int curve_splits(const za_view *v, const int32_t *const c[3], const int at[4], int level,
+                                         int front)
 {
     int64_t px[4], py[4], size, cx, cy, cm;
     if (level >= ZA_SUBDIV_MAX_DEPTH)
         return 0;
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 4 && !front; i++)
         if (c[2][at[i]] <= v->w_near)
             return 1;
     /* the ends first: the box is at least as wide as they are apart */
@@ -87,7 +90,7 @@ static int curve_collapsed(const int32_t *const c[3], const int at[4])
 static int copy_splits(const za_view *v, const curve *e, int level)
 {
     const int32_t *const c[3] = {e->c[0], e->c[1], e->c[2]};
-    return curve_splits(v, c, in_order, level);
+    return curve_splits(v, c, in_order, level, 0);
 }
 
 static void split_curve(const curve *e, curve *lo, curve *hi)
@@ -107,14 +110,15 @@ static void split_curve(const curve *e, curve *lo, curve *hi)
 /* Which ways a piece would split, ignoring the cap: bit 1 for u, 2 for v;
  * splits[s]: whether side s is halved (its tessellation's first step),
  * in and out: a side already known (>= 0, from the parent or a sibling
- * sharing the curve, see walk_rec) is not evaluated again. */
-static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int splits[4])
+ * sharing the curve, see walk_rec) is not evaluated again; inside: the
+ * piece is below a stays_inside one. */
+static int wants_split(const za_view *v, const za_hpatch *p, int lu, int lv, int inside, int splits[4])
 {
     const int32_t *const c[3] = {p->c[0], p->c[1], p->c[2]};
     int w = 0;
     for (int s = 0; s < 4; s++)
         if (splits[s] < 0)
-            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu);
+            splits[s] = curve_splits(v, c, side_index[s], s & 1 ? lv : lu, inside);
     /* a = 0: the sides along u, 0 and 2; one halved, the other too or a
      * pole (asked only then) */
     for (int a = 0; a < 2; a++)
@@ -176,11 +180,29 @@ static void tessellate(outline *o, const curve *e, int level, int splits)
     tessellate(o, &hi, level + 1, copy_splits(o->v, &hi, level + 1));
 }
 
-static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int splits[4], za_leaf_fn fn,
-                 void *ctx, uint32_t *dropped)
+/* A leaf; inside: below a stays_inside piece, whose corners (control
+ * points inside every view plane, as subdivide.c's leaves') project onto
+ * the image, none dropped: a quad (no side halved) is then cut without
+ * the outline's bookkeeping. */
+static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, int inside, const int splits[4],
+                 za_leaf_fn fn, void *ctx, uint32_t *dropped)
 {
     outline o;
     za_leaf l;
+    l.hp = p;
+    l.depth = za_max32(lu, lv);
+    if (inside && !(splits[0] | splits[1] | splits[2] | splits[3])) {
+        for (int s = 0; s < 4; s++) {
+            int j = za_corner_index[s];
+            int64_t px, py;
+            za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[s], &l.sy[s]);
+        }
+        l.n = 4;
+        l.px = l.sx;
+        l.py = l.sy;
+        fn(ctx, &l);
+        return;
+    }
     o.v = v;
     o.n = o.bad = 0;
     o.x0 = o.y0 = INT64_MAX;
@@ -208,8 +230,6 @@ static void leaf(const za_view *v, const za_hpatch *p, int lu, int lv, const int
         l.sx[s] = o.sx[i];
         l.sy[s] = o.sy[i];
     }
-    l.hp = p;
-    l.depth = za_max32(lu, lv);
     l.n = o.n;
     l.px = o.sx;
     l.py = o.sy;
@@ -344,11 +364,11 @@ static void walk_rec(const za_view *v, const za_hpatch *p, int lu, int lv, int c
         }
         inside = stays_inside(v, lo, hi);
     }
-    way = wants_split(v, p, lu, lv, splits) & ((lu < cap) | (lv < cap) << 1);
+    way = wants_split(v, p, lu, lv, inside, splits) & ((lu < cap) | (lv < cap) << 1);
     if (!way) {
         if (rec)
             memo_leaf(splits);
-        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        leaf(v, p, lu, lv, inside, splits, fn, ctx, dropped);
         return;
     }
     if (rec)
@@ -389,7 +409,7 @@ static void replay_rec(const za_view *v, const za_hpatch *p, int lu, int lv, za_
     if (sym == SYM_LEAF) {
         uint32_t bits = memo_get(1) ? memo_get(4) : 0;
         int splits[4] = {(int)(bits & 1u), (int)(bits >> 1 & 1u), (int)(bits >> 2 & 1u), (int)(bits >> 3 & 1u)};
-        leaf(v, p, lu, lv, splits, fn, ctx, dropped);
+        leaf(v, p, lu, lv, 0, splits, fn, ctx, dropped);
         return;
     }
     if (way < 1 || way > 3) /* not a recording: nothing more */
@@ -438,7 +458,7 @@ void za_screen_walk(const za_view *v, const za_hpatch *p, int cap, za_leaf_fn fn
 static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
 {
     const int64_t tol = EYE_BENT_Q16; /* any curve may be bent */
-    int64_t q[2][16], far = 0, err;
+    int64_t q[2][16], far = 0, err, dw_u = 0, dw_v = 0;
     int32_t wmin = INT32_MAX, wmax = 0;
     for (int i = 0; i < 16; i++) {
         int32_t w = p->c[2][i];
@@ -456,6 +476,13 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
     err = 2 * (ROUND_LSB * (v->focal_q16 + far) / wmin + 1);
     if (2 * err >= tol)
         return 0;
+    /* D_w along a row (u) and a column (v), the same for both axes */
+    for (int m = 0; m < 4; m++)
+        for (int n = 0; n < 3; n++) {
+            int r = m * 4 + n, c = n * 4 + m;
+            dw_u = za_max64(dw_u, abs64((int64_t)p->c[2][r + 1] - p->c[2][r]));
+            dw_v = za_max64(dw_v, abs64((int64_t)p->c[2][c + 4] - p->c[2][c]));
+        }
     k[0] = k[1] = 0;
     for (int a = 0; a < 2; a++) {
         int64_t lo = INT64_MAX, hi = INT64_MIN, g[16], s;
@@ -470,13 +497,12 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
         for (int i = 0; i < 16; i++)
             g[i] = (int64_t)p->c[2][i] * (q[a][i] - (lo + s / 2));
         for (int d = 0; d < 2; d++) { /* d = 0: along a row (u), 1: along a column (v) */
-            int64_t dg = 0, dw = 0, b;
+            int64_t dg = 0, dw = d ? dw_v : dw_u, b;
             int r = 0;
             for (int m = 0; m < 4; m++)
                 for (int n = 0; n < 3; n++) {
                     int i = d ? n * 4 + m : m * 4 + n, j = i + (d ? 4 : 1);
                     dg = za_max64(dg, abs64(g[j] - g[i]));
-                    dw = za_max64(dw, abs64((int64_t)p->c[2][j] - p->c[2][i]));
                 }
             /* 3 (D_g + S/2 D_w) / w_min; g is off by up to w where q was truncated */
             b = 3 * ((dg + 2 * (int64_t)wmax + (s / 2 + 1) * dw) / wmin + 1);
@@ -491,14 +517,15 @@ static int split_levels(const za_view *v, const za_hpatch *p, int k[2])
 /* What the view sees of a piece, into box: the piece itself when its
  * control points all project into the view or within ZA_LEAF_PX pixels (or
  * at the depth cap), else its quadrants that are not culled: the box is as
- * tight along the view's edges as pixel-sized pieces make it. */
-static void box_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box)
+ * tight along the view's edges as pixel-sized pieces make it.  visible:
+ * p is known not to be culled (bound_rec's piece). */
+static void box_rec(const za_view *v, const za_hpatch *p, int level, int visible, za_hbox *box)
 {
     const int64_t fits = (int64_t)ZA_LEAF_PX << 16;
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
     za_hpatch q[4];
     int near = 0;
-    if (za_piece_culled(v, p))
+    if (!visible && za_piece_culled(v, p))
         return;
     for (int i = 0; i < 16 && !near; i++) {
         int64_t px, py;
@@ -520,28 +547,38 @@ static void box_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *bo
         return;
     za_split4(p, q);
     for (int i = 0; i < 4; i++)
-        box_rec(v, &q[i], level + 1, box);
+        box_rec(v, &q[i], level + 1, 0, box);
 }
 
-static void bound_rec(const za_view *v, const za_hpatch *p, int level, za_hbox *box, za_screen_bound *out)
+/* inside: p is below a stays_inside piece (not culled, and what the view
+ * sees of it is all of it). */
+static void bound_rec(const za_view *v, const za_hpatch *p, int level, int inside, za_hbox *box,
+                      za_screen_bound *out)
 {
     za_hpatch q[4];
     int k[2], bounded;
-    if (za_piece_culled(v, p)) { /* a coarser leaf may still reach over it */
-        for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
-            out->leaves[c]++;
-        out->depth = za_max32(out->depth, level - 1);
-        return;
+    if (!inside) {
+        int32_t lo[3], hi[3];
+        za_hull_box(p, lo, hi);
+        if (za_piece_culled_box(v, p, lo, hi)) { /* a coarser leaf may still reach over it */
+            for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
+                out->leaves[c]++;
+            out->depth = za_max32(out->depth, level - 1);
+            return;
+        }
+        inside = stays_inside(v, lo, hi);
     }
     bounded = split_levels(v, p, k);
     if ((!bounded || k[0] + k[1] > BOUND_LEAVES_LOG2) && level < BOUND_LEVELS) {
         za_split4(p, q);
         for (int i = 0; i < 4; i++)
-            bound_rec(v, &q[i], level + 1, box, out);
+            bound_rec(v, &q[i], level + 1, inside, box, out);
         return;
     }
-    if (box)
-        box_rec(v, p, level, box);
+    if (box && inside) /* every control point projects into the view: box_rec's own choice */
+        za_hbox_add(box, p);
+    else if (box)
+        box_rec(v, p, level, 1, box); /* not culled: tested above */
     if (!bounded)
         k[0] = k[1] = ZA_SUBDIV_MAX_DEPTH;
     out->depth = za_max32(out->depth, za_min32(level + za_max32(k[0], k[1]), ZA_SUBDIV_MAX_DEPTH));
@@ -556,7 +593,7 @@ void za_screen_bound_patch(const za_view *v, const za_hpatch *p, za_hbox *box, z
     out->depth = -1;
     for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++)
         out->leaves[c] = 0;
-    bound_rec(v, p, 0, box, out);
+    bound_rec(v, p, 0, 0, box, out);
     for (int c = 0; c <= ZA_SUBDIV_MAX_DEPTH; c++) /* at most 2^c by 2^c pieces */
         out->leaves[c] = out->depth < 0 ? 0 : za_min64(out->leaves[c], (uint64_t)1 << (2 * c));
 }
