@@ -30,6 +30,7 @@ typedef struct {
     /* per pixel (row stride ZA_MAX_W), for the pixel's front surface */
     za_q1_15 vis[ZA_PIXELS]; /* visibility of the light, Q1.15 */
     za_q1_15 lit[ZA_PIXELS]; /* vis * cos(normal, direction to the part of the light seen), Q1.15 */
+    int pixel_rows;          /* vis and lit are 0 from this row down: the rows written since their last clear */
 } za_light_obj;
 
 /* Light li of the last frame (for the tests). */

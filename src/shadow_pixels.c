@@ -573,15 +573,25 @@ static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
     }
 }
 
+/* L's vis and lit all 0 for a frame of h rows, which writes rows < h
+ * only: the rows the frames since the last clear wrote are cleared (none
+ * at the first, the static arrays starting 0: a frame of testbed_soft
+ * touches 1 MiB less a light). */
+static void clear_pixels(za_light_obj *L, int h)
+{
+    size_t n = (size_t)L->pixel_rows * ZA_MAX_W;
+    memset(L->vis, 0, n * sizeof L->vis[0]);
+    memset(L->lit, 0, n * sizeof L->lit[0]);
+    L->pixel_rows = h;
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
     int w, h;
     za_eye_size(&w, &h);
-    if (first) {
-        memset(L->vis, 0, sizeof L->vis);
-        memset(L->lit, 0, sizeof L->lit);
-    }
+    if (first)
+        clear_pixels(L, h);
     find_spans(h);
     if (L->method == ZA_METHOD_SOFT) {
         int shown[4] = {w, 0, h, 0}, box[4]; /* the spans' box */
@@ -925,8 +935,7 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
     for (int l = 0; l < n_lights; l++)
         if (lights[l].method == ZA_METHOD_IZB) {
             L[n++] = &lights[l];
-            memset(lights[l].vis, 0, sizeof lights[l].vis);
-            memset(lights[l].lit, 0, sizeof lights[l].lit);
+            clear_pixels(&lights[l], h);
         }
     if (!n)
         return;

@@ -1,4 +1,5 @@
-/* test_light_layers.c - a light's layers depend on its frame alone.
+/* test_light_layers.c - a light's layers, and its pixels, depend on its
+ * frame alone.
  *
  * A drawing clears only the box its last drawing left texels in
  * (drawn_box, shadow_pass.c), and the alias-free test's receivers mark the
@@ -7,6 +8,12 @@
  * again after frames that filled the same light's layers elsewhere (an
  * area light over another scene) and used them for receivers (a point
  * light, --shadow hard), are those of its first frame, bit for bit.
+ *
+ * Likewise a light's per-pixel vis and lit: a frame clears only the rows
+ * the frames since the last clear wrote (light.h, pixel_rows), so each
+ * frame, whatever its method, must leave both 0 below its own rows (checked
+ * over the whole arrays), and a small frame after a taller one gives its
+ * image of before.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -35,11 +42,11 @@ static void scene_small(za_light_kind kind)
     kit_flat(&sc, -0.3, 0.2, -0.4, 0.1, 0.8, grey);
 }
 
-/* A wide wavy sheet filling the light's view. */
-static void scene_wide(void)
+/* A wide wavy sheet filling the light's view, 64 x h pixels. */
+static void scene_wide(int h)
 {
     double cp[16][3];
-    kit_begin_down(&sc, 64, 64, 0, 0, 6, 2.5, right_x);
+    kit_begin_down(&sc, 64, h, 0, 0, 6, 2.5, right_x);
     kit_light(&sc, "key", ZA_LIGHT_SPHERE, -0.5, 4.0, -0.3)->radius = kit_q(0.3);
     for (int i = 0; i < 16; i++)
         cp[i][0] = -2.5 + 5.0 * (i % 4) / 3, cp[i][2] = -2.5 + 5.0 * (i / 4) / 3, cp[i][1] = 0.3 * ((i * 7) % 3);
@@ -81,7 +88,7 @@ static void test_layers_of_their_frame(void **state)
     memcpy(up, b->upper, bytes);
     memcpy(lo, b->lower, bytes);
 
-    scene_wide();
+    scene_wide(64);
     assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &other), ZA_OK);
     check_outside_empty(b);
     assert_true(b->drawn_box[0] < box[0] || b->drawn_box[1] > box[1] || b->drawn_box[2] < box[2] ||
@@ -103,10 +110,46 @@ static void test_layers_of_their_frame(void **state)
     free(lo);
 }
 
+/* Light l's vis and lit: 0 in every row from `rows` down, and the
+ * rows to clear are the frame's. */
+static void check_pixels_below(int l, int rows)
+{
+    const za_light_obj *L = za_frame_light(l);
+    long set = 0;
+    for (size_t i = (size_t)rows * ZA_MAX_W; i < ZA_PIXELS; i++)
+        set += L->vis[i] != 0 || L->lit[i] != 0;
+    assert_int_equal(set, 0);
+    assert_int_equal(L->pixel_rows, rows);
+}
+
+static void test_pixels_of_their_frame(void **state)
+{
+    static const za_shadow_mode modes[] = {ZA_SHADOW_SOFT, ZA_SHADOW_FOSSUM, ZA_SHADOW_REFERENCE, ZA_SHADOW_HARD};
+    kit_image first = {0}, again = {0}, other = {0};
+    (void)state;
+    for (int m = 0; m < 4; m++) { /* the soft, fossum, depth test and alias-free passes */
+        scene_small(ZA_LIGHT_SPHERE);
+        assert_int_equal(kit_render(&sc, modes[m], &first), ZA_OK);
+        check_pixels_below(0, 64);
+        scene_wide(160);
+        assert_int_equal(kit_render(&sc, modes[m], &other), ZA_OK);
+        check_pixels_below(0, 160);
+        scene_small(ZA_LIGHT_SPHERE);
+        assert_int_equal(kit_render(&sc, modes[m], &again), ZA_OK);
+        check_pixels_below(0, 64);
+        assert_memory_equal(again.vis[0], first.vis[0], sizeof(za_q1_15) * 64 * 64);
+        assert_memory_equal(again.rgb, first.rgb, sizeof(za_q3_13) * 3 * 64 * 64);
+    }
+    kit_free(&first);
+    kit_free(&again);
+    kit_free(&other);
+}
+
 int main(void)
 {
     struct CMUnitTest tests[] = {
         cmocka_unit_test(test_layers_of_their_frame),
+        cmocka_unit_test(test_pixels_of_their_frame),
     };
     return zt_run_group_tests("test_light_layers", tests);
 }
