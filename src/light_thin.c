@@ -7,11 +7,15 @@
 #define SIZE ZA_LIGHT_MAP_SIZE
 #define FULL (ZA_THIN_SLOTS / 8 * 7) /* records a table takes */
 
+/* Only a table that took records is cleared: most lights take none (a
+ * static table starts empty), and then neither the clear nor
+ * za_thin_finish touches its 192 KiB. */
 void za_thin_clear(za_thin_set *t)
 {
-    for (int i = 0; i < ZA_THIN_SLOTS; i++)
-        t->rec[i].near = 0;
-    t->n = t->lost = 0;
+    if (t->taken)
+        for (int i = 0; i < ZA_THIN_SLOTS; i++)
+            t->rec[i].near = 0;
+    t->n = t->lost = t->taken = 0;
 }
 
 /* Whether the layers stand for record r already: at its texel or one of
@@ -254,7 +258,8 @@ static void sift(za_thin *a, uint32_t i, uint32_t n)
 void za_thin_finish(za_thin_set *t, const uint32_t *upper, const uint32_t *lower)
 {
     uint32_t n = 0;
-    for (uint32_t i = 0; i < ZA_THIN_SLOTS; i++) /* the records kept to the front, in slot order */
+    t->taken = t->n;
+    for (uint32_t i = 0; t->taken && i < ZA_THIN_SLOTS; i++) /* the records kept to the front, in slot order */
         if (t->rec[i].near != 0 && !near_layers(&t->rec[i], upper, lower))
             t->rec[n++] = t->rec[i];
     t->n = n;

@@ -13,7 +13,10 @@
  * the frames since the last clear wrote (light.h, pixel_rows), so each
  * frame, whatever its method, must leave both 0 below its own rows (checked
  * over the whole arrays), and a small frame after a taller one gives its
- * image of before.
+ * image of before.  And its thin records (light_thin.h): a table is cleared
+ * only after a frame that took records, so a scene's records and image,
+ * drawn again after frames with other records and with none, are those of
+ * its first frame.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -110,6 +113,50 @@ static void test_layers_of_their_frame(void **state)
     free(lo);
 }
 
+/* A wall (x0 .. x0 + w) in the plane z = 0, which holds the centre of a
+ * rect light above it (tests/oracle_scenes/edge_on.scn): the light sees it
+ * edge-on. */
+static void scene_edge_on(double x0, double w)
+{
+    const double a[3] = {x0, 0, 0}, b[3] = {x0 + w, 0, 0}, c[3] = {x0, 1.5, 0}, d[3] = {x0 + w, 1.5, 0};
+    za_light *l;
+    kit_begin_down(&sc, 64, 64, 0, 0, 6, 2.5, right_x);
+    l = kit_light(&sc, "key", ZA_LIGHT_RECT, 0, 3, 0);
+    l->edge_u = kit_v3(1, 0, 0), l->edge_v = kit_v3(0, 0, 1);
+    kit_flat(&sc, -4, 4, -4, 4, 0, grey);
+    kit_quad(&sc, a, b, c, d, grey);
+}
+
+static void test_thin_of_their_frame(void **state)
+{
+    static za_thin rec[ZA_THIN_SLOTS];
+    const za_thin_set *t = &za_frame_light(0)->buf.thin;
+    kit_image first = {0}, again = {0}, other = {0};
+    uint32_t n;
+    (void)state;
+    scene_edge_on(-1.5, 3);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &first), ZA_OK);
+    n = t->n;
+    memcpy(rec, t->rec, sizeof rec[0] * n);
+    scene_edge_on(-0.2, 1.5); /* other records */
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &other), ZA_OK);
+    print_message("edge-on walls: %u and %u thin records\n", (unsigned)n, (unsigned)t->n);
+    assert_true(n > 0 && t->n > 0 && (t->n != n || memcmp(t->rec, rec, sizeof rec[0] * n)));
+    kit_begin_down(&sc, 64, 64, 0, 0, 6, 1.5, right_x); /* a floor under a sphere: no thin piece */
+    kit_light(&sc, "key", ZA_LIGHT_SPHERE, 0, 3, 0)->radius = kit_q(0.2);
+    kit_flat(&sc, -1.5, 1.5, -1.5, 1.5, 0, grey);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &other), ZA_OK);
+    assert_int_equal(t->taken, 0); /* (its clear cleared the records above) */
+    scene_edge_on(-1.5, 3);
+    assert_int_equal(kit_render(&sc, ZA_SHADOW_SOFT, &again), ZA_OK);
+    assert_int_equal(t->n, n);
+    assert_memory_equal(t->rec, rec, sizeof rec[0] * n);
+    assert_memory_equal(again.vis[0], first.vis[0], sizeof(za_q1_15) * 64 * 64);
+    kit_free(&first);
+    kit_free(&again);
+    kit_free(&other);
+}
+
 /* Light l's vis and lit: 0 in every row from `rows` down, and the
  * rows to clear are the frame's. */
 static void check_pixels_below(int l, int rows)
@@ -150,6 +197,7 @@ int main(void)
     struct CMUnitTest tests[] = {
         cmocka_unit_test(test_layers_of_their_frame),
         cmocka_unit_test(test_pixels_of_their_frame),
+        cmocka_unit_test(test_thin_of_their_frame),
     };
     return zt_run_group_tests("test_light_layers", tests);
 }
