@@ -52,4 +52,9 @@ void za_pack_row(const za_pixel_format *f, const uint8_t *rgb8, int n, int x, in
  * premultiplied by coverage): 3 * line->width bytes. */
 void za_scanline_srgb8(const za_scanline *line, uint8_t *rgb8);
 
+/* The entries [*lo, *hi) of a scanline outside which its zero_left and
+ * zero_right promise every channel 0 ([0, width) when they promise
+ * nothing or are out of range). */
+void za_scanline_span(const za_scanline *line, int *lo, int *hi);
+
 #endif

@@ -226,9 +226,13 @@ za_status za_render(const za_scene *scene, const za_options *opt,
                     za_progress_fn progress, void *progress_ctx, za_stats *stats);
 
 /* One resolved scanline.  Arrays hold `width` entries and are only valid
- * during the sink call. */
+ * during the sink call.  zero_left, zero_right: every channel is 0 in the
+ * first zero_left and the last zero_right entries (a promise the producer
+ * may make, zero_left + zero_right <= width; 0 and 0: none), so that a sink
+ * need not look there. */
 typedef struct {
     int y, width;
+    int zero_left, zero_right;
     const za_q3_13 *r, *g, *b; /* linear, premultiplied by coverage */
     const za_q1_15 *a;         /* coverage, 0..1 */
     const za_q16 *z;           /* eye-space depth along the view axis; 0 where empty */

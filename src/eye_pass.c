@@ -876,6 +876,15 @@ static za_q16 depth_q16(const za_view *v, uint64_t code)
     return za_view_h_to_q16(v, w);
 }
 
+/* Row y's line promises 0 outside its span (the resolve's arrays are 0
+ * there); apart, so that the resolve's loop keeps its registers. */
+static void __attribute__((noinline)) row_promise(za_scanline *line, int y)
+{
+    int lo = span_lo[y], hi = span_hi[y];
+    line->zero_left = lo < hi ? lo : eye_w;
+    line->zero_right = lo < hi ? eye_w - hi : 0;
+}
+
 za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
                          void *ctx)
 {
@@ -940,6 +949,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             }
         }
         line.y = y;
+        row_promise(&line, y);
         if (sink(ctx, &line))
             return ZA_ERR_SINK;
     }

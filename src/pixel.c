@@ -90,3 +90,10 @@ void za_scanline_srgb8(const za_scanline *line, uint8_t *rgb8)
         *rgb8++ = za_srgb8(line->b[i]);
     }
 }
+
+void za_scanline_span(const za_scanline *line, int *lo, int *hi)
+{
+    int ok = line->zero_left >= 0 && line->zero_right >= 0 && line->zero_left <= line->width - line->zero_right;
+    *lo = ok ? line->zero_left : 0;
+    *hi = ok ? line->width - line->zero_right : line->width;
+}

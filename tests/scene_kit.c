@@ -1,6 +1,7 @@
 /* scene_kit.c - scenes built in code, rendered into memory, the camera in
  * double (see scene_kit.h). */
 #include "scene_kit.h"
+#include "za_pixel.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -87,8 +88,17 @@ static int sink(void *ctx, const za_scanline *l)
 {
     kit_image *im = ctx;
     size_t o = (size_t)l->y * (size_t)im->w;
+    int lo, hi;
     if (l->width != im->w || l->y < 0 || l->y >= im->h || l->n_vis != im->n_vis)
         return 1;
+    za_scanline_span(l, &lo, &hi); /* every channel 0 outside, as the line promises */
+    for (int x = 0; x < l->width; x++) {
+        uint32_t set = (uint32_t)l->r[x] | l->g[x] | l->b[x] | l->a[x] | (uint32_t)l->z[x];
+        for (int i = 0; i < l->n_vis; i++)
+            set |= l->vis[i][x];
+        if (set && (x < lo || x >= hi))
+            return 1;
+    }
     memcpy(im->a + o, l->a, (size_t)im->w * sizeof *im->a);
     memcpy(im->z + o, l->z, (size_t)im->w * sizeof *im->z);
     for (int i = 0; i < l->n_vis; i++)

@@ -986,6 +986,102 @@ static void test_exr_writer_card(void **state)
     assert_int_equal(exrw_compression_parse("ZIP", &codec), -1);
 }
 
+/* Every 16-bit code through the sink: a 256 x 256 image whose pixel
+ * y * 256 + x holds code y * 256 + x in A and the visibility (Q1.15), and
+ * in R, G, B (Q3.13, G and B permuted), read back as the half
+ * imath_float_to_half makes of code / 32768 or code / 8192 (the writer's
+ * tables, built without it). */
+#define EVERY_W 256
+static void every_code_line(int y, za_q3_13 *r, za_q3_13 *g, za_q3_13 *b, za_q16 *z, za_scanline *l)
+{
+    for (int x = 0; x < EVERY_W; x++) {
+        uint16_t code = (uint16_t)(y * EVERY_W + x);
+        r[x] = code, g[x] = (za_q3_13)(code ^ 0x5A5Au), b[x] = (za_q3_13)(65535u - code);
+        z[x] = (za_q16)code;
+    }
+    memset(l, 0, sizeof *l);
+    l->y = y, l->width = EVERY_W, l->n_vis = 1;
+    l->r = r, l->g = g, l->b = b, l->a = r, l->z = z, l->vis[0] = r;
+}
+
+static void test_exr_writer_every_code(void **state)
+{
+    static const char *const lights[] = {"key"};
+    static za_q3_13 r[EVERY_W], g[EVERY_W], b[EVERY_W];
+    static za_q16 z[EVERY_W];
+    char out[PATH_LEN];
+    exrr_image *im = &img;
+    za_scanline l;
+    exrw *w;
+    (void)state;
+    tmp_path(out, "every.exr");
+    w = exrw_open(out, EVERY_W, EVERY_W, 1, lights);
+    assert_non_null(w);
+    for (int y = 0; y < EVERY_W; y++) {
+        every_code_line(y, r, g, b, z, &l);
+        assert_int_equal(exrw_sink(w, &l), 0);
+    }
+    assert_int_equal(exrw_close(w), 0);
+    assert_int_equal(exrw_commit(w), 0);
+    load_exr(out, im);
+    for (int y = 0; y < EVERY_W; y++) {
+        every_code_line(y, r, g, b, z, &l);
+        for (int x = 0; x < EVERY_W; x++) {
+            size_t i = (size_t)y * EVERY_W + (size_t)x;
+            const float q13[3] = {imath_half_to_float(imath_float_to_half(r[x] / 8192.0f)),
+                                  imath_half_to_float(imath_float_to_half(g[x] / 8192.0f)),
+                                  imath_half_to_float(imath_float_to_half(b[x] / 8192.0f))};
+            const float q15 = imath_half_to_float(imath_float_to_half(r[x] / 32768.0f));
+            if (need(im, "R", EXRR_HALF)->data[i] != q13[0] || need(im, "G", EXRR_HALF)->data[i] != q13[1] ||
+                need(im, "B", EXRR_HALF)->data[i] != q13[2] || need(im, "A", EXRR_HALF)->data[i] != q15 ||
+                need(im, "vis.key", EXRR_HALF)->data[i] != q15)
+                fail_msg("code %u: R G B %.9g %.9g %.9g A %.9g vis %.9g", (unsigned)r[x],
+                         need(im, "R", EXRR_HALF)->data[i], need(im, "G", EXRR_HALF)->data[i],
+                         need(im, "B", EXRR_HALF)->data[i], need(im, "A", EXRR_HALF)->data[i],
+                         need(im, "vis.key", EXRR_HALF)->data[i]);
+        }
+    }
+    exrr_free(im);
+}
+
+/* A line's promise of zeros (zero_left, zero_right) changes no byte: the
+ * card's rows zero outside [y, CW - y / 2), written once with the
+ * promise and once without, give the same file. */
+static void test_exr_writer_zero_promise(void **state)
+{
+    static const char *const lights[] = {"zeta", "alpha"};
+    char out[2][PATH_LEN];
+    char *bytes[2];
+    size_t len[2];
+    (void)state;
+    tmp_path(out[0], "promised.exr");
+    tmp_path(out[1], "unpromised.exr");
+    for (int k = 0; k < 2; k++) {
+        exrw *w = exrw_open(out[k], CW, CH, 2, lights);
+        assert_non_null(w);
+        for (int y = 0; y < CH; y++) {
+            card_row c;
+            za_scanline l;
+            int lo = y < CW ? y : CW, hi = CW - y / 2 > lo ? CW - y / 2 : lo;
+            card_line(y, &c, &l);
+            for (int x = 0; x < CW; x++)
+                if (x < lo || x >= hi)
+                    c.r[x] = c.g[x] = c.b[x] = c.a[x] = c.v0[x] = c.v1[x] = 0, c.z[x] = 0;
+            if (k == 0)
+                l.zero_left = lo, l.zero_right = CW - hi;
+            assert_int_equal(exrw_sink(w, &l), 0);
+        }
+        assert_int_equal(exrw_close(w), 0);
+        assert_int_equal(exrw_commit(w), 0);
+        bytes[k] = slurp(out[k], &len[k]);
+        assert_non_null(bytes[k]);
+    }
+    assert_int_equal(len[0], len[1]);
+    assert_memory_equal(bytes[0], bytes[1], len[0]);
+    free(bytes[0]);
+    free(bytes[1]);
+}
+
 /* Incomplete or refused images leave nothing behind. */
 static void test_exr_writer_failures(void **state)
 {
@@ -1200,6 +1296,8 @@ int main(void)
     static const struct CMUnitTest fixed[] = {
         cmocka_unit_test_teardown(test_half, clean),
         cmocka_unit_test_teardown(test_exr_writer_card, clean),
+        cmocka_unit_test_teardown(test_exr_writer_every_code, clean),
+        cmocka_unit_test_teardown(test_exr_writer_zero_promise, clean),
         cmocka_unit_test_teardown(test_exr_writer_failures, clean),
         cmocka_unit_test_teardown(test_exr_writer_incompressible, clean),
         cmocka_unit_test_teardown(test_png_preview_card, clean),

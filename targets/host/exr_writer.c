@@ -17,6 +17,7 @@
  */
 #include "exr_writer.h"
 #include "out_file.h"
+#include "za_pixel.h"
 
 #include <errno.h>
 #include <Imath/half.h>
@@ -520,7 +521,7 @@ int exrw_sink(void *ctx, const za_scanline *line)
     exrw *w = ctx;
     uint16_t *r, *g, *b, *a;
     float *z;
-    int x, v, lo = 0, hi;
+    int x, v, lo, hi, lo0, hi0;
 
     if (w->failed || w->closed)
         return 1;
@@ -538,13 +539,15 @@ int exrw_sink(void *ctx, const za_scanline *line)
     z = exrw_row(w, CH_Z, line->y);
     /* most of a frame is empty: convert only between the first and the
      * last pixel with A > 0 when every channel is 0 outside them (its
-     * half is 0 bits, half_of_*[0], as is 0.0f), else the whole row */
-    for (hi = w->width; hi > 0 && line->a[hi - 1] == 0; hi--)
+     * half is 0 bits, half_of_*[0], as is 0.0f), else the whole row;
+     * looking only inside what the line does not promise 0 */
+    za_scanline_span(line, &lo0, &hi0);
+    for (hi = hi0; hi > lo0 && line->a[hi - 1] == 0; hi--)
         ;
-    while (lo < hi && line->a[lo] == 0)
-        lo++;
-    if (!exrw_zero_run(line, 0, lo) || !exrw_zero_run(line, hi, w->width))
-        lo = 0, hi = w->width;
+    for (lo = lo0; lo < hi && line->a[lo] == 0; lo++)
+        ;
+    if (!exrw_zero_run(line, lo0, lo) || !exrw_zero_run(line, hi, hi0))
+        lo = lo0, hi = hi0;
     exrw_zero_outside(r, sizeof *r, lo, hi, w->width);
     exrw_zero_outside(g, sizeof *g, lo, hi, w->width);
     exrw_zero_outside(b, sizeof *b, lo, hi, w->width);

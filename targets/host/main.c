@@ -24,6 +24,7 @@
 #include "compare.h"
 #include "wire_cmd.h"
 #include "za_version.h"
+#include "za_pixel.h"
 #include "zalpha.h"
 
 typedef struct {
@@ -211,7 +212,9 @@ typedef struct {
 static int tee_sink(void *ctx, const za_scanline *line)
 {
     outputs *o = ctx;
-    for (int x = 0; x < line->width; x++)
+    int lo, hi;
+    za_scanline_span(line, &lo, &hi);
+    for (int x = lo; x < hi; x++)
         o->covered += line->a[x] != 0;
     if (exrw_sink(o->exr, line) != 0)
         return 1;
