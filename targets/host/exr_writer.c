@@ -20,7 +20,6 @@
 #include "za_pixel.h"
 
 #include <errno.h>
-#include <Imath/half.h>
 #include <isa-l/igzip_lib.h>
 #include <OpenEXR/openexr.h>
 #include <stdio.h>
@@ -96,7 +95,11 @@ static void exrw_fail(exrw *w, const char *what, exr_result_t rv)
 
 /* --------------------------------------------------------- conversions */
 
-/* Every 16-bit code's half, converted once (a frame converts a million). */
+/* Every 16-bit code's half, converted once (a frame converts a million),
+ * without floats: v / 8192 (Q3.13, v >= 1) is 2^e times 1.f for e =
+ * floor(log2 v) - 13, a normal half of exponent field e + 15 whose 11
+ * significant bits are v's leading ones, rounded to nearest, ties to even,
+ * as imath_float_to_half rounds (test_e2e compares every code with it). */
 static uint16_t half_of_q3_13[65536], half_of_q1_15[65536];
 static int half_tables_ready;
 
@@ -104,12 +107,26 @@ static void half_tables(void)
 {
     if (half_tables_ready)
         return;
-    for (uint32_t v = 0; v < 65536; v++)
-        half_of_q3_13[v] = imath_float_to_half((float)v / 8192.0f);
+    half_of_q3_13[0] = 0;
+    for (uint32_t v = 1, b = 0; v < 2048; v++) { /* 11 bits or fewer: exact (b = floor(log2 v)) */
+        b += v == 2u << b;
+        half_of_q3_13[v] = (uint16_t)(((b + 2) << 10) + (v << (10 - b)) - 1024);
+    }
+    /* v = m 2^s + r: significand m (11 bits), r below its last bit */
+    for (uint32_t s = 1; s <= 5; s++)
+        for (uint32_t m = 1024; m < 2048; m++) {
+            uint32_t h = ((s + 12) << 10) + m - 1024, half = 1u << (s - 1), r;
+            uint16_t *t = half_of_q3_13 + (m << s);
+            for (r = 0; r < half; r++)
+                t[r] = (uint16_t)h;
+            t[half] = (uint16_t)(h + (m & 1)); /* (m 2047 rounding up carries into the exponent) */
+            for (r = half + 1; r < 2 * half; r++)
+                t[r] = (uint16_t)(h + 1);
+        }
     /* v / 32768 is v / 8192 a quarter: for v >= 2 both halves are normal
      * (>= 2^-14), rounded alike, their exponents 2 apart */
     half_of_q1_15[0] = 0;
-    half_of_q1_15[1] = imath_float_to_half(1.0f / 32768.0f); /* a subnormal half */
+    half_of_q1_15[1] = 1u << 9; /* 2^-15 = 2^9 times the least subnormal half, 2^-24 */
     for (uint32_t v = 2; v < 65536; v++)
         half_of_q1_15[v] = (uint16_t)(half_of_q3_13[v] - (2u << 10));
     half_tables_ready = 1;
