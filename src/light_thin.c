@@ -15,7 +15,7 @@ void za_thin_clear(za_thin_set *t)
     if (t->taken)
         for (int i = 0; i < ZA_THIN_SLOTS; i++)
             t->rec[i].near = 0;
-    t->n = t->lost = t->taken = 0;
+    t->n = t->lost = t->taken = t->unshown = 0;
 }
 
 /* Whether the layers stand for record r already: at its texel or one of
@@ -26,18 +26,28 @@ void za_thin_clear(za_thin_set *t)
  * surface about as near as its nearest point (within a quarter of its
  * span: a box's side face edge-on beside its top), beyond which its sweep
  * hides little more. */
-static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *lower)
+static int32_t record_level(int32_t near, int32_t far) { return near - (near - far) / 4; }
+
+/* Whether the layers show, at a texel of [u0, u1] x [v0, v1], the surface
+ * of `pos` (a texel and tag: its patch) or one at least as near as `level`. */
+static int layers_show(const uint32_t *upper, const uint32_t *lower, int32_t u0, int32_t u1, int32_t v0, int32_t v1,
+                       int32_t level, uint32_t pos)
 {
-    const int32_t i = (int32_t)(r->pos >> 8), x = i % SIZE, y = i / SIZE;
-    const int32_t near = za_layer_code(r->near), far = za_layer_code(r->far), level = near - (near - far) / 4;
-    for (int32_t v = za_max32(y - 1, 0); v <= za_min32(y + 1, SIZE - 1); v++)
-        for (int32_t u = za_max32(x - 1, 0); u <= za_min32(x + 1, SIZE - 1); u++) {
+    for (int32_t v = v0; v <= v1; v++)
+        for (int32_t u = u0; u <= u1; u++) {
             int32_t j = v * SIZE + u;
-            if (za_layer_code(upper[j]) >= level || (za_layer_code(upper[j]) != 0 && !((upper[j] ^ r->pos) & ZA_TAG_PATCH)) ||
-                (za_layer_code(lower[j]) != 0 && !((lower[j] ^ r->pos) & ZA_TAG_PATCH)))
+            if (za_layer_code(upper[j]) >= level || (za_layer_code(upper[j]) != 0 && !((upper[j] ^ pos) & ZA_TAG_PATCH)) ||
+                (za_layer_code(lower[j]) != 0 && !((lower[j] ^ pos) & ZA_TAG_PATCH)))
                 return 1;
         }
     return 0;
+}
+
+static int near_layers(const za_thin *r, const uint32_t *upper, const uint32_t *lower)
+{
+    const int32_t i = (int32_t)(r->pos >> 8), x = i % SIZE, y = i / SIZE;
+    return layers_show(upper, lower, za_max32(x - 1, 0), za_min32(x + 1, SIZE - 1), za_max32(y - 1, 0),
+                       za_min32(y + 1, SIZE - 1), record_level(za_layer_code(r->near), za_layer_code(r->far)), r->pos);
 }
 
 /* The slot of pos (a texel and tag, formats.h): its record, or the empty
@@ -180,54 +190,83 @@ int za_thin_is(const int32_t x[4], const int32_t y[4])
     return (a1 < 0 ? -a1 : a1) + (a2 < 0 ? -a2 : a2) <= 2 * side * ZA_SUBPX_ONE; /* doubled areas */
 }
 
+/* A thin piece's geometry against texel squares: its two triangles'
+ * slabs (unless its box is one texel wide or tall: `line`) and its spine
+ * (the segment between its two corners farthest apart), relative to its
+ * box's corner. */
+typedef struct {
+    int32_t sa[2], sb[2];
+    int line;
+    slab tri[2][3];
+} thin_geometry;
+
+static void thin_geometry_of(thin_geometry *g, const int32_t x[4], const int32_t y[4], const int32_t bx[2],
+                             const int32_t by[2])
+{
+    int32_t rx[4], ry[4];
+    int64_t best = -1;
+    for (int i = 0; i < 4; i++) /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
+        rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
+    g->sa[0] = g->sa[1] = g->sb[0] = g->sb[1] = 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = i + 1; j < 4; j++) {
+            int64_t dx = rx[i] - rx[j], dy = ry[i] - ry[j];
+            if (dx * dx + dy * dy > best)
+                best = dx * dx + dy * dy, g->sa[0] = rx[i], g->sa[1] = ry[i], g->sb[0] = rx[j], g->sb[1] = ry[j];
+        }
+    /* a box one texel wide or tall: the piece (connected) touches each of its texels */
+    g->line = za_asr32(bx[0], ZA_SUBPX_BITS) == za_asr32(bx[1], ZA_SUBPX_BITS) ||
+              za_asr32(by[0], ZA_SUBPX_BITS) == za_asr32(by[1], ZA_SUBPX_BITS);
+    if (!g->line) {
+        tri_slabs(g->tri[0], rx, ry, 0, 1, 2);
+        tri_slabs(g->tri[1], rx, ry, 0, 2, 3);
+    }
+}
+
 void za_thin_piece(za_thin_set *t, const uint32_t *upper, const uint32_t *lower, const int32_t x[4], const int32_t y[4],
                    const int32_t z[4], uint32_t tag)
 {
-    int32_t bx[2], by[2], rx[4], ry[4], sa[2] = {0, 0}, sb[2] = {0, 0}, near = z[0], far = z[0];
-    int line;
-    slab tri[2][3];
+    int32_t bx[2], by[2], near = z[0], far = z[0], tx0, tx1, ty0, ty1;
+    int ready = 0, probed, shown, settled; /* (the geometry found) */
+    thin_geometry g;
     corner_box(x, y, bx, by);
-    for (int i = 0; i < 4; i++) { /* within ZA_THIN_EXTENT texels of the box's corner (za_thin_is) */
-        rx[i] = x[i] - bx[0], ry[i] = y[i] - by[0];
+    for (int i = 1; i < 4; i++)
         near = za_max32(near, z[i]), far = za_min32(far, z[i]);
-    }
-    /* the spine: the two corners farthest apart */
-    {
-        int64_t best = -1;
-        for (int i = 0; i < 4; i++)
-            for (int j = i + 1; j < 4; j++) {
-                int64_t dx = rx[i] - rx[j], dy = ry[i] - ry[j];
-                if (dx * dx + dy * dy > best)
-                    best = dx * dx + dy * dy, sa[0] = rx[i], sa[1] = ry[i], sb[0] = rx[j], sb[1] = ry[j];
-            }
-    }
-    /* a box one texel wide or tall: the piece (connected) touches each of its texels */
-    line = za_asr32(bx[0], ZA_SUBPX_BITS) == za_asr32(bx[1], ZA_SUBPX_BITS) ||
-           za_asr32(by[0], ZA_SUBPX_BITS) == za_asr32(by[1], ZA_SUBPX_BITS);
-    if (!line) {
-        tri_slabs(tri[0], rx, ry, 0, 1, 2);
-        tri_slabs(tri[1], rx, ry, 0, 2, 3);
-    }
-    for (int32_t ty = za_max32(za_asr32(by[0], ZA_SUBPX_BITS), 0);
-         ty <= za_min32(za_asr32(by[1], ZA_SUBPX_BITS), SIZE - 1); ty++)
-        for (int32_t tx = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0);
-             tx <= za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1); tx++) {
+    tx0 = za_max32(za_asr32(bx[0], ZA_SUBPX_BITS), 0), tx1 = za_min32(za_asr32(bx[1], ZA_SUBPX_BITS), SIZE - 1);
+    ty0 = za_max32(za_asr32(by[0], ZA_SUBPX_BITS), 0), ty1 = za_min32(za_asr32(by[1], ZA_SUBPX_BITS), SIZE - 1);
+    if (tx0 > tx1 || ty0 > ty1)
+        return;
+    /* the layers shown at a neighbour of every texel of the box (most thin
+     * pieces lie beside their surface's texels): near_layers then holds
+     * for every new record, and only the records already there can grow;
+     * for a box of one texel, those neighbours are its own: near_layers
+     * holds exactly when they show.  Looked at while pieces show, and one
+     * piece in 8 of a run that does not (an edge-on wall: none does) */
+    probed = t->unshown < 2 || t->unshown % 8 == 0;
+    shown = probed && layers_show(upper, lower, za_max32(tx1 - 1, 0), za_min32(tx0 + 1, SIZE - 1),
+                                  za_max32(ty1 - 1, 0), za_min32(ty0 + 1, SIZE - 1), record_level(near, far), tag);
+    t->unshown = shown ? 0 : t->unshown + 1;
+    settled = shown || (probed && tx0 == tx1 && ty0 == ty1); /* near_layers of a new record is `shown` */
+    for (int32_t ty = ty0; ty <= ty1; ty++)
+        for (int32_t tx = tx0; tx <= tx1; tx++) {
             int32_t ox = tx * ZA_SUBPX_ONE - bx[0], oy = ty * ZA_SUBPX_ONE - by[0]; /* the texel, relative */
             uint32_t ea, eb, pos = (uint32_t)(ty * SIZE + tx) << 8 | tag;
-            za_thin *r;
-            if (!line && !touches(tri[0], ox, oy) && !touches(tri[1], ox, oy))
-                continue; /* the cheapest test first */
-            r = slot(t, pos);
+            za_thin *r = slot(t, pos);
             /* a new record only where the layers drawn so far do not stand
              * for it already (near_layers, and again at the end, when they
              * are whole, so that records a grazing surface would leave do
-             * not fill the table: soft_tube's wall lost 44,037) */
+             * not fill the table: soft_tube's wall lost 44,037); the
+             * geometry found for the first texel that needs it */
             if (r->near == 0) {
                 const za_thin fresh = {pos, za_texel(near, 0), za_texel(far, 0)};
-                if (near_layers(&fresh, upper, lower))
+                if (settled ? shown : near_layers(&fresh, upper, lower))
                     continue;
             }
-            if (clip_spine(sa, sb, ox, oy, &ea, &eb))
+            if (!ready)
+                thin_geometry_of(&g, x, y, bx, by), ready = 1;
+            if (!g.line && !touches(g.tri[0], ox, oy) && !touches(g.tri[1], ox, oy))
+                continue;
+            if (clip_spine(g.sa, g.sb, ox, oy, &ea, &eb))
                 add(t, r, pos, near, far, ea, eb);
         }
 }

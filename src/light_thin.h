@@ -61,6 +61,7 @@ typedef struct {
     za_thin rec[ZA_THIN_SLOTS]; /* after za_thin_finish: n records sorted by tile, then texel and tag */
     uint32_t n, lost;
     uint32_t taken; /* records the table took since its last clear (0: every slot is empty) */
+    uint32_t unshown; /* pieces in a row whose box's neighbours the layers did not show them at */
     uint32_t start[ZA_THIN_TILES * ZA_THIN_TILES + 1]; /* tile t's records: [start[t], start[t + 1]) */
     int32_t tile_near[ZA_THIN_TILES * ZA_THIN_TILES];  /* their nearest code (0: none) */
     int32_t max_near;                                  /* the nearest of all */
