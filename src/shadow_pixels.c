@@ -625,15 +625,25 @@ static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
     }
 }
 
+/* L's vis and lit all 0 for a frame of h rows, which writes rows < h
+ * only: the rows the frames since the last clear wrote are cleared (none
+ * at the first, the static arrays starting 0: a frame of testbed_soft
+ * touches 1 MiB less a light). */
+static void clear_pixels(za_light_obj *L, int h)
+{
+    size_t n = (size_t)L->pixel_rows * ZA_MAX_W;
+    memset(L->vis, 0, n * sizeof L->vis[0]);
+    memset(L->lit, 0, n * sizeof L->lit[0]);
+    L->pixel_rows = h;
+}
+
 void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, za_bias_mode bias, int32_t weight,
                       int first)
 {
     int w, h;
     za_eye_size(&w, &h);
-    if (first) {
-        memset(L->vis, 0, sizeof L->vis);
-        memset(L->lit, 0, sizeof L->lit);
-    }
+    if (first)
+        clear_pixels(L, h);
     find_spans(h);
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
@@ -653,15 +663,14 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
 }
 
 /* The lights of lights[0..n_lights) whose method is m, into L (returns
- * how many), their vis and lit cleared. */
-static int lights_of(za_light_obj *lights, int n_lights, za_light_method m, za_light_obj **L)
+ * how many), their vis and lit cleared for a frame of h rows. */
+static int lights_of(za_light_obj *lights, int n_lights, za_light_method m, int h, za_light_obj **L)
 {
     int n = 0;
     for (int l = 0; l < n_lights; l++)
         if (lights[l].method == m) {
             L[n++] = &lights[l];
-            memset(lights[l].vis, 0, sizeof lights[l].vis);
-            memset(lights[l].lit, 0, sizeof lights[l].lit);
+            clear_pixels(&lights[l], h);
         }
     return n;
 }
@@ -671,7 +680,7 @@ void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *ey
     za_light_obj *L[ZA_MAX_LIGHTS];
     int w, h, n, shown[4], box[4];
     za_eye_size(&w, &h);
-    n = lights_of(lights, n_lights, ZA_METHOD_SOFT, L);
+    n = lights_of(lights, n_lights, ZA_METHOD_SOFT, h, L);
     if (!n)
         return;
     find_spans(h);
@@ -998,7 +1007,7 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
     za_light_obj *L[ZA_MAX_LIGHTS];
     int w, h, n, walks[ZA_MAX_LIGHTS] = {0};
     za_eye_size(&w, &h);
-    n = lights_of(lights, n_lights, ZA_METHOD_IZB, L);
+    n = lights_of(lights, n_lights, ZA_METHOD_IZB, h, L);
     if (!n)
         return;
     find_spans(h);
