@@ -307,6 +307,18 @@ static void find_spans(int h)
     }
 }
 
+/* The columns [*lo, *hi) of rows y0 .. y1's spans (those on the image),
+ * each widened by m either way, within [0, w) (*lo >= *hi: none): the
+ * part of a row the passes below read, all their row copies take. */
+static void spans_around(int y0, int y1, int m, int w, int h, int *lo, int *hi)
+{
+    *lo = w, *hi = 0;
+    for (int r = za_max32(y0, 0); r <= y1 && r < h; r++)
+        if (row_lo[r] < row_hi[r])
+            *lo = za_min32(*lo, row_lo[r] - m), *hi = za_max32(*hi, row_hi[r] + m);
+    *lo = za_max32(*lo, 0), *hi = za_min32(*hi, w);
+}
+
 /* The edges' pixels evaluated again at their sub-positions: the hard
  * test's (soft = 0) or the soft mask's sharp ones (soft = 1).  Inline at
  * both calls, soft constant; the neighbours' values are compared first
@@ -323,7 +335,10 @@ static ZA_ALWAYS_INLINE void refine_edges(za_light_obj *L, const za_view *eye, c
     for (int y = 0; y < h; y++) {
         const za_q1_15 *next = &L->vis[(size_t)(y + 1) * ZA_MAX_W];
         const za_q1_15 *up = y > 0 ? prev : cur, *dn = y + 1 < h ? next : cur; /* (likewise off the image) */
-        memcpy(row + 1, &L->vis[(size_t)y * ZA_MAX_W], (size_t)w * sizeof *row);
+        int lo, hi; /* what rows y (its neighbours) and y + 1 (up) read of row y */
+        spans_around(y, y + 1, 1, w, h, &lo, &hi);
+        if (lo < hi)
+            memcpy(row + 1 + lo, &L->vis[(size_t)y * ZA_MAX_W + (size_t)lo], (size_t)(hi - lo) * sizeof *row);
         row[0] = row[1], row[w + 1] = row[w];
         for (int x = row_lo[y]; x < row_hi[y]; x++) { /* without a branch */
             za_q1_15 v = cur[x];
@@ -349,7 +364,8 @@ static ZA_ALWAYS_INLINE void refine_edges(za_light_obj *L, const za_view *eye, c
             else if (za_eye_centre_held(x, y))
                 refine_soft(L, eye, from, bias, x, y);
         }
-        memcpy(prev, cur, (size_t)w * sizeof *prev);
+        if (lo < hi)
+            memcpy(prev + lo, cur + lo, (size_t)(hi - lo) * sizeof *prev);
     }
 }
 
@@ -405,11 +421,9 @@ static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
 static void diagonal_pairs(const za_q1_15 *v0, const za_q1_15 *l0, const za_q1_15 *v1, const za_q1_15 *l1, int y,
                            int w, uint8_t *dr, uint8_t *dl)
 {
-    int lo = w, hi = 0;
-    for (int r = y; r <= y + 1; r++)
-        if (row_lo[r] < row_hi[r])
-            lo = za_min32(lo, row_lo[r] - 1), hi = za_max32(hi, row_hi[r] + 1);
-    for (int x = za_max32(lo, 0); x < za_min32(hi, w); x++) {
+    int lo, hi;
+    spans_around(y, y + 1, 1, w, y + 2, &lo, &hi);
+    for (int x = lo; x < hi; x++) {
         dr[x + 1] = (uint8_t)(x + 1 < w && (far_apart(v0[x], v1[x + 1]) | far_apart(l0[x], l1[x + 1])));
         dl[x + 1] = (uint8_t)(x > 0 && (far_apart(v0[x], v1[x - 1]) | far_apart(l0[x], l1[x - 1])));
     }
@@ -423,8 +437,12 @@ static void soft_creases(za_light_obj *L, const za_view *eye, int w, int h)
     static uint8_t dr[2][ZA_MAX_W + 2], dl[2][ZA_MAX_W + 2];
     for (int y = 0; y < h; y++) {
         for (int r = y == 0 ? 0 : y + 1; r <= y + 1 && r < h; r++) {
-            memcpy(vr[r % 3], &L->vis[(size_t)r * ZA_MAX_W], (size_t)w * sizeof vr[0][0]);
-            memcpy(lr[r % 3], &L->lit[(size_t)r * ZA_MAX_W], (size_t)w * sizeof lr[0][0]);
+            int lo, hi; /* what rows r - 1 .. r + 1 read of row r (diagonal_pairs: 2 beside the spans) */
+            spans_around(r - 1, r + 1, 2, w, h, &lo, &hi);
+            if (lo >= hi)
+                continue;
+            memcpy(vr[r % 3] + lo, &L->vis[(size_t)r * ZA_MAX_W + (size_t)lo], (size_t)(hi - lo) * sizeof vr[0][0]);
+            memcpy(lr[r % 3] + lo, &L->lit[(size_t)r * ZA_MAX_W + (size_t)lo], (size_t)(hi - lo) * sizeof lr[0][0]);
         }
         if (y + 1 < h)
             diagonal_pairs(vr[y % 3], lr[y % 3], vr[(y + 1) % 3], lr[(y + 1) % 3], y, w, dr[y & 1], dl[y & 1]);
