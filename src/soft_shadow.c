@@ -532,7 +532,7 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * bound: a wall standing on the floor, seen from the floor by its foot,
  * hides the light down to the contact, however close to it the texel's
  * depth is. */
-static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int64_t pl;
@@ -552,7 +552,7 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
  * sides) that carries a blocker's image (carries), or 0; d is the block's
  * distance (for the threshold). */
-static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
+static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
     uint32_t up, lo;
     int64_t dx, dy;
