@@ -895,7 +895,7 @@ static inline int layer_may_block(const receiver *rc, uint32_t t, int x0, int y0
  * hold a blocker of the receiver (layer_may_block, either layer) whose
  * light image reaches the receiver.  Exact: a square it rejects holds no
  * texel is_blocker accepts. */
-static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
+static ZA_ALWAYS_INLINE int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
 {
     const za_soft_state *sl = rc->sl;
     int32_t cu = za_layer_code(bd->up);
