@@ -513,7 +513,7 @@ static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * square overstates the surface by up to half a texel, which so near the
  * receiver is the whole light.  Without the plane (fossum), other patches'
  * texels by the bias alone, own patch's by its slope over d. */
-static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+static ZA_ALWAYS_INLINE int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
@@ -860,7 +860,7 @@ static int mask_full(const receiver *rc, const uint16_t *mask)
  * the corner texel of the square of `size` texels at texel (x0, y0) where
  * it is least (most = 0) or most (most = 1): the plane's offset is
  * monotonic in (pnx ox - pny oy) / pq, and so is its truncation. */
-static int64_t plane_corner(const receiver *rc, int x0, int y0, int size, int most)
+static ZA_ALWAYS_INLINE int64_t plane_corner(const receiver *rc, int x0, int y0, int size, int most)
 {
     int64_t s = rc->pq > 0 ? 1 : -1, ox = (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x,
             oy = (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y;
