@@ -513,7 +513,7 @@ static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * square overstates the surface by up to half a texel, which so near the
  * receiver is the whole light.  Without the plane (fossum), other patches'
  * texels by the bias alone, own patch's by its slope over d. */
-static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+static ZA_ALWAYS_INLINE int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
@@ -532,7 +532,7 @@ static int is_blocker(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, in
  * bound: a wall standing on the floor, seen from the floor by its foot,
  * hides the light down to the contact, however close to it the texel's
  * depth is. */
-static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
+static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d)
 {
     int32_t c = za_layer_code(t);
     int64_t pl;
@@ -552,7 +552,7 @@ static int carries(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int d
  * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
  * sides) that carries a blocker's image (carries), or 0; d is the block's
  * distance (for the threshold). */
-static int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
+static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
 {
     uint32_t up, lo;
     int64_t dx, dy;
@@ -860,7 +860,7 @@ static int mask_full(const receiver *rc, const uint16_t *mask)
  * the corner texel of the square of `size` texels at texel (x0, y0) where
  * it is least (most = 0) or most (most = 1): the plane's offset is
  * monotonic in (pnx ox - pny oy) / pq, and so is its truncation. */
-static int64_t plane_corner(const receiver *rc, int x0, int y0, int size, int most)
+static ZA_ALWAYS_INLINE int64_t plane_corner(const receiver *rc, int x0, int y0, int size, int most)
 {
     int64_t s = rc->pq > 0 ? 1 : -1, ox = (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x,
             oy = (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y;
@@ -895,7 +895,7 @@ static inline int layer_may_block(const receiver *rc, uint32_t t, int x0, int y0
  * hold a blocker of the receiver (layer_may_block, either layer) whose
  * light image reaches the receiver.  Exact: a square it rejects holds no
  * texel is_blocker accepts. */
-static int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
+static ZA_ALWAYS_INLINE int may_block(const receiver *rc, const za_soft_bound *bd, int x0, int y0, int size)
 {
     const za_soft_state *sl = rc->sl;
     int32_t cu = za_layer_code(bd->up);
