@@ -333,7 +333,7 @@ static ZA_ALWAYS_INLINE int centre_depth(const za_view *v, const za_leaf *l, cen
  * 1..16383 (0 marks "no normal"). */
 static uint32_t oct_field(int64_t a) { return (uint32_t)(za_clamp32((int32_t)a, 1 - ZA_OCT_ONE, ZA_OCT_ONE - 1) + ZA_OCT_ONE); }
 
-static uint32_t oct_encode(const za_q2_30 n[3])
+static ZA_ALWAYS_INLINE uint32_t oct_encode(const za_q2_30 n[3])
 {
     int64_t ax = n[0] < 0 ? -(int64_t)n[0] : n[0], ay = n[1] < 0 ? -(int64_t)n[1] : n[1];
     int64_t l1 = ax + ay + (n[2] < 0 ? -(int64_t)n[2] : n[2]), u, v;
@@ -387,7 +387,7 @@ static void corner_to_world(const za_view *v, const int32_t c[3], za_q2_30 n[3])
                                   30);
 }
 
-static uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
+static ZA_ALWAYS_INLINE uint32_t centre_normal(const za_view *v, const za_leaf *l, centre_setup *cs)
 {
     int64_t m[3];
     za_q2_30 n[3];
