@@ -58,21 +58,57 @@ enum { NODE_CULL, NODE_STRADDLE, NODE_BIG, NODE_FITS };
  * then the least of those lanes and of their complements (~x reverses the
  * order without overflow: the greatest is ~ the least ~x), paired so one
  * vector min serves both. */
+static inline void lanes(const int32_t *c, int32_t l[4], int32_t h[4])
+{
+    for (int j = 0; j < 4; j++) {
+        l[j] = za_min32(za_min32(c[j], c[4 + j]), za_min32(c[8 + j], c[12 + j]));
+        h[j] = ~za_max32(za_max32(c[j], c[4 + j]), za_max32(c[8 + j], c[12 + j]));
+    }
+}
+
+/* m = (min(x0, x2), min(y0, y2), min(x1, x3), min(y1, y3)): the lanes
+ * of x and of y halved together in one vector min. */
+static inline void pair_min(const int32_t x[4], const int32_t y[4], int32_t m[4])
+{
+    int32_t a[4], b[4];
+    a[0] = x[0], a[1] = y[0], a[2] = x[1], a[3] = y[1];
+    b[0] = x[2], b[1] = y[2], b[2] = x[3], b[3] = y[3];
+    for (int j = 0; j < 4; j++)
+        m[j] = za_min32(a[j], b[j]);
+}
+
 void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3])
 {
     for (int k = 0; k < 3; k++) {
-        const int32_t *c = p->c[k];
-        int32_t l[4], h[4], a[4], b[4], m[4];
-        for (int j = 0; j < 4; j++) {
-            l[j] = za_min32(za_min32(c[j], c[4 + j]), za_min32(c[8 + j], c[12 + j]));
-            h[j] = ~za_max32(za_max32(c[j], c[4 + j]), za_max32(c[8 + j], c[12 + j]));
-        }
-        a[0] = l[0], a[1] = h[0], a[2] = l[1], a[3] = h[1];
-        b[0] = l[2], b[1] = h[2], b[2] = l[3], b[3] = h[3];
-        for (int j = 0; j < 4; j++)
-            m[j] = za_min32(a[j], b[j]);
+        int32_t l[4], h[4], m[4];
+        lanes(p->c[k], l, h);
+        pair_min(l, h, m);
         lo[k] = za_min32(m[0], m[2]);
         hi[k] = ~za_min32(m[1], m[3]);
+    }
+}
+
+/* Four quadrants' boxes: the lanes of two quadrants halved together, then
+ * four quadrants' halves together, where four za_hull_box calls would each
+ * reduce one alone. */
+void za_hull_box4(const za_hpatch q[4], int32_t lo[4][3], int32_t hi[4][3])
+{
+    for (int k = 0; k < 3; k++) {
+        int32_t l0[4], h0[4], l1[4], h1[4], l2[4], h2[4], l3[4], h3[4], m01[4], m23[4], n01[4], n23[4];
+        lanes(q[0].c[k], l0, h0);
+        lanes(q[1].c[k], l1, h1);
+        lanes(q[2].c[k], l2, h2);
+        lanes(q[3].c[k], l3, h3);
+        pair_min(l0, l1, m01);
+        pair_min(l2, l3, m23);
+        pair_min(h0, h1, n01);
+        pair_min(h2, h3, n23);
+        for (int i = 0; i < 2; i++) {
+            lo[i][k] = za_min32(m01[i], m01[i + 2]);
+            lo[i + 2][k] = za_min32(m23[i], m23[i + 2]);
+            hi[i][k] = ~za_min32(n01[i], n01[i + 2]);
+            hi[i + 2][k] = ~za_min32(n23[i], n23[i + 2]);
+        }
     }
 }
 
@@ -173,10 +209,9 @@ static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], co
  * Decisions are those of projecting all 16 points, bit for bit; the box of
  * the points settles most nodes with a handful of products and divisions,
  * and its ancestors' (*in, as outside) most of the culling. */
-static int classify(const za_view *v, const za_hpatch *p, int64_t fits, int *in)
+static int classify(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int64_t fits,
+                    int *in)
 {
-    int32_t lo[3], hi[3];
-    za_hull_box(p, lo, hi);
     if (*in != IN_ALL && outside(v, p, lo, hi, in)) /* (inside every plane: most nodes) */
         return NODE_CULL;
     if (!(*in & IN_FRONT)) {
@@ -306,10 +341,12 @@ typedef struct {
     za_sizing *out;
 } walk;
 
-static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
+/* p's box in lo, hi (za_hull_box). */
+static void walk_rec(const walk *w, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int d, int in)
 {
     za_hpatch q[4];
-    int k = classify(w->v, p, w->fits, &in);
+    int32_t lo4[4][3], hi4[4][3];
+    int k = classify(w->v, p, lo, hi, w->fits, &in);
     if (k == NODE_CULL)
         return;
     if (k == NODE_FITS || d == w->cap) {
@@ -327,8 +364,9 @@ static void walk_rec(const walk *w, const za_hpatch *p, int d, int in)
         return;
     }
     za_split4(p, q);
+    za_hull_box4(q, lo4, hi4);
     for (int i = 0; i < 4; i++)
-        walk_rec(w, &q[i], d + 1, in);
+        walk_rec(w, &q[i], lo4[i], hi4[i], d + 1, in);
 }
 
 void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_px, za_leaf_fn fn, void *ctx,
@@ -346,8 +384,11 @@ void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_
     out->depth = -1;
     out->leaves = 0;
     out->open = 0;
-    if (cap >= 0)
-        walk_rec(&w, p, 0, 0);
+    if (cap >= 0) {
+        int32_t lo[3], hi[3];
+        za_hull_box(p, lo, hi);
+        walk_rec(&w, p, lo, hi, 0, 0);
+    }
 }
 
 void za_subdiv_size(const za_view *v, const za_hpatch *p, int limit, za_hbox *box, za_sizing *out)

@@ -37,6 +37,8 @@ void za_split_v(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
 void za_split4(const za_hpatch *p, za_hpatch q[4]);
 /* The box of p's 16 control points (its convex hull's), per coordinate. */
 void za_hull_box(const za_hpatch *p, int32_t lo[3], int32_t hi[3]);
+/* The same for za_split4's four quadrants: q[i]'s box in lo[i], hi[i]. */
+void za_hull_box4(const za_hpatch q[4], int32_t lo[4][3], int32_t hi[4][3]);
 
 /* Control-point indices of a piece's corners P00, P03, P33, P30 (the
  * corners lie on the surface), in the order of za_leaf's quad. */

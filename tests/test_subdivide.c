@@ -18,6 +18,8 @@
  *  - the leaves of a patch, and of two patches sharing an edge in opposite
  *    (or transposed) directions, share boundary control points bit for bit;
  *    the split commutes with reversing a curve;
+ *  - za_hull_box and za_hull_box4 give each patch's least and greatest
+ *    coordinates;
  *  - a render of a patch covering the whole view (flat from above, flat in
  *    perspective, curved, towards the horizon; partly behind the eye) has
  *    alpha and front coverage exactly 1.0 in every pixel, and the leaves of
@@ -592,6 +594,39 @@ static void test_split_symmetry(void **state)
     }
 }
 
+/* za_hull_box and za_hull_box4 against the least and greatest found
+ * point by point: four unrelated patches (not a split's quadrants, so a
+ * mixed-up quadrant or coordinate shows), some points at the int32 ends
+ * (where ~x must still reverse the order). */
+static void test_hull_boxes(void **state)
+{
+    (void)state;
+    for (int n = 0; n < 5000; n++) {
+        za_hpatch q[4];
+        int32_t lo4[4][3], hi4[4][3], lo[3], hi[3];
+        for (int i = 0; i < 4; i++) {
+            random_patch(&q[i]);
+            if (n % 4 == 0)
+                q[i].c[rng64() % 3][rng64() % 16] = rng64() & 1 ? INT32_MIN : INT32_MAX;
+        }
+        za_hull_box4(q, lo4, hi4);
+        for (int i = 0; i < 4; i++) {
+            za_hull_box(&q[i], lo, hi);
+            for (int k = 0; k < 3; k++) {
+                int32_t l = q[i].c[k][0], h = q[i].c[k][0];
+                for (int j = 1; j < 16; j++) {
+                    l = q[i].c[k][j] < l ? q[i].c[k][j] : l;
+                    h = q[i].c[k][j] > h ? q[i].c[k][j] : h;
+                }
+                assert_int_equal(lo[k], l);
+                assert_int_equal(hi[k], h);
+                assert_int_equal(lo4[i][k], l);
+                assert_int_equal(hi4[i][k], h);
+            }
+        }
+    }
+}
+
 /* ---------------------------------------------------------------------- */
 /* d, e. renders                                                           */
 /* ---------------------------------------------------------------------- */
@@ -971,6 +1006,7 @@ int main(void)
         cmocka_unit_test(test_split_rounding_bound),
         cmocka_unit_test(test_shared_boundaries),
         cmocka_unit_test(test_split_symmetry),
+        cmocka_unit_test(test_hull_boxes),
         cmocka_unit_test(test_render_flat_from_above),
         cmocka_unit_test(test_render_flat_perspective),
         cmocka_unit_test(test_render_curved),
