@@ -316,13 +316,13 @@ static void between_row(const pass *p, int y, int s, int ui, int di, int ri)
     const corner *up = p->rows[ui], *dn = p->rows[di];
     corner *r = p->rows[ri];
     for (int x = p->x0; x < p->w; x += d) {
-        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (blank(p, x, y, &r[x / 2]))
             continue;
         if (x % s == d && x + d < p->w) {
             const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
             fill(p, x, y, cs, 4, s, &r[x / 2]);
         } else {
+            const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
             fill(p, x, y, cv, 2, s, &r[x / 2]);
         }
     }
@@ -352,15 +352,15 @@ static void odd_row(const pass *p, int y, int s, int ui, int di, int r)
     const corner *up = p->rows[ui], *dn = p->rows[di];
     (void)s, (void)r;
     for (int x = p->x0; x < p->w; x++) {
-        const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
-        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (blank(p, x, y, NULL))
             continue;
-        if (x % 2 == 0)
+        if (x % 2 == 0) {
+            const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
             fill(p, x, y, cv, 2, 2, NULL);
-        else if (x + 1 < p->w)
+        } else if (x + 1 < p->w) {
+            const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
             fill(p, x, y, cs, 4, 2, NULL);
-        else
+        } else
             evaluate_at(p, x, y, NULL);
     }
 }
