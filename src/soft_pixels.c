@@ -296,12 +296,12 @@ static void halve_row(const pass *p, int y, int s, int up, int dn, int ri)
     corner *r = p->rows[ri];
     (void)up, (void)dn;
     for (int x = p->x0 + d; x < p->w; x += s) {
-        const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
         if (blank(p, x, y, &r[x / 2]))
             continue;
-        if (x + d < p->w)
+        if (x + d < p->w) {
+            const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
             fill(p, x, y, ch, 2, s, &r[x / 2]);
-        else
+        } else
             evaluate_at(p, x, y, &r[x / 2]);
     }
 }
@@ -334,12 +334,12 @@ static void odd_columns(const pass *p, int y, int s, int up, int dn, int ri)
     const corner *r = p->rows[ri];
     (void)s, (void)up, (void)dn;
     for (int x = p->x0 + 1; x < p->w; x += 2) {
-        const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
         if (blank(p, x, y, NULL))
             continue;
-        if (x + 1 < p->w)
+        if (x + 1 < p->w) {
+            const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
             fill(p, x, y, ch, 2, 2, NULL);
-        else
+        } else
             evaluate_at(p, x, y, NULL); /* the last column, none to its right */
     }
 }
