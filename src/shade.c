@@ -103,13 +103,3 @@ int za_shade_corner_normals(const za_hpatch *leaf, int flat, int32_t out[4][3])
     corner_out(c[2], c[4], facing > 0, out[2]), corner_out(c[3], c[4], facing > 0, out[3]);
     return 1;
 }
-
-za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis)
-{
-    int64_t d[3] = {(int64_t)towards->x - p->x, (int64_t)towards->y - p->y, (int64_t)towards->z - p->z};
-    za_q2_30 ln[3], cs;
-    if (vis == 0 || !za_normalize3_fast(d, ln) || (cs = za_dot30(n, ln)) <= 0)
-        return 0;
-    /* Q2.30 * Q1.15 -> Q1.15, rounded to nearest */
-    return (za_q1_15)(((int64_t)cs * vis + (1 << 29)) >> 30);
-}

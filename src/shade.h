@@ -55,15 +55,23 @@ static inline void za_shade_colour(const za_shade_patch *k, const za_q1_15 *lit,
  * has no normal. */
 int za_shade_corner_normals(const za_hpatch *piece, int flat, int32_t out[4][3]);
 
-/* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
- * point faces away. */
-za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis);
-
 /* n . m, Q2.30, rounded (inline: a few instructions, called per pixel
  * and neighbour). */
 static inline za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 {
     return (za_q2_30)za_round_shift64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2], 30);
+}
+
+/* cos(n, the direction from p to `towards`) * vis, Q1.15: 0 when the
+ * point faces away (inline: the soft pass's fill calls it per pixel). */
+static ZA_ALWAYS_INLINE za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis)
+{
+    int64_t d[3] = {(int64_t)towards->x - p->x, (int64_t)towards->y - p->y, (int64_t)towards->z - p->z};
+    za_q2_30 ln[3], cs;
+    if (vis == 0 || !za_normalize3_fast(d, ln) || (cs = za_dot30(n, ln)) <= 0)
+        return 0;
+    /* Q2.30 * Q1.15 -> Q1.15, rounded to nearest */
+    return (za_q1_15)(((int64_t)cs * vis + (1 << 29)) >> 30);
 }
 
 #endif
