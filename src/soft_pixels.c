@@ -190,14 +190,15 @@ static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, 
 static int same_normal(const za_q2_30 a[3], const za_q2_30 b[3]) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
 
 /* Whether the n evaluated pixels cs around (x, y), s pixels apart, whose
- * surface is sf, agree with it and with each other: one smooth surface,
- * visibilities within ZA_SOFT_SPREAD of each other; at 4 pixels apart
- * every fully lit one's reach at least twice its distance in the light's
- * buffer from their mean; at 8, all fully lit or all fully hidden, and no
- * other patch near them in the light's buffer (patch_alone) (soft_pixels.h). */
-static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, const za_surface *sf, int s)
+ * surface is sf and patch tag (za_eye_patch_tag), agree with it and with
+ * each other: one smooth surface, visibilities within ZA_SOFT_SPREAD of
+ * each other; at 4 pixels apart every fully lit one's reach at least twice
+ * its distance in the light's buffer from their mean; at 8, all fully lit
+ * or all fully hidden, and no other patch near them in the light's buffer
+ * (patch_alone) (soft_pixels.h). */
+static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, uint32_t tag, const za_surface *sf,
+                 int s)
 {
-    uint32_t tag = za_eye_patch_tag(x, y);
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
     int64_t mx = 0, my = 0;
     if (!za_eye_centre_held(x, y))
@@ -226,12 +227,13 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
 {
     za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
+    const uint32_t tag = za_eye_patch_tag(x, y); /* (read once: the stores below may alias the eye's arrays) */
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface own;
     const za_surface *sf = surface(p, x, y, &own);
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!sf || !agree(&L->soft, cs, n, x, y, sf, s)) {
+    if (!sf || !agree(&L->soft, cs, n, x, y, tag, sf, s)) {
         evaluate_surface(p, sf, x, y, c);
         return;
     }
@@ -248,7 +250,7 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
         for (int j = 0; j < 3; j++)
             c->n[j] = sf->n[j];
         int64_t mx, my;
-        c->tag = (uint8_t)za_eye_patch_tag(x, y);
+        c->tag = (uint8_t)tag;
         c->vis = L->vis[i];
         c->ok = 1; /* agree: its centre is held */
         mean_pos(cs, n, &mx, &my);
