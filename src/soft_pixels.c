@@ -190,14 +190,15 @@ static int patch_alone(const za_soft_state *sl, const corner *const *cs, int n, 
 static int same_normal(const za_q2_30 a[3], const za_q2_30 b[3]) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
 
 /* Whether the n evaluated pixels cs around (x, y), s pixels apart, whose
- * surface is sf, agree with it and with each other: one smooth surface,
- * visibilities within ZA_SOFT_SPREAD of each other; at 4 pixels apart
- * every fully lit one's reach at least twice its distance in the light's
- * buffer from their mean; at 8, all fully lit or all fully hidden, and no
- * other patch near them in the light's buffer (patch_alone) (soft_pixels.h). */
-static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, const za_surface *sf, int s)
+ * surface is sf and patch tag (za_eye_patch_tag), agree with it and with
+ * each other: one smooth surface, visibilities within ZA_SOFT_SPREAD of
+ * each other; at 4 pixels apart every fully lit one's reach at least twice
+ * its distance in the light's buffer from their mean; at 8, all fully lit
+ * or all fully hidden, and no other patch near them in the light's buffer
+ * (patch_alone) (soft_pixels.h). */
+static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, uint32_t tag, const za_surface *sf,
+                 int s)
 {
-    uint32_t tag = za_eye_patch_tag(x, y);
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
     int64_t mx = 0, my = 0;
     if (!za_eye_centre_held(x, y))
@@ -226,12 +227,13 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
 {
     za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
+    const uint32_t tag = za_eye_patch_tag(x, y); /* (read once: the stores below may alias the eye's arrays) */
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     za_surface own;
     const za_surface *sf = surface(p, x, y, &own);
     int64_t a[3] = {0, 0, 0}, v = 0;
     za_vec3 aim;
-    if (!sf || !agree(&L->soft, cs, n, x, y, sf, s)) {
+    if (!sf || !agree(&L->soft, cs, n, x, y, tag, sf, s)) {
         evaluate_surface(p, sf, x, y, c);
         return;
     }
@@ -248,7 +250,7 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
         for (int j = 0; j < 3; j++)
             c->n[j] = sf->n[j];
         int64_t mx, my;
-        c->tag = (uint8_t)za_eye_patch_tag(x, y);
+        c->tag = (uint8_t)tag;
         c->vis = L->vis[i];
         c->ok = 1; /* agree: its centre is held */
         mean_pos(cs, n, &mx, &my);
@@ -296,12 +298,12 @@ static void halve_row(const pass *p, int y, int s, int up, int dn, int ri)
     corner *r = p->rows[ri];
     (void)up, (void)dn;
     for (int x = p->x0 + d; x < p->w; x += s) {
-        const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
         if (blank(p, x, y, &r[x / 2]))
             continue;
-        if (x + d < p->w)
+        if (x + d < p->w) {
+            const corner *ch[2] = {&r[(x - d) / 2], &r[(x + d) / 2]};
             fill(p, x, y, ch, 2, s, &r[x / 2]);
-        else
+        } else
             evaluate_at(p, x, y, &r[x / 2]);
     }
 }
@@ -316,13 +318,13 @@ static void between_row(const pass *p, int y, int s, int ui, int di, int ri)
     const corner *up = p->rows[ui], *dn = p->rows[di];
     corner *r = p->rows[ri];
     for (int x = p->x0; x < p->w; x += d) {
-        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (blank(p, x, y, &r[x / 2]))
             continue;
         if (x % s == d && x + d < p->w) {
             const corner *cs[4] = {&up[(x - d) / 2], &up[(x + d) / 2], &dn[(x - d) / 2], &dn[(x + d) / 2]};
             fill(p, x, y, cs, 4, s, &r[x / 2]);
         } else {
+            const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
             fill(p, x, y, cv, 2, s, &r[x / 2]);
         }
     }
@@ -334,12 +336,12 @@ static void odd_columns(const pass *p, int y, int s, int up, int dn, int ri)
     const corner *r = p->rows[ri];
     (void)s, (void)up, (void)dn;
     for (int x = p->x0 + 1; x < p->w; x += 2) {
-        const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
         if (blank(p, x, y, NULL))
             continue;
-        if (x + 1 < p->w)
+        if (x + 1 < p->w) {
+            const corner *ch[2] = {&r[x / 2], &r[x / 2 + 1]}; /* its left and right */
             fill(p, x, y, ch, 2, 2, NULL);
-        else
+        } else
             evaluate_at(p, x, y, NULL); /* the last column, none to its right */
     }
 }
@@ -352,15 +354,15 @@ static void odd_row(const pass *p, int y, int s, int ui, int di, int r)
     const corner *up = p->rows[ui], *dn = p->rows[di];
     (void)s, (void)r;
     for (int x = p->x0; x < p->w; x++) {
-        const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
-        const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
         if (blank(p, x, y, NULL))
             continue;
-        if (x % 2 == 0)
+        if (x % 2 == 0) {
+            const corner *cv[2] = {&up[x / 2], &dn[x / 2]};
             fill(p, x, y, cv, 2, 2, NULL);
-        else if (x + 1 < p->w)
+        } else if (x + 1 < p->w) {
+            const corner *cs[4] = {&dn[x / 2], &dn[x / 2 + 1], &up[x / 2], &up[x / 2 + 1]};
             fill(p, x, y, cs, 4, 2, NULL);
-        else
+        } else
             evaluate_at(p, x, y, NULL);
     }
 }
