@@ -1,5 +1,6 @@
 /* soft_shadow.c - soft shadows from the two-layer light buffers (see soft_shadow.h). */
 #include "soft_shadow.h"
+#include <string.h>
 
 #define N ZA_SOFT_N     /* light samples per axis (256 along a segment) */
 #define HALF_TEXEL ZA_TEXEL_HALF
@@ -661,17 +662,23 @@ static int rows_open(const receiver *rc, const uint16_t *mask, int l0, int l1)
 }
 
 /* The same in fine columns [k0, k1]: a mask column it reaches (the
- * columns c with a sample in them, 16 c <= k <= 16 c + 15) holds one. */
+ * columns c with a sample in them, 16 c <= k <= 16 c + 15) holds one.
+ * Four mask rows a word (memcpy: any alignment), folded: no branch per row. */
 static int cols_open(const receiver *rc, const uint16_t *mask, int k0, int k1)
 {
-    uint32_t want, open = 0;
+    uint64_t open = 0;
+    uint32_t want;
     if (k0 > k1)
         return 0;
     k0 = za_max32(k0 - 1, 0) >> 4, k1 = za_min32(k1 + 1, FINE - 1) >> 4;
     want = (2u << k1) - (1u << k0);
-    for (int m = 0; m < N && !(open & want); m++)
-        open |= rc->shape[m] & ~(uint32_t)mask[m];
-    return (open & want) != 0;
+    for (int m = 0; m < N; m += 4) {
+        uint64_t s, v;
+        memcpy(&s, rc->shape + m, sizeof s), memcpy(&v, mask + m, sizeof v);
+        open |= s & ~v;
+    }
+    open |= open >> 32, open |= open >> 16;
+    return ((uint32_t)open & want) != 0;
 }
 
 /* OR the samples [c0, c1] of a segment's mask into the rows whose offset
