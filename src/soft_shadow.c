@@ -1068,9 +1068,11 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                      * division), and the code no blocker there exceeds (blocker_at) */
                     const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
                     const int64_t none = za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0));
-                    for (int k = k0; k <= k1; k++)
-                        if (za_layer_code(rows[k][x]) > none)
-                            run[n].x = x, run[n].k = k, run[n].pl = pl, n++;
+                    /* (the layers in order, unrolled) */
+                    if (k0 == 0 && za_layer_code(rows[0][x]) > none)
+                        run[n].x = x, run[n].k = 0, run[n].pl = pl, n++;
+                    if (k1 == 1 && za_layer_code(rows[1][x]) > none)
+                        run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
                     plane_row_step(&pr);
                 }
             } else {
