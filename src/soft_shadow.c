@@ -1064,15 +1064,22 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             int n = 0;
             if (step) { /* (side 1: texel x itself) */
                 for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
-                    /* the plane's offset truncated towards zero (plane_at's
-                     * division), and the code no blocker there exceeds (blocker_at) */
-                    const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
-                    const int64_t none = za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0));
-                    /* (the layers in order, unrolled) */
-                    if (k0 == 0 && za_layer_code(rows[0][x]) > none)
-                        run[n].x = x, run[n].k = 0, run[n].pl = pl, n++;
-                    if (k1 == 1 && za_layer_code(rows[1][x]) > none)
-                        run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
+                    /* a code no blocker there exceeds (blocker_at): with the
+                     * plane's floor quotient, unclamped, at most the one with
+                     * its offset (plane_at's truncation, clamped), as the
+                     * test is monotonic, or above every code (from ZA_CODE_MAX
+                     * up, c0 and c0_own >= 1); the offset itself (pl) only
+                     * for the texels kept */
+                    const int64_t none = za_min64(rc->c0_own + pr.q, rc->c0 + za_max64(pr.q, 0));
+                    const int in0 = k0 == 0 && za_layer_code(rows[0][x]) > none,
+                              in1 = k1 == 1 && za_layer_code(rows[1][x]) > none;
+                    if (in0 | in1) {
+                        const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
+                        if (in0) /* (the layers in order) */
+                            run[n].x = x, run[n].k = 0, run[n].pl = pl, n++;
+                        if (in1)
+                            run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
+                    }
                     plane_row_step(&pr);
                 }
             } else {
