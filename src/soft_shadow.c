@@ -1046,6 +1046,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     /* the plane stepped along the row where every texel is read */
     const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
+    const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
     int hit = 0;
     if (x0 > x1)
         return 0;
@@ -1064,13 +1065,14 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             int n = 0;
             if (step) { /* (side 1: texel x itself) */
                 for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
-                    /* a code no blocker there exceeds (blocker_at): with the
-                     * plane's floor quotient, unclamped, at most the one with
-                     * its offset (plane_at's truncation, clamped), as the
-                     * test is monotonic, or above every code (from ZA_CODE_MAX
+                    /* a code no blocker there exceeds (blocker_at): the
+                     * lesser threshold plus the plane's floor quotient,
+                     * unclamped, at most blocker_at's least code with its
+                     * offset (plane_at's truncation, clamped), as the test
+                     * is monotonic, or above every code (from ZA_CODE_MAX
                      * up, c0 and c0_own >= 1); the offset itself (pl) only
                      * for the texels kept */
-                    const int64_t none = za_min64(rc->c0_own + pr.q, rc->c0 + za_max64(pr.q, 0));
+                    const int64_t none = cmin + pr.q;
                     const int in0 = k0 == 0 && za_layer_code(rows[0][x]) > none,
                               in1 = k1 == 1 && za_layer_code(rows[1][x]) > none;
                     if (in0 | in1) {
