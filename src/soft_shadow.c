@@ -1,5 +1,6 @@
 /* soft_shadow.c - soft shadows from the two-layer light buffers (see soft_shadow.h). */
 #include "soft_shadow.h"
+#include <string.h>
 
 #define N ZA_SOFT_N     /* light samples per axis (256 along a segment) */
 #define HALF_TEXEL ZA_TEXEL_HALF
@@ -661,17 +662,23 @@ static int rows_open(const receiver *rc, const uint16_t *mask, int l0, int l1)
 }
 
 /* The same in fine columns [k0, k1]: a mask column it reaches (the
- * columns c with a sample in them, 16 c <= k <= 16 c + 15) holds one. */
+ * columns c with a sample in them, 16 c <= k <= 16 c + 15) holds one.
+ * Four mask rows a word (memcpy: any alignment), folded: no branch per row. */
 static int cols_open(const receiver *rc, const uint16_t *mask, int k0, int k1)
 {
-    uint32_t want, open = 0;
+    uint64_t open = 0;
+    uint32_t want;
     if (k0 > k1)
         return 0;
     k0 = za_max32(k0 - 1, 0) >> 4, k1 = za_min32(k1 + 1, FINE - 1) >> 4;
     want = (2u << k1) - (1u << k0);
-    for (int m = 0; m < N && !(open & want); m++)
-        open |= rc->shape[m] & ~(uint32_t)mask[m];
-    return (open & want) != 0;
+    for (int m = 0; m < N; m += 4) {
+        uint64_t s, v;
+        memcpy(&s, rc->shape + m, sizeof s), memcpy(&v, mask + m, sizeof v);
+        open |= s & ~v;
+    }
+    open |= open >> 32, open |= open >> 16;
+    return ((uint32_t)open & want) != 0;
 }
 
 /* OR the samples [c0, c1] of a segment's mask into the rows whose offset
@@ -1039,6 +1046,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     /* the plane stepped along the row where every texel is read */
     const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
+    const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
     int hit = 0;
     if (x0 > x1)
         return 0;
@@ -1057,13 +1065,23 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             int n = 0;
             if (step) { /* (side 1: texel x itself) */
                 for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
-                    /* the plane's offset truncated towards zero (plane_at's
-                     * division), and the code no blocker there exceeds (blocker_at) */
-                    const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
-                    const int64_t none = za_min64(rc->c0_own + pl, rc->c0 + za_max64(pl, 0));
-                    for (int k = k0; k <= k1; k++)
-                        if (za_layer_code(rows[k][x]) > none)
-                            run[n].x = x, run[n].k = k, run[n].pl = pl, n++;
+                    /* a code no blocker there exceeds (blocker_at): the
+                     * lesser threshold plus the plane's floor quotient,
+                     * unclamped, at most blocker_at's least code with its
+                     * offset (plane_at's truncation, clamped), as the test
+                     * is monotonic, or above every code (from ZA_CODE_MAX
+                     * up, c0 and c0_own >= 1); the offset itself (pl) only
+                     * for the texels kept */
+                    const int64_t none = cmin + pr.q;
+                    const int in0 = k0 == 0 && za_layer_code(rows[0][x]) > none,
+                              in1 = k1 == 1 && za_layer_code(rows[1][x]) > none;
+                    if (in0 | in1) {
+                        const int64_t pl = plane_clamp(pr.q + (pr.q < 0 && pr.r != 0));
+                        if (in0) /* (the layers in order) */
+                            run[n].x = x, run[n].k = 0, run[n].pl = pl, n++;
+                        if (in1)
+                            run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
+                    }
                     plane_row_step(&pr);
                 }
             } else {
