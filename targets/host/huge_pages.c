@@ -1,6 +1,6 @@
 /* huge_pages.c - advise Linux to back the static buffers with huge pages.
  *
- * The core keeps every buffer static (~75 MiB of .bss at the default
+ * The core keeps every buffer static (~39 MiB of .bss at the default
  * sizes); one frame touches ~12 MiB of it once.  In 4 KiB pages that is
  * ~3,200 first-touch page faults, each zero-filled by the kernel: on a
  * virtual machine 4-20 ms of a 40-50 ms frame.  In 2 MiB pages it is a
