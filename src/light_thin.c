@@ -73,7 +73,7 @@ static void add(za_thin_set *t, za_thin *r, uint32_t pos, int32_t near, int32_t 
             t->lost++;
             return;
         }
-        t->n++;
+        t->n++, t->taken++;
         r->pos = pos, r->near = za_texel(near, a), r->far = za_texel(far, b);
         return;
     }
@@ -297,7 +297,6 @@ static void sift(za_thin *a, uint32_t i, uint32_t n)
 void za_thin_finish(za_thin_set *t, const uint32_t *upper, const uint32_t *lower)
 {
     uint32_t n = 0;
-    t->taken = t->n;
     for (uint32_t i = 0; t->taken && i < ZA_THIN_SLOTS; i++) /* the records kept to the front, in slot order */
         if (t->rec[i].near != 0 && !near_layers(&t->rec[i], upper, lower))
             t->rec[n++] = t->rec[i];
