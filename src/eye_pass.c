@@ -7,8 +7,6 @@
 
 #define PIX (ZA_MAX_W * ZA_MAX_H)
 #define ONE15 32768
-#define SAME_SURFACE_EPS ZA_SAME_SURFACE_EPS
-#define SAME_SURFACE_PX ZA_SAME_SURFACE_PX
 #define SAME_SURFACE_MAX ((int64_t)1 << 30)  /* cap: 1/4 of the depth range */
 #define TAG_BITS ZA_TAG_BITS                 /* low bits of zf: patch tag and orientation */
 
@@ -117,7 +115,7 @@ static uint32_t depth_code(const za_view *v, int64_t w)
 }
 
 /* A piece's depth (mean of its corners) and same-surface tolerance: how
- * much the surface's depth changes over SAME_SURFACE_PX pixels, from the
+ * much the surface's depth changes over ZA_SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
  * extent alone says little), plus a floor for numerical noise; and when
  * range is not NULL its corners' least and greatest codes' upper halves. */
@@ -140,10 +138,10 @@ static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uin
     *code = depth_code(v, ((int64_t)w0 + w1 + w2 + w3) / 4);
     t = za_leaf_slope(l, c8);
     if (t >= 0)
-        t = za_min64(t * 256 * SAME_SURFACE_PX, SAME_SURFACE_MAX);
+        t = za_min64(t * 256 * ZA_SAME_SURFACE_PX, SAME_SURFACE_MAX);
     else /* both triangles degenerate: the depth extent */
         t = 2 * (int64_t)(hi - lo);
-    *tol = (uint32_t)za_min64(t + SAME_SURFACE_EPS, UINT32_MAX);
+    *tol = (uint32_t)za_min64(t + ZA_SAME_SURFACE_EPS, UINT32_MAX);
 }
 
 static int near32(uint32_t a, uint32_t b, uint32_t tol) { return (a > b ? a - b : b - a) <= tol; }
@@ -428,7 +426,7 @@ static uint16_t fc_of(uint32_t code)
 }
 /* za_eye_fc of pixel i when a back piece takes its record: the front's depth
  * at the centre, from the record the front layer had */
-static uint16_t fc_front(size_t i) { return za_eye_back_at(i) ? za_eye_fc[i] : fc_of(za_eye_sd[i] & ZA_SD_CODE); }
+static uint16_t fc_front(size_t i) { return za_eye_back_at(i) ? za_eye_fc[i] : fc_of(za_eye_surface_code(i)); }
 
 /* Record the piece's surface at pixel i = (x, y) as the pixel's surface:
  * its depth at the centre and its normal there; fc: 0 for a front layer's
@@ -575,7 +573,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * misses the centre (a silhouette pixel: it borrows,
                  * shadow_pixels.c) */
                 rec = centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                      (za_eye_back_at(i) || sd < (za_eye_sd[i] & ZA_SD_CODE) || (!za_eye_held_at(i) && !fold_far_side(za_eye_zf[i], tag)));
+                      (za_eye_back_at(i) || sd < za_eye_surface_code(i) || (!za_eye_held_at(i) && !fold_far_side(za_eye_zf[i], tag)));
                 eye_fo[i] = fo_join(eye_fo[i], tag, cov, rec);
                 if (rec)
                     record(e, l, &cs, i, sd, 1, 0);
@@ -614,7 +612,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                  * record is already a nearer one's */
                 if ((!za_eye_held_at(i) || za_eye_back_at(i)) && other_patch(i, tag) &&
                     centre_depth(e->eye, l, &cs, 0, x, y, &sd) &&
-                    (!za_eye_held_at(i) || sd < (za_eye_sd[i] & ZA_SD_CODE)))
+                    (!za_eye_held_at(i) || sd < za_eye_surface_code(i)))
                     record(e, l, &cs, i, sd, 1, fc_front(i));
             }
         }
@@ -655,7 +653,7 @@ static int32_t front_cover(size_t i)
 
 /* The depth code of pixel i's surface's layer: the front's, or the
  * surface's own when it is the back layer's. */
-static uint32_t surface_code(size_t i) { return za_eye_back_at(i) ? za_eye_sd[i] & ZA_SD_CODE : za_eye_zf[i] & ~TAG_BITS; }
+static uint32_t surface_code(size_t i) { return za_eye_back_at(i) ? za_eye_surface_code(i) : za_eye_zf[i] & ~TAG_BITS; }
 
 /* Whether pixel j's surface can stand for pixel i's front layer: a surface
  * of that layer's patch holding j's centre (as borrow_silhouettes takes). */
@@ -722,7 +720,7 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
     if (za_eye_af[i] == 0 || !oct_decode(eye_sn[i], s->n))
         return 0;
     /* the point on the pixel's ray at the recorded depth */
-    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)(za_eye_sd[i] & ZA_SD_CODE) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
+    c[2] = za_view_h_to_q16(v, v->w_lo + (int64_t)(((uint64_t)za_eye_surface_code(i) * (uint64_t)((int64_t)v->w_hi - v->w_lo)) >> 32));
     c[0] = (za_q16)(((int64_t)x * ZA_Q16_ONE + ZA_Q16_ONE / 2 - v->cx_q16) * c[2] / v->focal_q16);
     c[1] = (za_q16)((v->cy_q16 - ((int64_t)y * ZA_Q16_ONE + ZA_Q16_ONE / 2)) * c[2] / v->focal_q16);
     if (ox || oy) {
@@ -945,7 +943,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                 continue;
             }
             /* the front surface at the centre */
-            z[x] = depth_q16(eye, za_eye_back_at(i) ? (uint64_t)za_eye_fc[i] << 16 : za_eye_sd[i] & ZA_SD_CODE);
+            z[x] = depth_q16(eye, za_eye_back_at(i) ? (uint64_t)za_eye_fc[i] << 16 : za_eye_surface_code(i));
             j = back_source(i);
             /* visibility of the surfaces seen, weighted as their colours
              * (the front's share without a fold's far side: front_cover),

@@ -126,7 +126,9 @@ static void sub_normal(const za_view *eye, int x, int y, int sx, int sy, za_surf
     for (int a = 0; a < 2; a++) {
         int nx = x + (a ? 0 : sx), ny = y + (a ? sy : 0);
         za_surface nb;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h || !za_eye_surface(eye, nx, ny, &nb) || nb.patch != sf->patch)
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h ||
+            (int)(za_eye_surface_patch((size_t)ny * ZA_MAX_W + (size_t)nx) >> 1) != sf->patch ||
+            !za_eye_surface(eye, nx, ny, &nb))
             continue;
         for (int j = 0; j < 3; j++)
             m[j] += (int64_t)nb.n[j] - sf->n[j];

@@ -539,14 +539,15 @@ static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, 
     int64_t pl;
     if (!rc->has_plane || rc->pq == 0)
         return is_blocker(rc, t, dx, dy, d);
-    /* is_blocker's tests with the plane, found once, the one without the
-     * margin before the one with it and its neighbours */
+    /* is_blocker's tests with the plane, found once: another patch's
+     * texel nearer than the receiver's own code (no margin) carries; the
+     * margin's test could add nothing, its code c0 (biased) never below cr */
     pl = plane_at(rc, dx, dy);
     if (c > rc->c0_own + pl)
         return 1;
     if ((t & ZA_TAG_PATCH) == rc->patch_tag)
         return 0;
-    return c > rc->cr + za_max64(pl, 0) || (c > rc->c0 + za_max64(pl, 0) && interior(rc, dx, dy, t));
+    return c > rc->cr + za_max64(pl, 0);
 }
 
 /* The code of a texel in the layer tagged like `tag` at the block of

@@ -71,6 +71,10 @@
  *     crosses against it (the pixel's one surface at its centre gives 0
  *     or 1 there: RMS 0.29; the two sheets blended, shadow_pixels.c's
  *     blend_sheets, 0.032).
+ *  m. A segment light across a wall's top, seen at a slant from the
+ *     segment's centre: the floor's ramps on either side are the image of
+ *     the wall's free top end (free_edge), against the segment's exact
+ *     visible fraction: mean error within 0.002, RMS within 0.008.
  *
  * ZA_ANALYTIC_ONLY=PATTERN runs only the tests whose names match.
  */
