@@ -7,7 +7,7 @@
 #    `git archive` into build/bench-baseline/SHA/ and built there with its
 #    own Makefile (`make build/zalpha`); a finished build is reused.
 # 2. Frame times: every scene of BENCH_SCENES (default scenes/*.scn) is
-#    rendered BENCH_RUNS times (default 3) by each binary, old and new runs
+#    rendered BENCH_RUNS times (default 5) by each binary, old and new runs
 #    alternating, pinned to one core (`taskset -c 0`), with --stats.  The
 #    frame time is the program's own total_ms (scene read .. image renamed);
 #    the table shows the median of each side, old / new (the speed-up), and
@@ -19,7 +19,7 @@
 #    alone (lights + paint, inclusive), and each side's heaviest functions
 #    (self cost, callgrind_annotate).
 #
-# Environment: BASELINE (commit, default db85401), BENCH_RUNS (default 3),
+# Environment: BASELINE (commit, default db85401), BENCH_RUNS (default 5),
 # BENCH_SCENES (scene files, blank-separated), CALLGRIND_SCENE (empty: no
 # callgrind), BENCH_TOP (functions listed per side, default 12),
 # BENCH_CPU (the core to pin to, default 0).
@@ -28,7 +28,7 @@ set -eu
 
 bin=${1:-build/zalpha}
 baseline=${BASELINE:-db85401}
-runs=${BENCH_RUNS:-3}
+runs=${BENCH_RUNS:-5}
 scenes=${BENCH_SCENES:-$(ls scenes/*.scn)}
 cg_scene=${CALLGRIND_SCENE-scenes/testbed.scn}
 top=${BENCH_TOP:-12}
