@@ -1082,6 +1082,88 @@ static void test_exr_writer_zero_promise(void **state)
     free(bytes[1]);
 }
 
+/* Empty chunks between full ones, in every codec: a CW x 140 image (ZIP
+ * chunks of 16 lines, the last of 12; PIZ of 32, the last of 12) whose
+ * rows are the card's, or 0 outside a span that changes from chunk to
+ * chunk, or 0 throughout (most of them, the last chunks too), some with
+ * the promise, read back by OpenEXRCore's decoder: every sample as
+ * converted, every empty chunk all 0 (the writer makes an empty chunk's
+ * bytes once per file and size). */
+#define SPARSE_H 140
+static void sparse_span(int y, int *lo, int *hi)
+{
+    *lo = *hi = 0;                           /* empty */
+    if (y < 3)                               /* whole rows */
+        *lo = 0, *hi = CW;
+    else if (y >= 40 && y < 44)              /* narrowing */
+        *lo = y - 38, *hi = CW - (y - 40);
+    else if (y >= 56 && y < 60)              /* another span, a chunk later */
+        *lo = 5, *hi = 9;
+}
+
+static void sparse_line(int y, card_row *c, za_scanline *l)
+{
+    int lo, hi;
+    sparse_span(y, &lo, &hi);
+    card_line(y % CH, c, l);
+    l->y = y;
+    for (int x = 0; x < CW; x++)
+        if (x < lo || x >= hi)
+            c->r[x] = c->g[x] = c->b[x] = c->a[x] = c->v0[x] = c->v1[x] = 0, c->z[x] = 0;
+    if (y % 2 == 0) /* the promise on half the lines */
+        l->zero_left = lo < hi ? lo : CW, l->zero_right = lo < hi ? CW - hi : 0;
+}
+
+static void test_exr_writer_empty_chunks(void **state)
+{
+    static const char *const lights[] = {"zeta", "alpha"};
+    static const exrw_compression codecs[] = {EXRW_NONE, EXRW_RLE, EXRW_ZIPS, EXRW_ZIP,
+                                              EXRW_PIZ};
+    char out[PATH_LEN];
+    exrr_image *im = &img;
+    card_row c;
+    za_scanline l;
+    (void)state;
+    tmp_path(out, "sparse.exr");
+    for (size_t k = 0; k < sizeof codecs / sizeof codecs[0]; k++) {
+        exrw *w;
+        exrw_set_compression(codecs[k]);
+        w = exrw_open(out, CW, SPARSE_H, 2, lights);
+        exrw_set_compression(EXRW_COMPRESSION_DEFAULT);
+        assert_non_null(w);
+        for (int y = 0; y < SPARSE_H; y++) {
+            sparse_line(y, &c, &l);
+            assert_int_equal(exrw_sink(w, &l), 0);
+        }
+        assert_int_equal(exrw_close(w), 0);
+        assert_int_equal(exrw_commit(w), 0);
+        load_exr(out, im);
+        for (int y = 0; y < SPARSE_H; y++) {
+            sparse_line(y, &c, &l);
+            for (int x = 0; x < CW; x++) {
+                size_t i = (size_t)y * CW + (size_t)x;
+                const float want[7] = {
+                    imath_half_to_float(imath_float_to_half(c.a[x] / 32768.0f)),
+                    imath_half_to_float(imath_float_to_half(c.b[x] / 8192.0f)),
+                    imath_half_to_float(imath_float_to_half(c.g[x] / 8192.0f)),
+                    imath_half_to_float(imath_float_to_half(c.r[x] / 8192.0f)),
+                    (float)(c.z[x] / 65536.0),
+                    imath_half_to_float(imath_float_to_half(c.v1[x] / 32768.0f)),
+                    imath_half_to_float(imath_float_to_half(c.v0[x] / 32768.0f))};
+                static const char *const name[7] = {"A", "B", "G", "R", "Z", "vis.alpha", "vis.zeta"};
+                for (int ch = 0; ch < 7; ch++) {
+                    float got = need(im, name[ch], ch == 4 ? EXRR_FLOAT : EXRR_HALF)->data[i];
+                    if (got != want[ch])
+                        fail_msg("codec %zu: %s(%d,%d) = %.9g, expected %.9g", k, name[ch], x, y,
+                                 got, want[ch]);
+                }
+            }
+        }
+        exrr_free(im);
+        remove_all();
+    }
+}
+
 /* Incomplete or refused images leave nothing behind. */
 static void test_exr_writer_failures(void **state)
 {
@@ -1298,6 +1380,7 @@ int main(void)
         cmocka_unit_test_teardown(test_exr_writer_card, clean),
         cmocka_unit_test_teardown(test_exr_writer_every_code, clean),
         cmocka_unit_test_teardown(test_exr_writer_zero_promise, clean),
+        cmocka_unit_test_teardown(test_exr_writer_empty_chunks, clean),
         cmocka_unit_test_teardown(test_exr_writer_failures, clean),
         cmocka_unit_test_teardown(test_exr_writer_incompressible, clean),
         cmocka_unit_test_teardown(test_png_preview_card, clean),

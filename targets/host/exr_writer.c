@@ -12,6 +12,8 @@
  * (zlib format), a tenth of the instructions of OpenEXRCore 3.1's own ZIP
  * encoder (zlib) for smaller files (README).  RLE and PIZ go through
  * OpenEXRCore's encode pipeline, its channels pointed into the same chunk.
+ * A chunk whose lines are all 0 is encoded once per file and size, its
+ * bytes written again for every other such chunk.
  *
  * Built as C11: OpenEXRCore's headers use an anonymous union.
  */
@@ -66,6 +68,15 @@ struct exrw {
     uint8_t *zlevel, *zin, *zout; /* its work space, the chunk predicted, deflated */
     exr_encode_pipeline_t pipe;   /* RLE, PIZ */
     int pipe_live;
+    /* Per line of the chunk, [span[2 l], span[2 l + 1]): where its samples
+     * may be non-zero (lo == hi: the line is 0 throughout). */
+    int *span;
+    /* Every codec but NONE: the bytes written for a chunk of empty_n raw
+     * bytes that are all 0 (empty_len of them), kept from the first such
+     * chunk; 0 before.  Such a chunk encodes to the same bytes wherever it
+     * lies, and most of a frame is empty. */
+    uint8_t *empty;
+    size_t empty_n, empty_len;
     exr_result_t (*compress_fn)(exr_encode_pipeline_t *);
     int failed; /* something went wrong: the file will not be committed */
     int closed; /* the temporary file is complete */
@@ -171,6 +182,8 @@ static void exrw_free(exrw *w)
     free(w->pack);
     free(w->zin);
     free(w->zout);
+    free(w->span);
+    free(w->empty);
     free(w->path);
     free(w->tmp);
     free(w);
@@ -302,6 +315,9 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     size = (size_t)lines * w->line_bytes;
     zip = w->codec == EXRW_ZIP || w->codec == EXRW_ZIPS;
     w->pack = calloc(1, size);
+    w->span = calloc((size_t)lines * 2, sizeof *w->span);
+    if (w->codec != EXRW_NONE)
+        w->empty = malloc(size);
     if (zip) {
         w->zin = malloc(size);
         w->zout = malloc(size);
@@ -311,7 +327,8 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
         w->zip = calloc(1, sizeof *w->zip);
         w->zlevel = calloc(1, EXRW_ZIP_LEVEL_BUF);
     }
-    if (!w->pack || (zip && (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
+    if (!w->pack || !w->span || (w->codec != EXRW_NONE && !w->empty) ||
+        (zip && (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
         w->failed = 1;
         exrw_discard(w);
@@ -457,9 +474,17 @@ static int exrw_flush(exrw *w)
     size_t n = (size_t)(w->next_y - w->chunk_y) * w->line_bytes, len = n;
     const uint8_t *data = w->pack;
     exr_result_t rv;
+    int l, empty = w->empty != NULL;
 
-    if (w->codec == EXRW_RLE || w->codec == EXRW_PIZ) {
+    for (l = 0; empty && l < w->next_y - w->chunk_y; l++)
+        empty = w->span[2 * l] >= w->span[2 * l + 1];
+    if (empty && w->empty_n == n) {
+        rv = exr_write_scanline_chunk(w->ctx, 0, w->chunk_y, w->empty, w->empty_len);
+    } else if (w->codec == EXRW_RLE || w->codec == EXRW_PIZ) {
         rv = exrw_encode_pipeline(w);
+        /* what the pipeline wrote (OpenEXRCore's default_write_chunk) */
+        data = w->pipe.compressed_buffer;
+        len = (size_t)w->pipe.compressed_bytes;
     } else {
         size_t z = 0;
         if (w->zip && exrw_zip(w, n, &z) != 0) {
@@ -477,6 +502,11 @@ static int exrw_flush(exrw *w)
         exrw_fail(w, "cannot write scanlines", rv);
         return -1;
     }
+    if (empty && w->empty_n != n && len <= n) { /* the file's first empty chunk of n bytes */
+        memcpy(w->empty, data, len);
+        w->empty_n = n;
+        w->empty_len = len;
+    }
     w->chunk_y = w->next_y;
     return 0;
 }
@@ -487,9 +517,13 @@ static void *exrw_row(exrw *w, int c, int y)
     return w->pack + (size_t)(y - w->chunk_y) * w->line_bytes + w->ch[c].off;
 }
 
-/* After a line was stored: flush when the chunk or the image is complete. */
-static int exrw_line_done(exrw *w)
+/* After line next_y was stored, its samples 0 outside [lo, hi): flush
+ * when the chunk or the image is complete. */
+static int exrw_line_done(exrw *w, int lo, int hi)
 {
+    int l = w->next_y - w->chunk_y;
+    w->span[2 * l] = lo;
+    w->span[2 * l + 1] = hi;
     w->next_y++;
     if (w->next_y - w->chunk_y == w->lines || w->next_y == w->height)
         return exrw_flush(w);
@@ -583,7 +617,7 @@ int exrw_sink(void *ctx, const za_scanline *line)
         for (x = lo; x < hi; x++)
             out[x] = q1_15_to_half(line->vis[v][x]);
     }
-    return exrw_line_done(w) != 0;
+    return exrw_line_done(w, lo, hi) != 0;
 }
 
 exrw *exrw_open(const char *path, int width, int height, int n_lights,
@@ -700,7 +734,7 @@ int exrw_float_line(exrw *w, int y, const float *const rows[])
     }
     for (c = 0; c < w->nch; c++)
         memcpy(exrw_row(w, c, y), rows[c], sizeof(float) * (size_t)w->width);
-    return exrw_line_done(w) != 0;
+    return exrw_line_done(w, 0, w->width) != 0;
 }
 
 /* ------------------------------------------------------------ light maps */
@@ -757,7 +791,7 @@ exrw *exrw_light_map(const char *path, int light)
                 a[x] = q1_15_to_half(alpha[x]);
             }
         }
-        if (!w->failed && exrw_line_done(w) != 0)
+        if (!w->failed && exrw_line_done(w, 0, w->width) != 0)
             break;
     }
     if (exrw_close(w) != 0) {
