@@ -66,10 +66,16 @@ struct exrw {
     uint8_t *pack;     /* the buffered chunk as the file lays it out: lines * line_bytes */
     struct isal_zstream *zip;     /* ZIP, ZIPS: the encoder, */
     uint8_t *zlevel, *zin, *zout; /* its work space, the chunk predicted, deflated */
+    /* zin holds the chunk of zin_n bytes (0: none yet) predicted from
+     * lines spanning zin_span (as span): it is 128 wherever those spans
+     * made no difference (exrw_zip_predict) */
+    int *zin_span;
+    size_t zin_n;
     exr_encode_pipeline_t pipe;   /* RLE, PIZ */
     int pipe_live;
     /* Per line of the chunk, [span[2 l], span[2 l + 1]): where its samples
-     * may be non-zero (lo == hi: the line is 0 throughout). */
+     * may be non-zero (lo >= hi: the line is 0 throughout); the buffer is 0
+     * elsewhere. */
     int *span;
     /* Every codec but NONE: the bytes written for a chunk of empty_n raw
      * bytes that are all 0 (empty_len of them), kept from the first such
@@ -183,6 +189,7 @@ static void exrw_free(exrw *w)
     free(w->zin);
     free(w->zout);
     free(w->span);
+    free(w->zin_span);
     free(w->empty);
     free(w->path);
     free(w->tmp);
@@ -321,6 +328,9 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
     if (zip) {
         w->zin = malloc(size);
         w->zout = malloc(size);
+        w->zin_span = calloc((size_t)lines * 2, sizeof *w->zin_span);
+        if (w->zin)
+            memset(w->zin, 128, size);
         /* Cleared: isal_deflate_stateless_init leaves fields of the stream
          * that igzip then reads (valgrind), and the bytes it writes must
          * not depend on what the heap held before. */
@@ -328,7 +338,7 @@ static exrw *exrw_create(const char *path, int width, int height, int nch,
         w->zlevel = calloc(1, EXRW_ZIP_LEVEL_BUF);
     }
     if (!w->pack || !w->span || (w->codec != EXRW_NONE && !w->empty) ||
-        (zip && (!w->zin || !w->zout || !w->zip || !w->zlevel))) {
+        (zip && (!w->zin || !w->zout || !w->zin_span || !w->zip || !w->zlevel))) {
         fprintf(stderr, "zalpha: %s: %s\n", path, strerror(ENOMEM));
         w->failed = 1;
         exrw_discard(w);
@@ -369,45 +379,117 @@ static void exrw_hook_compress(exrw *w)
  * lets the compiler vectorize them at -O2. */
 #define EXRW_BLOCK 16
 
-/* OpenEXR's ZIP pre-pass, first half: the even bytes of in (2h bytes) into
- * lo, the odd ones into hi. */
-static void exrw_zip_split(const uint8_t *restrict in, size_t h, uint8_t *restrict lo,
-                           uint8_t *restrict hi)
+/* Bytes [a0, b0) of p but not [a1, b1) (none when a1 >= b1) set to v. */
+static void exrw_fill_outside(uint8_t *p, int v, size_t a0, size_t b0, size_t a1, size_t b1)
 {
-    size_t k = 0, j;
-    for (; k + EXRW_BLOCK <= h; k += EXRW_BLOCK)
+    size_t s;
+    if (a1 >= b1)
+        a1 = b1 = b0;
+    if (a0 < a1 && a0 < b0)
+        memset(p + a0, v, (a1 < b0 ? a1 : b0) - a0);
+    s = a0 > b1 ? a0 : b1;
+    if (s < b0)
+        memset(p + s, v, b0 - s);
+}
+
+/* OpenEXR's ZIP pre-pass makes of n packed bytes p the even bytes then the
+ * odd ones (h = n / 2 of each), then replaces every byte but the first by
+ * its difference from the one before, plus 128, mod 256 (adding 128 flips
+ * the top bit).  Bytes k in [a, e) of each half, 0 < a, e <= h, into lo
+ * and hi (the halves apart, so that the compiler needs no alias check to
+ * vectorize). */
+static void exrw_predict_run(const uint8_t *restrict p, size_t a, size_t e, uint8_t *restrict lo,
+                             uint8_t *restrict hi)
+{
+    size_t k = a, j;
+    for (; k + EXRW_BLOCK <= e; k += EXRW_BLOCK)
         for (j = 0; j < EXRW_BLOCK; j++) {
-            lo[k + j] = in[2 * (k + j)];
-            hi[k + j] = in[2 * (k + j) + 1];
+            lo[k + j] = (uint8_t)((p[2 * (k + j)] - p[2 * (k + j) - 2]) ^ 128);
+            hi[k + j] = (uint8_t)((p[2 * (k + j) + 1] - p[2 * (k + j) - 1]) ^ 128);
         }
-    for (; k < h; k++) {
-        lo[k] = in[2 * k];
-        hi[k] = in[2 * k + 1];
+    for (; k < e; k++) {
+        lo[k] = (uint8_t)((p[2 * k] - p[2 * k - 2]) ^ 128);
+        hi[k] = (uint8_t)((p[2 * k + 1] - p[2 * k - 1]) ^ 128);
     }
 }
 
-/* Second half: every byte but the first replaced by its difference from
- * the one before it plus 128, mod 256 (adding 128 flips the top bit). */
-static void exrw_zip_delta(const uint8_t *restrict in, size_t n, uint8_t *restrict out)
+/* Bytes k and h + k of the predicted chunk for k in [a, b), b <= h + 1,
+ * into d: byte 0 is p[0], byte h is p[1] less p[n - 2] (the last even
+ * byte), the others as exrw_predict_run. */
+static void exrw_predict(const uint8_t *p, size_t n, size_t a, size_t b, uint8_t *d)
 {
-    size_t k = 1, j;
-    out[0] = in[0];
-    for (; k + EXRW_BLOCK <= n; k += EXRW_BLOCK)
-        for (j = 0; j < EXRW_BLOCK; j++)
-            out[k + j] = (uint8_t)((in[k + j] - in[k + j - 1]) ^ 128);
-    for (; k < n; k++)
-        out[k] = (uint8_t)((in[k] - in[k - 1]) ^ 128);
+    size_t h = n / 2;
+    if (a == 0 || b > h)
+        d[h] = (uint8_t)((p[1] - p[n - 2]) ^ 128);
+    if (a == 0 && b > 0)
+        d[a++] = p[0];
+    if (a < b && a < h)
+        exrw_predict_run(p, a, b < h ? b : h, d, d + h);
 }
 
-/* The packed chunk (n bytes) deflated into zout: *len its length, or 0
- * when that is not shorter than n.  zout holds the split bytes meanwhile.
- * 0, or -1 when igzip fails otherwise. */
+/* Where line l's channel c, its samples 0 outside span [lo, hi) (bytes
+ * [ps, pe) of the chunk), can make bytes k and h + k of the predicted
+ * chunk differ from 128 (a difference reads the byte before): k in
+ * [ps / 2, pe / 2 + 1) = [*a, *b).  0 when nowhere. */
+static int exrw_predicted(const exrw *w, int l, int c, const int *span, size_t *a, size_t *b)
+{
+    size_t base = (size_t)l * w->line_bytes + w->ch[c].off, bytes = (size_t)w->ch[c].bytes;
+    if (span[2 * l] >= span[2 * l + 1])
+        return 0;
+    *a = (base + (size_t)span[2 * l] * bytes) / 2;
+    *b = (base + (size_t)span[2 * l + 1] * bytes) / 2 + 1;
+    return 1;
+}
+
+/* The packed chunk (n bytes) predicted into zin, computed only where its
+ * lines' spans make it differ from 128, after the last chunk's differences
+ * (n0 bytes) outside those are undone.  Whole lines in a row are one run. */
+static void exrw_zip_predict(exrw *w, size_t n)
+{
+    size_t n0 = w->zin_n, h0 = n0 / 2, a0, b0, a1, b1, run_a = 0, run_b = 0;
+    int lines = (int)(n / w->line_bytes), l, c;
+    const int *s = w->span, *s0 = w->zin_span;
+    for (l = 0; l < (int)(n0 / w->line_bytes); l++)
+        for (c = 0; c < w->nch; c++) {
+            if ((n0 == n && s0[2 * l] == s[2 * l] && s0[2 * l + 1] == s[2 * l + 1]) ||
+                !exrw_predicted(w, l, c, s0, &a0, &b0))
+                break; /* the same span, or none: nothing to undo on this line */
+            if (n0 != n || !exrw_predicted(w, l, c, s, &a1, &b1))
+                a1 = b1 = 0;
+            exrw_fill_outside(w->zin, 128, a0, b0, a1, b1);
+            exrw_fill_outside(w->zin, 128, h0 + a0, h0 + b0 < n0 ? h0 + b0 : n0, h0 + a1,
+                              h0 + b1 < n0 ? h0 + b1 : n0);
+        }
+    for (l = 0; l < lines; l++) {
+        if (s[2 * l] == 0 && s[2 * l + 1] == w->width) { /* [l LB / 2, (l + 1) LB / 2 + 1) */
+            size_t a = (size_t)l * w->line_bytes / 2;
+            if (a + 1 != run_b) {
+                if (run_a < run_b)
+                    exrw_predict(w->pack, n, run_a, run_b, w->zin);
+                run_a = a;
+            }
+            run_b = a + w->line_bytes / 2 + 1;
+            continue;
+        }
+        for (c = 0; c < w->nch; c++)
+            if (exrw_predicted(w, l, c, s, &a1, &b1))
+                exrw_predict(w->pack, n, a1, b1, w->zin);
+    }
+    if (run_a < run_b)
+        exrw_predict(w->pack, n, run_a, run_b, w->zin);
+    w->zin[0] = w->pack[0];
+    memcpy(w->zin_span, s, (size_t)lines * 2 * sizeof *s);
+    w->zin_n = n;
+}
+
+/* The packed chunk (n bytes) predicted and deflated into zout: *len its
+ * length, or 0 when that is not shorter than n.  0, or -1 when igzip fails
+ * otherwise. */
 static int exrw_zip(exrw *w, size_t n, size_t *len)
 {
     int rc;
     struct isal_zstream *z = w->zip;
-    exrw_zip_split(w->pack, n / 2, w->zout, w->zout + n / 2); /* n is even: samples are 2 or 4 bytes */
-    exrw_zip_delta(w->zout, n, w->zin);
+    exrw_zip_predict(w, n); /* n is even: samples are 2 or 4 bytes */
     isal_deflate_stateless_init(z);
     z->level = EXRW_ZIP_LEVEL;
     z->level_buf = w->zlevel;
@@ -560,19 +642,13 @@ static int exrw_zero_run(const za_scanline *line, int lo, int hi)
     return bits == 0;
 }
 
-/* Zeros outside [lo, hi) of a row of width elements of size bytes. */
-static void exrw_zero_outside(void *row, size_t size, int lo, int hi, int width)
-{
-    memset(row, 0, (size_t)lo * size);
-    memset((uint8_t *)row + (size_t)hi * size, 0, (size_t)(width - hi) * size);
-}
-
 int exrw_sink(void *ctx, const za_scanline *line)
 {
     exrw *w = ctx;
     uint16_t *r, *g, *b, *a;
     float *z;
-    int x, v, lo, hi, lo0, hi0;
+    int x, v, c, lo, hi, lo0, hi0;
+    const int *held;
 
     if (w->failed || w->closed)
         return 1;
@@ -599,11 +675,15 @@ int exrw_sink(void *ctx, const za_scanline *line)
         ;
     if (!exrw_zero_run(line, lo0, lo) || !exrw_zero_run(line, hi, hi0))
         lo = lo0, hi = hi0;
-    exrw_zero_outside(r, sizeof *r, lo, hi, w->width);
-    exrw_zero_outside(g, sizeof *g, lo, hi, w->width);
-    exrw_zero_outside(b, sizeof *b, lo, hi, w->width);
-    exrw_zero_outside(a, sizeof *a, lo, hi, w->width);
-    exrw_zero_outside(z, sizeof *z, lo, hi, w->width);
+    /* zeros where the buffer's line held samples the new ones do not
+     * overwrite (it is 0 outside its span) */
+    held = w->span + 2 * (line->y - w->chunk_y);
+    if (held[0] < held[1] && (held[0] < lo || held[1] > hi))
+        for (c = 0; c < w->nch; c++) {
+            size_t size = (size_t)w->ch[c].bytes;
+            exrw_fill_outside(exrw_row(w, c, line->y), 0, (size_t)held[0] * size,
+                              (size_t)held[1] * size, (size_t)lo * size, (size_t)hi * size);
+        }
     for (x = lo; x < hi; x++) {
         r[x] = q3_13_to_half(line->r[x]);
         g[x] = q3_13_to_half(line->g[x]);
@@ -613,7 +693,6 @@ int exrw_sink(void *ctx, const za_scanline *line)
     }
     for (v = 0; v < w->n_vis; v++) {
         uint16_t *out = exrw_row(w, CH_VIS0 + v, line->y);
-        exrw_zero_outside(out, sizeof *out, lo, hi, w->width);
         for (x = lo; x < hi; x++)
             out[x] = q1_15_to_half(line->vis[v][x]);
     }
