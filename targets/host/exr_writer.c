@@ -141,11 +141,12 @@ static void half_tables(void)
                 t[r] = (uint16_t)(h + 1);
         }
     /* v / 32768 is v / 8192 a quarter: for v >= 2 both halves are normal
-     * (>= 2^-14), rounded alike, their exponents 2 apart */
+     * (>= 2^-14), rounded alike, their exponents 2 apart (the loop runs
+     * over every code, so that it vectorizes; codes 0 and 1 after it) */
+    for (uint32_t v = 0; v < 65536; v++)
+        half_of_q1_15[v] = (uint16_t)(half_of_q3_13[v] - (2u << 10));
     half_of_q1_15[0] = 0;
     half_of_q1_15[1] = 1u << 9; /* 2^-15 = 2^9 times the least subnormal half, 2^-24 */
-    for (uint32_t v = 2; v < 65536; v++)
-        half_of_q1_15[v] = (uint16_t)(half_of_q3_13[v] - (2u << 10));
     half_tables_ready = 1;
 }
 
