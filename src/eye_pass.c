@@ -947,10 +947,14 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             j = back_source(i);
             /* visibility of the surfaces seen, weighted as their colours
              * (the front's share without a fold's far side: front_cover),
-             * not premultiplied; with the front layer alone that weighted
-             * mean (af v + af / 2) / af is v itself */
-            af = za_min32(front_cover(i), ONE15);
-            bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
+             * not premultiplied; with the front layer alone (bw = 0, as
+             * always when ab = 0) that weighted mean (af v + af / 2) / af
+             * is v itself */
+            bw = 0;
+            if (ab != 0) {
+                af = za_min32(front_cover(i), ONE15);
+                bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
+            }
             if (bw == 0) {
                 for (int l = 0; l < n_lights; l++)
                     vis[l][x] = (za_q1_15)za_min32(lights[l].vis[za_eye_back_at(i) ? j : i], ONE15);
