@@ -724,14 +724,16 @@ static int has_area_light(const za_scene *s)
 }
 
 /* Render scn with `--shadow mode`, check the image (and, when lm, its light
- * maps) and that --stats names the mode; *vis (when given) receives the
- * first light's visibility channel, owned. */
+ * maps), that --stats names the mode and counts as covered_px the pixels
+ * whose A > 0 in the file; *vis (when given) receives the first light's
+ * visibility channel, owned. */
 static void render_mode(const char *scn, const char *mode, int lm, float **vis)
 {
     char out[PATH_LEN], err[PATH_LEN], want[64], name[600];
     const char *argv[] = {NULL, "render", scn, "-o", out, "--shadow", mode,
                           "--quiet", "--stats", lm ? "--light-maps" : NULL, NULL};
-    const char *base = strrchr(scn, '/') ? strrchr(scn, '/') + 1 : scn;
+    const char *base = strrchr(scn, '/') ? strrchr(scn, '/') + 1 : scn, *cov;
+    unsigned long covered = 0, counted = 0;
     char *msg;
     int rc, l;
 
@@ -750,11 +752,20 @@ static void render_mode(const char *scn, const char *mode, int lm, float **vis)
         own(msg);
         fail_msg("--shadow %s: the stats line lacks \"%s\": %s", mode, want, msg ? msg : "");
     }
+    cov = strstr(msg, " covered_px=");
+    if (!cov || sscanf(cov, " covered_px=%lu", &covered) != 1) {
+        own(msg);
+        fail_msg("--shadow %s: the stats line lacks covered_px: %s", mode, msg);
+    }
     free(msg);
     assert_int_equal(count_files(NULL, 1), 0);
     print_message("  --shadow %s:\n", mode);
     load_exr(out, &img);
     check_image(out, &img, &scene);
+    for (size_t i = 0; i < (size_t)img.width * (size_t)img.height; i++)
+        counted += need(&img, "A", EXRR_HALF)->data[i] > 0.0f;
+    if (covered != counted)
+        fail_msg("--shadow %s: covered_px=%lu, %lu pixels with A > 0", mode, covered, counted);
     if (vis) {
         const exrr_channel *v;
         size_t bytes = (size_t)img.width * (size_t)img.height * sizeof(float);

@@ -210,13 +210,23 @@ typedef struct {
     unsigned long covered;
 } outputs;
 
+/* Counted in blocks of this many (16 counters, each at most
+ * ZA_MAX_W / 16 a line): a fixed trip count lets the compiler vectorize. */
+#define COVER_BLOCK 16
+
 static int tee_sink(void *ctx, const za_scanline *line)
 {
     outputs *o = ctx;
-    int lo, hi;
+    uint16_t n[COVER_BLOCK] = {0};
+    int lo, hi, x, j;
     za_scanline_span(line, &lo, &hi);
-    for (int x = lo; x < hi; x++)
+    for (x = lo; x + COVER_BLOCK <= hi; x += COVER_BLOCK)
+        for (j = 0; j < COVER_BLOCK; j++)
+            n[j] += line->a[x + j] != 0;
+    for (; x < hi; x++)
         o->covered += line->a[x] != 0;
+    for (j = 0; j < COVER_BLOCK; j++)
+        o->covered += n[j];
     if (exrw_sink(o->exr, line) != 0)
         return 1;
     return o->png ? pngp_sink(o->png, line) : 0;
