@@ -932,6 +932,7 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
             int32_t af = za_min32(za_eye_af[i], ONE15), ab = za_min32(eye_ab[i], ONE15);
             int32_t bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
             size_t j;
+            int back;
             r[x] = eye_rgb[0][i];
             g[x] = eye_rgb[1][i];
             b[x] = eye_rgb[2][i];
@@ -943,8 +944,8 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                 continue;
             }
             /* the front surface at the centre */
-            z[x] = depth_q16(eye, za_eye_back_at(i) ? (uint64_t)za_eye_fc[i] << 16 : za_eye_surface_code(i));
-            j = back_source(i);
+            back = za_eye_back_at(i);
+            z[x] = depth_q16(eye, back ? (uint64_t)za_eye_fc[i] << 16 : za_eye_surface_code(i));
             /* visibility of the surfaces seen, weighted as their colours
              * (the front's share without a fold's far side: front_cover),
              * not premultiplied; with the front layer alone (bw = 0, as
@@ -955,13 +956,15 @@ za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *l
                 af = za_min32(front_cover(i), ONE15);
                 bw = (int32_t)(((int64_t)(ONE15 - af) * ab + ONE15 / 2) >> 15), alpha = af + bw;
             }
-            if (bw == 0) {
+            if (bw == 0) { /* the front's surface: pixel i's, or its back source's */
+                j = back ? back_source(i) : i;
                 for (int l = 0; l < n_lights; l++)
-                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[za_eye_back_at(i) ? j : i], ONE15);
+                    vis[l][x] = (za_q1_15)za_min32(lights[l].vis[j], ONE15);
                 continue;
             }
+            j = back_source(i);
             for (int l = 0; l < n_lights; l++) {
-                size_t f = za_eye_back_at(i) ? j : i, b = za_eye_back_at(i) ? i : j;
+                size_t f = back ? j : i, b = back ? i : j;
                 int64_t num = (int64_t)af * lights[l].vis[f] + (int64_t)bw * lights[l].vis[b];
                 vis[l][x] = (za_q1_15)za_min64((num + alpha / 2) / alpha, ONE15);
             }
