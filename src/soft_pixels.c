@@ -196,8 +196,8 @@ static int same_normal(const za_q2_30 a[3], const za_q2_30 b[3]) { return a[0] =
  * its distance in the light's buffer from their mean; at 8, all fully lit
  * or all fully hidden, and no other patch near them in the light's buffer
  * (patch_alone) (soft_pixels.h). */
-static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, uint32_t tag, const za_surface *sf,
-                 int s)
+static ZA_ALWAYS_INLINE int agree(const za_soft_state *sl, const corner *const *cs, int n, int x, int y, uint32_t tag,
+                                  const za_surface *sf, int s)
 {
     za_q1_15 lo = cs[0]->vis, hi = cs[0]->vis;
     int64_t mx = 0, my = 0;
@@ -222,8 +222,12 @@ static int agree(const za_soft_state *sl, const corner *const *cs, int n, int x,
 
 /* Pixel (x, y) from the n (2 or 4) pixels cs around it: their mean
  * visibility and mean aim where they agree, else evaluated; c, at the
- * coarse level only (else NULL), records it for the next level. */
-static void fill(const pass *p, int x, int y, const corner *const *cs, int n, int s, corner *c)
+ * coarse level only (else NULL), records it for the next level.  Inline
+ * with agree at each call: n, s and c are then constants (a call per
+ * pixel and light, its loops and branches on them, cost testbed_soft
+ * 3.3 M instructions). */
+static ZA_ALWAYS_INLINE void fill(const pass *p, int x, int y, const corner *const *cs, int n, int s,
+                                   corner *c)
 {
     za_light_obj *L = p->L;
     const int sh = n == 4 ? 2 : 1;
@@ -265,7 +269,7 @@ static void fill(const pass *p, int x, int y, const corner *const *cs, int n, in
 /* Whether pixel (x, y) shows nothing; then its vis and lit are 0 and c
  * (when not NULL) records no surface, as evaluate_surface has them, at
  * no call (half the covered box's pixels are empty on testbed_soft). */
-static int blank(const pass *p, int x, int y, corner *c)
+static ZA_ALWAYS_INLINE int blank(const pass *p, int x, int y, corner *c)
 {
     size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
     if (za_eye_patch_tag(x, y) != UINT32_MAX)
