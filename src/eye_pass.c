@@ -745,6 +745,12 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
 
+int za_eye_normal(int x, int y, za_q2_30 n[3])
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return za_eye_af[i] != 0 && oct_decode(eye_sn[i], n);
+}
+
 /* The layer of pixel i that a piece of depth code (tol; code16, tol16
  * their upper halves) matches: 1 front, 2 back, 0 none. */
 static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16, uint32_t tag)

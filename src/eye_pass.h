@@ -206,6 +206,9 @@ int za_eye_surface(const za_view *eye, int x, int y, za_surface *s);
  * pixels, within the pixel): the ray there meets the plane through the
  * centre's point with the recorded normal. */
 int za_eye_surface_at(const za_view *eye, int x, int y, int32_t ox, int32_t oy, za_surface *s);
+/* That surface's normal alone (the same at every offset), without its
+ * point: 0 where za_eye_surface gives 0. */
+int za_eye_normal(int x, int y, za_q2_30 n[3]);
 
 za_status za_eye_resolve(const za_view *eye, int n_lights, const za_light_obj *lights, za_scanline_sink sink,
                          void *ctx);

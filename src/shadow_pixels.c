@@ -194,13 +194,15 @@ static int sub_points(const za_view *eye, int x, int y, int w, int h, za_surface
     int n = 0;
     for (int k = 0; k < 4; k++) {
         int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy, crease;
+        za_q2_30 nn[3];
         nk[k] = 0;
         if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pts[n]))
             continue;
-        /* the diagonal neighbour's surface there, when it turns away from this one */
-        crease = nx >= 0 && ny >= 0 && nx < w && ny < h &&
-                 za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
-                 za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS;
+        /* the diagonal neighbour's surface there, when it turns away from
+         * this one (its normal first: most neighbours' do not) */
+        crease = nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_normal(nx, ny, nn) &&
+                 za_dot30(pts[n].n, nn) < CREASE_COS &&
+                 za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]);
         if (crease && convex_crease(eye, &pts[n + 1], &pts[n])) {
             nk[k] = 2; /* a crease within the front layer: both faces, half each */
         } else if (crease && far_face(eye, x, y, nx, ny, &pts[n + 1], &pts[n])) {
@@ -400,10 +402,14 @@ static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
 {
     za_surface own, nb, nc;
     za_q16 eo[3], en[3];
+    za_q2_30 n0[3], n1[3];
     int64_t side, d;
-    if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
+    /* the normals first (a surface's normal is the same at every offset):
+     * most pairs are not a crease, and their points are not needed */
+    if (!za_eye_normal(x, y, n0) || !za_eye_normal(x + sx, y + sy, n1) || za_dot30(n0, n1) >= CREASE_COS ||
+        !za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
         !za_eye_surface_at(eye, x + sx, y + sy, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) ||
-        za_dot30(own.n, nb.n) >= CREASE_COS || !za_eye_surface(eye, x + sx, y + sy, &nc))
+        !za_eye_surface(eye, x + sx, y + sy, &nc))
         return 0;
     za_view_eye_q16(eye, &own.p, eo);
     za_view_eye_q16(eye, &nb.p, en);
