@@ -601,15 +601,19 @@ static int other_patch_held(size_t i, int nx, int ny, int w, int h)
            za_eye_surface_patch((size_t)ny * ZA_MAX_W + (size_t)nx) != za_eye_surface_patch(i);
 }
 
-static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
+/* The n lights L side by side: which neighbour is the other sheet, and
+ * the shares, are the eye's alone, found once a pixel for all of them. */
+static void blend_sheets(za_light_obj *const *L, int n, const za_view *eye, int w, int h)
 {
-    /* rows y - 1 and y as they were, row r in [r & 1] */
-    static za_q1_15 row_vis[2][ZA_MAX_W], row_lit[2][ZA_MAX_W];
+    /* per light, rows y - 1 and y as they were, row r in [r & 1] */
+    static za_q1_15 row_vis[ZA_MAX_LIGHTS][2][ZA_MAX_W], row_lit[ZA_MAX_LIGHTS][2][ZA_MAX_W];
     static const int ox[4] = {-1, 1, 0, 0}, oy[4] = {0, 0, -1, 1};
     for (int y = 0; y < h; y++) {
-        size_t r0 = (size_t)y * ZA_MAX_W;
-        memcpy(row_vis[y & 1] + row_lo[y], &L->vis[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_vis);
-        memcpy(row_lit[y & 1] + row_lo[y], &L->lit[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_lit);
+        size_t r0 = (size_t)y * ZA_MAX_W, len = (size_t)(row_hi[y] - row_lo[y]);
+        for (int l = 0; l < n; l++) {
+            memcpy(row_vis[l][y & 1] + row_lo[y], &L[l]->vis[r0 + row_lo[y]], len * sizeof row_vis[0][0][0]);
+            memcpy(row_lit[l][y & 1] + row_lo[y], &L[l]->lit[r0 + row_lo[y]], len * sizeof row_lit[0][0][0]);
+        }
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             size_t i = r0 + (size_t)x;
             int32_t e = (int32_t)za_eye_front_coverage(x, y) - ZA_Q1_15_ONE, share;
@@ -636,16 +640,17 @@ static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
             }
             if (pick < 0)
                 continue;
-            {
-                int nx = x + ox[pick], ny = y + oy[pick];
-                size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                za_q1_15 nv = ny > y ? L->vis[j] : row_vis[ny & 1][nx], nl = ny > y ? L->lit[j] : row_lit[ny & 1][nx];
-                e = za_min32(e, ZA_Q1_15_ONE);
-                share = code < za_eye_surface_code(j) ? e : ZA_Q1_15_ONE - e; /* this pixel's sheet's */
-                L->vis[i] = (za_q1_15)(((int64_t)share * row_vis[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nv +
-                                        (1 << 14)) >> 15);
-                L->lit[i] = (za_q1_15)(((int64_t)share * row_lit[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nl +
-                                        (1 << 14)) >> 15);
+            int nx = x + ox[pick], ny = y + oy[pick];
+            size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+            e = za_min32(e, ZA_Q1_15_ONE);
+            share = code < za_eye_surface_code(j) ? e : ZA_Q1_15_ONE - e; /* this pixel's sheet's */
+            for (int l = 0; l < n; l++) {
+                za_q1_15 nv = ny > y ? L[l]->vis[j] : row_vis[l][ny & 1][nx];
+                za_q1_15 nl = ny > y ? L[l]->lit[j] : row_lit[l][ny & 1][nx];
+                L[l]->vis[i] = (za_q1_15)(((int64_t)share * row_vis[l][y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nv +
+                                           (1 << 14)) >> 15);
+                L[l]->lit[i] = (za_q1_15)(((int64_t)share * row_lit[l][y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nl +
+                                           (1 << 14)) >> 15);
             }
         }
     }
@@ -722,8 +727,8 @@ void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *ey
         smooth_penumbra(L[l], box, w, h);
         soft_creases(L[l], eye, w, h);
         borrow_silhouettes(L[l], w, h);
-        blend_sheets(L[l], eye, w, h);
     }
+    blend_sheets(L, n, eye, w, h);
 }
 
 /* What a pixel's centre showed in the alias-free test's first pass, read
