@@ -180,4 +180,13 @@ int za_normalize3(const int64_t v[3], za_q2_30 out[3]);
 #define ZA_NORMALIZE3_FAST_MAX_ERR 2 /* measured: 1.73 */
 int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3]);
 
+/* cos(n, v) = n . v / |v|, Q2.30, for a unit n (Q2.30, as
+ * za_normalize3_fast gives) and any v, without v's unit vector and with a
+ * Newton step less: within ZA_UNIT_COS_FAST_MAX_ERR LSB of Q2.30 of n . v
+ * / |v| (tests/test_fixed.c), in [-1, 1].  For a shading cosine (Q1.15 in
+ * the end: the bound is 1/128 of its LSB); returns 0 (cs unset) for the
+ * zero vector. */
+#define ZA_UNIT_COS_FAST_MAX_ERR 256
+int za_unit_cos_fast(const za_q2_30 n[3], const int64_t v[3], za_q2_30 *cs);
+
 #endif

@@ -25,12 +25,14 @@ static uint64_t rsqrt_step(uint64_t y, uint64_t x)
 
 /* 1/sqrt(x) for x Q0.32 in [1/4, 1), Q2.30: a seed from x's top six bits
  * (relative error <= 1.6 %, src/rsqrt_table.h), then three Newton steps:
- * 3.8e-4, 2.2e-7, then the truncations' few units of 2^-31, from below. */
-static ZA_ALWAYS_INLINE uint64_t rsqrt_q2_30(uint64_t x)
+ * 3.8e-4, 2.2e-7, then the truncations' few units of 2^-31, from below;
+ * rsqrt2_q2_30 stops after two (2.2e-7 below). */
+static ZA_ALWAYS_INLINE uint64_t rsqrt2_q2_30(uint64_t x)
 {
     uint64_t y = za_rsqrt_seed_q2_30[(x >> 26) - 16];
-    return rsqrt_step(rsqrt_step(rsqrt_step(y, x), x), x);
+    return rsqrt_step(rsqrt_step(y, x), x);
 }
+static ZA_ALWAYS_INLINE uint64_t rsqrt_q2_30(uint64_t x) { return rsqrt_step(rsqrt2_q2_30(x), x); }
 
 /* x scaled by 4^t into [2^62, 2^64) has the root sqrt(x) * 2^t ~ x32 *
  * rsqrt(x32) / 2^30 with x32 its top 32 bits; scaled back, that is within
@@ -291,15 +293,15 @@ static inline za_q2_30 scaled_unit(int64_t v, uint64_t a, uint64_t y, uint64_t h
     return v < 0 ? -(za_q2_30)q : (za_q2_30)q;
 }
 
-int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
+/* Steps 1 and 2 for v: the a_i scaled (a[], signless), e, and *x (Q0.32,
+ * [2^30, 2^32): step 3's); 0 for the zero vector. */
+static ZA_ALWAYS_INLINE int unit_scale(const int64_t v[3], uint64_t a[3], unsigned *e, uint64_t *x)
 {
     /* written out per component: a loop costs as much as its work here */
-    uint64_t a0 = za_magnitude64(v[0]), a1 = za_magnitude64(v[1]), a2 = za_magnitude64(v[2]), s, y, half;
-    unsigned n = za_bit_length64(a0 | a1 | a2), e; /* the largest a_i's */
-    if (n == 0) {
-        out[0] = out[1] = out[2] = 0;
+    uint64_t a0 = za_magnitude64(v[0]), a1 = za_magnitude64(v[1]), a2 = za_magnitude64(v[2]), s, half;
+    unsigned n = za_bit_length64(a0 | a1 | a2); /* the largest a_i's */
+    if (n == 0)
         return 0;
-    }
     if (n > 31) { /* a_i <= 2^63: adding half of 2^(n-31) cannot wrap */
         unsigned sh = n - 31;
         half = (uint64_t)1 << (sh - 1);
@@ -308,11 +310,44 @@ int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
         a0 <<= 31 - n, a1 <<= 31 - n, a2 <<= 31 - n;
     }
     s = a0 * a0 + a1 * a1 + a2 * a2;
-    e = (unsigned)(s >> 62 != 0);
-    y = rsqrt_q2_30(s >> (30 + 2 * e)); /* x: Q0.32, [2^30, 2^32) */
+    *e = (unsigned)(s >> 62 != 0);
+    a[0] = a0, a[1] = a1, a[2] = a2;
+    *x = s >> (30 + 2 * *e);
+    return 1;
+}
+
+int za_normalize3_fast(const int64_t v[3], za_q2_30 out[3])
+{
+    uint64_t a[3], x, y, half;
+    unsigned e;
+    if (!unit_scale(v, a, &e, &x)) {
+        out[0] = out[1] = out[2] = 0;
+        return 0;
+    }
+    y = rsqrt_q2_30(x);
     half = (uint64_t)1 << (30 + e);
-    out[0] = scaled_unit(v[0], a0, y, half, e);
-    out[1] = scaled_unit(v[1], a1, y, half, e);
-    out[2] = scaled_unit(v[2], a2, y, half, e);
+    out[0] = scaled_unit(v[0], a[0], y, half, e);
+    out[1] = scaled_unit(v[1], a[1], y, half, e);
+    out[2] = scaled_unit(v[2], a[2], y, half, e);
+    return 1;
+}
+
+/* Steps 1 and 2, y by two Newton steps (rsqrt2_q2_30), then the dot
+ * product with n of the scaled v (|n_i| <= 2^30 + 2, a_i <= 2^31: below
+ * 3 * 2^61), its lower 30 bits dropped (floored: under 2^-30 of the
+ * result), times y (for a unit n below 2^62), rounded to nearest at
+ * 2^(31 + e) as step 4 rounds each component; clamped to [-1, 1]. */
+int za_unit_cos_fast(const za_q2_30 n[3], const int64_t v[3], za_q2_30 *cs)
+{
+    uint64_t a[3], x;
+    unsigned e;
+    int64_t dot;
+    if (!unit_scale(v, a, &e, &x))
+        return 0;
+    dot = (int64_t)n[0] * (v[0] < 0 ? -(int64_t)a[0] : (int64_t)a[0]) +
+          (int64_t)n[1] * (v[1] < 0 ? -(int64_t)a[1] : (int64_t)a[1]) +
+          (int64_t)n[2] * (v[2] < 0 ? -(int64_t)a[2] : (int64_t)a[2]);
+    dot = za_asr64(za_asr64(dot, 30) * (int64_t)rsqrt2_q2_30(x) + ((int64_t)1 << (30 + e)), 31 + e);
+    *cs = (za_q2_30)za_max64(za_min64(dot, ZA_Q2_30_ONE), -ZA_Q2_30_ONE);
     return 1;
 }

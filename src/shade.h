@@ -67,8 +67,8 @@ static inline za_q2_30 za_dot30(const za_q2_30 a[3], const za_q2_30 b[3])
 static ZA_ALWAYS_INLINE za_q1_15 za_shade_lit(const za_vec3 *p, const za_q2_30 n[3], const za_vec3 *towards, za_q1_15 vis)
 {
     int64_t d[3] = {(int64_t)towards->x - p->x, (int64_t)towards->y - p->y, (int64_t)towards->z - p->z};
-    za_q2_30 ln[3], cs;
-    if (vis == 0 || !za_normalize3_fast(d, ln) || (cs = za_dot30(n, ln)) <= 0)
+    za_q2_30 cs;
+    if (vis == 0 || !za_unit_cos_fast(n, d, &cs) || cs <= 0)
         return 0;
     /* Q2.30 * Q1.15 -> Q1.15, rounded to nearest */
     return (za_q1_15)(((int64_t)cs * vis + (1 << 29)) >> 30);

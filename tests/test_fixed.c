@@ -450,6 +450,68 @@ static void test_normalize3_fast(void **state)
 }
 
 /* ---------------------------------------------------------------------- */
+/* za_unit_cos_fast                                                        */
+/* ---------------------------------------------------------------------- */
+
+static double cos_max_err;
+
+/* n (from za_normalize3_fast of m, as the shading passes have it) against
+ * v, referred to n . v / |v| in long double. */
+static void check_cos(const int64_t m[3], int64_t x, int64_t y, int64_t z)
+{
+    const int64_t v[3] = {x, y, z};
+    za_q2_30 n[3], cs = 7;
+    long double len = sqrtl((long double)x * x + (long double)y * y + (long double)z * z), ref;
+    double e;
+    assert_int_equal(za_normalize3_fast(m, n), 1);
+    assert_int_equal(za_unit_cos_fast(n, v, &cs), len != 0);
+    if (len == 0) {
+        assert_int_equal(cs, 7);
+        return;
+    }
+    ref = ((long double)n[0] * x + (long double)n[1] * y + (long double)n[2] * z) / len;
+    e = fabs((double)((long double)cs - ref));
+    cos_max_err = e > cos_max_err ? e : cos_max_err;
+    if (e > ZA_UNIT_COS_FAST_MAX_ERR)
+        fail_msg("za_unit_cos_fast(%lld, %lld, %lld) = %ld: %.3f LSB off", (long long)x, (long long)y, (long long)z,
+                 (long)cs, e);
+    if (cs > ZA_Q2_30_ONE || cs < -ZA_Q2_30_ONE)
+        fail_msg("za_unit_cos_fast: %ld beyond [-1, 1]", (long)cs);
+}
+
+static void test_unit_cos_fast(void **state)
+{
+    const int64_t ax[3] = {1, 0, 0}, diag[3] = {-5, 5, 5};
+    (void)state;
+    cos_max_err = 0;
+    check_cos(ax, 0, 0, 0);
+    check_cos(ax, 1, 0, 0);
+    check_cos(ax, -1, 0, 0);
+    check_cos(ax, INT64_MIN, INT64_MIN, INT64_MIN);
+    check_cos(diag, INT64_MIN, INT64_MAX, INT64_MAX); /* the largest dot product */
+    check_cos(diag, INT64_MAX, INT64_MIN, INT64_MIN);
+    /* one axis of every seed interval's length, along and across n */
+    for (int64_t k = 0; k <= 3 * 4096; k++) {
+        int64_t s = (int64_t)sqrt((0.25 + k / 16384.0) * 4611686018427387904.0); /* x * 2^62 */
+        for (int sh = -20; sh <= 30; sh += 10) {
+            int64_t a = sh < 0 ? s >> -sh : s << sh;
+            check_cos(ax, a, 0, 0);
+            check_cos(diag, 0, -a, a / 3);
+            check_cos(diag, a, a, -a);
+        }
+    }
+    /* random normals and vectors of every scale */
+    for (unsigned bits = 1; bits <= 63; bits++)
+        for (unsigned i = 0; i < 20000; i++) {
+            int64_t m[3] = {rng_signed(31), rng_signed(31), rng_signed(31)};
+            if (m[0] == 0 && m[1] == 0 && m[2] == 0)
+                m[2] = 1;
+            check_cos(m, rng_signed(bits), rng_signed(bits), rng_signed(bits));
+        }
+    print_message("unit_cos_fast: max error %.3f LSB of Q2.30 (bound %d)\n", cos_max_err, ZA_UNIT_COS_FAST_MAX_ERR);
+}
+
+/* ---------------------------------------------------------------------- */
 /* Inline helpers                                                          */
 /* ---------------------------------------------------------------------- */
 
@@ -614,6 +676,7 @@ int main(void)
         cmocka_unit_test(test_normalize3_exact),
         cmocka_unit_test(test_normalize3_random),
         cmocka_unit_test(test_normalize3_fast),
+        cmocka_unit_test(test_unit_cos_fast),
         cmocka_unit_test(test_asr_floor),
         cmocka_unit_test(test_round_shift_b62),
         cmocka_unit_test(test_div_signs),
