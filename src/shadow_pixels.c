@@ -514,7 +514,11 @@ size_t za_borrow_source(int x, int y, int w, int h)
     return pick;
 }
 
-static void borrow_silhouettes(za_light_obj *L, int w, int h)
+/* For the n lights L at once: the source is the eye's alone.  Inline in
+ * the soft pass (borrow_silhouettes is the call the others make: inline
+ * there too it cost teapot 1.4 M instructions, a call in the soft pass
+ * soft_panel 0.5 M, by the code around them). */
+static ZA_ALWAYS_INLINE void borrow_inline(za_light_obj *const *L, int n, int w, int h)
 {
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
@@ -522,10 +526,13 @@ static void borrow_silhouettes(za_light_obj *L, int w, int h)
             if (za_eye_patch_tag(x, y) == UINT32_MAX || za_eye_centre_held(x, y))
                 continue; /* (the common case, without the call) */
             pick = za_borrow_source(x, y, w, h);
-            L->vis[i] = L->vis[pick];
-            L->lit[i] = L->lit[pick];
+            for (int l = 0; l < n; l++) {
+                L[l]->vis[i] = L[l]->vis[pick];
+                L[l]->lit[i] = L[l]->lit[pick];
+            }
         }
 }
+static void borrow_silhouettes(za_light_obj *const *L, int n, int w, int h) { borrow_inline(L, n, w, h); }
 
 /* Two sheets of the front layer in one pixel: pieces within the layer's
  * same-surface tolerance join it whatever their patch (eye_pass.h), so a
@@ -689,7 +696,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         }
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
         refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
-        borrow_silhouettes(L, w, h);
+        borrow_silhouettes(&L, 1, w, h);
     }
 }
 
@@ -726,8 +733,8 @@ void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *ey
         refine_edges(L[l], eye, &L[l]->centre, bias, w, h, 1);
         smooth_penumbra(L[l], box, w, h);
         soft_creases(L[l], eye, w, h);
-        borrow_silhouettes(L[l], w, h);
     }
+    borrow_inline(L, n, w, h);
     blend_sheets(L, n, eye, w, h);
 }
 
@@ -1043,8 +1050,7 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
         return;
     find_spans(h);
     izb_centres(L, n, s, eye, bias, stats, walks);
-    for (int l = 0; l < n; l++) {
+    for (int l = 0; l < n; l++)
         izb_edges(L[l], s, eye, bias, stats, &walks[l]);
-        borrow_silhouettes(L[l], w, h);
-    }
+    borrow_silhouettes(L, n, w, h);
 }
