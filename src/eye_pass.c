@@ -352,7 +352,9 @@ static ZA_ALWAYS_INLINE uint32_t oct_encode(const za_q2_30 n[3])
 static uint32_t oct_last = 0; /* word >> 4 (no back source bits); 0: none */
 static za_q2_30 oct_last_n[3];
 
-static int oct_decode(uint32_t word, za_q2_30 n[3])
+/* (Inline in both callers, za_eye_surface_at and za_eye_normal: a call
+ * for every surface decoded cost floating.scn 3.2 M instructions.) */
+static ZA_ALWAYS_INLINE int oct_decode(uint32_t word, za_q2_30 n[3])
 {
     int64_t u = (int64_t)(word >> 18) - ZA_OCT_ONE, v = (int64_t)((word >> 4) & ((1u << ZA_OCT_BITS) - 1)) - ZA_OCT_ONE;
     int64_t au = u < 0 ? -u : u, av = v < 0 ? -v : v, m[3];
