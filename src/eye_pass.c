@@ -352,7 +352,9 @@ static ZA_ALWAYS_INLINE uint32_t oct_encode(const za_q2_30 n[3])
 static uint32_t oct_last = 0; /* word >> 4 (no back source bits); 0: none */
 static za_q2_30 oct_last_n[3];
 
-static int oct_decode(uint32_t word, za_q2_30 n[3])
+/* (Inline in both callers, za_eye_surface_at and za_eye_normal: a call
+ * for every surface decoded cost floating.scn 3.2 M instructions.) */
+static ZA_ALWAYS_INLINE int oct_decode(uint32_t word, za_q2_30 n[3])
 {
     int64_t u = (int64_t)(word >> 18) - ZA_OCT_ONE, v = (int64_t)((word >> 4) & ((1u << ZA_OCT_BITS) - 1)) - ZA_OCT_ONE;
     int64_t au = u < 0 ? -u : u, av = v < 0 ? -v : v, m[3];
@@ -744,6 +746,12 @@ int za_eye_surface_at(const za_view *v, int x, int y, int32_t ox, int32_t oy, za
 }
 
 int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_eye_surface_at(v, x, y, 0, 0, s); }
+
+int za_eye_normal(int x, int y, za_q2_30 n[3])
+{
+    size_t i = (size_t)y * ZA_MAX_W + (size_t)x;
+    return za_eye_af[i] != 0 && oct_decode(eye_sn[i], n);
+}
 
 /* The layer of pixel i that a piece of depth code (tol; code16, tol16
  * their upper halves) matches: 1 front, 2 back, 0 none. */

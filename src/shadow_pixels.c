@@ -194,13 +194,15 @@ static int sub_points(const za_view *eye, int x, int y, int w, int h, za_surface
     int n = 0;
     for (int k = 0; k < 4; k++) {
         int sx = k & 1 ? 1 : -1, sy = k & 2 ? 1 : -1, nx = x + sx, ny = y + sy, crease;
+        za_q2_30 nn[3];
         nk[k] = 0;
         if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &pts[n]))
             continue;
-        /* the diagonal neighbour's surface there, when it turns away from this one */
-        crease = nx >= 0 && ny >= 0 && nx < w && ny < h &&
-                 za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]) &&
-                 za_dot30(pts[n].n, pts[n + 1].n) < CREASE_COS;
+        /* the diagonal neighbour's surface there, when it turns away from
+         * this one (its normal first: most neighbours' do not) */
+        crease = nx >= 0 && ny >= 0 && nx < w && ny < h && za_eye_normal(nx, ny, nn) &&
+                 za_dot30(pts[n].n, nn) < CREASE_COS &&
+                 za_eye_surface_at(eye, nx, ny, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &pts[n + 1]);
         if (crease && convex_crease(eye, &pts[n + 1], &pts[n])) {
             nk[k] = 2; /* a crease within the front layer: both faces, half each */
         } else if (crease && far_face(eye, x, y, nx, ny, &pts[n + 1], &pts[n])) {
@@ -400,10 +402,14 @@ static int on_other_face(const za_view *eye, int x, int y, int sx, int sy)
 {
     za_surface own, nb, nc;
     za_q16 eo[3], en[3];
+    za_q2_30 n0[3], n1[3];
     int64_t side, d;
-    if (!za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
+    /* the normals first (a surface's normal is the same at every offset):
+     * most pairs are not a crease, and their points are not needed */
+    if (!za_eye_normal(x, y, n0) || !za_eye_normal(x + sx, y + sy, n1) || za_dot30(n0, n1) >= CREASE_COS ||
+        !za_eye_surface_at(eye, x, y, sx * SUB_Q16, sy * SUB_Q16, &own) ||
         !za_eye_surface_at(eye, x + sx, y + sy, -sx * 3 * SUB_Q16, -sy * 3 * SUB_Q16, &nb) ||
-        za_dot30(own.n, nb.n) >= CREASE_COS || !za_eye_surface(eye, x + sx, y + sy, &nc))
+        !za_eye_surface(eye, x + sx, y + sy, &nc))
         return 0;
     za_view_eye_q16(eye, &own.p, eo);
     za_view_eye_q16(eye, &nb.p, en);
@@ -508,7 +514,11 @@ size_t za_borrow_source(int x, int y, int w, int h)
     return pick;
 }
 
-static void borrow_silhouettes(za_light_obj *L, int w, int h)
+/* For the n lights L at once: the source is the eye's alone.  Inline in
+ * the soft pass (borrow_silhouettes is the call the others make: inline
+ * there too it cost teapot 1.4 M instructions, a call in the soft pass
+ * soft_panel 0.5 M, by the code around them). */
+static ZA_ALWAYS_INLINE void borrow_inline(za_light_obj *const *L, int n, int w, int h)
 {
     for (int y = 0; y < h; y++)
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
@@ -516,10 +526,13 @@ static void borrow_silhouettes(za_light_obj *L, int w, int h)
             if (za_eye_patch_tag(x, y) == UINT32_MAX || za_eye_centre_held(x, y))
                 continue; /* (the common case, without the call) */
             pick = za_borrow_source(x, y, w, h);
-            L->vis[i] = L->vis[pick];
-            L->lit[i] = L->lit[pick];
+            for (int l = 0; l < n; l++) {
+                L[l]->vis[i] = L[l]->vis[pick];
+                L[l]->lit[i] = L[l]->lit[pick];
+            }
         }
 }
+static void borrow_silhouettes(za_light_obj *const *L, int n, int w, int h) { borrow_inline(L, n, w, h); }
 
 /* Two sheets of the front layer in one pixel: pieces within the layer's
  * same-surface tolerance join it whatever their patch (eye_pass.h), so a
@@ -595,15 +608,19 @@ static int other_patch_held(size_t i, int nx, int ny, int w, int h)
            za_eye_surface_patch((size_t)ny * ZA_MAX_W + (size_t)nx) != za_eye_surface_patch(i);
 }
 
-static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
+/* The n lights L side by side: which neighbour is the other sheet, and
+ * the shares, are the eye's alone, found once a pixel for all of them. */
+static void blend_sheets(za_light_obj *const *L, int n, const za_view *eye, int w, int h)
 {
-    /* rows y - 1 and y as they were, row r in [r & 1] */
-    static za_q1_15 row_vis[2][ZA_MAX_W], row_lit[2][ZA_MAX_W];
+    /* per light, rows y - 1 and y as they were, row r in [r & 1] */
+    static za_q1_15 row_vis[ZA_MAX_LIGHTS][2][ZA_MAX_W], row_lit[ZA_MAX_LIGHTS][2][ZA_MAX_W];
     static const int ox[4] = {-1, 1, 0, 0}, oy[4] = {0, 0, -1, 1};
     for (int y = 0; y < h; y++) {
-        size_t r0 = (size_t)y * ZA_MAX_W;
-        memcpy(row_vis[y & 1] + row_lo[y], &L->vis[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_vis);
-        memcpy(row_lit[y & 1] + row_lo[y], &L->lit[r0 + row_lo[y]], (size_t)(row_hi[y] - row_lo[y]) * sizeof **row_lit);
+        size_t r0 = (size_t)y * ZA_MAX_W, len = (size_t)(row_hi[y] - row_lo[y]);
+        for (int l = 0; l < n; l++) {
+            memcpy(row_vis[l][y & 1] + row_lo[y], &L[l]->vis[r0 + row_lo[y]], len * sizeof row_vis[0][0][0]);
+            memcpy(row_lit[l][y & 1] + row_lo[y], &L[l]->lit[r0 + row_lo[y]], len * sizeof row_lit[0][0][0]);
+        }
         for (int x = row_lo[y]; x < row_hi[y]; x++) {
             size_t i = r0 + (size_t)x;
             int32_t e = (int32_t)za_eye_front_coverage(x, y) - ZA_Q1_15_ONE, share;
@@ -630,16 +647,17 @@ static void blend_sheets(za_light_obj *L, const za_view *eye, int w, int h)
             }
             if (pick < 0)
                 continue;
-            {
-                int nx = x + ox[pick], ny = y + oy[pick];
-                size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
-                za_q1_15 nv = ny > y ? L->vis[j] : row_vis[ny & 1][nx], nl = ny > y ? L->lit[j] : row_lit[ny & 1][nx];
-                e = za_min32(e, ZA_Q1_15_ONE);
-                share = code < za_eye_surface_code(j) ? e : ZA_Q1_15_ONE - e; /* this pixel's sheet's */
-                L->vis[i] = (za_q1_15)(((int64_t)share * row_vis[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nv +
-                                        (1 << 14)) >> 15);
-                L->lit[i] = (za_q1_15)(((int64_t)share * row_lit[y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nl +
-                                        (1 << 14)) >> 15);
+            int nx = x + ox[pick], ny = y + oy[pick];
+            size_t j = (size_t)ny * ZA_MAX_W + (size_t)nx;
+            e = za_min32(e, ZA_Q1_15_ONE);
+            share = code < za_eye_surface_code(j) ? e : ZA_Q1_15_ONE - e; /* this pixel's sheet's */
+            for (int l = 0; l < n; l++) {
+                za_q1_15 nv = ny > y ? L[l]->vis[j] : row_vis[l][ny & 1][nx];
+                za_q1_15 nl = ny > y ? L[l]->lit[j] : row_lit[l][ny & 1][nx];
+                L[l]->vis[i] = (za_q1_15)(((int64_t)share * row_vis[l][y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nv +
+                                           (1 << 14)) >> 15);
+                L[l]->lit[i] = (za_q1_15)(((int64_t)share * row_lit[l][y & 1][x] + (int64_t)(ZA_Q1_15_ONE - share) * nl +
+                                           (1 << 14)) >> 15);
             }
         }
     }
@@ -678,7 +696,7 @@ void za_shadow_pixels(za_light_obj *L, const za_view *eye, const za_vec3 *from, 
         }
     if (L->method == ZA_METHOD_HARD && first && weight == ZA_Q1_15_ONE) {
         refine_edges(L, eye, from, bias, w, h, 0); /* not the reference's samples: their sum is the filter */
-        borrow_silhouettes(L, w, h);
+        borrow_silhouettes(&L, 1, w, h);
     }
 }
 
@@ -715,9 +733,9 @@ void za_shadow_pixels_soft(za_light_obj *lights, int n_lights, const za_view *ey
         refine_edges(L[l], eye, &L[l]->centre, bias, w, h, 1);
         smooth_penumbra(L[l], box, w, h);
         soft_creases(L[l], eye, w, h);
-        borrow_silhouettes(L[l], w, h);
-        blend_sheets(L[l], eye, w, h);
     }
+    borrow_inline(L, n, w, h);
+    blend_sheets(L, n, eye, w, h);
 }
 
 /* What a pixel's centre showed in the alias-free test's first pass, read
@@ -1032,8 +1050,7 @@ void za_shadow_pixels_izb(za_light_obj *lights, int n_lights, const za_scene *s,
         return;
     find_spans(h);
     izb_centres(L, n, s, eye, bias, stats, walks);
-    for (int l = 0; l < n; l++) {
+    for (int l = 0; l < n; l++)
         izb_edges(L[l], s, eye, bias, stats, &walks[l]);
-        borrow_silhouettes(L[l], w, h);
-    }
+    borrow_silhouettes(L, n, w, h);
 }
