@@ -30,7 +30,7 @@ static int16_t span_lo[ZA_MAX_H], span_hi[ZA_MAX_H];
 
 /* The paint's store (eye_pass.h): per kept piece STORE_HEAD words, then its
  * cells' coverage row by row (uint16: a cell of 2.0 ends the store),
- *   [0] code >> 16   [1] (code >> 8) & 0xFF | (nx - 1) << 8 | (ny - 1) << 11
+ *   [0] code >> 16   [1] (code >> 8) & 0xFF | (nx - 1) << 8 | (ny - 1) << 11 | wide << 14
  *   [2] tol >> 16    [3] (tol >> 8) & 0xFF   [4] x0 + 2^15   [5] y0 + 2^15
  * (code's low byte is the tag's, zero; tol's low byte cannot change a
  * comparison with codes whose low byte is zero); store_start[p]: where
@@ -117,10 +117,12 @@ static uint32_t depth_code(const za_view *v, int64_t w)
 /* A piece's depth (mean of its corners) and same-surface tolerance: how
  * much the surface's depth changes over ZA_SAME_SURFACE_PX pixels, from the
  * planes of its two triangles (exact for foreshortened pieces, whose depth
- * extent alone says little), plus a floor for numerical noise; and when
- * range is not NULL its corners' least and greatest codes' upper halves. */
+ * extent alone says little), plus a floor for numerical noise; when
+ * range is not NULL its corners' least and greatest codes' upper halves;
+ * and whether it is wide along its slope: its corners' depths over
+ * ZA_LEAF_PX pixels of it apart (a flat piece of screen_walk.c). */
 static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uint32_t *code, uint32_t *tol,
-                                         uint16_t range[2])
+                                         uint16_t range[2], int *wide)
 {
     /* the corners P00 P03 P33 P30 (za_corner_index) */
     const int32_t w0 = l->hp->c[2][0], w1 = l->hp->c[2][3], w2 = l->hp->c[2][15], w3 = l->hp->c[2][12];
@@ -141,6 +143,7 @@ static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uin
         t = za_min64(t * 256 * ZA_SAME_SURFACE_PX, SAME_SURFACE_MAX);
     else /* both triangles degenerate: the depth extent */
         t = 2 * (int64_t)(hi - lo);
+    *wide = (int64_t)(hi - lo) > t / ZA_SAME_SURFACE_PX * ZA_LEAF_PX; /* over ZA_LEAF_PX pixels of its slope */
     *tol = (uint32_t)za_min64(t + ZA_SAME_SURFACE_EPS, UINT32_MAX);
 }
 
@@ -162,16 +165,32 @@ static uint16_t min16(uint16_t a, uint16_t b) { return a < b ? a : b; }
  * layer's first piece. */
 static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_PATCH) != (tag & ZA_TAG_PATCH); }
 
+/* Whether a piece's depth code lies within pixel i's front layer's
+ * front_tol, a quarter more for a piece wide along its slope (piece_depth)
+ * of the layer's first piece's patch: pieces up to 3 pixels along it
+ * (screen_walk.c) put the corners' means of two pieces of one surface over
+ * one pixel up to 4.3 pixels of it apart, past the tolerance's 4 (another
+ * patch's piece, as at a contact, keeps it). */
+static int front_near(size_t i, uint32_t code, uint32_t tol, uint32_t tag, int wide)
+{
+    uint64_t t = front_tol(tol, i);
+    uint32_t zf = za_eye_zf[i] & ~TAG_BITS;
+    if (wide && !other_patch(i, tag))
+        t += t >> 2;
+    return (uint64_t)(code > zf ? code - zf : zf - code) <= t;
+}
+
 /* Whether a piece (depth code, tolerance tol, tol16 its upper half + 1, its
  * corners' depths range[0..1], Q0.16) joins pixel i's front layer: within
  * front_tol, and when of another patch than the layer's first piece, where
  * its depths and the layer's meet within the lesser tolerance (eye_pass.h:
  * not a surface seen past a contour, whose slivers' slope takes in
  * anything behind them). */
-static int front_joins(size_t i, uint32_t code, uint32_t tol, uint16_t tol16, const uint16_t range[2], uint32_t tag)
+static int front_joins(size_t i, uint32_t code, uint32_t tol, uint16_t tol16, const uint16_t range[2], uint32_t tag,
+                       int wide)
 {
     int32_t gap;
-    if (!near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)))
+    if (!front_near(i, code, tol, tag, wide))
         return 0;
     if (!other_patch(i, tag))
         return 1;
@@ -474,7 +493,7 @@ static uint16_t fp_join(uint16_t fp, uint32_t zf, uint32_t tag, int32_t cov)
 
 /* Keep the piece (its code without the tag, tolerance and coverage) for
  * the paint; once one does not fit, none is kept. */
-static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cover *cv)
+static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, int wide, const za_cover *cv)
 {
     uint32_t n = STORE_HEAD + (uint32_t)(cv->nx * cv->ny), over = 0;
     uint16_t *w = store + store_len;
@@ -486,7 +505,8 @@ static void keep(const za_eye_ctx *e, uint32_t code, uint32_t tol, const za_cove
     while (store_patches <= e->patch)
         store_start[store_patches++] = store_len;
     w[0] = (uint16_t)(code >> 16);
-    w[1] = (uint16_t)((code >> 8 & 0xFFu) | (uint32_t)(cv->nx - 1) << 8 | (uint32_t)(cv->ny - 1) << 11);
+    w[1] = (uint16_t)((code >> 8 & 0xFFu) | (uint32_t)(cv->nx - 1) << 8 | (uint32_t)(cv->ny - 1) << 11 |
+                      (uint32_t)wide << 14);
     w[2] = (uint16_t)(tol >> 16);
     w[3] = (uint16_t)(tol >> 8 & 0xFFu);
     w[4] = (uint16_t)(cv->x0 + STORE_OFFSET);
@@ -524,18 +544,19 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol, tag;
     uint16_t code16, tol16, range[2];
+    int wide;
     centre_setup cs;
     cs.ready = cs.normals = 0;
     if (!za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     cs.x0 = cv.lo[0], cs.x1 = cv.hi[0], cs.y0 = cv.lo[1], cs.y1 = cv.hi[1];
-    piece_depth(e->eye, l, &code, &tol, range);
+    piece_depth(e->eye, l, &code, &tol, range, &wide);
     cs.mean_code = code;
     tag = piece_tag(e, &cv);
     code &= ~TAG_BITS;
     code16 = (uint16_t)(code >> 16);
     tol16 = (uint16_t)((tol >> 16) + 1);
-    keep(e, code, tol, &cv);
+    keep(e, code, tol, wide, &cv);
     e->leaves++;
     for (int r = 0; r < cv.ny; r++) {
         int32_t y = cv.y0 + r;
@@ -560,7 +581,7 @@ void za_eye_visibility_leaf(void *ctx, const za_leaf *l)
                 eye_flo[i] = range[0], eye_fhi[i] = range[1];
                 int held = centre_depth(e->eye, l, &cs, 1, x, y, &sd);
                 record(e, l, &cs, i, sd, held, 0);
-            } else if (front_joins(i, code, tol, tol16, range, tag)) {
+            } else if (front_joins(i, code, tol, tol16, range, tag, wide)) {
                 uint32_t sd;
                 int rec;
                 za_eye_af[i] = add_sat(za_eye_af[i], cov);
@@ -747,10 +768,11 @@ int za_eye_surface(const za_view *v, int x, int y, za_surface *s) { return za_ey
 
 /* The layer of pixel i that a piece of depth code (tol; code16, tol16
  * their upper halves) matches: 1 front, 2 back, 0 none. */
-static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16, uint32_t tag)
+static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code16, uint16_t tol16, uint32_t tag,
+                           int wide)
 {
     /* another patch's piece that joined the front lies within its depths */
-    if (za_eye_af[i] > 0 && near32(code, za_eye_zf[i] & ~TAG_BITS, front_tol(tol, i)) &&
+    if (za_eye_af[i] > 0 && front_near(i, code, tol, tag, wide) &&
         (!other_patch(i, tag) || (code16 >= eye_flo[i] && code16 <= eye_fhi[i])))
         return 1;
     if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
@@ -762,7 +784,7 @@ static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code1
  * y0) that the piece matches, 0 off the image; returns whether any does.
  * Done before the coverage: a piece that matches no layer (hidden) costs
  * no coverage. */
-static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol, uint32_t tag,
+static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, uint32_t tol, uint32_t tag, int wide,
                         uint8_t m[ZA_COVER_CELLS][ZA_COVER_CELLS])
 {
     uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
@@ -773,7 +795,7 @@ static int paint_layers(int32_t x0, int32_t y0, int nx, int ny, uint32_t code, u
             m[r][c] = 0;
             if (x < 0 || x >= eye_w || y < 0 || y >= eye_h)
                 continue;
-            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16, tag);
+            m[r][c] = (uint8_t)layer_of((size_t)y * ZA_MAX_W + (size_t)x, code, tol, code16, tol16, tag, wide);
             any |= m[r][c];
         }
     return any;
@@ -827,13 +849,13 @@ void za_eye_paint_leaf(void *ctx, const za_leaf *l)
     za_cover cv;
     uint32_t code, tol;
     int32_t x0, y0;
-    int nx, ny, any = 0;
+    int nx, ny, wide, any = 0;
     uint8_t layer[ZA_COVER_CELLS][ZA_COVER_CELLS];
     colour_cache_for(e);
-    piece_depth(e->eye, l, &code, &tol, NULL);
+    piece_depth(e->eye, l, &code, &tol, NULL, &wide);
     code &= ~TAG_BITS;
     if (!za_cover_box(l->px, l->py, l->n, &x0, &y0, &nx, &ny) ||
-        !paint_layers(x0, y0, nx, ny, code, tol, za_tag(e->patch, 0), layer) ||
+        !paint_layers(x0, y0, nx, ny, code, tol, za_tag(e->patch, 0), wide, layer) ||
         !za_cover_polygon(l->px, l->py, l->n, &cv))
         return;
     for (int r = 0; r < cv.ny; r++)
@@ -874,7 +896,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
                 int layer;
                 if (row[c] == 0)
                     continue;
-                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0));
+                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0), w[1] >> 14 & 1);
                 if (layer)
                     any |= paint_pixel(e, i, layer, row[c]);
             }

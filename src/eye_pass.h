@@ -55,7 +55,9 @@
  *  1. visibility: each piece (its outline's exact area coverage) adds to
  *     the layer of the pixel whose depth it matches (|depth - layer| <= the
  *     larger of the piece's and the layer's tolerance, a piece's being its
- *     depth slope over 4 pixels + 1/4096 of the range: the same surface); a nearer
+ *     depth slope over 4 pixels + 1/4096 of the range, a quarter more for
+ *     a piece wide along its slope of the layer's first piece's patch
+ *     (screen_walk.c's 3-pixel pieces): the same surface); a nearer
  *     surface pushes the front layer to the back, a farther one lands in the
  *     back layer or is hidden.  A piece of another patch than the front's
  *     first piece's joins the front only where its depths (its corners'

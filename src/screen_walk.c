@@ -4,8 +4,16 @@
 
 /* Eye curves are halved down to ZA_LEAF_PX pixels, as the alias-free test's
  * light pieces: shadows are evaluated per pixel, not per piece, so the pieces
- * only carry coverage and depth. */
+ * only carry coverage and depth.  A curve straight on screen and in space
+ * and of nearly one depth (not foreshortened: a piece's flat triangles then
+ * give its depth and its corners' normals its normal as well over 3 pixels
+ * as over 2) is halved down to EYE_FLAT_PX only: about half the leaves
+ * where surfaces face the eye. */
 #define EYE_CURVE_Q16 ((int64_t)ZA_LEAF_PX << 16)
+#define EYE_FLAT_PX 3
+#define EYE_FLAT_Q16 ((int64_t)EYE_FLAT_PX << 16)
+#define EYE_FLAT_DEPTH_LOG2 7 /* nearly one depth: its control points' w within 2^-7 of their least */
+#define EYE_FLAT_BEND_LOG2 16 /* straight: its inner control points within 2^-16 of w of its chord */
 #define EYE_BENT_Q16 ((int64_t)1 << 16) /* a bent curve: halved down to 1 pixel */
 #define EYE_BENT_DEV ((int64_t)1 << 10)  /* bent: an inner point 1/64 pixel (Q16.16) off the chord */
 
@@ -31,8 +39,45 @@ static void side_curve(const za_hpatch *p, int s, curve *e)
             e->c[k][i] = p->c[k][side_index[s][i]];
 }
 
+/* Whether a curve's control points' w (so the curve's, within their hull)
+ * spread over 2^-EYE_FLAT_DEPTH_LOG2 of their least. */
+static int depth_spread(const int32_t *w, const int at[4])
+{
+    int32_t lo = za_min32(za_min32(w[at[0]], w[at[1]]), za_min32(w[at[2]], w[at[3]]));
+    int32_t hi = za_max32(za_max32(w[at[0]], w[at[1]]), za_max32(w[at[2]], w[at[3]]));
+    return hi - lo > lo >> EYE_FLAT_DEPTH_LOG2;
+}
+
+/* Whether a curve is not straight in space (homogeneous coordinates, so
+ * neither in the eye's): an inner control point off the chord by over its
+ * ends' least w / 2^EYE_FLAT_BEND_LOG2, |d x chord| against the chord's
+ * largest component (within sqrt 3 of its length); coordinates below 2^29:
+ * products below 2^61.  A surface bent across the curve turns its normal
+ * along it, which a piece's corners' normals give only linearly. */
+static int space_bent(const int32_t *const c[3], const int at[4])
+{
+    int64_t ch[3], cm = 0, lim = za_min64(c[2][at[0]], c[2][at[3]]) >> EYE_FLAT_BEND_LOG2;
+    for (int k = 0; k < 3; k++) {
+        ch[k] = (int64_t)c[k][at[3]] - c[k][at[0]];
+        cm = za_max64(cm, abs64(ch[k]));
+    }
+    for (int i = 1; i < 3; i++) {
+        int64_t d[3], cr[3];
+        for (int k = 0; k < 3; k++)
+            d[k] = (int64_t)c[k][at[i]] - c[k][at[0]];
+        cr[0] = d[1] * ch[2] - d[2] * ch[1];
+        cr[1] = d[2] * ch[0] - d[0] * ch[2];
+        cr[2] = d[0] * ch[1] - d[1] * ch[0];
+        if (za_max64(abs64(cr[0]), za_max64(abs64(cr[1]), abs64(cr[2]))) > lim * cm)
+            return 1;
+    }
+    return 0;
+}
+
 /* Whether a curve at `level` halvings is halved again: its control points'
- * projected box over EYE_CURVE_Q16 either way, or over EYE_BENT_Q16 when
+ * projected box over EYE_FLAT_Q16 either way, over EYE_CURVE_Q16 when
+ * their depths spread or the curve bends in space (depth_spread,
+ * space_bent), or over EYE_BENT_Q16 when
  * its inner control points stray over EYE_BENT_DEV from its chord (a
  * curve bent on screen: where it crosses a silhouette, a piece folds over
  * itself and its outline says little of what it covers), or a point not in
@@ -52,7 +97,7 @@ static ZA_ALWAYS_INLINE int curve_splits(const za_view *v, const int32_t *const 
     /* the ends first: the box is at least as wide as they are apart */
     za_view_project(v, c[0][at[0]], c[1][at[0]], c[2][at[0]], &px[0], &py[0]);
     za_view_project(v, c[0][at[3]], c[1][at[3]], c[2][at[3]], &px[3], &py[3]);
-    if (abs64(px[3] - px[0]) > EYE_CURVE_Q16 || abs64(py[3] - py[0]) > EYE_CURVE_Q16)
+    if (abs64(px[3] - px[0]) > EYE_FLAT_Q16 || abs64(py[3] - py[0]) > EYE_FLAT_Q16)
         return 1;
     za_view_project(v, c[0][at[1]], c[1][at[1]], c[2][at[1]], &px[1], &py[1]);
     za_view_project(v, c[0][at[2]], c[1][at[2]], c[2][at[2]], &px[2], &py[2]);
@@ -60,7 +105,7 @@ static ZA_ALWAYS_INLINE int curve_splits(const za_view *v, const int32_t *const 
                         za_min64(za_min64(px[0], px[1]), za_min64(px[2], px[3])),
                     za_max64(za_max64(py[0], py[1]), za_max64(py[2], py[3])) -
                         za_min64(za_min64(py[0], py[1]), za_min64(py[2], py[3])));
-    if (size > EYE_CURVE_Q16)
+    if (size > EYE_FLAT_Q16 || (size > EYE_CURVE_Q16 && (depth_spread(c[2], at) || space_bent(c, at))))
         return 1;
     if (size <= EYE_BENT_Q16)
         return 0;

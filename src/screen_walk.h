@@ -5,8 +5,11 @@
  * each, which Catmull's split gives bit for bit alike to both pieces
  * sharing a curve, in either direction) are each tessellated on their own:
  * a curve is halved while its control points' projected box is wider or
- * taller than ZA_LEAF_PX pixels, or than 1 pixel when it is bent on screen
- * (where it crosses a silhouette), or while it reaches behind the near
+ * taller than 3 pixels, than ZA_LEAF_PX pixels when their depths spread
+ * over 1/128 of the least (foreshortened, or bulging towards the eye) or
+ * the curve bends in space (over 2^-16 of its depth off its chord), or
+ * than 1 pixel when it is bent on screen (where it crosses a silhouette),
+ * or while it reaches behind the near
  * plane, down to ZA_SUBDIV_MAX_DEPTH halvings from its patch's edge, and
  * the ends of the final sub-curves are its polyline.  The decision depends
  * on the curve and the view only.
@@ -21,7 +24,7 @@
  * the same points: neighbours at any levels meet on the same segments and
  * coverage sums to exactly 1 inside a surface, across patches too when they
  * share their edges bit for bit.  Pieces end with at least one curve of
- * each pair within ZA_LEAF_PX pixels: about pixel-sized where they lie,
+ * each pair within 3 pixels: about pixel-sized where they lie,
  * however far.  The interior control points only bound what is culled.
  *
  * A leaf of more than ZA_LEAF_MAX_VERTS vertices (a piece too coarse for

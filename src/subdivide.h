@@ -26,7 +26,7 @@
 #ifndef ZA_SUBDIV_MAX_DEPTH
 #define ZA_SUBDIV_MAX_DEPTH 16
 #endif
-#define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square */
+#define ZA_LEAF_PX 2                    /* a leaf falls within a 2x2-pixel square (an eye leaf where flat: 3x3, screen_walk.c) */
 
 /* Split each row of a 4x4 array (index r*4 + c) at u = 1/2. */
 void za_split_u(const int32_t in[16], int32_t lo[16], int32_t hi[16]);
