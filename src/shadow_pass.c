@@ -118,27 +118,36 @@ static int owns_edge(const int32_t *x, const int32_t *y, int a, int b)
     return y[b] > y[a] || (y[b] == y[a] && x[b] > x[a]);
 }
 
-/* One triangle (a, b, c) of a piece: its texel centres' box x0, x1, y0,
- * y1, its doubled area (positive, Q.14), s = +1 when a, b, c go round
- * it positively, else -1, and its edges' biases. */
+/* One triangle (a, b, c) of a piece: its doubled area (positive, Q.14),
+ * s = +1 when a, b, c go round it positively, else -1, and its edges'
+ * biases. */
 typedef struct {
-    int32_t box[4];
     int64_t area, s;
     int64_t b[3]; /* its edges' biases (bias()) */
 } tri;
 
-/* t of box [x0, x1] x [y0, y1] (Q.7; corners within 2^27, so the
- * differences fit) and doubled signed area `area`: 0 when it holds no
- * centre (no area, wider than RASTER_EXTENT_MAX, or none in its box). */
-static inline int tri_box(tri *t, int32_t x0, int32_t x1, int32_t y0, int32_t y1, int64_t area)
+/* The texel centres' box (x0, x1, y0, y1) of the Q.7 box [x0, x1] x
+ * [y0, y1] in c; 0 when it holds none. */
+static inline int centre_box(int32_t x0, int32_t x1, int32_t y0, int32_t y1, int32_t c[4])
 {
-    if (area == 0 || x1 - x0 > RASTER_EXTENT_MAX || y1 - y0 > RASTER_EXTENT_MAX)
+    c[0] = first_centre(x0), c[1] = last_centre(x1);
+    c[2] = first_centre(y0), c[3] = last_centre(y1);
+    return c[0] <= c[1] && c[2] <= c[3];
+}
+
+/* Whether triangle (0, i, j) of corners x, y (Q.7, within 2^27, so the
+ * differences fit), of doubled signed area `area`, is drawn: it has an
+ * area and is within RASTER_EXTENT_MAX (at once when the piece is,
+ * `small`); t its sign and area then. */
+static inline int tri_drawn(tri *t, const int32_t *x, const int32_t *y, int i, int j, int64_t area, int small)
+{
+    if (area == 0 ||
+        (!small && (za_max32(x[0], za_max32(x[i], x[j])) - za_min32(x[0], za_min32(x[i], x[j])) > RASTER_EXTENT_MAX ||
+                    za_max32(y[0], za_max32(y[i], y[j])) - za_min32(y[0], za_min32(y[i], y[j])) > RASTER_EXTENT_MAX)))
         return 0;
     t->s = area > 0 ? 1 : -1;
     t->area = area * t->s;
-    t->box[0] = first_centre(x0), t->box[1] = last_centre(x1);
-    t->box[2] = first_centre(y0), t->box[3] = last_centre(y1);
-    return t->box[0] <= t->box[1] && t->box[2] <= t->box[3];
+    return 1;
 }
 
 /* The bias of the edge a->b (owned as `own`) taken in direction s (+1:
@@ -164,46 +173,49 @@ static inline int32_t tri_code(const tri *t, int64_t sum)
  * cross products of the corners relative to it.  Pieces
  * within 3x3 texels hold a few centres (testbed_soft: 3.4 in the box, 2.5
  * inside), so evaluating each costs less than setting up stepped edges.
- * A texel inside both (a folded piece) takes the first triangle's
- * sample first, as two passes would.  Returns the samples it took. */
+ * A texel inside both (a folded piece) takes the first triangle's sample
+ * first, as two passes would.  The box is the piece's, cb (its texel
+ * centres, build_leaf's) when both triangles are drawn: a triangle whose
+ * own box holds no centre takes no sample there (a centre inside lies in
+ * its box), so nothing is taken that its own box would not give; `small`:
+ * the piece is within RASTER_EXTENT_MAX.  Returns the samples it took. */
 static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z, int64_t area0,
-                        uint32_t tag)
+                        uint32_t tag, const int32_t cb[4], int small)
 {
-    tri t[2] = {0}; /* (what a triangle that holds no centre keeps is never read) */
-    int32_t xmin = ZA_LIGHT_SIZE, xmax = -1, ymin = ZA_LIGHT_SIZE, ymax = -1;
+    tri t[2] = {0}; /* (what a triangle not drawn keeps is never read) */
+    int32_t box[4];
     int32_t *db = c->b->drawn_box;
     /* the canonical edges 0->1, 1->2, 2->0 (the diagonal), 2->3, 3->0 */
     int o20 = owns_edge(x, y, 2, 0), n = 0, in[2], one;
-    /* the boxes of (0, 1, 2) and (0, 2, 3) from that of the diagonal */
-    const int32_t lx = za_min32(x[0], x[2]), hx = za_max32(x[0], x[2]), ly = za_min32(y[0], y[2]),
-                  hy = za_max32(y[0], y[2]);
-    in[0] = tri_box(&t[0], za_min32(lx, x[1]), za_max32(hx, x[1]), za_min32(ly, y[1]), za_max32(hy, y[1]), area0);
-    in[1] = tri_box(&t[1], za_min32(lx, x[3]), za_max32(hx, x[3]), za_min32(ly, y[3]), za_max32(hy, y[3]),
-                    za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]));
+    in[0] = tri_drawn(&t[0], x, y, 1, 2, area0, small);
+    in[1] = tri_drawn(&t[1], x, y, 2, 3, za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]), small);
+    if (in[0] && in[1])
+        box[0] = cb[0], box[1] = cb[1], box[2] = cb[2], box[3] = cb[3];
+    else if (!in[0] && !in[1])
+        return 0;
+    else { /* one triangle (0, i, i + 1): its own box */
+        const int i = in[0] ? 1 : 2;
+        if (!centre_box(za_min32(x[0], za_min32(x[i], x[i + 1])), za_max32(x[0], za_max32(x[i], x[i + 1])),
+                        za_min32(y[0], za_min32(y[i], y[i + 1])), za_max32(y[0], za_max32(y[i], y[i + 1])), box))
+            return 0;
+    }
     if (in[0]) /* its edges 1-2, 2-0, 0-1 */
         t[0].b[0] = bias(t[0].s, owns_edge(x, y, 1, 2)), t[0].b[1] = bias(t[0].s, o20),
         t[0].b[2] = bias(t[0].s, owns_edge(x, y, 0, 1));
     if (in[1]) /* 2-3, 3-0, 0-2 */
         t[1].b[0] = bias(t[1].s, owns_edge(x, y, 2, 3)), t[1].b[1] = bias(t[1].s, owns_edge(x, y, 3, 0)),
         t[1].b[2] = bias(-t[1].s, o20);
-    for (int i = 0; i < 2; i++)
-        if (in[i]) {
-            xmin = za_min32(xmin, t[i].box[0]), xmax = za_max32(xmax, t[i].box[1]);
-            ymin = za_min32(ymin, t[i].box[2]), ymax = za_max32(ymax, t[i].box[3]);
-        }
-    if (xmin > xmax)
-        return 0;
-    db[0] = za_min32(db[0], xmin), db[1] = za_max32(db[1], xmax);
-    db[2] = za_min32(db[2], ymin), db[3] = za_max32(db[3], ymax);
+    db[0] = za_min32(db[0], box[0]), db[1] = za_max32(db[1], box[1]);
+    db[2] = za_min32(db[2], box[2]), db[3] = za_max32(db[3], box[3]);
     /* both drawn, in the same orientation (a convex piece, most): the
      * diagonal's two tests (bias(s) + bias(-s) = 1) take each centre for
      * exactly one side, so only that triangle's edges are found there */
     one = in[0] && in[1] && t[0].s == t[1].s;
-    for (int32_t ty = ymin; ty <= ymax; ty++) {
+    for (int32_t ty = box[2]; ty <= box[3]; ty++) {
         const int32_t py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
         const int64_t v0 = y[0] - py, v1 = y[1] - py, v2 = y[2] - py, v3 = y[3] - py;
         uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
-        for (int32_t tx = xmin; tx <= xmax; tx++) {
+        for (int32_t tx = box[0]; tx <= box[1]; tx++) {
             const int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
             const int64_t u0 = x[0] - px, u1 = x[1] - px, u2 = x[2] - px, u3 = x[3] - px;
             /* za_edge_fn(a, b, p) = (a - p) x (b - p) */
@@ -249,17 +261,19 @@ static int32_t corner_code(build_ctx *c, int32_t w)
     return c->memo.code[i];
 }
 
-/* Whether the box of a piece's corners holds a texel centre of the
- * buffer: else neither triangle samples one (raster_piece), and its
- * depth codes need not be found. */
-static int holds_centre(const za_leaf *l)
+/* The texel centres' box of a piece's corners (centre_box, 0 when it
+ * holds none: then neither triangle samples one, raster_piece, and its
+ * depth codes need not be found); *small: the corners lie within
+ * RASTER_EXTENT_MAX. */
+static int corner_centres(const za_leaf *l, int32_t cb[4], int *small)
 {
     int32_t x0 = l->sx[0], x1 = l->sx[0], y0 = l->sy[0], y1 = l->sy[0];
     for (int i = 1; i < 4; i++) {
         x0 = za_min32(x0, l->sx[i]), x1 = za_max32(x1, l->sx[i]);
         y0 = za_min32(y0, l->sy[i]), y1 = za_max32(y1, l->sy[i]);
     }
-    return first_centre(x0) <= last_centre(x1) && first_centre(y0) <= last_centre(y1);
+    *small = x1 - x0 <= RASTER_EXTENT_MAX && y1 - y0 <= RASTER_EXTENT_MAX;
+    return centre_box(x0, x1, y0, y1, cb);
 }
 
 /* A light piece into the layers, and into the thin records when it is
@@ -270,11 +284,12 @@ static void build_leaf(void *ctx, const za_leaf *l)
     int32_t z[4];
     int64_t area0; /* doubled, of P00 P03 P33 */
     uint32_t tag;
-    int hold, n = 0;
+    int32_t cb[4];
+    int hold, small, n = 0;
     if (l->depth > c->max_depth)
         c->max_depth = l->depth;
     c->leaves++;
-    hold = holds_centre(l);
+    hold = corner_centres(l, cb, &small);
     if (!hold && !za_thin_is(l->sx, l->sy))
         return;
     for (int i = 0; i < 4; i++) /* za_shadow_corner_codes through the memo */
@@ -283,7 +298,7 @@ static void build_leaf(void *ctx, const za_leaf *l)
     area0 = za_edge_fn(l->sx[0], l->sy[0], l->sx[1], l->sy[1], l->sx[2], l->sy[2]);
     tag = za_tag(c->patch, area0 > 0);
     if (hold)
-        n = raster_piece(c, l->sx, l->sy, z, area0, tag);
+        n = raster_piece(c, l->sx, l->sy, z, area0, tag, cb, small);
     /* the thin test only for a piece that took no sample (most take some) */
     if (n == 0 && (!hold || za_thin_is(l->sx, l->sy)))
         za_thin_piece(&c->b->thin, c->upper, c->lower, l->sx, l->sy, z, tag);
