@@ -168,11 +168,12 @@ static int clip_spine(const int32_t a[2], const int32_t b[2], int32_t x0, int32_
 /* The box of corners x, y (Q24.7): bx[0..1] across x, by[0..1] across y. */
 static void corner_box(const int32_t x[4], const int32_t y[4], int32_t bx[2], int32_t by[2])
 {
-    bx[0] = bx[1] = x[0], by[0] = by[1] = y[0];
-    for (int i = 1; i < 4; i++) {
-        bx[0] = za_min32(bx[0], x[i]), bx[1] = za_max32(bx[1], x[i]);
-        by[0] = za_min32(by[0], y[i]), by[1] = za_max32(by[1], y[i]);
-    }
+    /* four independent pairs, stored once (stores through bx, by may alias x, y) */
+    const int32_t x0 = za_min32(za_min32(x[0], x[1]), za_min32(x[2], x[3]));
+    const int32_t x1 = za_max32(za_max32(x[0], x[1]), za_max32(x[2], x[3]));
+    const int32_t y0 = za_min32(za_min32(y[0], y[1]), za_min32(y[2], y[3]));
+    const int32_t y1 = za_max32(za_max32(y[0], y[1]), za_max32(y[2], y[3]));
+    bx[0] = x0, bx[1] = x1, by[0] = y0, by[1] = y1;
 }
 
 int za_thin_is(const int32_t x[4], const int32_t y[4])
