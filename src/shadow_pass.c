@@ -27,7 +27,8 @@ typedef struct {
     int32_t tol;         /* its tolerance (tolerance()) once found, else -1 */
 } build_ctx;
 
-int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16)
+/* za_shadow_code's body, inlined into the light raster's corner codes. */
+static inline int32_t depth_code(const za_light_buf *b, int64_t z_q16)
 {
     int64_t a, c;
     if (z_q16 <= 0)
@@ -40,6 +41,8 @@ int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16)
     c = za_div_round64((a - b->inv_far) * ZA_CODE_MAX, b->inv_near - b->inv_far);
     return c < 1 ? 1 : (int32_t)c;
 }
+
+int32_t za_shadow_code(const za_light_buf *b, int64_t z_q16) { return depth_code(b, z_q16); }
 
 za_q16 za_shadow_depth(const za_light_buf *b, int32_t code)
 {
@@ -256,7 +259,7 @@ static int32_t corner_code(build_ctx *c, int32_t w)
     uint32_t i = ((uint32_t)w * 0x9E3779B1u) >> (32 - CODE_MEMO_BITS);
     if (c->memo.code[i] == 0 || c->memo.w[i] != w) {
         c->memo.w[i] = w;
-        c->memo.code[i] = za_shadow_code(c->b, za_view_h_to_q16(&c->b->view, w));
+        c->memo.code[i] = depth_code(c->b, za_view_h_to_q16(&c->b->view, w));
     }
     return c->memo.code[i];
 }
