@@ -288,6 +288,8 @@ int za_piece_culled(const za_view *v, const za_hpatch *p)
     return za_piece_culled_box(v, p, lo, hi);
 }
 
+#define SUBPX_HALF ((int64_t)1 << (15 - ZA_SUBPX_BITS)) /* half a Q24.7 unit in Q16.16 */
+
 /* A leaf's corners, cut and passed to fn.  `in` == IN_ALL: its hull lies
  * in front of the near plane and inside the four planes px = 0, px =
  * width, py = 0, py = height (outside), so each corner, a control point,
@@ -299,15 +301,17 @@ static void leaf(const za_view *v, const za_hpatch *p, int d, int in, za_leaf_fn
 {
     za_leaf l;
     int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < 4 && in == IN_ALL; i++) {
         int j = za_corner_index[i];
         int64_t px, py;
-        if (in == IN_ALL) {
-            za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
-            l.sx[i] = za_to_subpx(px);
-            l.sy[i] = za_to_subpx(py);
-            continue;
-        }
+        za_view_project(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py);
+        /* za_to_subpx of px, py >= 0: no sign to test */
+        l.sx[i] = (int32_t)((px + SUBPX_HALF) >> (16 - ZA_SUBPX_BITS));
+        l.sy[i] = (int32_t)((py + SUBPX_HALF) >> (16 - ZA_SUBPX_BITS));
+    }
+    for (int i = 0; i < 4 && in != IN_ALL; i++) {
+        int j = za_corner_index[i];
+        int64_t px, py;
         if (!za_piece_vertex(v, p->c[0][j], p->c[1][j], p->c[2][j], &px, &py, &l.sx[i], &l.sy[i])) {
             ++*dropped;
             return;
