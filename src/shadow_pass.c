@@ -9,7 +9,8 @@
 
 /* The depth codes of the corners last seen, by their w (a pure function
  * of it for one light): a piece's corners are its neighbours' (2 KiB on
- * the stack; code 0: an empty slot, codes being >= 1). */
+ * the stack; w 0: an empty slot, the walk passing corners of w > w_near
+ * >= 1 only). */
 #define CODE_MEMO_BITS 8
 typedef struct {
     int32_t w[1 << CODE_MEMO_BITS], code[1 << CODE_MEMO_BITS];
@@ -257,7 +258,7 @@ void za_shadow_corner_codes(const za_light_buf *b, const za_leaf *l, int32_t z[4
 static int32_t corner_code(build_ctx *c, int32_t w)
 {
     uint32_t i = ((uint32_t)w * 0x9E3779B1u) >> (32 - CODE_MEMO_BITS);
-    if (c->memo.code[i] == 0 || c->memo.w[i] != w) {
+    if (c->memo.w[i] != w) {
         c->memo.w[i] = w;
         c->memo.code[i] = depth_code(c->b, za_view_h_to_q16(&c->b->view, w));
     }
@@ -315,7 +316,7 @@ static void clear_layers(build_ctx *c, za_light_buf *b)
     c->leaves = 0;
     c->max_depth = 0;
     for (int i = 0; i < 1 << CODE_MEMO_BITS; i++)
-        c->memo.code[i] = 0;
+        c->memo.w[i] = 0;
     /* only where the last drawing (or other use, za_shadow_layers_used)
      * left texels: a static buffer starts empty, its box at texel (0, 0) */
     for (int32_t y = b->drawn_box[2]; y <= b->drawn_box[3]; y++)
