@@ -164,12 +164,55 @@ static int64_t bias(int64_t s, int own)
 }
 
 /* The depth code of a sample inside t: round(num / area) of num =
- * s (sum of each edge's value times the code at the corner opposite) +
- * area / 2 (1/z is affine on screen, so barycentric interpolation is
- * exact; inside, num >= 0 and this is za_div_round64's rounding). */
-static inline int32_t tri_code(const tri *t, int64_t sum)
+ * s_sum (the sum of each edge's value times the code at the corner
+ * opposite, taken in t's direction s) + area / 2 (1/z is affine on
+ * screen, so barycentric interpolation is exact; inside, num >= 0 and
+ * this is za_div_round64's rounding). */
+static inline int32_t tri_code(const tri *t, int64_t s_sum)
 {
-    return za_max32((int32_t)((uint64_t)(t->s * sum + t->area / 2) / (uint64_t)t->area), 1);
+    return za_max32((int32_t)((uint64_t)(s_sum + t->area / 2) / (uint64_t)t->area), 1);
+}
+
+/* The samples of a piece's triangles t (drawn: in) at the texel centres
+ * of box, raster_piece's; `one` (a constant at each call): both drawn in
+ * one orientation s, whose cross products are taken with v = s (y - py),
+ * so that each is s e already and its tests need no product by s. */
+static ZA_ALWAYS_INLINE int sample_box(build_ctx *c, const int32_t *x, const int32_t *y, const int32_t *z,
+                                       const tri t[2], const int in[2], const int32_t box[4], uint32_t tag, int one)
+{
+    const int64_t sv = one ? t[0].s : 1, s0 = one ? 1 : t[0].s, s1 = one ? 1 : t[1].s;
+    int n = 0;
+    for (int32_t ty = box[2]; ty <= box[3]; ty++) {
+        const int32_t py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+        const int64_t v0 = sv * (y[0] - py), v1 = sv * (y[1] - py), v2 = sv * (y[2] - py), v3 = sv * (y[3] - py);
+        uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
+        for (int32_t tx = box[0]; tx <= box[1]; tx++) {
+            const int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
+            const int64_t u0 = x[0] - px, u1 = x[1] - px, u2 = x[2] - px, u3 = x[3] - px;
+            /* za_edge_fn(a, b, p) = (a - p) x (b - p) */
+            const int64_t e20 = u2 * v0 - v2 * u0;
+            /* both drawn in one orientation (a convex piece, most): the
+             * diagonal's two tests (bias(s) + bias(-s) = 1) take each
+             * centre for exactly one side, so only that triangle's edges
+             * are found there */
+            const int first = !one || s0 * e20 - t[0].b[1] >= 0;
+            if (in[0] && first) {
+                const int64_t e01 = u0 * v1 - v0 * u1, e12 = u1 * v2 - v1 * u2;
+                if (((s0 * e12 - t[0].b[0]) | (s0 * e20 - t[0].b[1]) | (s0 * e01 - t[0].b[2])) >= 0) {
+                    deposit(c, &up[tx], &lo[tx], tri_code(&t[0], s0 * (e12 * z[0] + e20 * z[1] + e01 * z[2])), tag);
+                    n++;
+                }
+            }
+            if (in[1] && (!one || !first)) {
+                const int64_t e23 = u2 * v3 - v2 * u3, e30 = u3 * v0 - v3 * u0;
+                if (((s1 * e23 - t[1].b[0]) | (s1 * e30 - t[1].b[1]) | (-s1 * e20 - t[1].b[2])) >= 0) {
+                    deposit(c, &up[tx], &lo[tx], tri_code(&t[1], s1 * (e23 * z[0] + e30 * z[2] - e20 * z[3])), tag);
+                    n++;
+                }
+            }
+        }
+    }
+    return n;
 }
 
 /* A piece's two triangles (P00 P03 P33, P00 P33 P30) point-sampled at the
@@ -190,7 +233,7 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
     int32_t box[4];
     int32_t *db = c->b->drawn_box;
     /* the canonical edges 0->1, 1->2, 2->0 (the diagonal), 2->3, 3->0 */
-    int o20 = owns_edge(x, y, 2, 0), n = 0, in[2], one;
+    int o20 = owns_edge(x, y, 2, 0), in[2], one;
     in[0] = tri_drawn(&t[0], x, y, 1, 2, area0, small);
     in[1] = tri_drawn(&t[1], x, y, 2, 3, za_edge_fn(x[0], y[0], x[2], y[2], x[3], y[3]), small);
     if (in[0] && in[1])
@@ -211,37 +254,8 @@ static int raster_piece(build_ctx *c, const int32_t *x, const int32_t *y, const 
         t[1].b[2] = bias(-t[1].s, o20);
     db[0] = za_min32(db[0], box[0]), db[1] = za_max32(db[1], box[1]);
     db[2] = za_min32(db[2], box[2]), db[3] = za_max32(db[3], box[3]);
-    /* both drawn, in the same orientation (a convex piece, most): the
-     * diagonal's two tests (bias(s) + bias(-s) = 1) take each centre for
-     * exactly one side, so only that triangle's edges are found there */
     one = in[0] && in[1] && t[0].s == t[1].s;
-    for (int32_t ty = box[2]; ty <= box[3]; ty++) {
-        const int32_t py = ty * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-        const int64_t v0 = y[0] - py, v1 = y[1] - py, v2 = y[2] - py, v3 = y[3] - py;
-        uint32_t *up = &c->upper[ty * ZA_LIGHT_SIZE], *lo = &c->lower[ty * ZA_LIGHT_SIZE];
-        for (int32_t tx = box[0]; tx <= box[1]; tx++) {
-            const int32_t px = tx * ZA_SUBPX_ONE + ZA_SUBPX_ONE / 2;
-            const int64_t u0 = x[0] - px, u1 = x[1] - px, u2 = x[2] - px, u3 = x[3] - px;
-            /* za_edge_fn(a, b, p) = (a - p) x (b - p) */
-            const int64_t e20 = u2 * v0 - v2 * u0;
-            const int first = !one || t[0].s * e20 - t[0].b[1] >= 0;
-            if (in[0] && first) {
-                const int64_t s = t[0].s, e01 = u0 * v1 - v0 * u1, e12 = u1 * v2 - v1 * u2;
-                if (((s * e12 - t[0].b[0]) | (s * e20 - t[0].b[1]) | (s * e01 - t[0].b[2])) >= 0) {
-                    deposit(c, &up[tx], &lo[tx], tri_code(&t[0], e12 * z[0] + e20 * z[1] + e01 * z[2]), tag);
-                    n++;
-                }
-            }
-            if (in[1] && (!one || !first)) {
-                const int64_t s = t[1].s, e23 = u2 * v3 - v2 * u3, e30 = u3 * v0 - v3 * u0;
-                if (((s * e23 - t[1].b[0]) | (s * e30 - t[1].b[1]) | (-s * e20 - t[1].b[2])) >= 0) {
-                    deposit(c, &up[tx], &lo[tx], tri_code(&t[1], e23 * z[0] + e30 * z[2] - e20 * z[3]), tag);
-                    n++;
-                }
-            }
-        }
-    }
-    return n;
+    return one ? sample_box(c, x, y, z, t, in, box, tag, 1) : sample_box(c, x, y, z, t, in, box, tag, 0);
 }
 
 void za_shadow_layers_used(za_light_buf *b)
