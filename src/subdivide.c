@@ -208,9 +208,11 @@ static int outside(const za_view *v, const za_hpatch *p, const int32_t lo[3], co
  * the hull of its control points, in homogeneous space as in the image).
  * Decisions are those of projecting all 16 points, bit for bit; the box of
  * the points settles most nodes with a handful of products and divisions,
- * and its ancestors' (*in, as outside) most of the culling. */
+ * and its ancestors' (*in, as outside) most of the culling.  *ext, when
+ * the node is found BIG in front: the corners' extent that showed it, or
+ * one at most `fits` (proj_extent's). */
 static int classify(const za_view *v, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int64_t fits,
-                    int *in)
+                    int *in, int64_t *ext)
 {
     if (*in != IN_ALL && outside(v, p, lo, hi, in)) /* (inside every plane: most nodes) */
         return NODE_CULL;
@@ -221,7 +223,7 @@ static int classify(const za_view *v, const za_hpatch *p, const int32_t lo[3], c
     }
     if (box_extent(v, lo, hi, 0) <= fits && box_extent(v, lo, hi, 1) <= fits)
         return NODE_FITS;
-    if (corner_extent(v, p, 0) > fits || corner_extent(v, p, 1) > fits)
+    if ((*ext = corner_extent(v, p, 0)) > fits || (*ext = corner_extent(v, p, 1)) > fits)
         return NODE_BIG;
     return proj_extent(v, p, 0) <= fits && proj_extent(v, p, 1) <= fits ? NODE_FITS : NODE_BIG;
 }
@@ -345,12 +347,54 @@ typedef struct {
     za_sizing *out;
 } walk;
 
-/* p's box in lo, hi (za_hull_box). */
-static void walk_rec(const walk *w, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int d, int in)
+/* Where a node inside the view is more than this many times too big by
+ * its corners, its quadrants (about half as big) are tried by their
+ * corners before their boxes are found (walk_corners): most are big, and
+ * their boxes are not needed. */
+#define CORNERS_FIRST 2
+
+static void walk_rec(const walk *w, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int d, int in);
+
+/* p (depth d, `in`, found big by its corners' extent ext) split, its
+ * quadrants walked. */
+static ZA_ALWAYS_INLINE void split(const walk *w, const za_hpatch *p, int d, int in, int64_t ext);
+
+/* A quadrant inside the view (IN_ALL) below the cap: split when its
+ * corners show it big, with no box found; else walked by its box (the
+ * box's extent is at least the exact one, the corners' at most: the two
+ * never disagree, so their order is free). */
+static void walk_corners(const walk *w, const za_hpatch *p, int d)
+{
+    int64_t ext;
+    int32_t lo[3], hi[3];
+    if (d < w->cap && ((ext = corner_extent(w->v, p, 0)) > w->fits || (ext = corner_extent(w->v, p, 1)) > w->fits)) {
+        split(w, p, d, IN_ALL, ext);
+        return;
+    }
+    za_hull_box(p, lo, hi);
+    walk_rec(w, p, lo, hi, d, IN_ALL);
+}
+
+static ZA_ALWAYS_INLINE void split(const walk *w, const za_hpatch *p, int d, int in, int64_t ext)
 {
     za_hpatch q[4];
     int32_t lo4[4][3], hi4[4][3];
-    int k = classify(w->v, p, lo, hi, w->fits, &in);
+    za_split4(p, q);
+    if (in == IN_ALL && ext > CORNERS_FIRST * w->fits) {
+        for (int i = 0; i < 4; i++)
+            walk_corners(w, &q[i], d + 1);
+        return;
+    }
+    za_hull_box4(q, lo4, hi4);
+    for (int i = 0; i < 4; i++)
+        walk_rec(w, &q[i], lo4[i], hi4[i], d + 1, in);
+}
+
+/* p's box in lo, hi (za_hull_box). */
+static void walk_rec(const walk *w, const za_hpatch *p, const int32_t lo[3], const int32_t hi[3], int d, int in)
+{
+    int64_t ext = 0;
+    int k = classify(w->v, p, lo, hi, w->fits, &in, &ext);
     if (k == NODE_CULL)
         return;
     if (k == NODE_FITS || d == w->cap) {
@@ -367,10 +411,7 @@ static void walk_rec(const walk *w, const za_hpatch *p, const int32_t lo[3], con
         out->depth = za_max32(out->depth, d);
         return;
     }
-    za_split4(p, q);
-    za_hull_box4(q, lo4, hi4);
-    for (int i = 0; i < 4; i++)
-        walk_rec(w, &q[i], lo4[i], hi4[i], d + 1, in);
+    split(w, p, d, in, ext);
 }
 
 void za_subdiv_walk_px(const za_view *v, const za_hpatch *p, int cap, int piece_px, za_leaf_fn fn, void *ctx,
