@@ -424,6 +424,11 @@ static void sample_range(int64_t a0, int64_t a1, int n, int64_t j, int *lo, int 
     *hi = (int)za_min64(i1, n - 1);
 }
 
+/* A fraction over p > 0 as its floor quotient q and remainder r, 0 <= r < p. */
+typedef struct {
+    int64_t q, r;
+} plane_frac;
+
 typedef struct {
     const za_light_buf *b;
     za_soft_state *sl; /* its counts grow */
@@ -433,6 +438,8 @@ typedef struct {
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
     int has_plane;        /* texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
+    int64_t pp;           /* pq != 0: |pq|, and that fraction's steps over it a texel right, down (plane_row) */
+    plane_frac step_x, step_y;
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
     int hx, hy;           /* a disc's or a rectangle's digital shift (rev4) */
     const uint16_t *shape; /* the samples of the light (rows of the mask), n_shape of them */
@@ -441,30 +448,31 @@ typedef struct {
     int windows;          /* own_window may apply: a mask (not a segment's) read texel by texel (scan) */
 } receiver;
 
-/* The receiver's tangent plane along a row of texels, in steps of one
- * texel: its offset trunc((pnx dx - pny dy) / pq) kept as a floor quotient
- * q and remainder r (0 <= r < p) of the same fraction over p = |pq| > 0,
- * so a step adds instead of dividing. */
-typedef struct {
-    int64_t q, r, p, sq, sr; /* sq, sr: a step's quotient and remainder */
-} plane_row;
-
-static void plane_row_start(plane_row *pr, const receiver *rc, int64_t dx, int64_t dy)
+/* The receiver's tangent plane over texels, in steps of one texel: its
+ * offset trunc((pnx dx - pny dy) / pq) kept as the same fraction over p =
+ * |pq| > 0 (plane_frac), so a step adds instead of dividing. */
+static plane_frac plane_frac_of(int64_t m, int64_t p)
 {
-    int64_t sg = rc->pq > 0 ? 1 : -1, m = sg * (rc->pnx * dx - rc->pny * dy), st = sg * rc->pnx * TEXEL;
-    pr->p = sg * rc->pq;
-    pr->q = za_div_floor64(m, pr->p);
-    pr->r = m - pr->q * pr->p;
-    pr->sq = za_div_floor64(st, pr->p);
-    pr->sr = st - pr->sq * pr->p;
+    plane_frac f;
+    f.q = za_div_floor64(m, p);
+    f.r = m - f.q * p;
+    return f;
 }
 
-static void plane_row_step(plane_row *pr)
+/* The fraction at texel offset (dx, dy), Q.8. */
+static plane_frac plane_row_start(const receiver *rc, int64_t dx, int64_t dy)
 {
-    pr->q += pr->sq;
-    pr->r += pr->sr;
-    if (pr->r >= pr->p)
-        pr->r -= pr->p, pr->q++;
+    const int64_t sg = rc->pq > 0 ? 1 : -1;
+    return plane_frac_of(sg * (rc->pnx * dx - rc->pny * dy), rc->pp);
+}
+
+/* *f one step on (step_x or step_y). */
+static void plane_row_step(plane_frac *f, plane_frac step, int64_t p)
+{
+    f->q += step.q;
+    f->r += step.r;
+    if (f->r >= p)
+        f->r -= p, f->q++;
 }
 
 /* A plane offset in codes, clamped to +-ZA_CODE_MAX. */
@@ -1049,15 +1057,19 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
     int hit = 0;
-    if (x0 > x1)
+    plane_frac down = {0, 0}; /* the plane at the row's first texel, stepped down the rows (side 1) */
+    if (x0 > x1 || y0 > y1)
         return 0;
+    if (step)
+        down = plane_row_start(rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x,
+                               (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y);
     for (int y = y0; y <= y1; y += rc->side_y) {
         const int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
         const int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
         const uint32_t *rows[2] = {&rc->b->upper[sy * ZA_LIGHT_SIZE], &rc->b->lower[sy * ZA_LIGHT_SIZE]};
-        plane_row pr = {0, 0, 1, 0, 0};
+        plane_frac pr = down;
         if (step)
-            plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
+            plane_row_step(&down, rc->step_y, rc->pp);
         for (int x = x0; x <= x1;) {
             struct {
                 int x, k;
@@ -1083,7 +1095,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                         if (in1)
                             run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
                     }
-                    plane_row_step(&pr);
+                    plane_row_step(&pr, rc->step_x, rc->pp);
                 }
             } else {
                 for (int b = 0; b < SCAN_RUN && x <= x1; b++, x += rc->side)
@@ -1111,8 +1123,8 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                     block_fossum(rc, bx, y, t, cover, f);
             }
         }
-        rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1);
     }
+    rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1) * (uint64_t)((y1 - y0) / rc->side_y + 1);
     return hit;
 }
 
@@ -1385,6 +1397,12 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
     rc->pq = mul_shr(den, rc->sl->da_q16, 22);
     if (k < 0)
         rc->pq = -rc->pq;
+    if (rc->pq != 0) { /* the steps of scan_layers' rows and columns, found once */
+        const int64_t sg = rc->pq > 0 ? 1 : -1;
+        rc->pp = sg * rc->pq;
+        rc->step_x = plane_frac_of(sg * rc->pnx * TEXEL, rc->pp);
+        rc->step_y = plane_frac_of(-sg * rc->pny * TEXEL, rc->pp);
+    }
 }
 
 /* The samples c in [0, n) with a + s c <= 0, as bits (n <= 64). */
