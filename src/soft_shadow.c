@@ -502,7 +502,7 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
 }
 
 /* is_blocker (below) with the plane (rc->pq != 0) at pl codes there. */
-static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
+static ZA_ALWAYS_INLINE int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
 {
     int32_t c = za_layer_code(t);
     if (c > rc->c0_own + pl)
@@ -725,10 +725,11 @@ static int segment_open(const uint16_t *mask, int64_t ey0, int64_t ey1)
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
-/* The rim marks (RIM_FOUND, RIM_OPEN) of the cell holding texel (x, y). */
+/* The rim marks (RIM_FOUND, RIM_OPEN) of the cell holding texel (x, y),
+ * inside the buffer (unsigned: the quotients without a sign's fix-up). */
 static uint8_t cell_rims(const za_soft_state *sl, int x, int y)
 {
-    return sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL];
+    return sl->rims[(unsigned)y / ZA_SOFT_CELL * ZA_SOFT_CELLS + (unsigned)x / ZA_SOFT_CELL];
 }
 
 /* The block of rc->side x rc->side_y texels from texel (x, y), its texel
@@ -1077,7 +1078,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             } run[2 * SCAN_RUN];
             int n = 0;
             if (step) { /* (side 1: texel x itself) */
-                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
+                for (const int xe = za_min32(x + SCAN_RUN - 1, x1); x <= xe; x++) {
                     /* a code no blocker there exceeds (blocker_at): the
                      * lesser threshold plus the plane's floor quotient,
                      * unclamped, at most blocker_at's least code with its
