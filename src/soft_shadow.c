@@ -808,7 +808,9 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
      * and or_rect are monotonic), which needs no rectangle of its own.
      * The bridged one along x lies in the square's rows, the one along y
      * in its columns: where those hold no sample not set yet (an umbra's
-     * blockers, mostly), its bridges need not be found. */
+     * blockers, mostly), its bridges need not be found.  The columns are
+     * tested once the one along x is drawn, which holds the square's image
+     * too: the test sees those samples set. */
     {
         int64_t xlo = on_light(ex0, sx), xhi = on_light(ex1, sx), ylo = on_light(ey0, sy), yhi = on_light(ey1, sy);
         int64_t cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
@@ -816,13 +818,13 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
         sample_range(xlo, xhi, FINE, rc->jx, &c_lo, &c_hi);
         sample_range(ylo, yhi, FINE, rc->jy, &r_lo, &r_hi);
         along_x = rows_open(rc, mask, r_lo, r_hi);
-        along_y = cols_open(rc, mask, c_lo, c_hi);
         if (along_x) {
             bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
             bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
             sample_range(xlo, xhi, FINE, rc->jx, &cb_lo, &cb_hi);
             or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
         }
+        along_y = cols_open(rc, mask, c_lo, c_hi);
         if (along_y) {
             bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
             bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
