@@ -558,21 +558,36 @@ static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, 
     return c > rc->cr + za_max64(pl, 0);
 }
 
-/* The code of a texel in the layer tagged like `tag` at the block of
- * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
- * sides) that carries a blocker's image (carries), or 0; d is the block's
- * distance (for the threshold). */
-static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
+/* The texel a block of rc->side x rc->side_y texels is read by (at + half
+ * its sides), and its centre's offset from the receiver (Q.8). */
+typedef struct {
+    int x, y;
+    int64_t dx, dy;
+} block_texel;
+
+static block_texel block_texel_at(const receiver *rc, int x, int y)
 {
+    block_texel t;
+    t.x = x + (rc->side >> 1), t.y = y + (rc->side_y >> 1); /* (sides >= 1) */
+    t.dx = (int64_t)t.x * TEXEL + HALF_TEXEL - rc->pos_x, t.dy = (int64_t)t.y * TEXEL + HALF_TEXEL - rc->pos_y;
+    return t;
+}
+
+/* The code of the texel in the layer tagged like `tag` at the block (ux,
+ * uy) blocks from the one read by bt that carries a blocker's image
+ * (carries), or 0; d is the block's distance (for the threshold). */
+static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, const block_texel *bt, int ux, int uy, int d,
+                                             uint32_t tag)
+{
+    const int x = bt->x + ux * rc->side, y = bt->y + uy * rc->side_y;
     uint32_t up, lo;
     int64_t dx, dy;
-    x += rc->side >> 1, y += rc->side_y >> 1; /* (sides >= 1) */
-    if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
+    if ((unsigned)x >= ZA_LIGHT_SIZE || (unsigned)y >= ZA_LIGHT_SIZE)
         return 0;
     up = rc->b->upper[y * ZA_LIGHT_SIZE + x], lo = rc->b->lower[y * ZA_LIGHT_SIZE + x];
     if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag)
         return 0;
-    dx = (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, dy = (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y;
+    dx = bt->dx + (int64_t)ux * rc->side * TEXEL, dy = bt->dy + (int64_t)uy * rc->side_y * TEXEL;
     for (int k = 0; k < 2; k++) {
         const uint32_t t = k ? lo : up;
         if ((t & ZA_TAG_BITS) == tag && carries(rc, t, dx, dy, d))
@@ -776,11 +791,13 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
          * foot, where its rim texel is too near the receiver to block;
          * where every row it may reach is full, nothing to do */
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        block_texel bt;
         if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL) - (rim_y0 ? 2 * SEG_BAND : 0),
                           za_max64(ey1, cy + side_y * TEXEL) + (rim_y1 ? 2 * SEG_BAND : 0)))
             return; /* (the rows it may reach: its bridges' and a rim's widening below too) */
+        bt = block_texel_at(rc, x, y);
         {
-            int32_t nl = blocker_code(rc, x - side, y, d, tag), nr = blocker_code(rc, x + side, y, d, tag);
+            int32_t nl = blocker_code(rc, &bt, -1, 0, d, tag), nr = blocker_code(rc, &bt, 1, 0, d, tag);
             bridge(sl, rc, nl, cx - side * TEXEL, 0, &lo, &hi);
             bridge(sl, rc, nr, cx + side * TEXEL, 0, &lo, &hi);
             if (side == 1 && cover == 255) {
@@ -790,9 +807,9 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
             }
         }
         sample_range(lo, hi, SEG_N, rc->jx, &cb_lo, &cb_hi);
-        if (blocker_code(rc, x, y - side_y, d, tag))
+        if (blocker_code(rc, &bt, 0, -1, d, tag))
             ey0 = za_min64(ey0, cy - side_y * TEXEL);
-        if (blocker_code(rc, x, y + side_y, d, tag))
+        if (blocker_code(rc, &bt, 0, 1, d, tag))
             ey1 = za_max64(ey1, cy + side_y * TEXEL);
         /* a rim found sub-texel needs no filter across: all rows or none */
         if (rim_y0)
@@ -814,20 +831,21 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
     {
         int64_t xlo = on_light(ex0, sx), xhi = on_light(ex1, sx), ylo = on_light(ey0, sy), yhi = on_light(ey1, sy);
         int64_t cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        const block_texel bt = block_texel_at(rc, x, y);
         int along_x, along_y;
         sample_range(xlo, xhi, FINE, rc->jx, &c_lo, &c_hi);
         sample_range(ylo, yhi, FINE, rc->jy, &r_lo, &r_hi);
         along_x = rows_open(rc, mask, r_lo, r_hi);
         if (along_x) {
-            bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
-            bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
+            bridge(sl, rc, blocker_code(rc, &bt, -1, 0, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 1, 0, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
             sample_range(xlo, xhi, FINE, rc->jx, &cb_lo, &cb_hi);
             or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
         }
         along_y = cols_open(rc, mask, c_lo, c_hi);
         if (along_y) {
-            bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
-            bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 0, -1, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 0, 1, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
             sample_range(ylo, yhi, FINE, rc->jy, &rb_lo, &rb_hi);
             or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
         }
