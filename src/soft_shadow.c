@@ -1266,8 +1266,10 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
                            za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), 3u, mask, f) &&
                mask && mask_full(rc, mask);
     }
-    for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
-        for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL); cx++) {
+    const int cx0 = za_max32(tx * per, x0 / ZA_SOFT_CELL), cx1 = za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL);
+    const int cy0 = za_max32(ty * per, y0 / ZA_SOFT_CELL), cy1 = za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL);
+    for (int cy = cy0; cy <= cy1; cy++)
+        for (int cx = cx0; cx <= cx1; cx++) {
             int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
             const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
             int lower;
