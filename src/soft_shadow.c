@@ -438,7 +438,7 @@ typedef struct {
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
     int has_plane;        /* texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
-    int64_t pp;           /* pq != 0: |pq|, and that fraction's steps over it a texel right, down (plane_row) */
+    int64_t pp;           /* with the plane and pq != 0: |pq|, else 0; the fraction's steps over it a texel right, down (plane_row_step) */
     plane_frac step_x, step_y;
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
     int hx, hy;           /* a disc's or a rectangle's digital shift (rev4) */
@@ -545,7 +545,7 @@ static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, 
 {
     int32_t c = za_layer_code(t);
     int64_t pl;
-    if (!rc->has_plane || rc->pq == 0)
+    if (rc->pp == 0) /* (no plane, or pq == 0) */
         return is_blocker(rc, t, dx, dy, d);
     /* is_blocker's tests with the plane, found once: another patch's
      * texel nearer than the receiver's own code (no margin) carries; the
@@ -1074,7 +1074,7 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
     /* the plane stepped along the row where every texel is read */
-    const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
+    const int step = rc->side == 1 && rc->pp != 0;
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
     int hit = 0;
@@ -1375,6 +1375,7 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
     rc->c0 = za_shadow_code(rc->b, z_q16 - bias);
     rc->c1 = za_max32(za_shadow_code(rc->b, z_q16 - bias - slope) - rc->c0, 0);
     rc->has_plane = 0;
+    rc->pp = 0;
     {
         /* a hash of the receiver's position in the buffer (Q.8): the same
          * point gets the same shift on every run and every machine */
