@@ -526,11 +526,11 @@ static ZA_ALWAYS_INLINE int is_blocker(const receiver *rc, uint32_t t, int64_t d
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
+    if (rc->pp != 0) /* (the plane, pq != 0) */
+        return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
     if (!rc->has_plane)
         return own ? c > rc->c0 + rc->c1 * d : c > rc->c0;
-    if (rc->pq == 0)
-        return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
-    return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
+    return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
 }
 
 /* Whether a blocker's neighbouring texel t of the same surface (offset dx,
@@ -920,10 +920,8 @@ static inline int layer_may_block(const receiver *rc, uint32_t t, int x0, int y0
     int64_t pl;
     if (c <= rc->c0)
         return 0;
-    if (!rc->has_plane)
-        return 1;
-    if (rc->pq == 0)
-        return other && c > rc->c0_own;
+    if (rc->pp == 0) /* no plane, or pq == 0 */
+        return !rc->has_plane || (other && c > rc->c0_own);
     pl = plane_corner(rc, x0, y0, size, 0);
     return c > rc->c0_own + pl || (other && c > rc->c0 + za_max64(pl, 0));
 }
