@@ -424,6 +424,11 @@ static void sample_range(int64_t a0, int64_t a1, int n, int64_t j, int *lo, int 
     *hi = (int)za_min64(i1, n - 1);
 }
 
+/* A fraction over p > 0 as its floor quotient q and remainder r, 0 <= r < p. */
+typedef struct {
+    int64_t q, r;
+} plane_frac;
+
 typedef struct {
     const za_light_buf *b;
     za_soft_state *sl; /* its counts grow */
@@ -433,6 +438,8 @@ typedef struct {
     uint32_t patch_tag;   /* the receiver's patch, as in the layers' tags (orientation bit clear) */
     int has_plane;        /* texels against the tangent plane instead of c1: */
     int64_t pnx, pny, pq; /* plane code at offset (dx, dy) Q.8 = cr + (pnx dx - pny dy) / pq */
+    int64_t pp;           /* with the plane and pq != 0: |pq|, else 0; the fraction's steps over it a texel right, down (plane_row_step) */
+    plane_frac step_x, step_y;
     int64_t jx, jy;       /* the sample grid's shift, Q16.16 in [-1, 1) (see sample_range) */
     int hx, hy;           /* a disc's or a rectangle's digital shift (rev4) */
     const uint16_t *shape; /* the samples of the light (rows of the mask), n_shape of them */
@@ -441,30 +448,31 @@ typedef struct {
     int windows;          /* own_window may apply: a mask (not a segment's) read texel by texel (scan) */
 } receiver;
 
-/* The receiver's tangent plane along a row of texels, in steps of one
- * texel: its offset trunc((pnx dx - pny dy) / pq) kept as a floor quotient
- * q and remainder r (0 <= r < p) of the same fraction over p = |pq| > 0,
- * so a step adds instead of dividing. */
-typedef struct {
-    int64_t q, r, p, sq, sr; /* sq, sr: a step's quotient and remainder */
-} plane_row;
-
-static void plane_row_start(plane_row *pr, const receiver *rc, int64_t dx, int64_t dy)
+/* The receiver's tangent plane over texels, in steps of one texel: its
+ * offset trunc((pnx dx - pny dy) / pq) kept as the same fraction over p =
+ * |pq| > 0 (plane_frac), so a step adds instead of dividing. */
+static plane_frac plane_frac_of(int64_t m, int64_t p)
 {
-    int64_t sg = rc->pq > 0 ? 1 : -1, m = sg * (rc->pnx * dx - rc->pny * dy), st = sg * rc->pnx * TEXEL;
-    pr->p = sg * rc->pq;
-    pr->q = za_div_floor64(m, pr->p);
-    pr->r = m - pr->q * pr->p;
-    pr->sq = za_div_floor64(st, pr->p);
-    pr->sr = st - pr->sq * pr->p;
+    plane_frac f;
+    f.q = za_div_floor64(m, p);
+    f.r = m - f.q * p;
+    return f;
 }
 
-static void plane_row_step(plane_row *pr)
+/* The fraction at texel offset (dx, dy), Q.8. */
+static plane_frac plane_row_start(const receiver *rc, int64_t dx, int64_t dy)
 {
-    pr->q += pr->sq;
-    pr->r += pr->sr;
-    if (pr->r >= pr->p)
-        pr->r -= pr->p, pr->q++;
+    const int64_t sg = rc->pq > 0 ? 1 : -1;
+    return plane_frac_of(sg * (rc->pnx * dx - rc->pny * dy), rc->pp);
+}
+
+/* *f one step on (step_x or step_y). */
+static void plane_row_step(plane_frac *f, plane_frac step, int64_t p)
+{
+    f->q += step.q;
+    f->r += step.r;
+    if (f->r >= p)
+        f->r -= p, f->q++;
 }
 
 /* A plane offset in codes, clamped to +-ZA_CODE_MAX. */
@@ -494,7 +502,7 @@ static int interior(const receiver *rc, int64_t dx, int64_t dy, uint32_t tag)
 }
 
 /* is_blocker (below) with the plane (rc->pq != 0) at pl codes there. */
-static int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
+static ZA_ALWAYS_INLINE int blocker_at(const receiver *rc, uint32_t t, int64_t dx, int64_t dy, int64_t pl)
 {
     int32_t c = za_layer_code(t);
     if (c > rc->c0_own + pl)
@@ -518,11 +526,11 @@ static ZA_ALWAYS_INLINE int is_blocker(const receiver *rc, uint32_t t, int64_t d
 {
     int32_t c = za_layer_code(t);
     int own = (t & ZA_TAG_PATCH) == rc->patch_tag;
+    if (rc->pp != 0) /* (the plane, pq != 0) */
+        return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
     if (!rc->has_plane)
         return own ? c > rc->c0 + rc->c1 * d : c > rc->c0;
-    if (rc->pq == 0)
-        return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
-    return blocker_at(rc, t, dx, dy, plane_at(rc, dx, dy));
+    return own ? 0 : c > rc->c0_own; /* the plane passes through the light */
 }
 
 /* Whether a blocker's neighbouring texel t of the same surface (offset dx,
@@ -537,7 +545,7 @@ static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, 
 {
     int32_t c = za_layer_code(t);
     int64_t pl;
-    if (!rc->has_plane || rc->pq == 0)
+    if (rc->pp == 0) /* (no plane, or pq == 0) */
         return is_blocker(rc, t, dx, dy, d);
     /* is_blocker's tests with the plane, found once: another patch's
      * texel nearer than the receiver's own code (no margin) carries; the
@@ -550,21 +558,36 @@ static ZA_ALWAYS_INLINE int carries(const receiver *rc, uint32_t t, int64_t dx, 
     return c > rc->cr + za_max64(pl, 0);
 }
 
-/* The code of a texel in the layer tagged like `tag` at the block of
- * rc->side x rc->side_y texels from texel (x, y) (its texel at + half the
- * sides) that carries a blocker's image (carries), or 0; d is the block's
- * distance (for the threshold). */
-static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, int x, int y, int d, uint32_t tag)
+/* The texel a block of rc->side x rc->side_y texels is read by (at + half
+ * its sides), and its centre's offset from the receiver (Q.8). */
+typedef struct {
+    int x, y;
+    int64_t dx, dy;
+} block_texel;
+
+static block_texel block_texel_at(const receiver *rc, int x, int y)
 {
+    block_texel t;
+    t.x = x + (rc->side >> 1), t.y = y + (rc->side_y >> 1); /* (sides >= 1) */
+    t.dx = (int64_t)t.x * TEXEL + HALF_TEXEL - rc->pos_x, t.dy = (int64_t)t.y * TEXEL + HALF_TEXEL - rc->pos_y;
+    return t;
+}
+
+/* The code of the texel in the layer tagged like `tag` at the block (ux,
+ * uy) blocks from the one read by bt that carries a blocker's image
+ * (carries), or 0; d is the block's distance (for the threshold). */
+static ZA_ALWAYS_INLINE int32_t blocker_code(const receiver *rc, const block_texel *bt, int ux, int uy, int d,
+                                             uint32_t tag)
+{
+    const int x = bt->x + ux * rc->side, y = bt->y + uy * rc->side_y;
     uint32_t up, lo;
     int64_t dx, dy;
-    x += rc->side >> 1, y += rc->side_y >> 1; /* (sides >= 1) */
-    if (x < 0 || y < 0 || x >= ZA_LIGHT_SIZE || y >= ZA_LIGHT_SIZE)
+    if ((unsigned)x >= ZA_LIGHT_SIZE || (unsigned)y >= ZA_LIGHT_SIZE)
         return 0;
     up = rc->b->upper[y * ZA_LIGHT_SIZE + x], lo = rc->b->lower[y * ZA_LIGHT_SIZE + x];
     if ((up & ZA_TAG_BITS) != tag && (lo & ZA_TAG_BITS) != tag)
         return 0;
-    dx = (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x, dy = (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y;
+    dx = bt->dx + (int64_t)ux * rc->side * TEXEL, dy = bt->dy + (int64_t)uy * rc->side_y * TEXEL;
     for (int k = 0; k < 2; k++) {
         const uint32_t t = k ? lo : up;
         if ((t & ZA_TAG_BITS) == tag && carries(rc, t, dx, dy, d))
@@ -717,10 +740,11 @@ static int segment_open(const uint16_t *mask, int64_t ey0, int64_t ey1)
 /* Half the side (Q.8 texels) of the square of area cover / 255 texels. */
 static int64_t covered_half(int cover) { return (int64_t)za_isqrt64((uint64_t)cover * 16384 / 255); }
 
-/* The rim marks (RIM_FOUND, RIM_OPEN) of the cell holding texel (x, y). */
+/* The rim marks (RIM_FOUND, RIM_OPEN) of the cell holding texel (x, y),
+ * inside the buffer (unsigned: the quotients without a sign's fix-up). */
 static uint8_t cell_rims(const za_soft_state *sl, int x, int y)
 {
-    return sl->rims[y / ZA_SOFT_CELL * ZA_SOFT_CELLS + x / ZA_SOFT_CELL];
+    return sl->rims[(unsigned)y / ZA_SOFT_CELL * ZA_SOFT_CELLS + (unsigned)x / ZA_SOFT_CELL];
 }
 
 /* The block of rc->side x rc->side_y texels from texel (x, y), its texel
@@ -767,11 +791,13 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
          * foot, where its rim texel is too near the receiver to block;
          * where every row it may reach is full, nothing to do */
         int64_t lo = on_light(ex0, sx), hi = on_light(ex1, sx), cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        block_texel bt;
         if (!segment_open(mask, za_min64(ey0, cy - side_y * TEXEL) - (rim_y0 ? 2 * SEG_BAND : 0),
                           za_max64(ey1, cy + side_y * TEXEL) + (rim_y1 ? 2 * SEG_BAND : 0)))
             return; /* (the rows it may reach: its bridges' and a rim's widening below too) */
+        bt = block_texel_at(rc, x, y);
         {
-            int32_t nl = blocker_code(rc, x - side, y, d, tag), nr = blocker_code(rc, x + side, y, d, tag);
+            int32_t nl = blocker_code(rc, &bt, -1, 0, d, tag), nr = blocker_code(rc, &bt, 1, 0, d, tag);
             bridge(sl, rc, nl, cx - side * TEXEL, 0, &lo, &hi);
             bridge(sl, rc, nr, cx + side * TEXEL, 0, &lo, &hi);
             if (side == 1 && cover == 255) {
@@ -781,9 +807,9 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
             }
         }
         sample_range(lo, hi, SEG_N, rc->jx, &cb_lo, &cb_hi);
-        if (blocker_code(rc, x, y - side_y, d, tag))
+        if (blocker_code(rc, &bt, 0, -1, d, tag))
             ey0 = za_min64(ey0, cy - side_y * TEXEL);
-        if (blocker_code(rc, x, y + side_y, d, tag))
+        if (blocker_code(rc, &bt, 0, 1, d, tag))
             ey1 = za_max64(ey1, cy + side_y * TEXEL);
         /* a rim found sub-texel needs no filter across: all rows or none */
         if (rim_y0)
@@ -799,24 +825,27 @@ static void block_soft(const receiver *rc, int x, int y, int d, uint32_t texel, 
      * and or_rect are monotonic), which needs no rectangle of its own.
      * The bridged one along x lies in the square's rows, the one along y
      * in its columns: where those hold no sample not set yet (an umbra's
-     * blockers, mostly), its bridges need not be found. */
+     * blockers, mostly), its bridges need not be found.  The columns are
+     * tested once the one along x is drawn, which holds the square's image
+     * too: the test sees those samples set. */
     {
         int64_t xlo = on_light(ex0, sx), xhi = on_light(ex1, sx), ylo = on_light(ey0, sy), yhi = on_light(ey1, sy);
         int64_t cx = (ex0 + ex1) / 2, cy = (ey0 + ey1) / 2;
+        const block_texel bt = block_texel_at(rc, x, y);
         int along_x, along_y;
         sample_range(xlo, xhi, FINE, rc->jx, &c_lo, &c_hi);
         sample_range(ylo, yhi, FINE, rc->jy, &r_lo, &r_hi);
         along_x = rows_open(rc, mask, r_lo, r_hi);
-        along_y = cols_open(rc, mask, c_lo, c_hi);
         if (along_x) {
-            bridge(sl, rc, blocker_code(rc, x - side, y, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
-            bridge(sl, rc, blocker_code(rc, x + side, y, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
+            bridge(sl, rc, blocker_code(rc, &bt, -1, 0, d, tag), cx - side * TEXEL, 0, &xlo, &xhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 1, 0, d, tag), cx + side * TEXEL, 0, &xlo, &xhi);
             sample_range(xlo, xhi, FINE, rc->jx, &cb_lo, &cb_hi);
             or_rect(rc, mask, cb_lo, cb_hi, r_lo, r_hi);
         }
+        along_y = cols_open(rc, mask, c_lo, c_hi);
         if (along_y) {
-            bridge(sl, rc, blocker_code(rc, x, y - side_y, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
-            bridge(sl, rc, blocker_code(rc, x, y + side_y, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 0, -1, d, tag), cy - side_y * TEXEL, 1, &ylo, &yhi);
+            bridge(sl, rc, blocker_code(rc, &bt, 0, 1, d, tag), cy + side_y * TEXEL, 1, &ylo, &yhi);
             sample_range(ylo, yhi, FINE, rc->jy, &rb_lo, &rb_hi);
             or_rect(rc, mask, c_lo, c_hi, rb_lo, rb_hi);
         }
@@ -891,10 +920,8 @@ static inline int layer_may_block(const receiver *rc, uint32_t t, int x0, int y0
     int64_t pl;
     if (c <= rc->c0)
         return 0;
-    if (!rc->has_plane)
-        return 1;
-    if (rc->pq == 0)
-        return other && c > rc->c0_own;
+    if (rc->pp == 0) /* no plane, or pq == 0 */
+        return !rc->has_plane || (other && c > rc->c0_own);
     pl = plane_corner(rc, x0, y0, size, 0);
     return c > rc->c0_own + pl || (other && c > rc->c0 + za_max64(pl, 0));
 }
@@ -1045,19 +1072,23 @@ static int block_quad(const receiver *rc, int gx, int gy, uint16_t *mask)
 static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsigned which, uint16_t *mask, fossum_sum *f)
 {
     /* the plane stepped along the row where every texel is read */
-    const int step = rc->side == 1 && rc->has_plane && rc->pq != 0;
+    const int step = rc->side == 1 && rc->pp != 0;
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
     int hit = 0;
-    if (x0 > x1)
+    plane_frac down = {0, 0}; /* the plane at the row's first texel, stepped down the rows (side 1) */
+    if (x0 > x1 || y0 > y1)
         return 0;
+    if (step)
+        down = plane_row_start(rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x,
+                               (int64_t)y0 * TEXEL + HALF_TEXEL - rc->pos_y);
     for (int y = y0; y <= y1; y += rc->side_y) {
         const int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
         const int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
         const uint32_t *rows[2] = {&rc->b->upper[sy * ZA_LIGHT_SIZE], &rc->b->lower[sy * ZA_LIGHT_SIZE]};
-        plane_row pr = {0, 0, 1, 0, 0};
+        plane_frac pr = down;
         if (step)
-            plane_row_start(&pr, rc, (int64_t)x0 * TEXEL + HALF_TEXEL - rc->pos_x, dy);
+            plane_row_step(&down, rc->step_y, rc->pp);
         for (int x = x0; x <= x1;) {
             struct {
                 int x, k;
@@ -1065,7 +1096,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
             } run[2 * SCAN_RUN];
             int n = 0;
             if (step) { /* (side 1: texel x itself) */
-                for (int b = 0; b < SCAN_RUN && x <= x1; b++, x++) {
+                for (const int xe = za_min32(x + SCAN_RUN - 1, x1); x <= xe; x++) {
                     /* a code no blocker there exceeds (blocker_at): the
                      * lesser threshold plus the plane's floor quotient,
                      * unclamped, at most blocker_at's least code with its
@@ -1083,7 +1114,7 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                         if (in1)
                             run[n].x = x, run[n].k = 1, run[n].pl = pl, n++;
                     }
-                    plane_row_step(&pr);
+                    plane_row_step(&pr, rc->step_x, rc->pp);
                 }
             } else {
                 for (int b = 0; b < SCAN_RUN && x <= x1; b++, x += rc->side)
@@ -1111,8 +1142,8 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                     block_fossum(rc, bx, y, t, cover, f);
             }
         }
-        rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1);
     }
+    rc->sl->texels += 2 * (uint64_t)((x1 - x0) / rc->side + 1) * (uint64_t)((y1 - y0) / rc->side_y + 1);
     return hit;
 }
 
@@ -1233,8 +1264,10 @@ static int scan_tile(const receiver *rc, int tx, int ty, int x0, int x1, int y0,
                            za_min32(y1, ty * ZA_SOFT_TILE + ZA_SOFT_TILE - 1), 3u, mask, f) &&
                mask && mask_full(rc, mask);
     }
-    for (int cy = za_max32(ty * per, y0 / ZA_SOFT_CELL); cy <= za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL); cy++)
-        for (int cx = za_max32(tx * per, x0 / ZA_SOFT_CELL); cx <= za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL); cx++) {
+    const int cx0 = za_max32(tx * per, x0 / ZA_SOFT_CELL), cx1 = za_min32(tx * per + per - 1, x1 / ZA_SOFT_CELL);
+    const int cy0 = za_max32(ty * per, y0 / ZA_SOFT_CELL), cy1 = za_min32(ty * per + per - 1, y1 / ZA_SOFT_CELL);
+    for (int cy = cy0; cy <= cy1; cy++)
+        for (int cx = cx0; cx <= cx1; cx++) {
             int gx = cx * ZA_SOFT_CELL, gy = cy * ZA_SOFT_CELL;
             const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
             int lower;
@@ -1340,6 +1373,7 @@ static void receiver_at(receiver *rc, const za_light_buf *b, za_soft_state *sl, 
     rc->c0 = za_shadow_code(rc->b, z_q16 - bias);
     rc->c1 = za_max32(za_shadow_code(rc->b, z_q16 - bias - slope) - rc->c0, 0);
     rc->has_plane = 0;
+    rc->pp = 0;
     {
         /* a hash of the receiver's position in the buffer (Q.8): the same
          * point gets the same shift on every run and every machine */
@@ -1385,6 +1419,12 @@ static void receiver_plane(receiver *rc, const int64_t nl[3], const za_q16 e[3])
     rc->pq = mul_shr(den, rc->sl->da_q16, 22);
     if (k < 0)
         rc->pq = -rc->pq;
+    if (rc->pq != 0) { /* the steps of scan_layers' rows and columns, found once */
+        const int64_t sg = rc->pq > 0 ? 1 : -1;
+        rc->pp = sg * rc->pq;
+        rc->step_x = plane_frac_of(sg * rc->pnx * TEXEL, rc->pp);
+        rc->step_y = plane_frac_of(-sg * rc->pny * TEXEL, rc->pp);
+    }
 }
 
 /* The samples c in [0, n) with a + s c <= 0, as bits (n <= 64). */
