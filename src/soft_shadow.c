@@ -1574,6 +1574,160 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
     }
 }
 
+/* ---- the receiver's own surface as its horizon (a grazing light) ---- */
+
+/* Near its terminator a curved surface shadows itself by rising a little
+ * above its tangent plane some way towards the light, while the bias that
+ * keeps it from shadowing itself hides its texels nearer than that (at
+ * grazing a texel stands for a long strip of surface, its square a poor
+ * blocker).  Each texel of the receiver's own patch is instead a point of
+ * that surface (the layers sample it at texel centres) and the surface
+ * rises to it from the receiver: it hides every ray from the receiver that
+ * passes below it within its column of the buffer.  The ray to light point
+ * (a, b) passes at dc codes nearer the offset (a s_x, b s_y) texels (light
+ * frame, y up; s = scale_x, scale_y at dc).  With m the receiver's normal
+ * across the buffer (Q.14) and t = (-m_y, m_x), a texel at offset l (light
+ * frame) hides the points with a s_x m_x + b s_y m_y <= l . m whose ray
+ * there lies in its column, t . (a s_x, b s_y) within the texel's extent w
+ * along t about t . l.  Divided by s_x (s_y / s_x = r = fy / fx at every
+ * depth): W(a, b) = a m_x + b r m_y <= (l . m) / s_x with K(a, b) = -a m_y
+ * + b r m_x in [(t . l - w) / s_x, (t . l + w) / s_x], all Q.30.  The
+ * light is cut into HORIZON_BINS strips across K, each hiding what lies
+ * below the highest texel whose column holds the strip's centre line.
+ * Not along a segment (its mask is rows of a line). */
+#define HORIZON_BINS 16
+/* only texels at least this many texel depths nearer than the receiver:
+ * nearer ones differ from it by the facets of the light's pieces and the
+ * eye's (curvature times 3 texels squared over 8), over a short distance */
+#define HORIZON_NEAR 4
+/* only where the light's lowest point is less than this (Q16.16 radians)
+ * above the tangent plane: where the bias reaches its cap (tan 16, N.L
+ * 1/16), and on up to the light's size beyond */
+#define HORIZON_ANGLE (ZA_Q16_ONE / 16)
+
+typedef struct {
+    int64_t mx, my, gy, ky;  /* m (Q.14); r m_y and r m_x (Q.14) */
+    int64_t w;               /* a texel's half extent along t, Q.22 */
+    int64_t kmax, wlo;       /* the light's half extent along K, its lowest W, Q.30 */
+    int64_t h[HORIZON_BINS]; /* per strip the highest W hidden, Q.30 (INT64_MIN: none) */
+} horizon;
+
+/* One texel of the receiver's patch at centre offset (dx, dy), Q.8
+ * (buffer, y down), dc codes nearer than the receiver: the strips whose
+ * centre lines its column holds raised to its W.  The strip j's centre
+ * line at K = kmax (2 j + 1 - BINS) / BINS. */
+static void horizon_texel(const receiver *rc, horizon *hz, int64_t dx, int64_t dy, int64_t dc)
+{
+    const int64_t s = scale_x(rc->sl, dc), lm = dx * hz->mx - dy * hz->my, lt = -dx * hz->my - dy * hz->mx;
+    int64_t span = 2 * hz->kmax;
+    int j0, j1;
+    /* (without dividing) its column beside the light, or its W below the light's lowest */
+    if (s <= 0 || ((lt < 0 ? -lt : lt) - hz->w) * 65536 > mul_shr(hz->kmax, s, 0) || lm * 65536 < -mul_shr(-hz->wlo, s, 0))
+        return;
+    j0 = (int)za_max64(-za_div_floor64(hz->kmax - ((lt - hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS, span), 0);
+    j1 = (int)za_min64(za_div_floor64(((lt + hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS - hz->kmax, span),
+                       HORIZON_BINS - 1);
+    for (int j = j0; j <= j1; j++)
+        hz->h[j] = za_max64(hz->h[j], lm * 65536 / s);
+}
+
+/* Hide the light's samples below the receiver's own surface (above): the
+ * receiver (light frame: normal nl, Q2.30, point e, Q16.16) and its
+ * tangent plane's half-plane of the light (behind_plane's k). */
+static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[3], const int64_t plane[3],
+                        uint16_t *mask)
+{
+    const za_soft_state *sl = rc->sl;
+    const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
+    const int64_t k12 = (plane[1] < 0 ? -plane[1] : plane[1]) + (plane[2] < 0 ? -plane[2] : plane[2]);
+    horizon hz;
+    int64_t ry, r, hmax = INT64_MIN, inv, col_w[N], col_k[N], w_least = INT64_MAX;
+    int32_t cmin;
+    int x0, x1, y0, y1;
+    if (sl->kind == ZA_LIGHT_SEGMENT || sl->fx_q8 <= 0 || plane[0] + k12 <= 0 ||
+        plane[0] - k12 >= mul_shr(e[2], HORIZON_ANGLE, 16))
+        return; /* a segment; the light wholly behind the plane, or high enough over it */
+    cmin = za_shadow_code(rc->b, e[2] - HORIZON_NEAR * (((int64_t)e[2] << 16) / rc->b->view.focal_q16));
+    if (sl->max_code <= cmin)
+        return;
+    ry = (sl->fy_q8 << 16) / sl->fx_q8; /* r, Q.16 */
+    hz.mx = za_asr64(nl[0], 16), hz.my = za_asr64(nl[1], 16);
+    hz.gy = za_asr64(hz.my * ry, 16), hz.ky = za_asr64(hz.mx * ry, 16);
+    hz.w = ((hz.mx < 0 ? -hz.mx : hz.mx) + (hz.my < 0 ? -hz.my : hz.my)) * HALF_TEXEL;
+    hz.kmax = ((hz.my < 0 ? -hz.my : hz.my) + (hz.ky < 0 ? -hz.ky : hz.ky)) * 65536;
+    hz.wlo = -((hz.mx < 0 ? -hz.mx : hz.mx) + (hz.gy < 0 ? -hz.gy : hz.gy)) * 65536;
+    if (hz.kmax <= 0)
+        return;
+    for (int j = 0; j < HORIZON_BINS; j++)
+        hz.h[j] = INT64_MIN;
+    /* the cells that may hold such a texel: the light's half-size at their
+     * nearest code, and a texel, from the receiver (as may_block) */
+    r = za_max64(scale_x(sl, sl->max_code - rc->cr), scale_y(sl, sl->max_code - rc->cr)) + TEXEL;
+    x0 = texel_of(rc->pos_x - r, 0, ZA_LIGHT_SIZE), x1 = texel_of(rc->pos_x + r, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1);
+    y0 = texel_of(rc->pos_y - r, 0, ZA_LIGHT_SIZE), y1 = texel_of(rc->pos_y + r, -ZA_LIGHT_SIZE, ZA_LIGHT_SIZE - 1);
+    if (x0 > x1 || y0 > y1)
+        return;
+    for (int cy = y0 / ZA_SOFT_CELL; cy <= y1 / ZA_SOFT_CELL; cy++)
+        for (int cx = x0 / ZA_SOFT_CELL; cx <= x1 / ZA_SOFT_CELL; cx++) {
+            const za_soft_bound *bd = &sl->cell[cy * ZA_SOFT_CELLS + cx];
+            const int32_t cu = za_layer_code(bd->up);
+            const uint32_t tu = bd->up & ZA_TAG_BITS, tl = bd->lo & ZA_TAG_BITS;
+            int64_t gx0 = (int64_t)cx * ZA_SOFT_CELL * TEXEL, gy0 = (int64_t)cy * ZA_SOFT_CELL * TEXEL, dx, dy, sc, lm, lt;
+            /* the layers that may hold a texel of the patch near enough the light */
+            const int k0 = tu == rc->patch_tag || tu == 1u ? 0 : 1,
+                      k1 = (tl == rc->patch_tag || tl == 1u) && za_layer_code(bd->lo) > cmin ? 1 : 0;
+            if (cu <= cmin || k0 > k1)
+                continue;
+            /* horizon_texel's tests for the whole cell (its half extent along m
+             * and t: ZA_SOFT_CELL texels'), at its nearest code's half-size,
+             * which bounds its texels' */
+            sc = scale_x(sl, cu - rc->cr);
+            dx = gx0 + ZA_SOFT_CELL * HALF_TEXEL - rc->pos_x, dy = gy0 + ZA_SOFT_CELL * HALF_TEXEL - rc->pos_y;
+            lm = dx * hz.mx - dy * hz.my, lt = -dx * hz.my - dy * hz.mx;
+            if (sc <= 0 || ((lt < 0 ? -lt : lt) - ZA_SOFT_CELL * hz.w) * 65536 > mul_shr(hz.kmax, sc, 0) ||
+                (lm + ZA_SOFT_CELL * hz.w) * 65536 < -mul_shr(-hz.wlo, sc, 0))
+                continue;
+            for (int y = cy * ZA_SOFT_CELL; y < cy * ZA_SOFT_CELL + ZA_SOFT_CELL; y++)
+                for (int x = cx * ZA_SOFT_CELL; x < cx * ZA_SOFT_CELL + ZA_SOFT_CELL; x++)
+                    for (int k = k0; k <= k1; k++) {
+                        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
+                        if (za_layer_code(t) > cmin && (t & ZA_TAG_PATCH) == rc->patch_tag)
+                            horizon_texel(rc, &hz, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                          (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
+                                          (int64_t)za_layer_code(t) - rc->cr);
+                    }
+        }
+    for (int j = 0; j < HORIZON_BINS; j++)
+        hmax = za_max64(hmax, hz.h[j]);
+    if (hmax < hz.wlo)
+        return; /* no strip hides a sample */
+    /* each sample (c, r) at light (a, b), Q16.16, as behind_plane places
+     * it: a = 512 (16 c + (rev4[r] ^ hx)) + 256 + jx / 256 - 65536, b =
+     * 65536 - 512 (16 r + (rev4[c] ^ hy)) - 256 - jy / 256, so W and K are
+     * a row's part plus a column's; its strip floor((K + kmax) BINS / (2
+     * kmax)) by a multiply (Q.40 inverse, truncated: a strip's edge may
+     * move by a unit of K) */
+    inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz.kmax);
+    for (int c = 0; c < N; c++) {
+        const int64_t ca = (int64_t)c * 8192, cb = -(int64_t)(rev4[c] ^ rc->hy) * 512;
+        col_w[c] = ca * hz.mx + cb * hz.gy, col_k[c] = -ca * hz.my + cb * hz.ky + hz.kmax;
+        w_least = za_min64(w_least, col_w[c]);
+    }
+    for (int rr = 0; rr < N; rr++) {
+        const int64_t a = (int64_t)(rev4[rr] ^ rc->hx) * 512 + 256 + za_asr64(rc->jx, 8) - 65536;
+        const int64_t bb = 65536 - (int64_t)rr * 8192 - 256 - za_asr64(rc->jy, 8);
+        const int64_t row_w = a * hz.mx + bb * hz.gy, row_k = -a * hz.my + bb * hz.ky;
+        uint32_t bits = 0;
+        if ((mask[N - 1 - rr] & rc->shape[N - 1 - rr]) == rc->shape[N - 1 - rr] || row_w + w_least > hmax)
+            continue; /* the row hidden already, or above every strip's horizon */
+        for (int c = 0; c < N; c++) {
+            const int64_t kv = za_max64(za_min64(row_k + col_k[c], 2 * hz.kmax - 1), 0);
+            bits |= (uint32_t)(row_w + col_w[c] <= hz.h[(kv * inv) >> 40]) << c;
+        }
+        mask[N - 1 - rr] |= (uint16_t)bits;
+    }
+}
+
 /* ---- thin records (light_thin.h): blockers narrower than a texel ---- */
 
 /* d reduced by one shift (both components) to under 2^24: the direction kept. */
@@ -1785,6 +1939,7 @@ static za_q1_15 soft_direct(const za_light_buf *b, za_soft_state *sl, int patch,
     receiver_at(&rc, b, sl, patch, pos_x, pos_y, e[2], bias, slope);
     receiver_plane(&rc, nl, e);
     behind_plane(&rc, plane[0], plane[1], plane[2], mask);
+    own_horizon(&rc, nl, e, plane, mask);
     contact_planes(&rc, mask);
     sl->seen_code = ZA_CODE_MAX + 1;
     thin_blockers(&rc, mask);
