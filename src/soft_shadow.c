@@ -1594,7 +1594,7 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
  * + b r m_x in [(t . l - w) / s_x, (t . l + w) / s_x], all Q.30.  The
  * light is cut into HORIZON_BINS strips across K, each hiding what lies
  * below the highest texel whose column holds the strip's centre line.
- * Not along a segment (its mask is rows of a line). */
+ * A segment is its line, b = 0. */
 #define HORIZON_BINS 16
 /* only texels at least this many texel depths nearer than the receiver:
  * nearer ones differ from it by the facets of the light's pieces and the
@@ -1631,6 +1631,58 @@ static void horizon_texel(const receiver *rc, horizon *hz, int64_t dx, int64_t d
         hz->h[j] = za_max64(hz->h[j], lm * 65536 / s);
 }
 
+/* The strip of K (Q.30, within [-kmax, kmax)) for horizon_area and
+ * horizon_segment: floor((K + kmax) BINS / (2 kmax)) by a multiply with
+ * inv = BINS 2^40 / (2 kmax), truncated (a strip's edge may move by a unit
+ * of K). */
+static int horizon_strip(const horizon *hz, int64_t k, int64_t inv)
+{
+    return (int)((za_max64(za_min64(k + hz->kmax, 2 * hz->kmax - 1), 0) * inv) >> 40);
+}
+
+/* A disc's or a rectangle's samples under their strips' horizons into the
+ * mask; hmax the highest.  Each sample (c, r) at light (a, b), Q16.16, as
+ * behind_plane places it: a = 512 (16 c + (rev4[r] ^ hx)) + 256 + jx /
+ * 256 - 65536, b = 65536 - 512 (16 r + (rev4[c] ^ hy)) - 256 - jy / 256,
+ * so W and K are a row's part plus a column's. */
+static void horizon_area(const receiver *rc, const horizon *hz, int64_t hmax, uint16_t *mask)
+{
+    const int64_t inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz->kmax);
+    int64_t col_w[N], col_k[N], w_least = INT64_MAX;
+    for (int c = 0; c < N; c++) {
+        const int64_t ca = (int64_t)c * 8192, cb = -(int64_t)(rev4[c] ^ rc->hy) * 512;
+        col_w[c] = ca * hz->mx + cb * hz->gy, col_k[c] = -ca * hz->my + cb * hz->ky;
+        w_least = za_min64(w_least, col_w[c]);
+    }
+    for (int rr = 0; rr < N; rr++) {
+        const int64_t a = (int64_t)(rev4[rr] ^ rc->hx) * 512 + 256 + za_asr64(rc->jx, 8) - 65536;
+        const int64_t bb = 65536 - (int64_t)rr * 8192 - 256 - za_asr64(rc->jy, 8);
+        const int64_t row_w = a * hz->mx + bb * hz->gy, row_k = -a * hz->my + bb * hz->ky;
+        uint32_t bits = 0;
+        if ((mask[N - 1 - rr] & rc->shape[N - 1 - rr]) == rc->shape[N - 1 - rr] || row_w + w_least > hmax)
+            continue; /* the row hidden already, or above every strip's horizon */
+        for (int c = 0; c < N; c++)
+            bits |= (uint32_t)(row_w + col_w[c] <= hz->h[horizon_strip(hz, row_k + col_k[c], inv)]) << c;
+        mask[N - 1 - rr] |= (uint16_t)bits;
+    }
+}
+
+/* A segment's samples under their strips' horizons into every row of its
+ * mask (as behind_plane): sample c at a = ((2 c + 1 - SEG_N) 65536 + jx) /
+ * SEG_N, b = 0. */
+static void horizon_segment(const receiver *rc, const horizon *hz, uint16_t *mask)
+{
+    const int64_t inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz->kmax);
+    uint64_t bits = 0;
+    for (int c = 0; c < SEG_N; c++) {
+        const int64_t a = ((int64_t)(2 * c + 1 - SEG_N) * 65536 + rc->jx) / SEG_N;
+        bits |= (uint64_t)(a * hz->mx <= hz->h[horizon_strip(hz, -a * hz->my, inv)]) << c;
+    }
+    for (int r = 0; r < SEG_ROWS; r++)
+        for (int w = 0; w < 4; w++)
+            mask[4 * r + w] |= (uint16_t)(bits >> (16 * w));
+}
+
 /* Hide the light's samples below the receiver's own surface (above): the
  * receiver (light frame: normal nl, Q2.30, point e, Q16.16) and its
  * tangent plane's half-plane of the light (behind_plane's k). */
@@ -1641,12 +1693,11 @@ static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[
     const uint32_t *layers[2] = {rc->b->upper, rc->b->lower};
     const int64_t k12 = (plane[1] < 0 ? -plane[1] : plane[1]) + (plane[2] < 0 ? -plane[2] : plane[2]);
     horizon hz;
-    int64_t ry, r, hmax = INT64_MIN, inv, col_w[N], col_k[N], w_least = INT64_MAX;
+    int64_t ry, r, hmax = INT64_MIN;
     int32_t cmin;
     int x0, x1, y0, y1;
-    if (sl->kind == ZA_LIGHT_SEGMENT || sl->fx_q8 <= 0 || plane[0] + k12 <= 0 ||
-        plane[0] - k12 >= mul_shr(e[2], HORIZON_ANGLE, 16))
-        return; /* a segment; the light wholly behind the plane, or high enough over it */
+    if (sl->fx_q8 <= 0 || plane[0] + k12 <= 0 || plane[0] - k12 >= mul_shr(e[2], HORIZON_ANGLE, 16))
+        return; /* the light wholly behind the plane, or high enough over it */
     cmin = za_shadow_code(rc->b, e[2] - HORIZON_NEAR * (((int64_t)e[2] << 16) / rc->b->view.focal_q16));
     if (sl->max_code <= cmin)
         return;
@@ -1654,10 +1705,9 @@ static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[
     hz.mx = za_asr64(nl[0], 16), hz.my = za_asr64(nl[1], 16);
     hz.gy = za_asr64(hz.my * ry, 16), hz.ky = za_asr64(hz.mx * ry, 16);
     hz.w = ((hz.mx < 0 ? -hz.mx : hz.mx) + (hz.my < 0 ? -hz.my : hz.my)) * HALF_TEXEL;
-    hz.kmax = ((hz.my < 0 ? -hz.my : hz.my) + (hz.ky < 0 ? -hz.ky : hz.ky)) * 65536;
+    /* (at least 1: along a segment across m, K is 0 for every sample) */
+    hz.kmax = za_max64(((hz.my < 0 ? -hz.my : hz.my) + (hz.ky < 0 ? -hz.ky : hz.ky)) * 65536, 1);
     hz.wlo = -((hz.mx < 0 ? -hz.mx : hz.mx) + (hz.gy < 0 ? -hz.gy : hz.gy)) * 65536;
-    if (hz.kmax <= 0)
-        return;
     for (int j = 0; j < HORIZON_BINS; j++)
         hz.h[j] = INT64_MIN;
     /* the cells that may hold such a texel: the light's half-size at their
@@ -1701,31 +1751,10 @@ static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[
         hmax = za_max64(hmax, hz.h[j]);
     if (hmax < hz.wlo)
         return; /* no strip hides a sample */
-    /* each sample (c, r) at light (a, b), Q16.16, as behind_plane places
-     * it: a = 512 (16 c + (rev4[r] ^ hx)) + 256 + jx / 256 - 65536, b =
-     * 65536 - 512 (16 r + (rev4[c] ^ hy)) - 256 - jy / 256, so W and K are
-     * a row's part plus a column's; its strip floor((K + kmax) BINS / (2
-     * kmax)) by a multiply (Q.40 inverse, truncated: a strip's edge may
-     * move by a unit of K) */
-    inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz.kmax);
-    for (int c = 0; c < N; c++) {
-        const int64_t ca = (int64_t)c * 8192, cb = -(int64_t)(rev4[c] ^ rc->hy) * 512;
-        col_w[c] = ca * hz.mx + cb * hz.gy, col_k[c] = -ca * hz.my + cb * hz.ky + hz.kmax;
-        w_least = za_min64(w_least, col_w[c]);
-    }
-    for (int rr = 0; rr < N; rr++) {
-        const int64_t a = (int64_t)(rev4[rr] ^ rc->hx) * 512 + 256 + za_asr64(rc->jx, 8) - 65536;
-        const int64_t bb = 65536 - (int64_t)rr * 8192 - 256 - za_asr64(rc->jy, 8);
-        const int64_t row_w = a * hz.mx + bb * hz.gy, row_k = -a * hz.my + bb * hz.ky;
-        uint32_t bits = 0;
-        if ((mask[N - 1 - rr] & rc->shape[N - 1 - rr]) == rc->shape[N - 1 - rr] || row_w + w_least > hmax)
-            continue; /* the row hidden already, or above every strip's horizon */
-        for (int c = 0; c < N; c++) {
-            const int64_t kv = za_max64(za_min64(row_k + col_k[c], 2 * hz.kmax - 1), 0);
-            bits |= (uint32_t)(row_w + col_w[c] <= hz.h[(kv * inv) >> 40]) << c;
-        }
-        mask[N - 1 - rr] |= (uint16_t)bits;
-    }
+    if (sl->kind == ZA_LIGHT_SEGMENT)
+        horizon_segment(rc, &hz, mask);
+    else
+        horizon_area(rc, &hz, hmax, mask);
 }
 
 /* ---- thin records (light_thin.h): blockers narrower than a texel ---- */
