@@ -1601,8 +1601,9 @@ static void contact_planes(const receiver *rc, uint16_t *mask)
  * eye's (curvature times 3 texels squared over 8), over a short distance */
 #define HORIZON_NEAR 4
 /* only where the light's lowest point is less than this (Q16.16 radians)
- * above the tangent plane: where the bias reaches its cap (tan 16, N.L
- * 1/16), and on up to the light's size beyond */
+ * above the tangent plane (its centre up to its angular radius more):
+ * where the bias is at its cap (tan 16, N.L 1/16), which hides the rise
+ * of the receiver's surface most */
 #define HORIZON_ANGLE (ZA_Q16_ONE / 16)
 
 typedef struct {
@@ -1619,7 +1620,7 @@ typedef struct {
 static void horizon_texel(const receiver *rc, horizon *hz, int64_t dx, int64_t dy, int64_t dc)
 {
     const int64_t s = scale_x(rc->sl, dc), lm = dx * hz->mx - dy * hz->my, lt = -dx * hz->my - dy * hz->mx;
-    int64_t span = 2 * hz->kmax;
+    const int64_t span = 2 * hz->kmax;
     int j0, j1;
     /* (without dividing) its column beside the light, or its W below the light's lowest */
     if (s <= 0 || ((lt < 0 ? -lt : lt) - hz->w) * 65536 > mul_shr(hz->kmax, s, 0) || lm * 65536 < -mul_shr(-hz->wlo, s, 0))
