@@ -1610,6 +1610,7 @@ typedef struct {
     int64_t mx, my, gy, ky;  /* m (Q.14); r m_y and r m_x (Q.14) */
     int64_t w;               /* a texel's half extent along t, Q.22 */
     int64_t kmax, wlo;       /* the light's half extent along K, its lowest W, Q.30 */
+    int64_t inv, top;        /* horizon_strip's */
     int64_t h[HORIZON_BINS]; /* per strip the highest W hidden, Q.30 (INT64_MIN: none) */
 } horizon;
 
@@ -1621,49 +1622,58 @@ static void horizon_texel(const receiver *rc, horizon *hz, int64_t dx, int64_t d
 {
     const int64_t s = scale_x(rc->sl, dc), lm = dx * hz->mx - dy * hz->my, lt = -dx * hz->my - dy * hz->mx;
     const int64_t span = 2 * hz->kmax;
+    int64_t wt;
     int j0, j1;
-    /* (without dividing) its column beside the light, or its W below the light's lowest */
-    if (s <= 0 || ((lt < 0 ? -lt : lt) - hz->w) * 65536 > mul_shr(hz->kmax, s, 0) || lm * 65536 < -mul_shr(-hz->wlo, s, 0))
-        return;
-    j0 = (int)za_max64(-za_div_floor64(hz->kmax - ((lt - hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS, span), 0);
-    j1 = (int)za_min64(za_div_floor64(((lt + hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS - hz->kmax, span),
-                       HORIZON_BINS - 1);
+    if (s <= 0 || (wt = lm * 65536 / s) < hz->wlo)
+        return; /* its W below the light's lowest */
+    /* (clamped to [0, BINS] and [-1, BINS - 1]: a column beside the light
+     * has j0 > j1, and its K may be far beyond an int's strips) */
+    j0 = (int)za_min64(za_max64(-za_div_floor64(hz->kmax - ((lt - hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS, span), 0),
+                       HORIZON_BINS);
+    j1 = (int)za_max64(za_min64(za_div_floor64(((lt + hz->w) * 65536 / s + hz->kmax) * HORIZON_BINS - hz->kmax, span),
+                                HORIZON_BINS - 1),
+                       -1);
     for (int j = j0; j <= j1; j++)
-        hz->h[j] = za_max64(hz->h[j], lm * 65536 / s);
+        hz->h[j] = za_max64(hz->h[j], wt);
 }
 
-/* The strip of K (Q.30, within [-kmax, kmax)) for horizon_area and
- * horizon_segment: floor((K + kmax) BINS / (2 kmax)) by a multiply with
- * inv = BINS 2^40 / (2 kmax), truncated (a strip's edge may move by a unit
- * of K). */
-static int horizon_strip(const horizon *hz, int64_t k, int64_t inv)
-{
-    return (int)((za_max64(za_min64(k + hz->kmax, 2 * hz->kmax - 1), 0) * inv) >> 40);
-}
+/* The strip of a sample at K (Q.30) for horizon_area and horizon_segment
+ * from t = (K + kmax) inv, inv = BINS 2^40 / (2 kmax) truncated (a strip's
+ * edge may move by a unit of K): t >> 40 clamped to [0, top], top = (2 kmax
+ * - 1) inv >> 40, the strip of K + kmax clamped to [0, 2 kmax - 1].  t is
+ * linear in K, so a row's part plus a column's; |K| <= 2 kmax, |t| < 2^46. */
+static int horizon_strip(int64_t t, int64_t top) { return t < 0 ? 0 : (int)za_min64(t >> 40, top); }
 
-/* A disc's or a rectangle's samples under their strips' horizons into the
- * mask; hmax the highest.  Each sample (c, r) at light (a, b), Q16.16, as
- * behind_plane places it: a = 512 (16 c + (rev4[r] ^ hx)) + 256 + jx /
- * 256 - 65536, b = 65536 - 512 (16 r + (rev4[c] ^ hy)) - 256 - jy / 256,
- * so W and K are a row's part plus a column's. */
+/* The index of a 32-bit word's one set bit b, by its de Bruijn product
+ * (2^b 0x077CB531) >> 27. */
+static const uint8_t lowest_bit[32] = {0,  1,  28, 2,  29, 14, 24, 3, 30, 22, 20, 15, 25, 17, 4,  8,
+                                       31, 27, 13, 23, 21, 19, 16, 7, 26, 12, 18, 6,  11, 5,  10, 9};
+
+/* A disc's or a rectangle's open samples (the shape's, not hidden yet)
+ * under their strips' horizons into the mask; hmax the highest.  Each
+ * sample (c, r) at light (a, b), Q16.16, as behind_plane places it: a = 512
+ * (16 c + (rev4[r] ^ hx)) + 256 + jx / 256 - 65536, b = 65536 - 512 (16 r +
+ * (rev4[c] ^ hy)) - 256 - jy / 256, so W and K are a row's part plus a
+ * column's. */
 static void horizon_area(const receiver *rc, const horizon *hz, int64_t hmax, uint16_t *mask)
 {
-    const int64_t inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz->kmax);
-    int64_t col_w[N], col_k[N], w_least = INT64_MAX;
+    int64_t col_w[N], col_t[N], w_least = INT64_MAX;
     for (int c = 0; c < N; c++) {
         const int64_t ca = (int64_t)c * 8192, cb = -(int64_t)(rev4[c] ^ rc->hy) * 512;
-        col_w[c] = ca * hz->mx + cb * hz->gy, col_k[c] = -ca * hz->my + cb * hz->ky;
+        col_w[c] = ca * hz->mx + cb * hz->gy, col_t[c] = (-ca * hz->my + cb * hz->ky) * hz->inv;
         w_least = za_min64(w_least, col_w[c]);
     }
     for (int rr = 0; rr < N; rr++) {
         const int64_t a = (int64_t)(rev4[rr] ^ rc->hx) * 512 + 256 + za_asr64(rc->jx, 8) - 65536;
         const int64_t bb = 65536 - (int64_t)rr * 8192 - 256 - za_asr64(rc->jy, 8);
-        const int64_t row_w = a * hz->mx + bb * hz->gy, row_k = -a * hz->my + bb * hz->ky;
-        uint32_t bits = 0;
-        if ((mask[N - 1 - rr] & rc->shape[N - 1 - rr]) == rc->shape[N - 1 - rr] || row_w + w_least > hmax)
-            continue; /* the row hidden already, or above every strip's horizon */
-        for (int c = 0; c < N; c++)
-            bits |= (uint32_t)(row_w + col_w[c] <= hz->h[horizon_strip(hz, row_k + col_k[c], inv)]) << c;
+        const int64_t row_w = a * hz->mx + bb * hz->gy, row_t = (-a * hz->my + bb * hz->ky + hz->kmax) * hz->inv;
+        uint32_t bits = 0, open = rc->shape[N - 1 - rr] & ~(uint32_t)mask[N - 1 - rr];
+        if (row_w + w_least > hmax)
+            continue; /* above every strip's horizon */
+        for (; open; open &= open - 1) {
+            const int c = lowest_bit[(uint32_t)((open & (0u - open)) * 0x077CB531u) >> 27];
+            bits |= (uint32_t)(row_w + col_w[c] <= hz->h[horizon_strip(row_t + col_t[c], hz->top)]) << c;
+        }
         mask[N - 1 - rr] |= (uint16_t)bits;
     }
 }
@@ -1673,11 +1683,10 @@ static void horizon_area(const receiver *rc, const horizon *hz, int64_t hmax, ui
  * SEG_N, b = 0. */
 static void horizon_segment(const receiver *rc, const horizon *hz, uint16_t *mask)
 {
-    const int64_t inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz->kmax);
     uint64_t bits = 0;
     for (int c = 0; c < SEG_N; c++) {
         const int64_t a = ((int64_t)(2 * c + 1 - SEG_N) * 65536 + rc->jx) / SEG_N;
-        bits |= (uint64_t)(a * hz->mx <= hz->h[horizon_strip(hz, -a * hz->my, inv)]) << c;
+        bits |= (uint64_t)(a * hz->mx <= hz->h[horizon_strip((-a * hz->my + hz->kmax) * hz->inv, hz->top)]) << c;
     }
     for (int r = 0; r < SEG_ROWS; r++)
         for (int w = 0; w < 4; w++)
@@ -1709,6 +1718,7 @@ static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[
     /* (at least 1: along a segment across m, K is 0 for every sample) */
     hz.kmax = za_max64(((hz.my < 0 ? -hz.my : hz.my) + (hz.ky < 0 ? -hz.ky : hz.ky)) * 65536, 1);
     hz.wlo = -((hz.mx < 0 ? -hz.mx : hz.mx) + (hz.gy < 0 ? -hz.gy : hz.gy)) * 65536;
+    hz.inv = ((int64_t)HORIZON_BINS << 40) / (2 * hz.kmax), hz.top = (2 * hz.kmax - 1) * hz.inv >> 40;
     for (int j = 0; j < HORIZON_BINS; j++)
         hz.h[j] = INT64_MIN;
     /* the cells that may hold such a texel: the light's half-size at their
@@ -1738,15 +1748,15 @@ static void own_horizon(const receiver *rc, const int64_t nl[3], const za_q16 e[
             if (sc <= 0 || ((lt < 0 ? -lt : lt) - ZA_SOFT_CELL * hz.w) * 65536 > mul_shr(hz.kmax, sc, 0) ||
                 (lm + ZA_SOFT_CELL * hz.w) * 65536 < -mul_shr(-hz.wlo, sc, 0))
                 continue;
-            for (int y = cy * ZA_SOFT_CELL; y < cy * ZA_SOFT_CELL + ZA_SOFT_CELL; y++)
-                for (int x = cx * ZA_SOFT_CELL; x < cx * ZA_SOFT_CELL + ZA_SOFT_CELL; x++)
-                    for (int k = k0; k <= k1; k++) {
-                        uint32_t t = layers[k][y * ZA_LIGHT_SIZE + x];
-                        if (za_layer_code(t) > cmin && (t & ZA_TAG_PATCH) == rc->patch_tag)
-                            horizon_texel(rc, &hz, (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
-                                          (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
-                                          (int64_t)za_layer_code(t) - rc->cr);
-                    }
+            for (int k = k0; k <= k1; k++)
+                for (int y = 0; y < ZA_SOFT_CELL; y++) {
+                    const uint32_t *row = layers[k] + (cy * ZA_SOFT_CELL + y) * ZA_LIGHT_SIZE + cx * ZA_SOFT_CELL;
+                    for (int x = 0; x < ZA_SOFT_CELL; x++)
+                        if (za_layer_code(row[x]) > cmin && (row[x] & ZA_TAG_PATCH) == rc->patch_tag)
+                            horizon_texel(rc, &hz, gx0 + (int64_t)x * TEXEL + HALF_TEXEL - rc->pos_x,
+                                          gy0 + (int64_t)y * TEXEL + HALF_TEXEL - rc->pos_y,
+                                          (int64_t)za_layer_code(row[x]) - rc->cr);
+                }
         }
     for (int j = 0; j < HORIZON_BINS; j++)
         hmax = za_max64(hmax, hz.h[j]);
