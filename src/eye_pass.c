@@ -139,11 +139,13 @@ static ZA_ALWAYS_INLINE void piece_depth(const za_view *v, const za_leaf *l, uin
         range[0] = (uint16_t)(lo >> 16), range[1] = (uint16_t)(hi >> 16);
     *code = depth_code(v, ((int64_t)w0 + w1 + w2 + w3) / 4);
     t = za_leaf_slope(l, c8);
+    /* over ZA_LEAF_PX pixels of its slope, uncapped (a capped edge-on piece
+     * is not a flat one); a degenerate piece covers nothing */
+    *wide = t >= 0 && (int64_t)(hi - lo) > t * 256 * ZA_LEAF_PX;
     if (t >= 0)
         t = za_min64(t * 256 * ZA_SAME_SURFACE_PX, SAME_SURFACE_MAX);
     else /* both triangles degenerate: the depth extent */
         t = 2 * (int64_t)(hi - lo);
-    *wide = (int64_t)(hi - lo) > t / ZA_SAME_SURFACE_PX * ZA_LEAF_PX; /* over ZA_LEAF_PX pixels of its slope */
     *tol = (uint32_t)za_min64(t + ZA_SAME_SURFACE_EPS, UINT32_MAX);
 }
 
@@ -890,7 +892,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
         uint32_t code = (uint32_t)w[0] << 16 | (uint32_t)(w[1] & 0xFFu) << 8;
         uint32_t tol = (uint32_t)w[2] << 16 | (uint32_t)w[3] << 8;
         uint16_t code16 = (uint16_t)(code >> 16), tol16 = (uint16_t)((tol >> 16) + 1);
-        int nx = (w[1] >> 8 & 7) + 1, ny = (w[1] >> 11 & 7) + 1, any = 0;
+        int nx = (w[1] >> 8 & 7) + 1, ny = (w[1] >> 11 & 7) + 1, wide = w[1] >> 14 & 1, any = 0;
         int32_t x0 = (int32_t)w[4] - STORE_OFFSET, y0 = (int32_t)w[5] - STORE_OFFSET;
         /* the cells on the image: rows [r0, r1), columns [c0, c1) */
         int r0 = za_max32(-y0, 0), r1 = za_min32(ny, eye_h - y0), c0 = za_max32(-x0, 0), c1 = za_min32(nx, eye_w - x0);
@@ -904,7 +906,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
                 int layer;
                 if (row[c] == 0)
                     continue;
-                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0), w[1] >> 14 & 1);
+                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0), wide);
                 if (layer)
                     any |= paint_pixel(e, i, layer, row[c]);
             }
