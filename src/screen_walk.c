@@ -111,8 +111,8 @@ static ZA_ALWAYS_INLINE int curve_splits(const za_view *v, const int32_t *const 
         return 0;
     /* an inner point's distance from the chord line, |cross| / |chord|,
      * against the chord's larger component (within sqrt 2 of its length):
-     * exact integers, the same either way along the curve (within 2
-     * pixels: cross products below 2^36) */
+     * exact integers, the same either way along the curve (within
+     * EYE_FLAT_PX pixels: cross products below 2^36) */
     cx = px[3] - px[0], cy = py[3] - py[0], cm = za_max64(abs64(cx), abs64(cy));
     for (int i = 1; i < 3; i++) {
         int64_t dx = px[i] - px[0], dy = py[i] - py[0];

@@ -223,9 +223,9 @@ static ZA_ALWAYS_INLINE int agree(const za_soft_state *sl, const corner *const *
 /* Pixel (x, y) from the n (2 or 4) pixels cs around it: their mean
  * visibility and mean aim where they agree, else evaluated; c, at the
  * coarse level only (else NULL), records it for the next level.  Inline
- * with agree at each call: n, s and c are then constants (a call per
- * pixel and light, its loops and branches on them, cost testbed_soft
- * 3.3 M instructions). */
+ * with agree at each call: n and c are then constants, and s too at the
+ * finest level (a call per pixel and light, its loops and branches on
+ * them, cost testbed_soft 3.3 M instructions). */
 static ZA_ALWAYS_INLINE void fill(const pass *p, int x, int y, const corner *const *cs, int n, int s,
                                    corner *c)
 {

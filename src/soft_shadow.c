@@ -1800,11 +1800,6 @@ static void horizon_texel(const receiver *rc, horizon *hz, int64_t dx, int64_t d
  * linear in K, so a row's part plus a column's; |K| <= 2 kmax, |t| < 2^46. */
 static int horizon_strip(int64_t t, int64_t top) { return t < 0 ? 0 : (int)za_min64(t >> 40, top); }
 
-/* The index of a 32-bit word's one set bit b, by its de Bruijn product
- * (2^b 0x077CB531) >> 27. */
-static const uint8_t lowest_bit[32] = {0,  1,  28, 2,  29, 14, 24, 3, 30, 22, 20, 15, 25, 17, 4,  8,
-                                       31, 27, 13, 23, 21, 19, 16, 7, 26, 12, 18, 6,  11, 5,  10, 9};
-
 /* A disc's or a rectangle's open samples (the shape's, not hidden yet)
  * under their strips' horizons into the mask; hmax the highest.  Each
  * sample (c, r) at light (a, b), Q16.16, as behind_plane places it: a = 512
@@ -1827,7 +1822,7 @@ static void horizon_area(const receiver *rc, const horizon *hz, int64_t hmax, ui
         if (row_w + w_least > hmax)
             continue; /* above every strip's horizon */
         for (; open; open &= open - 1) {
-            const int c = lowest_bit[(uint32_t)((open & (0u - open)) * 0x077CB531u) >> 27];
+            const int c = (int)za_bit_length64(open & (0u - open)) - 1; /* the lowest open sample */
             bits |= (uint32_t)(row_w + col_w[c] <= hz->h[horizon_strip(row_t + col_t[c], hz->top)]) << c;
         }
         mask[N - 1 - rr] |= (uint16_t)bits;

@@ -22,7 +22,7 @@
  * of the receiver's own surface are ignored (the bias, 16.5 texels at
  * grazing); main at 1fefab0: RMS 0.179 (sphere, 5,440 pixels) and 0.065
  * (segment, 5,760), far too bright.  With the own surface's texels as
- * points it rises to (soft_shadow.c own_horizon): 0.034 and 0.023.
+ * points it rises to (soft_shadow.c own_horizon): 0.034 and 0.022.
  */
 #include <math.h>
 #include <setjmp.h>
