@@ -85,11 +85,20 @@ static void test_soft_panel(void **state)
     store_equals_walk("soft_panel");
 }
 
+/* teapot: curved patches whose 3-pixel flat pieces and steeper ones meet
+ * in one pixel, so a piece's wide flag decides its layer */
+static void test_teapot(void **state)
+{
+    (void)state;
+    store_equals_walk("teapot");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_testbed),
         cmocka_unit_test(test_soft_panel),
+        cmocka_unit_test(test_teapot),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
