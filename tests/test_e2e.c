@@ -264,6 +264,26 @@ static void load_exr(const char *path, exrr_image *im)
         fail_msg("%s: %s", path, err);
 }
 
+/* Whether the EXR files a and b hold the same channels with the same
+ * pixels, bit for bit. */
+static int same_pixels(const char *a, const char *b)
+{
+    exrr_image ia, ib;
+    int same, c;
+    load_exr(a, &ia);
+    load_exr(b, &ib);
+    same = ia.width == ib.width && ia.height == ib.height && ia.n_channels == ib.n_channels &&
+           strcmp(ia.compression, ib.compression) == 0;
+    for (c = 0; same && c < ia.n_channels; c++)
+        same = strcmp(ia.channels[c].name, ib.channels[c].name) == 0 &&
+               ia.channels[c].type == ib.channels[c].type &&
+               memcmp(ia.channels[c].data, ib.channels[c].data,
+                      sizeof(float) * (size_t)ia.width * (size_t)ia.height) == 0;
+    exrr_free(&ia);
+    exrr_free(&ib);
+    return same;
+}
+
 /* ------------------------------------------------------ scene checks */
 
 /* The `size` statement read without the core's parser: W and H of the
@@ -516,7 +536,12 @@ static void test_scene(void **state)
     x2 = own(slurp(again, &n2));
     assert_non_null(x1);
     assert_non_null(x2);
-    if (n1 != n2 || memcmp(x1, x2, n1) != 0) {
+    if ((n1 != n2 || memcmp(x1, x2, n1) != 0) && same_pixels(out, again)) {
+        /* ISA-L 2.30's level-1 deflate hashes its first bytes with the
+         * stream's address (README, *The image write*): about one process
+         * in 8192 codes a chunk in other, equally valid bytes */
+        print_message("%s: the two files' ZIP bytes differ, their pixels do not (igzip)\n", scn);
+    } else if (n1 != n2 || memcmp(x1, x2, n1) != 0) {
         /* Both kept beside the temporary folder (which clean() empties):
          * the difference is rare, and the two files are what tells which
          * channels or bytes differ. */

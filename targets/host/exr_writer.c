@@ -68,7 +68,8 @@ struct exrw {
     uint8_t *zlevel, *zin, *zout; /* its work space, the chunk predicted, deflated */
     /* zin holds the chunk of zin_n bytes (0: none yet) predicted from
      * lines spanning zin_span (as span): it is 128 wherever those spans
-     * made no difference (exrw_zip_predict) */
+     * made no difference but at byte 0, the raw first byte
+     * (exrw_zip_predict) */
     int *zin_span;
     size_t zin_n;
     exr_encode_pipeline_t pipe;   /* RLE, PIZ */
@@ -647,7 +648,8 @@ int exrw_sink(void *ctx, const za_scanline *line)
 {
     exrw *w = ctx;
     uint16_t *r, *g, *b, *a;
-    float *z;
+    uint8_t *z; /* floats, stored by memcpy: with an odd width and 1 or 3
+                 * lights a line is 2 mod 4 bytes, so Z may be misaligned */
     int x, v, c, lo, hi, lo0, hi0;
     const int *held;
 
@@ -690,7 +692,8 @@ int exrw_sink(void *ctx, const za_scanline *line)
         g[x] = q3_13_to_half(line->g[x]);
         b[x] = q3_13_to_half(line->b[x]);
         a[x] = q1_15_to_half(line->a[x]);
-        z[x] = q16_to_float(line->z[x]);
+        float zf = q16_to_float(line->z[x]);
+        memcpy(z + 4 * (size_t)x, &zf, sizeof zf);
     }
     for (v = 0; v < w->n_vis; v++) {
         uint16_t *out = exrw_row(w, CH_VIS0 + v, line->y);
