@@ -1126,10 +1126,14 @@ static void test_exr_writer_zero_promise(void **state)
  * converted, every empty chunk all 0 (the writer makes an empty chunk's
  * bytes once per file and size). */
 #define SPARSE_H 140
+static int sparse_shift; /* the spans moved down by this many lines */
 static void sparse_span(int y, int *lo, int *hi)
 {
+    y -= sparse_shift;
     *lo = *hi = 0;                           /* empty */
-    if (y < 3)                               /* whole rows */
+    if (y < 0)                               /* above the moved spans */
+        ;
+    else if (y < 3)                          /* whole rows */
         *lo = 0, *hi = CW;
     else if (y >= 40 && y < 44)              /* narrowing */
         *lo = y - 38, *hi = CW - (y - 40);
@@ -1150,6 +1154,9 @@ static void sparse_line(int y, card_row *c, za_scanline *l)
         l->zero_left = lo < hi ? lo : CW, l->zero_right = lo < hi ? CW - hi : 0;
 }
 
+/* Every codec, with 2 lights (a line of 13 pixels is 208 bytes) and 1
+ * (182 bytes: Z's floats 2 mod 4 bytes into odd lines), the spans at the
+ * top and a ZIP chunk lower (the first chunk empty). */
 static void test_exr_writer_empty_chunks(void **state)
 {
     static const char *const lights[] = {"zeta", "alpha"};
@@ -1161,43 +1168,53 @@ static void test_exr_writer_empty_chunks(void **state)
     za_scanline l;
     (void)state;
     tmp_path(out, "sparse.exr");
-    for (size_t k = 0; k < sizeof codecs / sizeof codecs[0]; k++) {
-        exrw *w;
-        exrw_set_compression(codecs[k]);
-        w = exrw_open(out, CW, SPARSE_H, 2, lights);
-        exrw_set_compression(EXRW_COMPRESSION_DEFAULT);
-        assert_non_null(w);
-        for (int y = 0; y < SPARSE_H; y++) {
-            sparse_line(y, &c, &l);
-            assert_int_equal(exrw_sink(w, &l), 0);
-        }
-        assert_int_equal(exrw_close(w), 0);
-        assert_int_equal(exrw_commit(w), 0);
-        load_exr(out, im);
-        for (int y = 0; y < SPARSE_H; y++) {
-            sparse_line(y, &c, &l);
-            for (int x = 0; x < CW; x++) {
-                size_t i = (size_t)y * CW + (size_t)x;
-                const float want[7] = {
-                    imath_half_to_float(imath_float_to_half(c.a[x] / 32768.0f)),
-                    imath_half_to_float(imath_float_to_half(c.b[x] / 8192.0f)),
-                    imath_half_to_float(imath_float_to_half(c.g[x] / 8192.0f)),
-                    imath_half_to_float(imath_float_to_half(c.r[x] / 8192.0f)),
-                    (float)(c.z[x] / 65536.0),
-                    imath_half_to_float(imath_float_to_half(c.v1[x] / 32768.0f)),
-                    imath_half_to_float(imath_float_to_half(c.v0[x] / 32768.0f))};
-                static const char *const name[7] = {"A", "B", "G", "R", "Z", "vis.alpha", "vis.zeta"};
-                for (int ch = 0; ch < 7; ch++) {
-                    float got = need(im, name[ch], ch == 4 ? EXRR_FLOAT : EXRR_HALF)->data[i];
-                    if (got != want[ch])
-                        fail_msg("codec %zu: %s(%d,%d) = %.9g, expected %.9g", k, name[ch], x, y,
-                                 got, want[ch]);
+    for (int run = 0; run < 4; run++) {
+        const int n_lights = run < 2 ? 2 : 1;
+        sparse_shift = run % 2 ? 16 : 0;
+        for (size_t k = 0; k < sizeof codecs / sizeof codecs[0]; k++) {
+            exrw *w;
+            exrw_set_compression(codecs[k]);
+            w = exrw_open(out, CW, SPARSE_H, n_lights, lights);
+            exrw_set_compression(EXRW_COMPRESSION_DEFAULT);
+            assert_non_null(w);
+            for (int y = 0; y < SPARSE_H; y++) {
+                sparse_line(y, &c, &l);
+                l.n_vis = n_lights;
+                assert_int_equal(exrw_sink(w, &l), 0);
+            }
+            assert_int_equal(exrw_close(w), 0);
+            assert_int_equal(exrw_commit(w), 0);
+            load_exr(out, im);
+            assert_int_equal(im->n_channels, 5 + n_lights);
+            for (int y = 0; y < SPARSE_H; y++) {
+                sparse_line(y, &c, &l);
+                for (int x = 0; x < CW; x++) {
+                    size_t i = (size_t)y * CW + (size_t)x;
+                    const float want[7] = {
+                        imath_half_to_float(imath_float_to_half(c.a[x] / 32768.0f)),
+                        imath_half_to_float(imath_float_to_half(c.b[x] / 8192.0f)),
+                        imath_half_to_float(imath_float_to_half(c.g[x] / 8192.0f)),
+                        imath_half_to_float(imath_float_to_half(c.r[x] / 8192.0f)),
+                        (float)(c.z[x] / 65536.0),
+                        imath_half_to_float(imath_float_to_half(c.v1[x] / 32768.0f)),
+                        imath_half_to_float(imath_float_to_half(c.v0[x] / 32768.0f))};
+                    static const char *const name[7] = {"A", "B", "G", "R", "Z", "vis.alpha", "vis.zeta"};
+                    for (int ch = 0; ch < 7; ch++) {
+                        float got;
+                        if (ch == 5 && n_lights == 1) /* no light alpha */
+                            continue;
+                        got = need(im, name[ch], ch == 4 ? EXRR_FLOAT : EXRR_HALF)->data[i];
+                        if (got != want[ch])
+                            fail_msg("%d lights, shift %d, codec %zu: %s(%d,%d) = %.9g, expected %.9g",
+                                     n_lights, sparse_shift, k, name[ch], x, y, got, want[ch]);
+                    }
                 }
             }
+            exrr_free(im);
+            remove_all();
         }
-        exrr_free(im);
-        remove_all();
     }
+    sparse_shift = 0;
 }
 
 /* Incomplete or refused images leave nothing behind. */
