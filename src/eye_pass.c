@@ -881,6 +881,7 @@ int za_eye_store_held(void) { return !store_full; }
 
 int za_eye_paint_stored(za_eye_ctx *e)
 {
+    const uint32_t tag = za_tag(e->patch, 0); /* the patch's, for layer_of */
     uint32_t at, end;
     if (store_full)
         return 0;
@@ -906,7 +907,7 @@ int za_eye_paint_stored(za_eye_ctx *e)
                 int layer;
                 if (row[c] == 0)
                     continue;
-                layer = layer_of(i, code, tol, code16, tol16, za_tag(e->patch, 0), wide);
+                layer = layer_of(i, code, tol, code16, tol16, tag, wide);
                 if (layer)
                     any |= paint_pixel(e, i, layer, row[c]);
             }
