@@ -113,7 +113,7 @@ typedef struct {
     uint16_t shape[ZA_SOFT_N * ZA_SOFT_N][ZA_SOFT_N];
     uint16_t fine_ge[ZA_SOFT_N][ZA_SOFT_N + 1]; /* [hy][f]: the cells whose sample's fine row is >= f (soft_shadow.c) */
     int16_t n_shape[ZA_SOFT_N * ZA_SOFT_N]; /* their counts */
-    int64_t full_sa[ZA_SOFT_N * ZA_SOFT_N], full_sb[ZA_SOFT_N * ZA_SOFT_N]; /* their sums (soft_shadow.c row_sums), 4 KiB */
+    int64_t full_sa[ZA_SOFT_N * ZA_SOFT_N], full_sb[ZA_SOFT_N * ZA_SOFT_N]; /* their sums (soft_shadow.c mask_sums), 4 KiB */
     int flat;           /* for the tests: search from the tiles, without the pyramid's upper levels */
     int fine;           /* for the tests: every blocker texel by itself, no square taken whole */
     za_soft_seen seen;  /* of the last receiver */
