@@ -482,6 +482,7 @@ static void test_scene(void **state)
         prefix[300], lm[PATH_LEN], name[600];
     char *text, *x1, *x2;
     size_t n1 = 0, n2 = 0;
+    int differ;
     int w, h, l;
 
     snprintf(stem, sizeof stem, "%.*s", (int)(strcspn(base, ".")), base);
@@ -536,12 +537,13 @@ static void test_scene(void **state)
     x2 = own(slurp(again, &n2));
     assert_non_null(x1);
     assert_non_null(x2);
-    if ((n1 != n2 || memcmp(x1, x2, n1) != 0) && same_pixels(out, again)) {
+    differ = n1 != n2 || memcmp(x1, x2, n1) != 0;
+    if (differ && same_pixels(out, again)) {
         /* ISA-L 2.30's level-1 deflate hashes its first bytes with the
          * stream's address (README, *The image write*): about one process
          * in 8192 codes a chunk in other, equally valid bytes */
         print_message("%s: the two files' ZIP bytes differ, their pixels do not (igzip)\n", scn);
-    } else if (n1 != n2 || memcmp(x1, x2, n1) != 0) {
+    } else if (differ) {
         /* Both kept beside the temporary folder (which clean() empties):
          * the difference is rare, and the two files are what tells which
          * channels or bytes differ. */
@@ -759,6 +761,7 @@ static void render_mode(const char *scn, const char *mode, int lm, float **vis)
                           "--quiet", "--stats", lm ? "--light-maps" : NULL, NULL};
     const char *base = strrchr(scn, '/') ? strrchr(scn, '/') + 1 : scn, *cov;
     unsigned long covered = 0, counted = 0;
+    const float *alpha;
     char *msg;
     int rc, l;
 
@@ -787,8 +790,9 @@ static void render_mode(const char *scn, const char *mode, int lm, float **vis)
     print_message("  --shadow %s:\n", mode);
     load_exr(out, &img);
     check_image(out, &img, &scene);
+    alpha = need(&img, "A", EXRR_HALF)->data;
     for (size_t i = 0; i < (size_t)img.width * (size_t)img.height; i++)
-        counted += need(&img, "A", EXRR_HALF)->data[i] > 0.0f;
+        counted += alpha[i] > 0.0f;
     if (covered != counted)
         fail_msg("--shadow %s: covered_px=%lu, %lu pixels with A > 0", mode, covered, counted);
     if (vis) {
