@@ -173,11 +173,11 @@ static int other_patch(size_t i, uint32_t tag) { return (za_eye_zf[i] & ZA_TAG_P
  * (screen_walk.c) put the corners' means of two pieces of one surface over
  * one pixel up to 4.3 pixels of it apart, past the tolerance's 4 (another
  * patch's piece, as at a contact, keeps it). */
-static int front_near(size_t i, uint32_t code, uint32_t tol, int same, int wide)
+static int front_near(size_t i, uint32_t code, uint32_t tol, uint32_t tag, int wide)
 {
     uint64_t t = front_tol(tol, i);
     uint32_t zf = za_eye_zf[i] & ~TAG_BITS;
-    if (wide && same) /* same: of the layer's first piece's patch */
+    if (wide && !other_patch(i, tag))
         t += t >> 2;
     return (uint64_t)(code > zf ? code - zf : zf - code) <= t;
 }
@@ -191,11 +191,10 @@ static int front_near(size_t i, uint32_t code, uint32_t tol, int same, int wide)
 static int front_joins(size_t i, uint32_t code, uint32_t tol, uint16_t tol16, const uint16_t range[2], uint32_t tag,
                        int wide)
 {
-    const int same = !other_patch(i, tag);
     int32_t gap;
-    if (!front_near(i, code, tol, same, wide))
+    if (!front_near(i, code, tol, tag, wide))
         return 0;
-    if (same)
+    if (!other_patch(i, tag))
         return 1;
     gap = za_max32((int32_t)range[0] - eye_fhi[i], (int32_t)eye_flo[i] - range[1]);
     return gap <= (int32_t)min16(tol16, eye_tf[i]);
@@ -783,11 +782,9 @@ static inline int layer_of(size_t i, uint32_t code, uint32_t tol, uint16_t code1
                            int wide)
 {
     /* another patch's piece that joined the front lies within its depths */
-    if (za_eye_af[i] > 0) {
-        const int same = !other_patch(i, tag);
-        if (front_near(i, code, tol, same, wide) && (same || (code16 >= eye_flo[i] && code16 <= eye_fhi[i])))
-            return 1;
-    }
+    if (za_eye_af[i] > 0 && front_near(i, code, tol, tag, wide) &&
+        (!other_patch(i, tag) || (code16 >= eye_flo[i] && code16 <= eye_fhi[i])))
+        return 1;
     if (eye_ab[i] > 0 && near32(code16, eye_zb[i], back_tol(tol16, i)))
         return 2;
     return 0;

@@ -1075,7 +1075,6 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     const int step = rc->side == 1 && rc->pp != 0;
     const int k0 = which & 1u ? 0 : 1, k1 = which & 2u ? 1 : 0; /* the layers read */
     const int64_t cmin = za_min64(rc->c0_own, rc->c0); /* (the prefilter's) */
-    const int px = (int)(rc->pos_x >> 8), py = (int)(rc->pos_y >> 8); /* the receiver's texel */
     int hit = 0;
     plane_frac down = {0, 0}; /* the plane at the row's first texel, stepped down the rows (side 1) */
     if (x0 > x1 || y0 > y1)
@@ -1086,7 +1085,6 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
     for (int y = y0; y <= y1; y += rc->side_y) {
         const int sy = za_min32(y + rc->side_y / 2, ZA_LIGHT_SIZE - 1);
         const int64_t dy = (int64_t)sy * TEXEL + HALF_TEXEL - rc->pos_y;
-        const int ady = za_max32(sy - py, py - sy); /* the row's distance in texels */
         const uint32_t *rows[2] = {&rc->b->upper[sy * ZA_LIGHT_SIZE], &rc->b->lower[sy * ZA_LIGHT_SIZE]};
         plane_frac pr = down;
         if (step)
@@ -1128,7 +1126,9 @@ static int scan_layers(const receiver *rc, int x0, int x1, int y0, int y1, unsig
                 const uint32_t t = rows[k][sx];
                 const int64_t dx = (int64_t)sx * TEXEL + HALF_TEXEL - rc->pos_x;
                 /* the distance in texels, for the threshold without the plane (is_blocker) */
-                const int d = rc->has_plane ? 0 : za_max32(za_max32(sx - px, px - sx), ady);
+                const int d = rc->has_plane ? 0
+                                            : za_max32(za_max32(sx - (int)(rc->pos_x >> 8), (int)(rc->pos_x >> 8) - sx),
+                                                       za_max32(sy - (int)(rc->pos_y >> 8), (int)(rc->pos_y >> 8) - sy));
                 int cover;
                 if (step ? !blocker_at(rc, t, dx, dy, run[i].pl) : !is_blocker(rc, t, dx, dy, d))
                     continue;
